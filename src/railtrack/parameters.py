@@ -1,0 +1,243 @@
+"""Every physical input and solver setting of one track model, with unit, default and check.
+
+A model is a nested mapping with the sections ``track``, ``wheel``, ``solver`` and
+``evaluation`` (the layout of the YAML model files in ``config/models/``).
+:func:`validate_model` fills defaults and rejects bad input with a message that names
+the key, the value and what is allowed. :data:`MODEL_SPEC` is the single source of the
+keys: it also documents them (``railtrack describe``) and lands in NetCDF attributes.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from .errors import ModelError
+
+
+@dataclass(frozen=True)
+class Param:
+    """One leaf of the model specification.
+
+    ``kind`` is ``"number"``, ``"integer"``, ``"choice"``, ``"bool"``, ``"rail"``
+    (name or mapping) or ``"segments"`` (list of sleeper segments).
+    """
+
+    kind: str
+    default: Any
+    unit: str
+    doc: str
+    minimum: float | None = None
+    exclusive_minimum: bool = False
+    maximum: float | None = None
+    choices: tuple = ()
+    nullable: bool = False
+
+
+P = Param
+_SEGMENTS_DEFAULT = [
+    {"length": 0.35, "width": 0.220, "height": 0.145},
+    {"length": 0.25, "width": 0.230, "height": 0.170},
+    {"length": 0.40, "width": 0.235, "height": 0.195},
+    {"length": 0.20, "width": 0.240, "height": 0.190},
+    {"length": 0.15, "width": 0.240, "height": 0.175},
+]
+
+MODEL_SPEC: dict = {
+    "track": {
+        "n_bays": P("integer", 25, "1", "number of sleeper bays (and sleepers) in the half-track model", minimum=2),
+        "sleeper_spacing": P("number", 0.50, "m", "sleeper distance S (factor B)", minimum=0, exclusive_minimum=True),
+        "rail": {
+            "section": P("rail", "R65", "", "catalogue rail (R65, R75, UIC60), {between: [R65, R75], fraction: f}, or explicit properties (factor C)"),
+            "youngs_modulus": P("number", 2.1e11, "Pa", "Young's modulus of rail steel", minimum=0, exclusive_minimum=True),
+            "shear_modulus": P("number", 8.1e10, "Pa", "shear modulus of rail steel", minimum=0, exclusive_minimum=True),
+            "shear_coefficient": P("number", 0.4, "1", "Timoshenko shear coefficient kappa of the rail section", minimum=0, exclusive_minimum=True, maximum=1),
+            "theory": P("choice", "timoshenko", "", "rail beam theory", choices=("timoshenko", "euler-bernoulli")),
+            "left_end": P("choice", "clamped", "", "rail condition at x = 0 (paper: fixed)", choices=("clamped", "pinned", "free")),
+            "right_end": P("choice", "free", "", "rail condition at x = n_bays*S (paper: free over the last sleeper)", choices=("clamped", "pinned", "free")),
+            "elements_per_bay": P("integer", 4, "1", "rail elements per sleeper bay (even, so a node lies midway between sleepers)", minimum=2),
+        },
+        "pad": {
+            "stiffness": P("number", 2.0e8, "N/m", "rail pad stiffness k_pad (factor D)", minimum=0, exclusive_minimum=True),
+            "damping": P("number", 4.0e4, "N s/m", "rail pad viscous damping c_pad (factor E)", minimum=0),
+        },
+        "sleeper": {
+            "model": P("choice", "beam", "", "half sleeper as a Timoshenko beam on Winkler ballast, or as a rigid mass on a discrete spring-damper", choices=("beam", "rigid")),
+            "mean_area": P("number", 0.0405, "m^2", "mean cross-sectional area of the half sleeper A_sleeper (factor A); segment heights are scaled to it", minimum=0, exclusive_minimum=True),
+            "segments": P("segments", _SEGMENTS_DEFAULT, "m", "five uniform rectangular segments from the sleeper centre outwards: length, width, height (reference shape, scaled to mean_area)"),
+            "rail_seat": P("number", 0.80, "m", "distance from the sleeper centre to the rail seat (1520 mm gauge)", minimum=0, exclusive_minimum=True),
+            "centre_portion": P("number", 0.35, "m", "half length of the centre portion under which k_centre acts (0.7 m full)", minimum=0),
+            "youngs_modulus": P("number", 3.8e10, "Pa", "Young's modulus of the sleeper concrete", minimum=0, exclusive_minimum=True),
+            "poisson_ratio": P("number", 0.2, "1", "Poisson's ratio of the concrete (G = E / (2 (1 + nu)))", minimum=0, maximum=0.5),
+            "density": P("number", 2450.0, "kg/m^3", "density of the sleeper concrete", minimum=0, exclusive_minimum=True),
+            "shear_coefficient": P("number", 5.0 / 6.0, "1", "Timoshenko shear coefficient of the rectangular sleeper section", minimum=0, exclusive_minimum=True, maximum=1),
+            "elements_per_segment": P("integer", 2, "1", "beam elements per interval between segment boundaries, centre-portion edge and rail seat", minimum=1),
+            "rigid_mass": P("number", None, "kg", "mass of the rigid half sleeper (rigid model); default: the beam sleeper's mass", minimum=0, exclusive_minimum=True, nullable=True),
+        },
+        "ballast": {
+            "stiffness_centre": P("number", 2.5e7, "N/m per m", "ballast bed stiffness under the sleeper centre portion k_centre (factor F)", minimum=0),
+            "stiffness_end": P("number", 6.0e7, "N/m per m", "ballast bed stiffness under the rail-carrying portion k_end (factor G)", minimum=0, exclusive_minimum=True),
+            "damping": P("number", 6.25e4, "N s/m per m", "ballast viscous damping c_ball over the whole sleeper length (factor H)", minimum=0),
+            "end_sleeper_stiffness_factor": P("number", 2.0, "1", "stiffness multiplier for the foundation of the rightmost (free) sleeper", minimum=0, exclusive_minimum=True),
+            "rigid_stiffness": P("number", None, "N/m", "discrete ballast stiffness per rigid sleeper; default: integral of the bed stiffness", minimum=0, exclusive_minimum=True, nullable=True),
+            "rigid_damping": P("number", None, "N s/m", "discrete ballast damping per rigid sleeper; default: integral of the bed damping", minimum=0, nullable=True),
+        },
+    },
+    "wheel": {
+        "mass": P("number", 1925.0, "kg", "unsprung wheel mass M_a (half wheel-set)", minimum=0, exclusive_minimum=True),
+        "static_load": P("number", 99.0e3, "N", "static wheel load F_0 (half the axle load)", minimum=0, exclusive_minimum=True),
+        "speed": P("number", 100.0 / 3.6, "m/s", "constant wheel speed v", minimum=0, exclusive_minimum=True),
+        "contact": P("choice", "rigid", "", "wheel-rail contact: rigid constraint (paper eqs 5-6), linear spring, or Hertz with loss of contact", choices=("rigid", "linear", "hertz")),
+        "contact_stiffness": P("number", 1.2e9, "N/m", "linear contact spring stiffness (contact: linear)", minimum=0, exclusive_minimum=True),
+        "hertz_constant": P("number", 9.0e10, "N/m^1.5", "Hertz constant C_H in F = C_H d^1.5 (contact: hertz)", minimum=0, exclusive_minimum=True),
+        "entry_bay": P("number", 2.0, "bays", "wheel start position, in sleeper spacings from the left end", minimum=0),
+        "exit_bay": P("number", 22.0, "bays", "wheel end position, in sleeper spacings from the left end", minimum=0),
+    },
+    "solver": {
+        "method": P("choice", "modal", "", "complex modal superposition (paper) or direct Newmark integration of the full FE model", choices=("modal", "direct")),
+        "n_modes": P("integer", 150, "1", "number of complex mode pairs kept (modal method)", minimum=1),
+        "max_frequency": P("number", None, "Hz", "keep instead every mode up to this undamped frequency (overrides n_modes)", minimum=0, exclusive_minimum=True, nullable=True),
+        "residual": P("bool", True, "", "add the static residual flexibility of the truncated modes (modal method)"),
+        "integrator": P("choice", "exponential", "", "modal time stepping: exact exponential propagation of the modes (fast) or LSODA variable-step Adams/BDF (the paper's)", choices=("exponential", "lsoda")),
+        "time_step": P("number", 5.0e-5, "s", "time step of the exponential and direct integrators", minimum=0, exclusive_minimum=True),
+        "rtol": P("number", 1.0e-6, "1", "relative tolerance of LSODA", minimum=0, exclusive_minimum=True),
+        "atol": P("number", 1.0e-12, "m", "absolute tolerance of LSODA on displacements", minimum=0, exclusive_minimum=True),
+    },
+    "evaluation": {
+        "first_sleeper": P("integer", 8, "1", "first sleeper (1-based, counted from the left end) of the evaluated zone", minimum=1),
+        "last_sleeper": P("integer", 18, "1", "last sleeper of the evaluated zone (bays first_sleeper..last_sleeper are evaluated too)", minimum=1),
+        "output_time_step": P("number", 2.0e-4, "s", "time spacing of the stored histories (maxima use every step)", minimum=0, exclusive_minimum=True),
+    },
+}
+
+
+def _check_leaf(key: str, p: Param, value):
+    if value is None:
+        if p.nullable:
+            return None
+        raise ModelError(f"{key} must not be empty")
+    if p.kind in ("number", "integer"):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            hint = " (write exponents with a sign, e.g. 4.0e+6: YAML reads 4.0e6 as a string)" if isinstance(value, str) else ""
+            raise ModelError(f"{key} must be a number [{p.unit}], got {value!r}{hint}")
+        if not math.isfinite(value):
+            raise ModelError(f"{key} must be finite, got {value!r}")
+        if p.kind == "integer":
+            if float(value) != int(value):
+                raise ModelError(f"{key} must be a whole number, got {value!r}")
+            value = int(value)
+        else:
+            value = float(value)
+        if p.minimum is not None:
+            bad = value <= p.minimum if p.exclusive_minimum else value < p.minimum
+            if bad:
+                op = ">" if p.exclusive_minimum else ">="
+                raise ModelError(f"{key} must be {op} {p.minimum:g} [{p.unit}], got {value!r}")
+        if p.maximum is not None and value > p.maximum:
+            raise ModelError(f"{key} must be <= {p.maximum:g} [{p.unit}], got {value!r}")
+        return value
+    if p.kind == "choice":
+        if value not in p.choices:
+            raise ModelError(f"{key} must be one of {', '.join(p.choices)}, got {value!r}")
+        return value
+    if p.kind == "bool":
+        if not isinstance(value, bool):
+            raise ModelError(f"{key} must be true or false, got {value!r}")
+        return value
+    if p.kind == "rail":
+        from .sections import rail_from_spec
+
+        rail_from_spec(value)  # raises ModelError naming the problem
+        return value
+    if p.kind == "segments":
+        if not isinstance(value, list) or len(value) != 5:
+            raise ModelError(f"{key} must be a list of five segments {{length, width, height}}, got {value!r}")
+        out = []
+        for i, seg in enumerate(value):
+            if not isinstance(seg, dict) or set(seg) != {"length", "width", "height"}:
+                raise ModelError(f"{key}[{i}] must have exactly the keys length, width, height, got {seg!r}")
+            out.append({k: _check_leaf(f"{key}[{i}].{k}", Param("number", None, "m", "", minimum=0, exclusive_minimum=True), seg[k]) for k in ("length", "width", "height")})
+        return out
+    raise AssertionError(p.kind)
+
+
+def _validate(spec: dict, data, prefix: str) -> dict:
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ModelError(f"{prefix or 'model'} must be a mapping, got {data!r}")
+    unknown = sorted(set(data) - set(spec))
+    if unknown:
+        where = prefix or "the model"
+        raise ModelError(f"unknown key {prefix + '.' if prefix else ''}{unknown[0]} in {where}: allowed keys are {', '.join(spec)}")
+    out = {}
+    for name, sub in spec.items():
+        key = f"{prefix}.{name}" if prefix else name
+        if isinstance(sub, dict):
+            out[name] = _validate(sub, data.get(name), key)
+        else:
+            out[name] = _check_leaf(key, sub, copy.deepcopy(data.get(name, sub.default)))
+    return out
+
+
+def validate_model(data: dict | None) -> dict:
+    """Validate a model mapping, fill defaults, and check cross-key consistency.
+
+    Raises
+    ------
+    ModelError
+        Naming the key, the bad value and what is allowed.
+    """
+    m = _validate(MODEL_SPEC, data, "")
+    t, w, e = m["track"], m["wheel"], m["evaluation"]
+    n = t["n_bays"]
+    if t["rail"]["elements_per_bay"] % 2:
+        raise ModelError(f"track.rail.elements_per_bay must be even (a node midway between sleepers), got {t['rail']['elements_per_bay']}")
+    half = sum(s["length"] for s in t["sleeper"]["segments"])
+    if not t["sleeper"]["rail_seat"] < half:
+        raise ModelError(f"track.sleeper.rail_seat = {t['sleeper']['rail_seat']} m must lie inside the half sleeper (length {half:g} m)")
+    if not t["sleeper"]["centre_portion"] < half:
+        raise ModelError(f"track.sleeper.centre_portion = {t['sleeper']['centre_portion']} m must be shorter than the half sleeper ({half:g} m)")
+    if not w["entry_bay"] < w["exit_bay"] <= n:
+        raise ModelError(f"wheel.entry_bay ({w['entry_bay']}) must be < wheel.exit_bay ({w['exit_bay']}) <= track.n_bays ({n})")
+    if not e["first_sleeper"] <= e["last_sleeper"] <= n:
+        raise ModelError(f"evaluation.first_sleeper ({e['first_sleeper']}) must be <= evaluation.last_sleeper ({e['last_sleeper']}) <= track.n_bays ({n})")
+    if not (w["entry_bay"] <= e["first_sleeper"] - 1 and e["last_sleeper"] <= w["exit_bay"]):
+        raise ModelError(
+            f"the evaluated zone (bays {e['first_sleeper']}..{e['last_sleeper']}, x = {e['first_sleeper'] - 1}..{e['last_sleeper']} bays) "
+            f"must lie on the wheel's path wheel.entry_bay..wheel.exit_bay = {w['entry_bay']}..{w['exit_bay']}"
+        )
+    return m
+
+
+def flatten(model: dict, prefix: str = "") -> dict:
+    """Flatten a nested model to ``{"track.pad.stiffness": value, ...}`` (for attributes)."""
+    out = {}
+    for k, v in model.items():
+        key = f"{prefix}.{k}" if prefix else k
+        if isinstance(v, dict) and not (k == "section"):
+            out.update(flatten(v, key))
+        else:
+            out[key] = v
+    return out
+
+
+def spec_leaf(key: str) -> Param:
+    """The :class:`Param` of a dotted key such as ``"track.pad.stiffness"``."""
+    node = MODEL_SPEC
+    for part in key.split("."):
+        node = node[part]
+    return node
+
+
+def set_value(model: dict, key: str, value) -> dict:
+    """Return a deep copy of ``model`` with the dotted ``key`` set to ``value``."""
+    out = copy.deepcopy(model)
+    node = out
+    parts = key.split(".")
+    for part in parts[:-1]:
+        node = node.setdefault(part, {})
+    node[parts[-1]] = value
+    return out
