@@ -145,6 +145,8 @@ def _tokens(generators) -> list[tuple[str, str, str]]:
                 continue
             if not isinstance(g, str):
                 raise DesignError(f"generator {g!r} is not a string like 'F=ABC'")
+            if g.strip() == "":
+                raise DesignError("empty generator string; expected e.g. 'F=ABC'")
             if g.count("=") != 1:
                 raise DesignError(f"generator {g!r} must have the form 'F=ABC' "
                                   "(one generated letter, '=', a word of base letters)")
@@ -249,7 +251,7 @@ def parse_generators(factors: Sequence[str], generators) -> list[Generator]:
     # words of the defining relation must have length >= 3
     for subset, (sign, mask) in defining_group(factors, gens, with_subsets=True):
         if word_length(mask) <= 2:
-            names = ", ".join(seen[g.letter] for g in subset)
+            names = ", ".join(repr(seen[g.letter]) for g in subset)
             w = word_str(mask, factors)
             mains = " and ".join(letters_of(mask, factors))
             raise DesignError(

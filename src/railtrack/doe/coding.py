@@ -1,0 +1,86 @@
+"""Linear conversion between coded (-1..+1) and physical factor values.
+
+``x_coded = (x - centre) / half_range`` with ``centre = (low + high) / 2`` and
+``half_range = (high - low) / 2``, so low -> -1, high -> +1, centre -> 0.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+import pandas as pd
+
+from .errors import DesignError
+
+__all__ = ["to_physical", "to_coded"]
+
+
+def _check(levels: Mapping[str, tuple[float, float]]) -> dict[str, tuple[float, float]]:
+    out = {}
+    for f, lv in levels.items():
+        try:
+            low, high = (float(v) for v in lv)
+        except (TypeError, ValueError):
+            raise DesignError(f"levels[{f!r}] must be a (low, high) pair of numbers, "
+                              f"got {lv!r}") from None
+        if low == high:
+            raise DesignError(f"levels[{f!r}]: low and high are equal ({low}); "
+                              "they must differ")
+        out[f] = (low, high)
+    return out
+
+
+def _apply(data, levels, fn):
+    lv = _check(levels)
+    if isinstance(data, pd.DataFrame):
+        out = data.astype({c: float for c in data.columns if c in lv}).copy()
+        for c in data.columns:
+            if c in lv:
+                out[c] = fn(data[c].astype(float), *lv[c])
+        return out
+    if isinstance(data, pd.Series):
+        out = data.copy().astype(object)
+        for c in data.index:
+            if c in lv:
+                out[c] = float(fn(float(data[c]), *lv[c]))
+        return out.astype(float) if all(isinstance(v, (int, float)) for v in out) else out
+    if isinstance(data, Mapping):
+        return {c: (float(fn(float(v), *lv[c])) if c in lv else v) for c, v in data.items()}
+    raise DesignError(f"expected a DataFrame, Series or dict, got {type(data).__name__}")
+
+
+def to_physical(coded, levels: Mapping[str, tuple[float, float]]):
+    """Coded values -> physical values.
+
+    Parameters
+    ----------
+    coded : pandas.DataFrame, pandas.Series or dict
+        Coded values, columns/keys are factor letters.
+    levels : dict of str to (float, float)
+        Factor letter -> (low, high) physical levels.  Columns not in
+        ``levels`` are passed through unchanged.
+
+    Returns
+    -------
+    Same type as ``coded``
+        ``centre + half_range * x``.
+    """
+    return _apply(coded, levels, lambda x, lo, hi: (lo + hi) / 2 + (hi - lo) / 2 * x)
+
+
+def to_coded(physical, levels: Mapping[str, tuple[float, float]]):
+    """Physical values -> coded values (inverse of :func:`to_physical`).
+
+    Parameters
+    ----------
+    physical : pandas.DataFrame, pandas.Series or dict
+        Physical values, columns/keys are factor letters.
+    levels : dict of str to (float, float)
+        Factor letter -> (low, high).
+
+    Returns
+    -------
+    Same type as ``physical``
+        ``(x - centre) / half_range``.
+    """
+    return _apply(physical, levels, lambda x, lo, hi: (x - (lo + hi) / 2) / ((hi - lo) / 2))
