@@ -43,7 +43,10 @@ def _apply(data, levels, fn):
         for c in data.index:
             if c in lv:
                 out[c] = float(fn(float(data[c]), *lv[c]))
-        return out.astype(float) if all(isinstance(v, (int, float)) for v in out) else out
+        try:
+            return out.astype(float)
+        except (TypeError, ValueError):
+            return out
     if isinstance(data, Mapping):
         return {c: (float(fn(float(v), *lv[c])) if c in lv else v) for c, v in data.items()}
     raise DesignError(f"expected a DataFrame, Series or dict, got {type(data).__name__}")

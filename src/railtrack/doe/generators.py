@@ -14,11 +14,10 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from itertools import combinations
 from typing import Iterable, Mapping, Sequence
 
 from .errors import DesignError
-from .words import letters_of, mask_of, signed_word_str, word_length, word_str
+from .words import letters_of, mask_of, word_length, word_str
 
 __all__ = [
     "Generator",

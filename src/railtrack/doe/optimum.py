@@ -1,0 +1,189 @@
+"""Best combination of factor levels from empirical functions.
+
+The empirical functions are multilinear in the coded factors (main effects
+and products of distinct factors), so over the box ``[-1, 1]^k`` each of them
+attains its minimum at a vertex: enumerating the ``2^k`` level combinations is
+exact.  The *maximum* of several such functions (the combined criterion) is
+not multilinear and may have its minimum inside the box; for ``region="box"``
+that case is solved as a linear programme when every function is linear, and
+by a local optimiser started from the best vertices otherwise.
+"""
+
+from __future__ import annotations
+
+from itertools import product
+from typing import Mapping
+
+import numpy as np
+import pandas as pd
+from scipy import optimize
+
+from .empirical import EmpiricalFunction
+
+__all__ = ["best_levels"]
+
+_MAX_FACTORS = 16
+
+
+def _vertices(k: int) -> np.ndarray:
+    # lexicographic, -1 before +1, first factor most significant
+    return np.array(list(product((-1.0, 1.0), repeat=k)))
+
+
+def _free(functions: list[EmpiricalFunction], factors: list[str]) -> str:
+    used = set()
+    for f in functions:
+        used |= set(f.used_factors)
+    return "".join(f for f in factors if f not in used)
+
+
+def _linear_parts(fn: EmpiricalFunction, factors: list[str]) -> tuple[float, np.ndarray]:
+    b = np.zeros(len(factors))
+    for t, c in fn.coefficients.items():
+        rep = fn.representatives[t]
+        if len(rep) == 1:
+            b[factors.index(rep)] += c
+    return fn.intercept, b
+
+
+def best_levels(functions: Mapping[str, EmpiricalFunction], criterion: str = "each",
+                normalise_by: Mapping[str, float] | None = None,
+                region: str = "vertices") -> pd.DataFrame:
+    """Level combinations minimising each response and/or a combined criterion.
+
+    Parameters
+    ----------
+    functions : dict of str to EmpiricalFunction
+        Response name -> empirical function (all over the same factors).
+    criterion : {"each", "max_normalised"}, optional
+        ``"each"``: one row per response, minimising that response.
+        ``"max_normalised"``: the rows of ``"each"`` plus a row
+        ``"max_normalised"`` minimising ``max_i y_i(x) / n_i``.
+    normalise_by : dict of str to float, optional
+        Normaliser ``n_i`` per response, typically the centre-run value
+        (:meth:`Analysis.centre_values`).  Default: each function's value at
+        the centre (its intercept).  Must be positive.
+    region : {"vertices", "box"}, optional
+        ``"vertices"``: the ``2^k`` combinations of coded levels ±1.
+        ``"box"``: the continuous box ``[-1, 1]^k``; identical to vertices
+        for a single multilinear function, may be interior for the
+        combined criterion.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index ``criterion``; columns ``objective`` (minimised value),
+        the coded level of every factor, ``predicted_<response>`` for every
+        response at that point, ``free_factors`` (factors no function uses:
+        their level is arbitrary and reported by the tie-break), ``region``
+        and ``method``.  Ties are broken by taking the first vertex in
+        lexicographic order (factor order, -1 before +1).
+
+    Raises
+    ------
+    ValueError
+        For an unknown criterion/region, no functions, differing factors,
+        more than 16 factors, or a non-positive normaliser.
+    """
+    if criterion not in ("each", "max_normalised"):
+        raise ValueError(f"criterion must be 'each' or 'max_normalised', got {criterion!r}")
+    if region not in ("vertices", "box"):
+        raise ValueError(f"region must be 'vertices' or 'box', got {region!r}")
+    if not functions:
+        raise ValueError("no empirical functions given")
+    names = list(functions)
+    fns = [functions[n] for n in names]
+    factors = list(fns[0].factors)
+    for n, f in zip(names, fns):
+        if list(f.factors) != factors:
+            raise ValueError(f"function {n!r} has factors {''.join(f.factors)}, expected "
+                             f"{''.join(factors)}")
+    k = len(factors)
+    if k > _MAX_FACTORS:
+        raise ValueError(f"{k} factors: vertex enumeration is limited to {_MAX_FACTORS}")
+    V = _vertices(k)
+    P = np.column_stack([f.predict_array(V) for f in fns])
+    rows = []
+
+    def row(label, x, objective, method, free):
+        x = np.asarray(x, dtype=float)
+        r = {"criterion": label, "objective": float(objective)}
+        r.update({f: float(v) for f, v in zip(factors, x)})
+        preds = [float(f.predict_array(x[None, :])[0]) for f in fns]
+        r.update({f"predicted_{n}": p for n, p in zip(names, preds)})
+        r.update({"free_factors": free, "region": region, "method": method})
+        return r
+
+    vertex_method = ("vertex enumeration (exact: a multilinear function attains its "
+                     "minimum over the box at a vertex)" if region == "box"
+                     else "vertex enumeration")
+    for j, n in enumerate(names):
+        i = int(np.argmin(P[:, j]))  # first minimum -> deterministic tie-break
+        rows.append(row(n, V[i], P[i, j], vertex_method, _free([fns[j]], factors)))
+
+    if criterion == "max_normalised":
+        norm = {}
+        for n, f in zip(names, fns):
+            v = (normalise_by or {}).get(n, f.intercept)
+            v = float(v)
+            if not np.isfinite(v) or v <= 0:
+                raise ValueError(f"normaliser of {n!r} must be positive and finite, got {v}; "
+                                 "pass magnitudes (e.g. the centre-run value)")
+            norm[n] = v
+        nv = np.array([norm[n] for n in names])
+        C = (P / nv).max(axis=1)
+        i = int(np.argmin(C))
+        x_best, c_best = V[i].copy(), float(C[i])
+        free = _free(fns, factors)
+        method = "vertex enumeration"
+        if region == "box":
+            x_best, c_best, method = _box_minimax(fns, nv, factors, V, C, x_best, c_best)
+            for f in free:  # arbitrary levels: keep the vertex tie-break value
+                x_best[factors.index(f)] = V[i][factors.index(f)]
+        rows.append(row("max_normalised", x_best, c_best, method, free))
+        for r in rows:
+            for n in names:
+                r[f"normalised_{n}"] = r[f"predicted_{n}"] / norm[n]
+    df = pd.DataFrame(rows).set_index("criterion")
+    return df
+
+
+def _box_minimax(fns, nv, factors, V, C, x0, c0):
+    """Minimise max_i f_i(x)/n_i over [-1, 1]^k."""
+    k = len(factors)
+    if not any(f.has_interactions for f in fns):
+        # LP: variables (x, t); minimise t s.t. (a_i + b_i.x)/n_i - t <= 0
+        A, b = [], []
+        for f, n in zip(fns, nv):
+            a0, bl = _linear_parts(f, factors)
+            A.append(np.append(bl / n, -1.0))
+            b.append(-a0 / n)
+        c = np.zeros(k + 1)
+        c[-1] = 1.0
+        res = optimize.linprog(c, A_ub=np.array(A), b_ub=np.array(b),
+                               bounds=[(-1, 1)] * k + [(None, None)], method="highs")
+        if res.success and res.x[-1] <= c0:
+            x = np.clip(res.x[:k], -1, 1)
+            val = max(float(f.predict_array(x[None, :])[0]) / n for f, n in zip(fns, nv))
+            return x, val, "linear programme (exact: all functions linear)"
+        return x0, c0, "vertex enumeration (LP did not improve)"
+    # non-convex: SLSQP on the epigraph form from the centre and the best vertices
+    best_x, best_c = x0, c0
+
+    def cons(z):
+        x, t = z[:k], z[k]
+        return np.array([t - float(f.predict_array(x[None, :])[0]) / n for f, n in zip(fns, nv)])
+
+    starts = [np.zeros(k)] + [V[i] for i in np.argsort(C, kind="stable")[:5]]
+    for s in starts:
+        t0 = max(float(f.predict_array(s[None, :])[0]) / n for f, n in zip(fns, nv))
+        res = optimize.minimize(lambda z: z[k], np.append(s, t0), method="SLSQP",
+                                bounds=[(-1, 1)] * k + [(None, None)],
+                                constraints=[{"type": "ineq", "fun": cons}],
+                                options={"maxiter": 200, "ftol": 1e-12})
+        x = np.clip(res.x[:k], -1, 1)
+        val = max(float(f.predict_array(x[None, :])[0]) / n for f, n in zip(fns, nv))
+        if val < best_c - 1e-12:
+            best_x, best_c = x, val
+    return best_x, best_c, ("SLSQP from the centre and the best vertices (local optimum: the "
+                            "maximum of multilinear functions is not multilinear)")
