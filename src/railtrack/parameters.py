@@ -89,7 +89,7 @@ MODEL_SPEC: dict = {
         "mass": P("number", 1925.0, "kg", "unsprung wheel mass M_a (half wheel-set)", minimum=0, exclusive_minimum=True),
         "static_load": P("number", 99.0e3, "N", "static wheel load F_0 (half the axle load)", minimum=0, exclusive_minimum=True),
         "speed": P("number", 100.0 / 3.6, "m/s", "constant wheel speed v", minimum=0, exclusive_minimum=True),
-        "contact": P("choice", "rigid", "", "wheel-rail contact: rigid constraint (paper eqs 5-6), linear spring, or Hertz with loss of contact", choices=("rigid", "linear", "hertz")),
+        "contact": P("choice", "hertz", "", "wheel-rail contact: Hertz spring with loss of contact, linear spring, or the paper's rigid constraint (eqs 5-6; needs an Euler-Bernoulli rail)", choices=("rigid", "linear", "hertz")),
         "contact_stiffness": P("number", 1.2e9, "N/m", "linear contact spring stiffness (contact: linear)", minimum=0, exclusive_minimum=True),
         "hertz_constant": P("number", 9.0e10, "N/m^1.5", "Hertz constant C_H in F = C_H d^1.5 (contact: hertz)", minimum=0, exclusive_minimum=True),
         "entry_bay": P("number", 2.0, "bays", "wheel start position, in sleeper spacings from the left end", minimum=0),
@@ -97,7 +97,7 @@ MODEL_SPEC: dict = {
     },
     "solver": {
         "method": P("choice", "modal", "", "complex modal superposition (paper) or direct Newmark integration of the full FE model", choices=("modal", "direct")),
-        "n_modes": P("integer", 150, "1", "number of complex mode pairs kept (modal method)", minimum=1),
+        "n_modes": P("integer", 120, "1", "number of complex mode pairs kept (modal method)", minimum=1),
         "max_frequency": P("number", None, "Hz", "keep instead every mode up to this undamped frequency (overrides n_modes)", minimum=0, exclusive_minimum=True, nullable=True),
         "residual": P("bool", True, "", "add the static residual flexibility of the truncated modes (modal method)"),
         "integrator": P("choice", "exponential", "", "modal time stepping: exact exponential propagation of the modes (fast) or LSODA variable-step Adams/BDF (the paper's)", choices=("exponential", "lsoda")),
@@ -107,7 +107,7 @@ MODEL_SPEC: dict = {
     },
     "evaluation": {
         "first_sleeper": P("integer", 8, "1", "first sleeper (1-based, counted from the left end) of the evaluated zone", minimum=1),
-        "last_sleeper": P("integer", 18, "1", "last sleeper of the evaluated zone (bays first_sleeper..last_sleeper are evaluated too)", minimum=1),
+        "last_sleeper": P("integer", 18, "1", "last sleeper of the evaluated zone; the bays between first_sleeper and last_sleeper are evaluated for the rail", minimum=1),
         "output_time_step": P("number", 2.0e-4, "s", "time spacing of the stored histories (maxima use every step)", minimum=0, exclusive_minimum=True),
     },
 }
@@ -200,6 +200,12 @@ def validate_model(data: dict | None) -> dict:
         raise ModelError(f"track.sleeper.rail_seat = {t['sleeper']['rail_seat']} m must lie inside the half sleeper (length {half:g} m)")
     if not t["sleeper"]["centre_portion"] < half:
         raise ModelError(f"track.sleeper.centre_portion = {t['sleeper']['centre_portion']} m must be shorter than the half sleeper ({half:g} m)")
+    if w["contact"] == "rigid" and t["rail"]["theory"] == "timoshenko":
+        raise ModelError(
+            "wheel.contact = rigid needs track.rail.theory = euler-bernoulli: a Timoshenko rail on discrete pads has a "
+            "slope kink (shear-force jump) at every pad, which a rigid wheel can only follow with an impulse; "
+            "use wheel.contact = hertz or linear with a Timoshenko rail"
+        )
     if not w["entry_bay"] < w["exit_bay"] <= n:
         raise ModelError(f"wheel.entry_bay ({w['entry_bay']}) must be < wheel.exit_bay ({w['exit_bay']}) <= track.n_bays ({n})")
     if not e["first_sleeper"] <= e["last_sleeper"] <= n:

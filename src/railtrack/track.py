@@ -268,18 +268,25 @@ class TrackModel:
         return e, xi
 
     def interpolation(self, x, derivatives: bool = False):
-        """Interpolation vector N(x) of the rail deflection at position x (paper eq. 4-6).
+        """Interpolation vector N(x) of the rail deflection at position x (paper eqs 4-6).
+
+        Parameters
+        ----------
+        x : float or ndarray
+            Rail position(s) [m].
+        derivatives : bool
+            Also return dN/dx and d2N/dx2 (the centripetal and Coriolis terms of eq. 6).
 
         Returns
         -------
-        dofs : ndarray of int, shape (4,)
-            Free-DOF indices of the element's nodal displacements (constrained DOFs are
+        dofs : ndarray of int, shape (..., 4)
+            Free-DOF indices of the element's nodal displacements (a constrained DOF is
             replaced by 0 with a zero coefficient).
-        N : ndarray, shape (4,)
-            w(x) = N . u[dofs]. With ``derivatives`` also dN/dx and d2N/dx2.
+        N : ndarray, shape (..., 4)
+            w(x) = N . u[dofs]; with ``derivatives`` also dN/dx and d2N/dx2.
         """
         e, xi = self.rail_element_at(x)
-        full = np.array([2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3])
+        full = 2 * np.asarray(e)[..., None] + np.arange(4)
         dofs = self.free_index[full]
         Nw, dNw, d2Nw, _, _ = shape_functions(xi, self.rail_element_length, self.rail_phi)
         mask = dofs >= 0

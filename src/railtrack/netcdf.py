@@ -1,0 +1,105 @@
+"""One NetCDF file per run: histories, maxima and every input as attributes (CF-style)."""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from . import __version__
+from .parameters import flatten, spec_leaf
+from .stresses import STRESSES, maxima, zone, zone_histories
+
+
+def _attr(value):
+    if value is None:
+        return "none"
+    if isinstance(value, bool):
+        return int(value)
+    if isinstance(value, (int, float, str, np.integer, np.floating)):
+        return value
+    return json.dumps(value)
+
+
+def to_dataset(result) -> xr.Dataset:
+    """Convert an :class:`~railtrack.interaction.InteractionResult` to an xarray Dataset.
+
+    Histories are thinned to ``evaluation.output_time_step``; the maxima (scalar
+    variables ``max_*``) come from every time step.
+    """
+    model = result.model
+    dt = result.info["time_step"]
+    stride = max(1, int(round(model["evaluation"]["output_time_step"] / dt)))
+    sl = slice(None, None, stride)
+    sleepers, bays, _ = zone(result)
+    mx = maxima(result)
+    F0 = model["wheel"]["static_load"]
+    coords = {
+        "time": ("time", result.time[sl], {"units": "s", "long_name": "time since the wheel left its entry position", "standard_name": "time"}),
+        "sleeper": ("sleeper", sleepers, {"units": "1", "long_name": "sleeper number counted from the clamped rail end (sleeper j at x = j S)"}),
+        "bay": ("bay", bays, {"units": "1", "long_name": "bay number (bay j between sleepers j-1 and j)"}),
+    }
+    data = {
+        "wheel_position": (("time",), result.wheel_position[sl], {"units": "m", "long_name": "wheel position along the rail from the clamped end"}),
+        "wheel_displacement": (("time",), result.wheel_displacement[sl], {"units": "m", "long_name": "vertical wheel displacement, downwards positive"}),
+        "rail_displacement": (("time",), result.rail_displacement[sl], {"units": "m", "long_name": "rail deflection under the wheel, downwards positive"}),
+        "contact_force": (("time",), result.contact_force[sl], {"units": "N", "long_name": "wheel-rail contact force, compression positive"}),
+        "static_wheel_displacement": (("time",), result.static["wheel_displacement"][sl], {"units": "m", "long_name": "static displacement of the wheel under F0 at the same position"}),
+        "wheel_displacement_normalised": (("time",), (result.wheel_displacement / result.static["wheel_displacement"])[sl], {"units": "1", "long_name": "wheel displacement / static displacement"}),
+        "contact_force_normalised": (("time",), result.contact_force[sl] / F0, {"units": "1", "long_name": "contact force / static wheel load F0"}),
+    }
+    for name, (idx, arr) in zone_histories(result).items():
+        dim, long_name = STRESSES[name]
+        static = result.static[name][:, idx - 1].max(axis=0)
+        data[name] = (("time", dim), arr[sl], {"units": "Pa", "long_name": long_name + ", tension positive"})
+        data[f"static_{name}"] = ((dim,), static, {"units": "Pa", "long_name": f"largest static {name} under F0 anywhere on the wheel path"})
+        data[f"{name}_normalised"] = (("time", dim), arr[sl] / static, {"units": "1", "long_name": f"{name} / static_{name}"})
+        m = mx[name]
+        data[f"max_{name}"] = ((), m["value"], {"units": "Pa", "long_name": f"maximum of {name} over time and the evaluated zone",
+                                               dim: m["section"], "time": m["time"], "wheel_position": m["position"],
+                                               "normalised": m["normalised"]})
+    for name, unit in (("contact_force", "N"), ("wheel_displacement", "m")):
+        m = mx[name]
+        data[f"max_{name}"] = ((), m["value"], {"units": unit, "long_name": f"maximum {name} with the wheel in the evaluated zone",
+                                               "time": m["time"], "wheel_position": m["position"], "normalised": m["normalised"]})
+    data["min_contact_force"] = ((), mx["min_contact_force"]["value"], {"units": "N", "long_name": "minimum contact force with the wheel in the evaluated zone (0: loss of contact)"})
+    ds = xr.Dataset({k: xr.Variable(*v) for k, v in data.items()}, coords={k: xr.Variable(*v) for k, v in coords.items()})
+    attrs = {
+        "title": "railtrack: moving wheel-set mass on a flexible half track",
+        "Conventions": "CF-1.8",
+        "source": f"railtrack {__version__}",
+        "railtrack_version": __version__,
+        "references": "G. Bureika, R. Subacius, Mathematical model of dynamic interaction between wheel-set and rail track; J.C.O. Nielsen, Vehicle System Dynamics 23 (1994) 115-132",
+    }
+    for key, value in flatten(model).items():
+        attrs[key] = _attr(value)
+        unit = spec_leaf(key).unit
+        if unit:
+            attrs[f"{key}.units"] = unit
+    for key, value in result.info.items():
+        attrs[f"info.{key}"] = _attr(value)
+    ds.attrs = attrs
+    return ds
+
+
+def write_atomic(ds: xr.Dataset, path) -> Path:
+    """Write ``ds`` to ``path`` via a temporary file in the same folder and a rename.
+
+    A failure leaves no truncated file behind and does not touch an existing ``path``.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4")
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+    return path

@@ -1,0 +1,79 @@
+"""Bending stresses of the evaluated zone and their maxima (paper section 3 and 7).
+
+sigma_A: bottom fibre of the sleeper at the rail seat; sigma_B: top fibre of the sleeper
+at its centre; sigma_C: bottom fibre (foot) of the rail midway between sleepers. Tension
+is positive. Each maximum is taken over time and over the sections of the evaluated zone
+(sleepers first..last, the bays between them), so the most loaded section carries it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+STRESSES = {
+    "sigma_rail_seat": ("sleeper", "sigma_A: sleeper bottom fibre at the rail seat"),
+    "sigma_sleeper_centre": ("sleeper", "sigma_B: sleeper top fibre at the centre"),
+    "sigma_rail": ("bay", "sigma_C: rail foot midway between sleepers"),
+}
+
+
+def zone(result):
+    """Sleeper numbers, bay numbers and the time mask of the evaluated zone.
+
+    Sleeper j stands at x = j S; bay j lies between sleepers j-1 and j (sleeper 0 being
+    the clamped rail end). The time mask keeps the steps with the wheel inside the zone.
+    """
+    e = result.model["evaluation"]
+    S = result.track.spacing
+    sleepers = np.arange(e["first_sleeper"], e["last_sleeper"] + 1)
+    bays = np.arange(e["first_sleeper"] + 1, e["last_sleeper"] + 1)
+    x = result.wheel_position
+    in_zone = (x >= (e["first_sleeper"]) * S - 1e-12) & (x <= e["last_sleeper"] * S + 1e-12)
+    return sleepers, bays, in_zone
+
+
+def zone_histories(result):
+    """Stress histories of the zone: ``{name: (section numbers, array (n_t, n_sections))}``."""
+    sleepers, bays, _ = zone(result)
+    out = {}
+    for name, (kind, _) in STRESSES.items():
+        arr = getattr(result, name)
+        if arr is None:
+            continue
+        idx = sleepers if kind == "sleeper" else bays
+        out[name] = (idx, arr[:, idx - 1])
+    return out
+
+
+def maxima(result) -> dict:
+    """Maxima of the zone: stresses (value, section, time), contact force, wheel displacement.
+
+    Returns
+    -------
+    dict
+        ``{"sigma_rail_seat": {"value": Pa, "section": sleeper, "time": s, "position": m,
+        "static": Pa, "normalised": 1}, ..., "contact_force": {...}, "wheel_displacement": {...}}``
+    """
+    out = {}
+    for name, (idx, arr) in zone_histories(result).items():
+        k, j = np.unravel_index(np.argmax(arr), arr.shape)
+        static = result.static[name][:, idx - 1].max(axis=0)
+        out[name] = {
+            "value": float(arr[k, j]),
+            "section": int(idx[j]),
+            "time": float(result.time[k]),
+            "position": float(result.wheel_position[k]),
+            "static": float(static[j]),
+            "normalised": float(arr[k, j] / static[j]),
+        }
+    _, _, in_zone = zone(result)
+    for name, static in (("contact_force", result.model["wheel"]["static_load"]),
+                         ("wheel_displacement", None)):
+        arr = getattr(result, name)
+        k = np.flatnonzero(in_zone)[np.argmax(arr[in_zone])]
+        ref = static if static is not None else result.static["wheel_displacement"][k]
+        out[name] = {"value": float(arr[k]), "time": float(result.time[k]),
+                     "position": float(result.wheel_position[k]), "static": float(ref),
+                     "normalised": float(arr[k] / ref)}
+    out["min_contact_force"] = {"value": float(result.contact_force[in_zone].min())}
+    return out
