@@ -149,7 +149,12 @@ def _check_leaf(key: str, p: Param, value):
     if p.kind == "rail":
         from .sections import rail_from_spec
 
-        rail_from_spec(value)  # raises ModelError naming the problem
+        try:
+            rail_from_spec(value)  # raises ModelError naming the problem
+        except ModelError as exc:  # name the model key too (the sections messages may not)
+            if str(exc).startswith(key):
+                raise
+            raise ModelError(f"{key}: {exc}") from None
         return value
     if p.kind == "segments":
         if not isinstance(value, list) or len(value) != 5:
