@@ -1,0 +1,28 @@
+# railtrack: the paper's fractional-factorial track design study.
+#   snakemake -c2                      the default study (config/config.yaml)
+#   snakemake -c2 --configfile config/test/smoke.yaml   the CI smoke study
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+configfile: "config/config.yaml"
+
+report: "workflow/report/workflow.rst"
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/design.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/analyse.smk"
+include: "workflow/rules/figures.smk"
+
+
+rule all:
+    input:
+        "results/design/design.csv",
+        "results/design/aliases.csv",
+        "results/responses.csv",
+        "results/effects.csv",
+        "results/curvature.csv",
+        "results/empirical.csv",
+        "results/optimum.csv",
+        FIGURES,

@@ -1,0 +1,48 @@
+# The paper's study: eight track factors at two levels, 2^(8-3) resolution IV design plus one
+# centre run, under one wheel of a 2M62 locomotive at 100 km/h. SI units; sources in
+# shared/reference/track-data.md. Every key is described in workflow/schemas/config.schema.yaml.
+
+design:
+  generators: ["F=ABC", "G=ABD", "H=BCDE"]   # Montgomery's 2^(8-3)_IV (minimum aberration 8-3.1)
+  center_points: 1
+  resolution: 4                                # refuse a design of lower resolution
+
+factors:
+  A: {name: A_sleeper, key: track.sleeper.mean_area, low: 0.035, high: 0.046,
+      source: "Sh1 sleeper mean cross-section 0.0405 m^2 (270 kg, 2.7 m, 2450 kg/m^3) +-15 %"}
+  B: {name: S, key: track.sleeper_spacing, low: 0.42, high: 0.58,
+      source: "paper S = 0.420 m as low level; centre 0.50 m gives the paper's 12.5 m for 25 bays"}
+  C: {name: A_rail, key: track.rail.section, low: R65, high: R75,
+      source: "paper: the two Lithuanian rails R65 (GOST 8161-75) and R75 (GOST 16210-77)"}
+  D: {name: k_pad, key: track.pad.stiffness, low: 1.0e+8, high: 3.0e+8,
+      source: "ordinary to stiff pads (EPDM 85, TPE 140, EVA 300 kN/mm)"}
+  E: {name: c_pad, key: track.pad.damping, low: 2.0e+4, high: 6.0e+4,
+      source: "spans common model values 28-75 kN s/m"}
+  F: {name: k_centre, key: track.ballast.stiffness_centre, low: 1.0e+7, high: 4.0e+7,
+      source: "weak to nearly full centre support, N/m per m of sleeper"}
+  G: {name: k_end, key: track.ballast.stiffness_end, low: 4.0e+7, high: 8.0e+7,
+      source: "ballast bed modulus 0.15-0.3 N/mm^3 x sleeper width, N/m per m"}
+  H: {name: c_ball, key: track.ballast.damping, low: 2.5e+4, high: 1.0e+5,
+      source: "47-59 kN s/m per half sleeper spread over 1.35 m, bracketed; N s/m per m"}
+
+load_case:
+  wheel_mass: 1925.0        # kg, half the unsprung mass of a 2M62 wheel-set
+  static_load: 9.9e+4       # N, static wheel load F0 (half the 198 kN axle load)
+  speed_kmh: 100.0          # km/h (converted to m/s in the models)
+  contact: hertz
+  hertz_constant: 9.0e+10   # N/m^1.5
+  contact_stiffness: 1.2e+9 # N/m, used when contact: linear
+
+base_model:                 # every other model key (see `railtrack describe`), SI units
+  track:
+    n_bays: 25
+    rail: {theory: timoshenko, elements_per_bay: 4}
+    sleeper: {model: beam, elements_per_segment: 2}
+  solver: {method: modal, n_modes: 120, residual: true, integrator: exponential, time_step: 5.0e-5}
+  evaluation: {first_sleeper: 8, last_sleeper: 18, output_time_step: 2.0e-4}
+
+analysis:
+  responses: [sigma_rail_seat, sigma_sleeper_centre, sigma_rail, contact_force, wheel_displacement]
+  significance: me          # Lenth margin of error (me) or simultaneous margin (sme)
+  empirical_terms: significant
+  confirm: true             # run the best combination through the solver

@@ -1,0 +1,17 @@
+rule figures:
+    input:
+        centre=f"results/runs/{CENTRE_RUN}.nc" if CENTRE_RUN else [],
+        responses="results/responses.csv",
+        effects="results/effects.csv",
+        predicted="results/predicted_vs_simulated.csv",
+        code=PLOT_CODE,
+    output:
+        [report(f, category="Figures", caption=f"../report/{Path(f).stem}.rst") for f in FIGURES],
+    params:
+        design=lambda w: study._plain(config["design"]),
+        factors=lambda w: study._plain(config["factors"]),
+        analysis=lambda w: study._plain(config["analysis"]),
+    log:
+        "logs/figures.log",
+    script:
+        "../scripts/figures.py"

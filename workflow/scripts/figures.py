@@ -1,0 +1,28 @@
+"""The study's figures."""
+from pathlib import Path
+
+import pandas as pd
+import xarray as xr
+
+from railtrack import plots, study
+
+study.log_to(snakemake.log[0])
+config = {"design": snakemake.params.design, "factors": snakemake.params.factors, "analysis": snakemake.params.analysis}
+design = study.build_design(config)
+responses = pd.read_csv(snakemake.input.responses, index_col="run")
+effects = pd.read_csv(snakemake.input.effects)
+names = [r for r in study.STRESS_RESPONSES if r in responses]
+out = {Path(p).stem: p for p in snakemake.output}
+coded = design.coded.loc[design.factorial_runs]
+if snakemake.input.centre:
+    with xr.open_dataset(snakemake.input.centre) as ds:
+        ds.load()
+    plots.stress_histories(ds, out["stress_histories"])
+    plots.wheel_histories(ds, out["wheel_histories"])
+factor_names = {k: v["name"] for k, v in config["factors"].items()}
+plots.main_effects(coded, responses, names + ["contact_force"], out["main_effects"], factor_names)
+plots.half_normal(effects, names, out["half_normal"])
+chains = effects[(effects.kind == "2fi chain") & effects.term.str.contains("=") & (effects.response == "sigma_sleeper_centre")]
+top = chains.sort_values("abs_effect").iloc[-1] if len(chains) else effects[effects.kind == "2fi chain"].sort_values("abs_effect").iloc[-1]
+plots.interaction(coded, responses, top.response, top.term, out["interaction"])
+plots.predicted_vs_simulated(pd.read_csv(snakemake.input.predicted), out["predicted_vs_simulated"])

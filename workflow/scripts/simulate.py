@@ -1,0 +1,14 @@
+"""One track model through the interaction solver: NetCDF history and its model file."""
+from railtrack import study
+from railtrack.interaction import simulate
+from railtrack.modelfile import dump_model
+from railtrack.netcdf import to_dataset, write_atomic
+from railtrack.stresses import maxima
+
+study.log_to(snakemake.log[0])
+model = snakemake.params.model
+result = simulate(model)
+write_atomic(to_dataset(result), snakemake.output.nc)
+dump_model(model, snakemake.output.model)
+print({k: v for k, v in result.info.items()})
+print(maxima(result))
