@@ -21,6 +21,18 @@ eq. 6 itself.
 
 The quasi-static contribution of the truncated modes enters as the residual
 flexibility g(X) = N^T G_res N in series with the contact.
+
+Element-interior flexibility: the rail elements' shape functions solve the homogeneous
+beam equations, so N(X) u misses the local deflection of the element under a load
+inside it, that of a clamped-clamped beam of the element length loaded at X (for a
+Timoshenko rail up to L/(4 kappa G A) at midspan). Besides the (small) bias, that makes
+the wheel's path N(X) u(X) kink by about 2 F/(kappa G A) at every rail node, so each
+node crossing hits the wheel with a velocity jump ~ 2 v F/(kappa G A): spurious
+contact-force ripple at v/L_e, growing with speed and not vanishing with mesh
+refinement. The exact local flexibility g_e(X) is added in series with the contact
+(static references included), which makes the path smooth and the maxima mesh-converged.
+It is left out for the rigid contact (Euler-Bernoulli rail only, where the Hermite
+interpolation is already C1 and g_e <= L^3/(192 EI) is negligible).
 """
 
 from __future__ import annotations
@@ -75,9 +87,37 @@ class WheelPath:
         self.time = np.arange(n + 1) * self.dt
         self.x = np.minimum(self.x_start + self.speed * self.time, self.x_end)
         self.dofs, self.N, self.dN, self.d2N = track.interpolation(self.x, derivatives=True)
+        # element-interior flexibility under the wheel (module docstring); not with the rigid contact
+        rigid = model["wheel"]["contact"] == "rigid"
+        self.g_elem = np.zeros(len(self.x)) if rigid else element_flexibility(track, self.x)
 
     def __len__(self):
         return len(self.time)
+
+
+def element_flexibility(track: TrackModel, x) -> np.ndarray:
+    """Local flexibility [m/N] of the rail element at x: clamped-clamped deflection under a unit load at x.
+
+    Condenses the exact (Timoshenko or Euler-Bernoulli) stiffness of the two parts of the
+    element, lengths a = xi L and b = (1 - xi) L, on the loaded point; zero at the nodes.
+    Euler-Bernoulli: a^3 b^3 / (3 EI L^3).
+    """
+    _, xi = track.rail_element_at(np.atleast_1d(x))
+    L, EI, kGA = track.rail_element_length, track.rail_EI, track.rail_kGA
+    out = np.zeros(xi.shape)
+    inside = (xi > 1e-9) & (xi < 1.0 - 1e-9)
+    a, b = xi[inside] * L, (1.0 - xi[inside]) * L
+
+    def end_block(l, sign):
+        phi = 12.0 * EI / (kGA * l * l) if np.isfinite(kGA) else 0.0 * l
+        c = EI / ((1.0 + phi) * l**3)
+        return 12.0 * c, sign * 6.0 * l * c, (4.0 + phi) * l * l * c
+
+    kww_a, kwp_a, kpp_a = end_block(a, -1.0)  # right end of the left part
+    kww_b, kwp_b, kpp_b = end_block(b, 1.0)  # left end of the right part
+    kww, kwp, kpp = kww_a + kww_b, kwp_a + kwp_b, kpp_a + kpp_b
+    out[inside] = kpp / (kww * kpp - kwp * kwp)
+    return out
 
 
 def rail_columns(track: TrackModel):
@@ -108,7 +148,7 @@ def static_references(track: TrackModel, path: WheelPath, contact: ContactLaw, F
         E = np.zeros((track.n_dof, len(cols)))
         E[cols, np.arange(len(cols))] = 1.0
         Kinv_cols = sla.splu(track.K.tocsc()).solve(E)
-    x_stat = point_flexibility(Kinv_cols, where, path.dofs, path.N) * F0 + contact.deformation(F0)
+    x_stat = (point_flexibility(Kinv_cols, where, path.dofs, path.N) + path.g_elem) * F0 + contact.deformation(F0)
     # static displacement field under F0 at each step, restricted to what the stresses need
     load_cols = where[path.dofs]  # (n, 4)
     out = {"wheel_displacement": x_stat}
@@ -209,9 +249,9 @@ class _ModalSolver:
         self.residual = s["residual"]
         if self.residual:
             self.G_cols = mb.residual_flexibility(self.cols)
-            self.g_res = point_flexibility(self.G_cols, self.where, path.dofs, path.N)
+            self.g_res = point_flexibility(self.G_cols, self.where, path.dofs, path.N) + path.g_elem
         else:
-            self.g_res = np.zeros(len(path))
+            self.g_res = path.g_elem.copy()
         self.accel_form = contact.kind == "rigid" and not self.residual
         if self.accel_form:
             # rail-head acceleration under the wheel, paper eq. 6: Re(d . z) + Re(c . lam g) F with
@@ -289,6 +329,7 @@ class _ModalSolver:
         r = len(lam)
         accel_form = self.contact.kind == "rigid" and not self.residual
         G_cols, where = (self.G_cols, self.where) if self.residual else (None, None)
+        elem = self.contact.kind != "rigid"
 
         def force(t, xa, z):
             X = min(path.x_start + v * t, path.x_end)
@@ -303,6 +344,8 @@ class _ModalSolver:
                 f = (F0 / m - rhs.real) / (1.0 / m + inst)
             else:
                 gr = point_flexibility(G_cols, where, dofs[None], N[None])[0] if self.residual else 0.0
+                if elem:
+                    gr += element_flexibility(track, X)[0]
                 f = self.contact.solve(xa - (cN @ z).real, 0.0, gr)
             return f, gk
 
@@ -372,10 +415,12 @@ class _DirectSolver:
         ops = _operators(track)
         sig = {k: np.empty((n, op.D.shape[0])) for k, op in ops.items()}
         x_a, F, w_rail = np.empty(n), np.empty(n), np.empty(n)
+        g_elem = path.g_elem
+        x += g_elem[0] * F0
 
         def store(k):
             x_a[k], F[k] = x, f
-            w_rail[k] = N_all[k] @ u[dofs_all[k]]
+            w_rail[k] = N_all[k] @ u[dofs_all[k]] + g_elem[k] * f
             for name, op in ops.items():
                 sig[name][k] = op(u, v)
 
@@ -398,7 +443,7 @@ class _DirectSolver:
                 f_new = (F0 - w["mass"] * L_star) / (1.0 + w["mass"] * L_F)
             else:
                 x_pred = wheel.predict(x, xv, f)
-                f_new = self.contact.solve(x_pred - N @ u_star[d], wheel.beta + N @ q[d], 0.0)
+                f_new = self.contact.solve(x_pred - N @ u_star[d], wheel.beta + N @ q[d], g_elem[k + 1])
             u_new = u_star + q * f_new
             acc_new = a0 * (u_new - u) - 4.0 / h * v - acc
             v = v + 0.5 * h * (acc + acc_new)
