@@ -49,6 +49,9 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.linalg as la
+import scipy.sparse as sp
+import scipy.sparse.linalg as sla
 
 from .errors import ModelError
 from .parameters import validate_model
@@ -326,69 +329,107 @@ class ExactStructure:
             rows.append(fi[a][ok])
             cols.append(fi[b][ok])
             src.append(self._member_type[e] * 16 + (a * 4 + b)[ok])
-        self._m_flat = (np.concatenate(rows) * n + np.concatenate(cols)) if rows else np.zeros(0, int)
-        self._m_src = np.concatenate(src) if src else np.zeros(0, int)
-        K0, C0, M0 = (np.zeros((n, n)) for _ in range(3))
+        m_flat = (np.concatenate(rows) * n + np.concatenate(cols)) if rows else np.zeros(0, int)
+        m_src = np.concatenate(src) if src else np.zeros(0, int)
+        d_flat, d_kcm = [], []
         for dofs, pat, k, c, m in self._discrete:
             fi = self.free_index[dofs]
-            for a in range(len(dofs)):
-                for b in range(len(dofs)):
-                    if fi[a] >= 0 and fi[b] >= 0:
-                        K0[fi[a], fi[b]] += k * pat[a, b]
-                        C0[fi[a], fi[b]] += c * pat[a, b]
-                        M0[fi[a], fi[b]] += m * pat[a, b]
-        self._K0, self._C0, self._M0 = K0, C0, M0
+            for i in range(len(dofs)):
+                for j in range(len(dofs)):
+                    if fi[i] >= 0 and fi[j] >= 0:
+                        d_flat.append(fi[i] * n + fi[j])
+                        d_kcm.append((k * pat[i, j], c * pat[i, j], m * pat[i, j]))
+        d_flat = np.array(d_flat, int)
+        # common sparsity pattern in column-major (CSC) order
+        flat = np.unique(np.concatenate([m_flat, d_flat]))
+        order = np.lexsort((flat // n, flat % n))
+        self._flat = flat[order]
+        pos = np.empty(len(flat), int)
+        pos[order] = np.arange(len(flat))
+        self._m_pos = pos[np.searchsorted(flat, m_flat)]
+        self._m_src = m_src
+        self._d_pos = pos[np.searchsorted(flat, d_flat)]
+        self._d_kcm = np.array(d_kcm, float).reshape(-1, 3)
+        self._csc_indices = self._flat // n
+        self._csc_indptr = np.searchsorted(self._flat % n, np.arange(n + 1), side="left", sorter=None)
         self._final = True
         return self
 
     # ------------------------------------------------------------------ evaluation
-    def matrix(self, s):
+    @property
+    def nnz(self) -> int:
+        """Number of structural non-zeros of E(s)."""
+        return len(self._flat)
+
+    def _values(self, s):
+        """Non-zero values of E(s) in the CSC pattern, shape (len(s), nnz) for a 1-d s."""
+        t = self._types
+        Km = member_stiffness(s[:, None], t[:, 0], t[:, 1], t[:, 2], t[:, 3], t[:, 4], t[:, 5], t[:, 6]).reshape(len(s), -1)
+        ns, nnz = len(s), self.nnz
+        idx = (self._m_pos[None, :] + nnz * np.arange(ns)[:, None]).ravel()
+        w = Km[:, self._m_src].ravel()
+        v = (np.bincount(idx, weights=w.real, minlength=ns * nnz) + 1j * np.bincount(idx, weights=w.imag, minlength=ns * nnz)).reshape(ns, nnz)
+        if len(self._d_pos):
+            k, c, m = self._d_kcm.T
+            d = k[None, :] + s[:, None] * c[None, :] + s[:, None] ** 2 * m[None, :]
+            np.add.at(v, (slice(None), self._d_pos), d)
+        return v
+
+    def _to_sparse(self, v):
+        return sp.csc_matrix((v, self._csc_indices, self._csc_indptr), shape=(self.n_dof, self.n_dof))
+
+    def _to_dense(self, v):
+        E = np.zeros(v.shape[:-1] + (self.n_dof * self.n_dof,), complex)
+        E[..., self._flat] = v
+        return E.reshape(v.shape[:-1] + (self.n_dof, self.n_dof))
+
+    def matrix(self, s, sparse=False):
         """The exact dynamic structure stiffness matrix E(s) on the free DOFs (paper eq. 2).
 
         Parameters
         ----------
         s : complex or array_like
             Laplace variable(s); ``E_t(omega)`` of eq. (2) is ``matrix(1j * omega)``.
+        sparse : bool
+            Return a ``scipy.sparse.csc_matrix`` (scalar s only) instead of a dense array.
 
         Returns
         -------
-        ndarray, complex, shape (n_dof, n_dof) or s.shape + (n_dof, n_dof)
+        ndarray, complex, shape (n_dof, n_dof) or s.shape + (n_dof, n_dof); or csc_matrix
         """
         s = np.asarray(s, complex)
-        flat_s = s.reshape(-1)
-        n = self.n_dof
-        t = self._types
-        Km = member_stiffness(flat_s[:, None], t[:, 0], t[:, 1], t[:, 2], t[:, 3], t[:, 4], t[:, 5], t[:, 6])
-        Km = Km.reshape(len(flat_s), -1)
-        ns = len(flat_s)
-        idx = (self._m_flat[None, :] + (n * n) * np.arange(ns)[:, None]).ravel()
-        vals = Km[:, self._m_src].ravel()
-        E = (np.bincount(idx, weights=vals.real, minlength=ns * n * n)
-             + 1j * np.bincount(idx, weights=vals.imag, minlength=ns * n * n)).reshape(ns, n, n)
-        ss = flat_s[:, None, None]
-        E += self._K0 + ss * self._C0 + ss**2 * self._M0
-        return E.reshape(s.shape + (n, n))
+        v = self._values(s.reshape(-1))
+        if sparse:
+            if s.ndim:
+                raise ValueError("sparse=True needs a scalar s")
+            return self._to_sparse(v[0])
+        return self._to_dense(v.reshape(s.shape + (self.nnz,)))
 
-    def dynamic_stiffness(self, omega):
+    def dynamic_stiffness(self, omega, sparse=False):
         """E_t(omega) of eq. (2) at real angular frequency/ies omega [rad/s]."""
-        return self.matrix(1j * np.asarray(omega, float))
+        return self.matrix(1j * np.asarray(omega, float), sparse=sparse)
 
-    def matrix_and_derivative(self, s, radius=None, n_points=8):
+    def matrix_and_derivative(self, s, radius=None, n_points=8, sparse=False):
         """E(s) and dE/ds by the Cauchy integral on a small circle (E is holomorphic in s).
 
         The trapezoidal rule on ``n_points`` points has error O((radius/R)^n_points), R the
-        distance to the nearest member pole; the default radius is 1e-3 max(|s|, 1).
+        distance to the nearest pole of a member stiffness (a clamped-clamped natural
+        frequency of a single member); the default radius is 1e-3 max(|s|, 1).
         """
         s = complex(s)
         r = radius if radius is not None else 1e-3 * max(abs(s), 1.0)
         z = np.exp(2j * np.pi * np.arange(n_points) / n_points)
-        Es = self.matrix(np.concatenate([[s], s + r * z]))
-        dE = np.einsum("k,kij->ij", 1.0 / z, Es[1:]) / (n_points * r)
-        return Es[0], dE
+        v = self._values(np.concatenate([[s], s + r * z]))
+        dv = (1.0 / z) @ v[1:] / (n_points * r)
+        conv = self._to_sparse if sparse else self._to_dense
+        return conv(v[0]), conv(dv)
 
     def solve(self, s, f):
-        """Displacements x = E(s)^-1 f at one Laplace variable s (f on the free DOFs)."""
-        return np.linalg.solve(self.matrix(s), np.asarray(f, complex))
+        """Displacements x = E(s)^-1 f at one Laplace variable s (f on the free DOFs, vector or matrix).
+
+        Sparse LU (SuperLU) of E(s).
+        """
+        return sla.splu(self.matrix(s, sparse=True)).solve(np.asarray(f, complex))
 
 
 # ---------------------------------------------------------------------------------- the track
@@ -468,10 +509,8 @@ class ExactTrack(ExactStructure):
         xs = np.concatenate([np.arange(2 * n + 1) * 0.5 * S, np.asarray(rail_points, float).ravel()])
         if np.any(xs < -1e-12) or np.any(xs > n * S + 1e-12):
             raise ModelError(f"rail_points must lie on the rail 0..{n * S:g} m, got {list(rail_points)}")
-        xs = np.round(xs, 12)
-        self.rail_x = x = np.unique(xs)
-        x = x[np.concatenate([[True], np.diff(x) > 1e-9])]
-        self.rail_x = x
+        x = np.unique(np.round(xs, 12))
+        self.rail_x = x = x[np.concatenate([[True], np.diff(x) > 1e-9])]
         nr = len(x)
         s_, b = t["sleeper"], t["ballast"]
         self.sleeper_model = s_["model"]
@@ -585,8 +624,7 @@ class ExactTrack(ExactStructure):
         f = np.zeros(model.n_dof, complex)
         f[load] = 1.0
         for k, w in enumerate(omega):
-            u = np.linalg.solve(model.matrix(1j * w), f)
-            out[k] = u[rows]
+            out[k] = model.solve(1j * w, f)[rows]
         return out[:, 0] if np.ndim(xr) == 0 else out
 
     # ------------------------------------------------------------------ FE correspondence
@@ -674,7 +712,7 @@ class ExactModes:
         return -self.lam.real / np.abs(self.lam)
 
 
-def solve_eigen(structure, s0, x0=None, tol=1e-12, maxit=30):
+def solve_eigen(structure, s0, x0=None, tol=1e-12, maxit=30, n_start=8, max_step=0.1):
     """One complex eigenpair of the non-linear eigenvalue problem E(s) x = 0 (paper eq. 3).
 
     Newton's method on ``F(x, s) = [E(s) x; e_k^T x - 1] = 0`` (Jacobian
@@ -687,11 +725,17 @@ def solve_eigen(structure, s0, x0=None, tol=1e-12, maxit=30):
     s0 : complex
         Starting eigenvalue (e.g. an FE eigenvalue, ``ModalBasis.lam``).
     x0 : ndarray, optional
-        Starting eigenvector on the structure's free DOFs; default: one inverse-iteration
-        step from a random vector at ``s0``.
+        Starting eigenvector on the structure's free DOFs; default: ``n_start`` steps of
+        inverse iteration on the linearised pencil ``E(s0) x = -d E'(s0) x`` (the
+        eigenvector whose eigenvalue is nearest ``s0``) and the Rayleigh-functional update
+        ``s0 - x^T E x / x^T E' x``.
     tol : float
         Relative tolerance on the eigenvalue update.
     maxit : int
+    n_start : int
+        Inverse-iteration steps for the default start vector.
+    max_step : float
+        Newton steps are shortened to at most ``max_step |s|`` (keeps the iteration near its start).
 
     Returns
     -------
@@ -707,30 +751,37 @@ def solve_eigen(structure, s0, x0=None, tol=1e-12, maxit=30):
     s = complex(s0)
     n = structure.n_dof
     if x0 is None:
-        rng = np.random.default_rng(0)
-        x0 = np.linalg.solve(structure.matrix(s), rng.standard_normal(n) + 0j)
+        # inverse iteration on the linearised pencil E(s0) + d E'(s0): converges to the
+        # eigenvector of the increment d nearest 0, i.e. of the eigenvalue nearest s0
+        E0, dE0 = structure.matrix_and_derivative(s, sparse=True)
+        lu = sla.splu(E0)
+        x0 = np.random.default_rng(0).standard_normal(n) + 0j
+        for _ in range(n_start):
+            x0 = lu.solve(dE0 @ x0)
+            x0 /= np.linalg.norm(x0)
+        s = s - (x0 @ (E0 @ x0)) / (x0 @ (dE0 @ x0))
     x = np.asarray(x0, complex).copy()
     k = int(np.argmax(np.abs(x)))
     x = x / x[k]
-    J = np.zeros((n + 1, n + 1), complex)
-    J[n, k] = 1.0
+    row = sp.csr_matrix(([1.0], ([0], [k])), shape=(1, n))
     converged = False
     for it in range(1, maxit + 1):
-        E, dE = structure.matrix_and_derivative(s)
-        J[:n, :n] = E
-        J[:n, n] = dE @ x
+        E, dE = structure.matrix_and_derivative(s, sparse=True)
+        J = sp.bmat([[E, sp.csc_matrix((dE @ x)[:, None])], [row, None]], format="csc")
         rhs = np.concatenate([-(E @ x), [0.0]])
-        d = np.linalg.solve(J, rhs)
+        d = sla.splu(J).solve(rhs)
+        if abs(d[n]) > max_step * abs(s):
+            d *= max_step * abs(s) / abs(d[n])
         x = x + d[:n]
         s = s + d[n]
         if abs(d[n]) <= tol * max(abs(s), 1.0) and np.max(np.abs(d[:n])) <= 1e3 * tol:
             converged = True
             break
-    E, dE = structure.matrix_and_derivative(s)
+    E, dE = structure.matrix_and_derivative(s, sparse=True)
     j = int(np.argmax(np.abs(x)))
     x = x / x[j]
-    a = x @ dE @ x
-    res = np.linalg.norm(E @ x) / (np.linalg.norm(E) * np.linalg.norm(x))
+    a = x @ (dE @ x)
+    res = np.linalg.norm(E @ x) / (sla.norm(E) * np.linalg.norm(x))
     return s, x, a, {"iterations": it, "residual": float(res), "converged": converged}
 
 
@@ -795,35 +846,65 @@ def exact_modes(model, n_modes=20, start=None, fe_mesh=(8, 4), tol=1e-12, maxit=
 
 
 # ---------------------------------------------------------------------------------- FE comparison
+def _fe_rail_row(fe, p):
+    k = int(np.argmin(abs(fe.rail_x - p)))
+    if abs(fe.rail_x[k] - p) > 1e-9:
+        raise ModelError(f"x = {p} m is not a rail node of the FE mesh ({fe.params['rail']['elements_per_bay']} elements per bay)")
+    return fe.rail_w_dofs[k]
+
+
 def fe_receptance(model, omega, x, x_response=None, elements_per_bay=None, elements_per_segment=None):
-    """FE rail receptance (K + i omega C - omega^2 M)^-1 at a rail node, for comparison.
+    """FE rail receptance (K + i omega C - omega^2 M)^-1 at rail nodes, for comparison.
 
     Parameters
     ----------
     model : dict or TrackModel
     omega : array_like
         Angular frequencies [rad/s].
-    x, x_response : float
-        Load and response positions (FE rail nodes) [m].
+    x : float
+        Load position (an FE rail node) [m].
+    x_response : float or sequence of float, optional
+        Response positions (FE rail nodes; default the load point).
     elements_per_bay, elements_per_segment : int, optional
         Override the model's FE mesh density.
+
+    Returns
+    -------
+    ndarray, complex, shape (n_omega,) or (n_omega, n_response)
     """
-    from .modal import direct_receptance
     from .track import TrackModel
 
     fe = TrackModel(_with_mesh(model, elements_per_bay, elements_per_segment))
     xr = x if x_response is None else x_response
-    rows = []
-    for p in np.atleast_1d(xr):
-        k = int(np.argmin(abs(fe.rail_x - p)))
-        if abs(fe.rail_x[k] - p) > 1e-9:
-            raise ModelError(f"x = {p} m is not a rail node of the FE mesh ({fe.params['rail']['elements_per_bay']} elements per bay)")
-        rows.append(fe.rail_w_dofs[k])
-    H = direct_receptance(fe, np.atleast_1d(omega), fe.load_vector(x), rows=rows)
+    rows = [_fe_rail_row(fe, p) for p in np.atleast_1d(xr)]
+    f = fe.load_vector(x).astype(complex)
+    H = np.array([sla.splu((fe.K + 1j * w * fe.C - w**2 * fe.M).tocsc()).solve(f)[rows] for w in np.atleast_1d(omega)])
     return H[:, 0] if np.ndim(xr) == 0 else H
 
 
-def plot_receptance_comparison(track_model_dict, path, f_max=3000.0, n_freq=600, meshes=((2, 1), (8, 4)), sleeper=None, f_min=5.0):
+def _fe_point_receptances(model, omega, points, mesh):
+    """Point receptances of several rail nodes, one factorisation per frequency."""
+    from .track import TrackModel
+
+    fe = TrackModel(_with_mesh(model, *mesh))
+    rows = [_fe_rail_row(fe, p) for p in points]
+    F = np.stack([fe.load_vector(p) for p in points], axis=1).astype(complex)
+    out = np.empty((len(omega), len(points)), complex)
+    for k, w in enumerate(omega):
+        U = sla.splu((fe.K + 1j * w * fe.C - w**2 * fe.M).tocsc()).solve(F)
+        out[k] = U[rows, np.arange(len(points))]
+    return out
+
+
+def _exact_point_receptances(ex, omega, points):
+    ex = ex if all(ex._node_at(p) >= 0 for p in points) else ex.with_rail_points(points)
+    dofs = [ex.rail_dof(p) for p in points]
+    F = np.zeros((ex.n_dof, len(points)), complex)
+    F[dofs, np.arange(len(points))] = 1.0
+    return np.array([ex.solve(1j * w, F)[dofs, np.arange(len(points))] for w in omega])
+
+
+def plot_receptance_comparison(track_model_dict, path, f_max=3000.0, n_freq=600, meshes=((4, 2), (16, 8)), sleeper=None, f_min=5.0):
     """Figure: |rail receptance| exact (eq. 2) vs FE for two mesh densities, 0 to f_max.
 
     Two points near the middle of the track: over sleeper ``sleeper`` (1-based; default
@@ -863,9 +944,8 @@ def plot_receptance_comparison(track_model_dict, path, f_max=3000.0, n_freq=600,
     points = (j * S, (j + 0.5) * S)
     f = np.linspace(f_min, f_max, n_freq)
     w = 2 * np.pi * f
-    H_ex = np.stack([ex.receptance(w, p) for p in points], axis=1)
-    H_fe = {tuple(m): np.stack([fe_receptance(ex.model, w, p, elements_per_bay=m[0], elements_per_segment=m[1]) for p in points], axis=1)
-            for m in meshes}
+    H_ex = _exact_point_receptances(ex, w, points)
+    H_fe = {tuple(m): _fe_point_receptances(ex.model, w, points, m) for m in meshes}
     f_pp = ex.pinned_pinned_frequency
     fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True, gridspec_kw={"height_ratios": [3, 1.4]})
     styles = ["--", ":", "-."]
