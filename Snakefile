@@ -1,11 +1,14 @@
 # railtrack: the paper's fractional-factorial track design study.
 #   snakemake -c2                      the default study (config/config.yaml)
 #   snakemake -c2 --configfile config/test/smoke.yaml   the CI smoke study
+from pathlib import Path
+
 from snakemake.utils import min_version
 
 min_version("9.0")
 
-configfile: "config/config.yaml"
+# the default study; --configfile FILE is merged on top of it
+configfile: str(Path(workflow.basedir) / "config" / "config.yaml")
 
 report: "workflow/report/workflow.rst"
 

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import yaml
 
+from .atomic import write_text
 from .errors import ModelError
 from .parameters import validate_model
 
@@ -28,12 +27,6 @@ def load_model(path) -> dict:
 
 
 def dump_model(model: dict, path) -> Path:
-    """Write a model to YAML atomically (temporary file and rename)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    """Write a model to YAML atomically."""
     text = "# railtrack model file (SI units; see `railtrack describe`)\n" + yaml.safe_dump(model, sort_keys=False)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    with os.fdopen(fd, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
-    return path
+    return write_text(text, path)

@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
 from . import __version__
+from .atomic import atomic_path
 from .parameters import flatten, spec_leaf
 from .stresses import STRESSES, maxima, zone, zone_histories
 
@@ -87,19 +86,7 @@ def to_dataset(result) -> xr.Dataset:
 
 
 def write_atomic(ds: xr.Dataset, path) -> Path:
-    """Write ``ds`` to ``path`` via a temporary file in the same folder and a rename.
-
-    A failure leaves no truncated file behind and does not touch an existing ``path``.
-    """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
+    """Write ``ds`` to ``path`` atomically (see :mod:`railtrack.atomic`)."""
+    with atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="netcdf4")
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
-    return path
+    return Path(path)

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .atomic import atomic_path, log_to, write_text  # noqa: F401  (log_to: for the workflow scripts)
 from .doe import FactorialDesign, analyse, best_levels
 from .errors import ModelError
 from .parameters import set_value, spec_leaf, validate_model
@@ -206,30 +207,12 @@ def optimum_point(optimum: pd.DataFrame, criterion: str, letters) -> dict:
 
 
 def dump_json(obj, path):
-    Path(path).write_text(json.dumps(obj, indent=2, sort_keys=True, default=float))
+    """Write JSON atomically."""
+    write_text(json.dumps(obj, indent=2, sort_keys=True, default=float), path)
 
-
-def log_to(path):
-    """Send stdout and stderr of a workflow script to its log file."""
-    import sys
-
-    fh = open(path, "w")
-    sys.stdout = sys.stderr = fh
-    return fh
 
 
 def write_csv(df: pd.DataFrame, path, **kwargs):
-    """Write a CSV atomically (temporary file and rename)."""
-    import os
-    import tempfile
-
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    os.close(fd)
-    try:
+    """Write a CSV atomically."""
+    with atomic_path(path) as tmp:
         df.to_csv(tmp, **kwargs)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise

@@ -1,11 +1,11 @@
 """One track model through the interaction solver: NetCDF history and its model file."""
-from railtrack import study
+from railtrack.atomic import log_to
 from railtrack.interaction import simulate
 from railtrack.modelfile import dump_model
 from railtrack.netcdf import to_dataset, write_atomic
 from railtrack.stresses import maxima
 
-study.log_to(snakemake.log[0])
+log_to(snakemake.log[0])
 model = snakemake.params.model
 result = simulate(model)
 write_atomic(to_dataset(result), snakemake.output.nc)

@@ -24,7 +24,6 @@ from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
-from scipy import stats
 
 from .aliasing import AliasClass
 from .design import FactorialDesign
@@ -332,6 +331,7 @@ def _effects_for(design: FactorialDesign, classes: list[AliasClass], name: str,
     for r, j in enumerate(order, start=1):
         rank[j] = r
     i_asc = m - rank + 1
+    from scipy import stats  # lazy: scipy.stats/optimize cost ~1 s to import
     q = stats.norm.ppf(0.5 + 0.5 * (i_asc - 0.5) / m)
     rows = [{"response": name, "term": "mean", "kind": "mean",
              "aliases": "=".join(["I"] + design.defining_relation()),

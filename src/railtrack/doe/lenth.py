@@ -17,7 +17,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
 
 __all__ = ["LenthResult", "lenth"]
 
@@ -95,6 +94,7 @@ def lenth(effects, alpha: float = 0.05) -> LenthResult:
     kept = c[c < 2.5 * s0]
     pse = 1.5 * float(np.median(kept)) if kept.size else 0.0
     df = m / 3.0
+    from scipy import stats  # lazy: scipy.stats/optimize cost ~1 s to import
     t_me = float(stats.t.ppf(1 - alpha / 2, df))
     gamma = (1 + (1 - alpha) ** (1.0 / m)) / 2
     t_sme = float(stats.t.ppf(gamma, df))

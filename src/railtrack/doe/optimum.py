@@ -16,7 +16,6 @@ from typing import Mapping
 
 import numpy as np
 import pandas as pd
-from scipy import optimize
 
 from .empirical import EmpiricalFunction
 
@@ -160,6 +159,7 @@ def _box_minimax(fns, nv, factors, V, C, x0, c0):
             b.append(-a0 / n)
         c = np.zeros(k + 1)
         c[-1] = 1.0
+        from scipy import optimize  # lazy: scipy.stats/optimize cost ~1 s to import
         res = optimize.linprog(c, A_ub=np.array(A), b_ub=np.array(b),
                                bounds=[(-1, 1)] * k + [(None, None)], method="highs")
         if res.success and res.x[-1] <= c0:
@@ -177,6 +177,7 @@ def _box_minimax(fns, nv, factors, V, C, x0, c0):
     starts = [np.zeros(k)] + [V[i] for i in np.argsort(C, kind="stable")[:5]]
     for s in starts:
         t0 = max(float(f.predict_array(s[None, :])[0]) / n for f, n in zip(fns, nv))
+        from scipy import optimize  # lazy: scipy.stats/optimize cost ~1 s to import
         res = optimize.minimize(lambda z: z[k], np.append(s, t0), method="SLSQP",
                                 bounds=[(-1, 1)] * k + [(None, None)],
                                 constraints=[{"type": "ineq", "fun": cons}],

@@ -1,0 +1,14 @@
+# CI smoke study: the eight factors in a 16-run 2^(8-4) resolution IV design + centre run, on a short,
+# coarsely meshed track. Runs the whole workflow in seconds; not for conclusions.
+design:
+  generators: ["E=BCD", "F=ACD", "G=ABC", "H=ABD"]
+  center_points: 1
+  resolution: 4
+base_model:
+  track:
+    n_bays: 12
+    rail: {theory: timoshenko, elements_per_bay: 2}
+    sleeper: {model: beam, elements_per_segment: 1}
+  wheel: {entry_bay: 2.0, exit_bay: 9.0}
+  solver: {method: modal, n_modes: 40, residual: true, integrator: exponential, time_step: 1.0e-4}
+  evaluation: {first_sleeper: 5, last_sleeper: 8, output_time_step: 5.0e-4}
