@@ -288,7 +288,7 @@ def test_exact_modes_default_start():
 
 
 def test_plot_receptance_comparison(tmp_path):
-    out = plot_receptance_comparison({"track": {"n_bays": 6}}, tmp_path / "rec.png", f_max=3000, n_freq=60)
+    out = plot_receptance_comparison({"track": {"n_bays": 6}}, tmp_path / "rec.png", f_max=3000, n_freq=60, meshes=((2, 1), (4, 2)))
     assert (tmp_path / "rec.png").stat().st_size > 10_000
     assert out["exact"].shape == (60, 2) and len(out["fe"]) == 2
     assert 500 < out["f_pp"] < 1500

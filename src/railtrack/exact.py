@@ -40,6 +40,15 @@ lambda). Two numerically stable forms of the member stiffness are used:
 * for ``|lambda| L <= 0.5`` (or a double root) the matrix exponential of the non-dimensional first-order
   system (the transfer matrix), which stays accurate as ``omega -> 0`` where the
   exponential basis degenerates.
+
+Both agree to rounding where they overlap and match a 120-digit evaluation of the plain
+``e^{lambda x}`` form to ~1e-14 for members up to 20 m at 3 kHz.
+
+Limitation (the Wittrick-Williams "J0" modes): a member stiffness has poles at the
+clamped-clamped natural frequencies of that member alone, and a track mode in which every
+node is at rest would not be a root of det E_t(s). For the default track the lowest such
+pole is near 4 kHz (the 0.25 m half-bay R65 rail member), above the range of interest;
+``rail_points`` splits rail members and moves the poles up.
 """
 
 from __future__ import annotations
@@ -49,7 +58,6 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
