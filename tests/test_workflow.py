@@ -1,0 +1,134 @@
+"""The Snakemake study as users run it: smoke study end to end, no-op rerun, partial reruns, bad config.
+
+Runs ``snakemake -s <repo>/Snakefile --configfile config/test/smoke.yaml --directory <tmp>``
+(the CI smoke workflow): 16 + 1 runs on a short, coarse track.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+SMOKE = REPO / "config" / "test" / "smoke.yaml"
+
+pytestmark = pytest.mark.skipif(shutil.which("snakemake") is None, reason="snakemake not installed")
+
+
+def snakemake(workdir, *args, configfile=SMOKE):
+    cmd = ["snakemake", "-s", str(REPO / "Snakefile"), "-c2", "--directory", str(workdir),
+           "--configfile", str(configfile), *args]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+
+
+def job_counts(output: str) -> dict:
+    """Parse the 'Job stats' table of a (dry-)run."""
+    counts = {}
+    m = re.search(r"Job stats:\n.*?\n-+\s+-+\n(.*?)\n\s*\n", output, re.S)
+    if not m:
+        return counts
+    for line in m.group(1).splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit():
+            counts[parts[0]] = int(parts[1])
+    return counts
+
+
+@pytest.fixture(scope="module")
+def smoke_study(tmp_path_factory):
+    work = tmp_path_factory.mktemp("smoke")
+    res = snakemake(work)
+    assert res.returncode == 0, res.stderr[-3000:]
+    return work
+
+
+def test_smoke_outputs_exist_and_make_sense(smoke_study):
+    r = smoke_study / "results"
+    design = pd.read_csv(r / "design" / "design.csv", index_col="run")
+    assert len(design) == 17 and list(design.index[-1:]) == ["c1"]
+    aliases = pd.read_csv(r / "design" / "aliases.csv")
+    assert "resolution" in set(aliases["item"])
+    resp = pd.read_csv(r / "responses.csv", index_col="run")
+    assert set(resp.index) == set(design.index)
+    # stresses are tensile and of the expected order for a 99 kN wheel (MPa for the sleeper, tens of MPa for the rail)
+    assert (resp.sigma_rail_seat.between(0.3e6, 20e6)).all()
+    assert (resp.sigma_rail.between(10e6, 150e6)).all()
+    # smooth rail: the contact force stays within +-30 % of F0 = 99 kN
+    assert (resp.contact_force.between(0.7 * 99e3, 1.3 * 99e3)).all()
+    effects = pd.read_csv(r / "effects.csv")
+    assert {"A", "B", "H"} <= set(effects.term)
+    assert set(effects.response) >= {"sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail"}
+    optimum = pd.read_csv(r / "optimum.csv")
+    row = optimum.set_index("criterion").loc["max_normalised"]
+    # the confirmation run of the best levels went through the solver
+    assert np.isfinite(row["simulated_sigma_rail"]) and row["simulated_sigma_rail"] > 0
+    for f in ("stress_histories", "wheel_histories", "main_effects", "half_normal", "interaction", "predicted_vs_simulated"):
+        png = r / "figures" / f"{f}.png"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with xr.open_dataset(r / "runs" / "c1.nc") as ds:
+        assert ds.sigma_rail.attrs["units"] == "Pa"
+        assert float(ds.max_sigma_rail) == pytest.approx(resp.loc["c1", "sigma_rail"])
+    # each run's model file repeats the run by hand
+    model = yaml.safe_load((r / "runs" / "c1.yaml").read_text())
+    assert model["track"]["rail"]["section"] == {"between": ["R65", "R75"], "fraction": 0.5}
+
+
+def test_second_run_does_nothing(smoke_study):
+    res = snakemake(smoke_study, "-n")
+    assert res.returncode == 0
+    assert "Nothing to be done" in res.stdout + res.stderr
+
+
+def test_one_factor_level_reruns_only_its_runs(smoke_study, tmp_path):
+    cfg = yaml.safe_load(SMOKE.read_text())
+    default = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    cfg["factors"] = default["factors"]
+    cfg["factors"]["D"]["high"] = 2.5e8  # k_pad high level: 8 of the 16 runs and the centre run change
+    changed = tmp_path / "changed.yaml"
+    changed.write_text(yaml.safe_dump(cfg))
+    res = snakemake(smoke_study, "-n", configfile=changed)
+    assert res.returncode == 0, res.stderr[-2000:]
+    counts = job_counts(res.stdout + res.stderr)
+    assert counts.get("simulate") == 9, counts
+    assert counts.get("analyse") == 1 and counts.get("responses") == 1
+
+
+@pytest.mark.parametrize(
+    "patch, message",
+    [
+        ({"factors": {"D": {"low": -1.0e8}}}, "track.pad.stiffness"),
+        ({"factors": {"C": {"high": "R99"}}}, "unknown rail 'R99'"),
+        ({"load_case": {"speed_kmh": "fast"}}, "speed_kmh"),
+        ({"base_model": {"track": {"n_baays": 25}}}, "n_baays"),
+        ({"design": {"generators": ["F=ABC", "G=ABD", "H=BCDE"], "resolution": 5}}, "resolution V (5)"),
+        ({"design": {"generators": ["F=ABC", "G=ABC"]}}, "inconsistent generators"),
+    ],
+)
+def test_bad_config_stops_with_the_key(tmp_path, patch, message):
+    cfg = yaml.safe_load(SMOKE.read_text())
+
+    def merge(a, b):
+        for k, v in b.items():
+            if isinstance(v, dict) and isinstance(a.get(k), dict):
+                merge(a[k], v)
+            else:
+                a[k] = v
+
+    if "factors" in patch:
+        cfg["factors"] = yaml.safe_load((REPO / "config" / "config.yaml").read_text())["factors"]
+    merge(cfg, patch)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(cfg))
+    res = snakemake(tmp_path / "work", "-n", configfile=bad)
+    assert res.returncode != 0
+    assert message in res.stdout + res.stderr
+    assert not (tmp_path / "work" / "results").exists()
