@@ -54,12 +54,28 @@ def main(argv=None) -> int:
     c = sub.add_parser("check", help="validate a model file and print it with defaults filled in")
     c.add_argument("model")
     sub.add_parser("describe", help="list every model key with unit, default and meaning")
+    g = sub.add_parser("plot", help="figure of a run: contact force and irregularity (or the paper's Fig. 2 stresses)")
+    g.add_argument("run", help="NetCDF file written by `railtrack simulate`")
+    g.add_argument("-o", "--output", required=True, help="PNG file")
+    g.add_argument("--kind", choices=("contact", "stresses", "wheel"), default="contact")
     args = parser.parse_args(argv)
     try:
         if args.command == "describe":
             from .parameters import MODEL_SPEC
 
             _describe(MODEL_SPEC)
+            return 0
+        if args.command == "plot":
+            import xarray as xr
+
+            from . import plots
+
+            try:
+                with xr.open_dataset(args.run) as ds:
+                    ds.load()
+            except (FileNotFoundError, OSError, ValueError) as exc:
+                raise ModelError(f"cannot read run file {args.run}: {exc}") from None
+            {"contact": plots.contact_force_history, "stresses": plots.stress_histories, "wheel": plots.wheel_histories}[args.kind](ds, args.output)
             return 0
         from .modelfile import load_model
         from .parameters import set_value, validate_model
@@ -80,6 +96,9 @@ def main(argv=None) -> int:
             for name, m in maxima(result).items():
                 extra = f" at section {m['section']}" if "section" in m else ""
                 print(f"{name}: {m['value']:.6g}{extra}")
+            lost = result.info["contact_loss_intervals"]
+            if lost:
+                print(f"loss of contact: {len(lost)} interval(s), wheel at x = " + ", ".join(f"{a:.3f}..{b:.3f} m" for a, b in lost))
             print(f"solve time {result.info['solve_time']:.3f} s, total {result.info['total_time']:.3f} s -> {args.output}")
         return 0
     except ModelError as exc:

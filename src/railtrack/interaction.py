@@ -46,6 +46,7 @@ import scipy.sparse.linalg as sla
 from scipy.integrate import solve_ivp
 
 from .contact import ContactLaw
+from .irregularity import contact_irregularity
 from .modal import modal_analysis
 from .parameters import validate_model
 from .track import TrackModel, combine_rail_sides
@@ -71,6 +72,14 @@ class InteractionResult:
     sigma_rail: np.ndarray
     static: dict
     info: dict = field(default_factory=dict)
+    irregularity: np.ndarray | None = None
+
+    def contact_loss_intervals(self):
+        """Wheel positions [m] where contact was lost and recovered: [(x_lost, x_recovered), ...]."""
+        lost = self.contact_force <= 0.0
+        edges = np.flatnonzero(np.diff(np.concatenate([[False], lost, [False]]).astype(int)))
+        x = self.wheel_position
+        return [(float(x[a]), float(x[min(b, len(x) - 1)])) for a, b in zip(edges[::2], edges[1::2])]
 
 
 class WheelPath:
@@ -90,6 +99,12 @@ class WheelPath:
         # element-interior flexibility under the wheel (module docstring); not with the rigid contact
         rigid = model["wheel"]["contact"] == "rigid"
         self.g_elem = np.zeros(len(self.x)) if rigid else element_flexibility(track, self.x)
+        self.model = model
+        self.r = self.irregularity(self.x)
+
+    def irregularity(self, x):
+        """Rail dip plus wheel radius loss at the contact [m] (railtrack.irregularity)."""
+        return contact_irregularity(self.model, x, self.x_start)
 
     def __len__(self):
         return len(self.time)
@@ -195,6 +210,7 @@ def simulate(model: dict) -> InteractionResult:
     info["static_time"] = _time.perf_counter() - t1
     info["total_time"] = _time.perf_counter() - t0
     info["contact_loss_steps"] = int(np.count_nonzero(res.contact_force <= 0.0))
+    info["contact_loss_intervals"] = res.contact_loss_intervals()
     return res
 
 
@@ -221,6 +237,7 @@ def _result(track, path, model, x_a, w_rail, F, sig, info):
         model=model, track=track, time=path.time, wheel_position=path.x, wheel_displacement=x_a,
         rail_displacement=w_rail, contact_force=F, sigma_rail_seat=sig.get("rail_seat"),
         sigma_sleeper_centre=sig.get("sleeper_centre"), sigma_rail=sigma_rail, static={}, info=info,
+        irregularity=path.r,
     )
 
 
@@ -279,7 +296,7 @@ class _ModalSolver:
 
     def _initial(self, F0):
         z0 = -self.g[0] * F0 / self.basis.lam  # static equilibrium of every mode
-        x0 = (self.c[0] @ z0).real + self.g_res[0] * F0 + self.contact.deformation(F0)
+        x0 = (self.c[0] @ z0).real + self.g_res[0] * F0 + self.contact.deformation(F0) + self.path.r[0]
         return z0, x0
 
     def _exponential(self):
@@ -301,7 +318,7 @@ class _ModalSolver:
         z, x = self._initial(F0)
         v, f = 0.0, F0
         Z[0], x_a[0], F[0] = z, x, f
-        c, g_res, solve = self.c, self.g_res, self.contact.solve
+        c, g_res, solve, r = self.c, self.g_res, self.contact.solve, path.r
         if self.accel_form:
             d = self.d
             gain = 1.0 + Ma * (np.einsum("kr,kr->k", d, A1) + np.einsum("kr,kr->k", c, lam * self.g)).real
@@ -314,7 +331,7 @@ class _ModalSolver:
         for k in range(n - 1):
             zE = E * z + A0[k] * f
             x_pred = wheel.predict(x, v, f)
-            f_new = solve(x_pred - (c[k + 1] @ zE).real, wheel.beta + alpha[k + 1], g_res[k + 1])
+            f_new = solve(x_pred - (c[k + 1] @ zE).real - r[k + 1], wheel.beta + alpha[k + 1], g_res[k + 1])
             z = zE + A1[k + 1] * f_new
             x, v = wheel.update(x, v, f, f_new)
             f = f_new
@@ -346,7 +363,7 @@ class _ModalSolver:
                 gr = point_flexibility(G_cols, where, dofs[None], N[None])[0] if self.residual else 0.0
                 if elem:
                     gr += element_flexibility(track, X)[0]
-                f = self.contact.solve(xa - (cN @ z).real, 0.0, gr)
+                f = self.contact.solve(xa - (cN @ z).real - path.irregularity(X), 0.0, gr)
             return f, gk
 
         def rhs(t, y):
@@ -410,7 +427,7 @@ class _DirectSolver:
         u = sla.splu(K.tocsc()).solve(track.load_vector(path.x[0], F0))
         v = np.zeros_like(u)
         acc = np.zeros_like(u)
-        x = N_all[0] @ u[dofs_all[0]] + self.contact.deformation(F0)
+        x = N_all[0] @ u[dofs_all[0]] + self.contact.deformation(F0) + path.r[0]
         f, xv = F0, 0.0
         ops = _operators(track)
         sig = {k: np.empty((n, op.D.shape[0])) for k, op in ops.items()}
@@ -443,7 +460,7 @@ class _DirectSolver:
                 f_new = (F0 - w["mass"] * L_star) / (1.0 + w["mass"] * L_F)
             else:
                 x_pred = wheel.predict(x, xv, f)
-                f_new = self.contact.solve(x_pred - N @ u_star[d], wheel.beta + N @ q[d], g_elem[k + 1])
+                f_new = self.contact.solve(x_pred - N @ u_star[d] - path.r[k + 1], wheel.beta + N @ q[d], g_elem[k + 1])
             u_new = u_star + q * f_new
             acc_new = a0 * (u_new - u) - 4.0 / h * v - acc
             v = v + 0.5 * h * (acc + acc_new)

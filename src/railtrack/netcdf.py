@@ -50,6 +50,8 @@ def to_dataset(result) -> xr.Dataset:
         "static_wheel_displacement": (("time",), result.static["wheel_displacement"][sl], {"units": "m", "long_name": "static displacement of the wheel under F0 at the same position"}),
         "wheel_displacement_normalised": (("time",), (result.wheel_displacement / result.static["wheel_displacement"])[sl], {"units": "1", "long_name": "wheel displacement / static displacement"}),
         "contact_force_normalised": (("time",), result.contact_force[sl] / F0, {"units": "1", "long_name": "contact force / static wheel load F0"}),
+        "irregularity": (("time",), result.irregularity[sl], {"units": "m", "long_name": "rail dip plus wheel radius loss at the contact, downwards positive"}),
+        "in_contact": (("time",), (result.contact_force[sl] > 0).astype("i1"), {"units": "1", "long_name": "1 in contact, 0 contact lost", "flag_values": "0 1"}),
     }
     for name, (idx, arr) in zone_histories(result).items():
         dim, long_name = STRESSES[name]

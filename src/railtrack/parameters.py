@@ -92,8 +92,23 @@ MODEL_SPEC: dict = {
         "contact": P("choice", "hertz", "", "wheel-rail contact: Hertz spring with loss of contact, linear spring, or the paper's rigid constraint (eqs 5-6; needs an Euler-Bernoulli rail)", choices=("rigid", "linear", "hertz")),
         "contact_stiffness": P("number", 1.2e9, "N/m", "linear contact spring stiffness (contact: linear)", minimum=0, exclusive_minimum=True),
         "hertz_constant": P("number", 9.0e10, "N/m^1.5", "Hertz constant C_H in F = C_H d^1.5 (contact: hertz)", minimum=0, exclusive_minimum=True),
+        "radius": P("number", 0.525, "m", "wheel rolling radius (2M62: 1050 mm new wheel)", minimum=0, exclusive_minimum=True),
+        "flat_length": P("number", 0.0, "m", "length of a rounded wheel flat (0: round wheel); depth l^2/(16 R)", minimum=0),
+        "flat_start": P("number", 0.0, "m", "rolled distance from the entry position at which the flat first reaches the rail", minimum=0),
         "entry_bay": P("number", 2.0, "bays", "wheel start position, in sleeper spacings from the left end", minimum=0),
         "exit_bay": P("number", 22.0, "bays", "wheel end position, in sleeper spacings from the left end", minimum=0),
+    },
+    "irregularity": {
+        "kind": P("choice", "none", "", "vertical rail-top irregularity: none, a (1 - cos) dip, a random profile from a spectrum, or a measured profile file", choices=("none", "sinusoidal", "random", "profile")),
+        "amplitude": P("number", 0.0, "m", "depth of the (1 - cos) dip (kind: sinusoidal)", minimum=0),
+        "wavelength": P("number", 1.0, "m", "wavelength of the dip (kind: sinusoidal)", minimum=0, exclusive_minimum=True),
+        "n_wavelengths": P("integer", 1, "1", "number of whole wavelengths of the dip (kind: sinusoidal)", minimum=1),
+        "start": P("number", 5.0, "m", "rail position where the dip begins (kind: sinusoidal)", minimum=0),
+        "spectrum": P("choice", "german_low", "", "one-sided vertical profile spectrum (kind: random)", choices=("german_low", "german_high")),
+        "min_wavelength": P("number", 0.1, "m", "shortest wavelength of the random profile", minimum=0, exclusive_minimum=True),
+        "max_wavelength": P("number", 10.0, "m", "longest wavelength of the random profile", minimum=0, exclusive_minimum=True),
+        "seed": P("integer", 1, "1", "random seed of the random profile (same seed, same profile)", minimum=0),
+        "file": P("path", None, "", "CSV profile x [m], dip [m] downwards positive (kind: profile)", nullable=True),
     },
     "solver": {
         "method": P("choice", "modal", "", "complex modal superposition (paper) or direct Newmark integration of the full FE model", choices=("modal", "direct")),
@@ -145,6 +160,10 @@ def _check_leaf(key: str, p: Param, value):
     if p.kind == "bool":
         if not isinstance(value, bool):
             raise ModelError(f"{key} must be true or false, got {value!r}")
+        return value
+    if p.kind == "path":
+        if not isinstance(value, str) or not value:
+            raise ModelError(f"{key} must be a file path, got {value!r}")
         return value
     if p.kind == "rail":
         from .sections import rail_from_spec
@@ -211,6 +230,15 @@ def validate_model(data: dict | None) -> dict:
             "slope kink (shear-force jump) at every pad, which a rigid wheel can only follow with an impulse; "
             "use wheel.contact = hertz or linear with a Timoshenko rail"
         )
+    irr = m["irregularity"]
+    if w["contact"] == "rigid" and (irr["kind"] != "none" or w["flat_length"] > 0):
+        raise ModelError("irregularity.kind / wheel.flat_length need wheel.contact = hertz or linear: a rigid contact can neither follow a dip's curvature jumps nor lose contact")
+    if irr["kind"] == "random" and not irr["min_wavelength"] < irr["max_wavelength"]:
+        raise ModelError(f"irregularity.min_wavelength ({irr['min_wavelength']}) must be < irregularity.max_wavelength ({irr['max_wavelength']})")
+    if irr["kind"] == "profile" and irr["file"] is None:
+        raise ModelError("irregularity.kind = profile needs irregularity.file (CSV: x [m], dip [m])")
+    if w["flat_length"] >= 2 * math.pi * w["radius"]:
+        raise ModelError(f"wheel.flat_length = {w['flat_length']} m must be shorter than the wheel circumference {2 * math.pi * w['radius']:.3f} m")
     if not w["entry_bay"] < w["exit_bay"] <= n:
         raise ModelError(f"wheel.entry_bay ({w['entry_bay']}) must be < wheel.exit_bay ({w['exit_bay']}) <= track.n_bays ({n})")
     if not e["first_sleeper"] <= e["last_sleeper"] <= n:

@@ -123,3 +123,21 @@ def predicted_vs_simulated(pvs, path):
         ax.set_xlabel("simulated")
     axes[0][0].set_ylabel("predicted")
     _save(fig, path)
+
+
+def contact_force_history(ds, path):
+    """Contact force and the irregularity seen by the contact against wheel position; lost contact shaded."""
+    fig, ax = plt.subplots(2, 1, figsize=(8, 5), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    x = ds.wheel_position.values
+    ax[0].plot(x, ds.contact_force.values / 1e3, lw=0.8)
+    ax[0].axhline(float(ds.attrs["wheel.static_load"]) / 1e3, color="0.6", lw=0.8, ls="--", label="static load")
+    lost = ds.in_contact.values == 0
+    if lost.any():
+        ax[0].fill_between(x, 0, 1, where=lost, transform=ax[0].get_xaxis_transform(), color="C3", alpha=0.3, label="contact lost")
+    ax[0].set_ylabel("contact force [kN]")
+    ax[0].legend(fontsize=7)
+    ax[1].plot(x, ds.irregularity.values * 1e3, lw=0.8, color="C2")
+    ax[1].set_ylabel("dip + flat [mm]")
+    ax[1].set_xlabel("wheel position x [m]")
+    ax[1].invert_yaxis()
+    _save(fig, path)

@@ -1,0 +1,11 @@
+# Centre-point track under a 2M62 wheel with a 60 mm rounded flat (depth l^2/16R = 0.43 mm) at 100 km/h:
+# Hertz contact, loss and recovery of contact reported. `railtrack simulate config/models/wheel_flat.yaml -o flat.nc`
+track:
+  rail: {section: {between: [R65, R75], fraction: 0.5}}
+wheel:
+  speed: 27.777777777777779      # m/s (100 km/h)
+  contact: hertz
+  radius: 0.525                  # m
+  flat_length: 0.060             # m: loses contact once per revolution (3.30 m)
+  flat_start: 4.0                # m rolled from the entry (x = 1 m + 4 m = 5 m, inside the evaluated zone)
+solver: {n_modes: 120, time_step: 2.0e-5}
