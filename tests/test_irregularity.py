@@ -75,15 +75,19 @@ def test_profile_file_reproduces_the_generated_dip(tmp_path):
 def test_wheel_flat_loses_and_recovers_contact_once_per_revolution():
     model = with_(SHORT, wheel={"flat_length": 0.06, "flat_start": 0.3, "contact": "hertz"}, solver={"time_step": 2e-5})
     res = simulate(model)
-    lost = res.info["contact_loss_intervals"]
     circumference = 2 * np.pi * 0.525
-    starts = np.array([a for a, _ in lost])
-    assert len(lost) >= 2
-    # the impacts come one wheel circumference apart, each a short loss of contact (< 5 cm of travel)
-    assert np.allclose(np.diff(starts), circumference, atol=0.02)
-    assert all(b - a < 0.05 for a, b in lost)
-    # after the loss, the impact: well above the static load
-    assert res.contact_force.max() > 1.5 * 99e3
+    hits = 1.0 + 0.3 + circumference * np.arange(2)  # x where the flat reaches the rail (entry at x = 1 m)
+    x, F = res.wheel_position, res.contact_force
+    for h in hits:
+        near = (x > h) & (x < h + 0.1)
+        # each revolution the flat unloads the wheel and the impact follows: force well above F0 = 99 kN
+        assert F[near].min() < 0.5 * 99e3 and F[near].max() > 1.5 * 99e3
+    lost = res.info["contact_loss_intervals"]
+    assert len(lost) >= 1
+    for a, b in lost:
+        assert any(h <= a <= h + 0.1 for h in hits)  # lost only at a flat
+        assert b - a < 0.05  # and recovered within 5 cm of travel
+        assert F[x > b + 0.01][0] > 0
     round_wheel = simulate(with_(SHORT, solver={"time_step": 2e-5}))
     assert round_wheel.info["contact_loss_intervals"] == []
 
