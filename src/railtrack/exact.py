@@ -62,6 +62,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from .errors import ModelError
+from .modal import EigenvalueProperties
 from .parameters import validate_model
 
 __all__ = [
@@ -679,7 +680,7 @@ class ExactTrack(ExactStructure):
 
 # ---------------------------------------------------------------------------------- eigen-solution
 @dataclass
-class ExactModes:
+class ExactModes(EigenvalueProperties):
     """Complex modes of the exact track, the roots of det E_t(s) = 0 (paper eq. 3).
 
     Attributes
@@ -709,15 +710,6 @@ class ExactModes:
     residual: np.ndarray
     timings: dict = field(default_factory=dict)
 
-    @property
-    def frequencies(self):
-        """Undamped natural frequencies |s_n| / 2 pi [Hz]."""
-        return np.abs(self.lam) / (2 * np.pi)
-
-    @property
-    def damping_ratios(self):
-        """Modal damping ratios -Re(s_n) / |s_n|."""
-        return -self.lam.real / np.abs(self.lam)
 
 
 def solve_eigen(structure, s0, x0=None, tol=1e-12, maxit=30, n_start=8, max_step=0.1):

@@ -50,8 +50,22 @@ def _pair_count(weight):
     return weight.sum() / 2.0
 
 
+class EigenvalueProperties:
+    """Frequencies and damping ratios of complex eigenvalues ``self.lam`` [1/s]."""
+
+    @property
+    def frequencies(self):
+        """Undamped natural frequencies |lambda_n| / 2 pi [Hz]."""
+        return np.abs(self.lam) / (2 * np.pi)
+
+    @property
+    def damping_ratios(self):
+        """Modal damping ratios -Re(lambda_n) / |lambda_n| [1]."""
+        return -self.lam.real / np.abs(self.lam)
+
+
 @dataclass
-class ModalBasis:
+class ModalBasis(EigenvalueProperties):
     """Truncated complex modal basis of a track model.
 
     Attributes
@@ -77,15 +91,6 @@ class ModalBasis:
         """Modal stiffness constants b_n = -lambda_n a_n."""
         return -self.lam * self.a
 
-    @property
-    def frequencies(self):
-        """Undamped natural frequencies |lambda_n| / 2 pi [Hz]."""
-        return np.abs(self.lam) / (2 * np.pi)
-
-    @property
-    def damping_ratios(self):
-        """Modal damping ratios -Re(lambda_n) / |lambda_n| [1]."""
-        return -self.lam.real / np.abs(self.lam)
 
     @property
     def n_pairs(self) -> float:
