@@ -132,3 +132,10 @@ def test_bad_config_stops_with_the_key(tmp_path, patch, message):
     assert res.returncode != 0
     assert message in res.stdout + res.stderr
     assert not (tmp_path / "work" / "results").exists()
+
+
+def test_report_shows_the_figures_with_captions(smoke_study):
+    res = snakemake(smoke_study, "--report", "results/report.html")
+    assert res.returncode == 0, res.stderr[-2000:]
+    html = (smoke_study / "results" / "report.html").read_text(errors="replace")
+    assert "stress_histories.png" in html and "Half-normal plots" in html
