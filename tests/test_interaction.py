@@ -315,6 +315,9 @@ def test_hertz_loss_and_recovery_of_contact(bouncing, method):
     assert F.min() == 0.0  # never a tensile contact force
     assert maxima(r)["min_contact_force"]["value"] == 0.0  # loss inside the zone is reported
     assert maxima(r)["contact_force"]["normalised"] > 2.0  # and the impacts on landing
+    # reported as intervals of wheel position (lost, recovered)
+    x = r.wheel_position
+    assert r.info["contact_loss_intervals"] == [(x[a], x[b]) for a, b in episodes]
     # the kinematics: in contact the approach is the Hertz deformation, in flight a gap opens
     approach = x_a - w
     assert np.allclose(approach[~lost], (F[~lost] / w_["hertz_constant"]) ** (2 / 3), rtol=0, atol=1e-12)
