@@ -26,7 +26,7 @@ wheel:
   hertz_constant: 9.0e+10          # N/m^1.5
 solver:
   method: modal
-  n_modes: 120
+  n_modes: 80                      # + residual terms: maxima within 0.3 % of the direct solver
   residual: true
   integrator: exponential
   time_step: 5.0e-5                # s

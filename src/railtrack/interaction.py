@@ -393,8 +393,12 @@ class _ModalSolver:
         out = {}
         for name, op in _operators(self.track).items():
             SD = op.D @ (mb.phi * mb.weight)
-            SV = op.V @ (mb.phi * (mb.weight * mb.lam))
-            sig = (Z @ (SD + SV).T).real
+            SVw = op.V @ (mb.phi * mb.weight)
+            # velocities from the modal equations, u' = Re(phi w (lam z + g F)): with truncated modes the
+            # g F part does not vanish, and leaving it out biases the damping-force moments
+            sig = (Z @ (SD + SVw * mb.lam).T).real
+            if SVw.any():
+                sig += (self.g @ SVw.T).real * F[:, None]
             if self.residual:
                 R = op.D @ self.G_cols
                 load_cols = self.where[self.path.dofs]

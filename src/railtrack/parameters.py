@@ -112,7 +112,7 @@ MODEL_SPEC: dict = {
     },
     "solver": {
         "method": P("choice", "modal", "", "complex modal superposition (paper) or direct Newmark integration of the full FE model", choices=("modal", "direct")),
-        "n_modes": P("integer", 120, "1", "number of complex mode pairs kept (modal method)", minimum=1),
+        "n_modes": P("integer", 80, "1", "number of complex mode pairs kept (modal method)", minimum=1),
         "max_frequency": P("number", None, "Hz", "keep instead every mode up to this undamped frequency (overrides n_modes)", minimum=0, exclusive_minimum=True, nullable=True),
         "residual": P("bool", True, "", "add the static residual flexibility of the truncated modes (modal method)"),
         "integrator": P("choice", "exponential", "", "modal time stepping: exact exponential propagation of the modes (fast) or LSODA variable-step Adams/BDF (the paper's)", choices=("exponential", "lsoda")),
