@@ -87,12 +87,12 @@ def test_centre_point_model_is_the_papers(centre_point):
 def test_modal_vs_direct_centre_point(centre_point):
     """Issue 3: maxima of sigma_A, sigma_B, sigma_C and the contact force agree within 0.5 %.
 
-    The modal run is the model file as it stands (120 mode pairs with the residual
-    terms). Measured: F 0.003 %, sigma_A 0.15 %, sigma_B 0.31 %, sigma_C 0.002 %.
+    The modal run is the model file as it stands (80 mode pairs with the residual
+    terms). Measured: F 0.03 %, sigma_A 0.21 %, sigma_B 0.08 %, sigma_C 0.01 %.
     """
     direct, md = centre_point(method="direct")
     modal, mm = centre_point()
-    assert modal.info["n_mode_pairs"] == 120 and modal.model["solver"]["residual"]
+    assert modal.info["n_mode_pairs"] == 80 and modal.model["solver"]["residual"]
     for key in MAXIMA_KEYS:
         assert rel_dev(mm[key]["value"], md[key]["value"]) < 0.005, key
     for key in STRESS_KEYS:
