@@ -71,11 +71,19 @@ def check_factors(factors: dict) -> None:
 
 
 def build_design(config: dict) -> FactorialDesign:
-    """The study design from ``config['design']`` (generators, centre points, resolution)."""
+    """The study design from ``config['design']`` (generators, centre points, resolution).
+
+    ``design.fold_over`` (``"full"`` or factor letter(s)) runs the fold-over of that
+    design instead: its runs r01.. first (the same models), then the mirror-image runs.
+    """
     d = config["design"]
     letters = list(config["factors"])
-    return FactorialDesign.from_generators(letters, d["generators"], center_points=d["center_points"],
-                                           resolution=d.get("resolution"))
+    design = FactorialDesign.from_generators(letters, d["generators"], center_points=d["center_points"],
+                                             resolution=d.get("resolution"))
+    fold = d.get("fold_over")
+    if fold:
+        design = design.fold_over(None if fold == "full" else fold)
+    return design
 
 
 def factor_value(factor: dict, coded: float):
@@ -216,3 +224,226 @@ def write_csv(df: pd.DataFrame, path, **kwargs):
     """Write a CSV atomically."""
     with atomic_path(path) as tmp:
         df.to_csv(tmp, **kwargs)
+
+
+# ---------------------------------------------------------------------------------------------
+# Beyond the paper (issue 6): speed sweep, alias check on the full factorial, follow-up designs
+
+
+def study_point(point: str, design: FactorialDesign, optimum: pd.DataFrame | None = None,
+                responses: pd.DataFrame | None = None) -> dict:
+    """Coded levels of a named point of the study: ``centre``, ``best`` or ``worst``.
+
+    ``best``: the combined-criterion row (``max_normalised``) of ``optimum.csv``.
+    ``worst``: the factorial run with the largest ``max_i sigma_i / sigma_i(centre)`` over
+    the three stresses (factorial mean as normaliser without a centre run).
+    """
+    letters = list(design.factors)
+    if point == "centre":
+        return dict.fromkeys(letters, 0.0)
+    if point == "best":
+        if optimum is None:
+            raise ValueError("the best point needs results/optimum.csv")
+        return optimum_point(optimum, "max_normalised", letters)
+    if point == "worst":
+        if responses is None:
+            raise ValueError("the worst point needs results/responses.csv")
+        names = [r for r in STRESS_RESPONSES if r in responses]
+        fact = responses.loc[design.factorial_runs, names]
+        centre = responses.loc[design.centre_runs, names].mean() if design.centre_runs else fact.mean()
+        run = (fact / centre).max(axis=1).idxmax()
+        return {k: float(v) for k, v in design.coded.loc[run, letters].items()}
+    raise ValueError(f"unknown point {point!r}: centre, best or worst")
+
+
+def speed_runs(config: dict) -> dict:
+    """Run id ``{point}_{speed label}`` -> ``{"point", "speed_kmh"}`` of the speed sweep."""
+    from .speed import speed_label
+
+    sw = config["speed_sweep"]
+    out = {}
+    for point in sw["points"]:
+        for kmh in sw["speeds_kmh"]:
+            out[f"{point}_{speed_label(kmh)}"] = {"point": point, "speed_kmh": float(kmh)}
+    return out
+
+
+def speed_point_model(config: dict, coded: dict, kmh: float) -> dict:
+    """Plain validated model at a coded point and speed (time step rule of ``speed_sweep``)."""
+    from .speed import speed_model
+
+    sw = config["speed_sweep"]
+    m = speed_model(model_at(config, coded), kmh, config["load_case"]["speed_kmh"],
+                    constant_step_length=sw["constant_step_length"], max_time_step=sw["max_time_step"])
+    return _plain(m)
+
+
+def read_sweep_maxima(path) -> dict:
+    """Maxima, their normalised values (max / static) and the minimum contact force of one run."""
+    import xarray as xr
+
+    row = {}
+    with xr.open_dataset(path) as ds:
+        for name, var in RESPONSES.items():
+            if var in ds:
+                row[name] = float(ds[var])
+                row[f"{name}_normalised"] = float(ds[var].attrs.get("normalised", np.nan))
+        row["min_contact_force"] = float(ds["min_contact_force"]) if "min_contact_force" in ds else np.nan
+        row["time_step"] = float(ds.attrs.get("info.time_step", np.nan))
+        row["solve_time"] = float(ds.attrs.get("info.solve_time", np.nan))
+    return row
+
+
+def speed_sweep_table(runs: dict, paths: dict, resonances: dict) -> pd.DataFrame:
+    """``sweep.csv``: one row per point and speed with maxima, v/S and the resonance.
+
+    ``runs``: run id -> {point, speed_kmh}; ``paths``: run id -> NetCDF path;
+    ``resonances``: point -> :func:`railtrack.speed.wheel_track_resonance`.
+    """
+    rows = []
+    for run, meta in runs.items():
+        res = resonances[meta["point"]]
+        v = meta["speed_kmh"] / 3.6
+        row = {"run": run, "point": meta["point"], "speed_kmh": meta["speed_kmh"],
+               "sleeper_passing_hz": v / res["sleeper_spacing"]}
+        row.update(read_sweep_maxima(paths[run]))
+        row.update({k: res[k] for k in ("sleeper_spacing", "f_res_sleeper_hz", "f_res_midspan_hz",
+                                        "critical_speed_sleeper_kmh", "critical_speed_midspan_kmh")})
+        row["passing_over_resonance"] = row["sleeper_passing_hz"] / res["f_res_sleeper_hz"]
+        rows.append(row)
+    return pd.DataFrame(rows).sort_values(["point", "speed_kmh"]).reset_index(drop=True)
+
+
+def full_design(config: dict) -> FactorialDesign:
+    """The full two-level factorial over the study's factors (2^8 = 256 runs)."""
+    return FactorialDesign.full(list(config["factors"]))
+
+
+def full_run_sources(full: FactorialDesign, design: FactorialDesign, reuse: bool = True) -> dict:
+    """Full-factorial run id -> study run id with the same coded point (or ``None``).
+
+    The study's factorial runs are a subset of the full factorial: with ``reuse`` their
+    NetCDF files stand in for the full runs (the models are identical).
+    """
+    study_runs = {}
+    if reuse:
+        for run, row in design.coded.loc[design.factorial_runs].iterrows():
+            study_runs[tuple(int(v) for v in row)] = run
+    return {run: study_runs.get(tuple(int(v) for v in row)) for run, row in
+            full.coded.loc[full.factorial_runs].iterrows()}
+
+
+def alias_check_tables(config: dict, design: FactorialDesign, full: FactorialDesign,
+                       responses: pd.DataFrame) -> dict:
+    """Full-factorial effects and the fraction's estimates against them.
+
+    Returns ``effects`` (255 contrasts + mean per response), ``comparison`` (one row per
+    response and contrast of the fraction) and ``members`` (every aliased word).
+    """
+    from .doe import alias_comparison, chain_members, fraction_responses, full_effects
+
+    names = [r for r in config["analysis"]["responses"] if r in responses]
+    y = responses.loc[full.factorial_runs, names]
+    eff = full_effects(full, y)
+    frac_y = fraction_responses(design, full, y)  # the fraction's factorial runs, taken from the full set
+    frac = analyse(design, frac_y, rule=config["analysis"]["significance"])
+    comparison = alias_comparison(design, eff, frac.effects, names)
+    sig = frac.effects.set_index(["response", "term"])
+    comparison["significant_in_fraction"] = [
+        bool(sig.loc[(r, t), f"significant_{config['analysis']['significance']}"]) if t != "mean" else False
+        for r, t in zip(comparison.response, comparison.term)]
+    comparison.insert(2, "design", design.name)
+    return {"effects": eff, "comparison": comparison, "members": chain_members(design, eff, names)}
+
+
+def followup_factors(config: dict, effects: pd.DataFrame | None = None) -> list[str]:
+    """Factors of the follow-up: the configured list, or the ``n_factors`` largest
+    ``max over the stresses of |main effect| / factorial mean`` (``auto``)."""
+    fu = config["followup"]
+    letters = list(config["factors"])
+    if fu["factors"] != "auto":
+        bad = [f for f in fu["factors"] if f not in letters]
+        if bad or len(set(fu["factors"])) != len(fu["factors"]):
+            raise ValueError(f"followup.factors {fu['factors']} must be distinct letters of {''.join(letters)}")
+        return list(fu["factors"])
+    if effects is None:
+        raise ValueError("followup.factors: auto needs results/effects.csv")
+    score = {}
+    for r in STRESS_RESPONSES:
+        t = effects[effects.response == r].set_index("term")
+        if t.empty:
+            continue
+        mean = abs(float(t.loc["mean", "coefficient"]))
+        for f in letters:
+            score[f] = max(score.get(f, 0.0), abs(float(t.loc[f, "effect"])) / mean)
+    ranked = sorted(letters, key=lambda f: -score.get(f, 0.0))
+    return sorted(ranked[: fu["n_factors"]], key=letters.index)
+
+
+def followup_table(config: dict, factors: list[str], optimum: pd.DataFrame | None = None) -> pd.DataFrame:
+    """Follow-up design over all factors: the chosen ones on three levels, the others fixed.
+
+    ``followup.others``: ``best`` (levels of the combined-criterion row of ``optimum.csv``)
+    or ``centre`` (coded 0).
+    """
+    from .doe import central_composite, three_level
+
+    fu = config["followup"]
+    letters = list(config["factors"])
+    if fu["kind"] == "ccd":
+        d = central_composite(factors, alpha=1.0, center_points=fu["center_points"])
+    else:
+        d = three_level(factors)
+    if fu["others"] == "best":
+        if optimum is None:
+            raise ValueError("followup.others: best needs results/optimum.csv")
+        fixed = optimum_point(optimum, "max_normalised", letters)
+    else:
+        fixed = dict.fromkeys(letters, 0.0)
+    for f in letters:
+        if f not in factors:
+            d[f] = float(fixed[f])
+    out = d[["kind"] + letters].copy()
+    out.insert(1, "factors", "".join(factors))
+    return out
+
+
+def fit_followup(config: dict, table: pd.DataFrame, responses: pd.DataFrame) -> dict:
+    """Full quadratic model per response on the follow-up runs, and its optimum in the box.
+
+    Returns ``coefficients`` (tidy table), ``functions`` (JSON-ready, with fit statistics,
+    fixed levels and the canonical analysis), ``predicted_vs_simulated`` and ``optimum``
+    (same layout as the study's optimum table, every factor included).
+    """
+    from .doe import canonical_analysis, fit_quadratic, optimise
+
+    letters = list(config["factors"])
+    factors = list(table["factors"].iloc[0])
+    others = {f: float(table[f].iloc[0]) for f in letters if f not in factors}
+    names = [r for r in config["analysis"]["responses"] if r in responses]
+    y = responses.loc[table.index, names]
+    note = ("coded units; full quadratic response surface in " + "".join(factors)
+            + " (a term 'A^2' is b * x_A^2); valid with the other factors at "
+            + ", ".join(f"{f}={v:g}" for f, v in others.items()))
+    fits, coef_rows, functions, pvs = {}, [], {}, []
+    for r in names:
+        fit = fit_quadratic(table, y[r], factors, response=r, all_factors=letters, note=note)
+        fits[r] = fit
+        coef_rows.append(fit.to_frame().assign(response=r, **fit.summary()))
+        functions[r] = {"function": fit.function.to_dict(), "fit": fit.summary(), "fixed": others,
+                        "factors": factors, "canonical": canonical_analysis(fit.function, factors)}
+        for run in table.index:
+            pvs.append({"run": run, "kind": table.loc[run, "kind"], "response": r,
+                        "simulated": float(y.loc[run, r]), "predicted": float(fit.fitted[run]),
+                        "residual": float(fit.residuals[run])})
+    stresses = [r for r in STRESS_RESPONSES if r in fits]
+    centre = table.index[(table[factors] == 0).all(axis=1)]
+    ref = y.loc[centre].mean() if len(centre) else y.mean()
+    optimum = optimise({r: fits[r].function for r in stresses}, factors, criterion="max_normalised",
+                       normalise_by={r: float(ref[r]) for r in stresses}, grid=config["followup"]["grid"],
+                       fixed=others)
+    optimum = optimum[["objective"] + letters + [c for c in optimum.columns if c not in letters and c != "objective"]]
+    coefficients = pd.concat(coef_rows, ignore_index=True)
+    coefficients = coefficients[["response"] + [c for c in coefficients.columns if c != "response"]]
+    return {"coefficients": coefficients, "functions": functions, "fits": fits,
+            "predicted_vs_simulated": pd.DataFrame(pvs), "optimum": optimum.reset_index()}
