@@ -6,6 +6,7 @@ design:
   generators: ["F=ABC", "G=ABD", "H=BCDE"]   # Montgomery's 2^(8-3)_IV (minimum aberration 8-3.1)
   center_points: 1
   resolution: 4                                # refuse a design of lower resolution
+  fold_over: null    # null | full | letter(s): run the fold-over (design + mirror image, 64 runs) instead
 
 factors:
   A: {name: A_sleeper, key: track.sleeper.mean_area, low: 0.035, high: 0.046,
@@ -38,7 +39,7 @@ base_model:                 # every other model key (see `railtrack describe`), 
     n_bays: 25
     rail: {theory: timoshenko, elements_per_bay: 4}
     sleeper: {model: beam, elements_per_segment: 2}
-  solver: {method: modal, n_modes: 120, residual: true, integrator: exponential, time_step: 5.0e-5}
+  solver: {method: modal, n_modes: 80, residual: true, integrator: exponential, time_step: 5.0e-5}
   evaluation: {first_sleeper: 8, last_sleeper: 18, output_time_step: 2.0e-4}
 
 analysis:
@@ -46,3 +47,19 @@ analysis:
   significance: me          # Lenth margin of error (me) or simultaneous margin (sme)
   empirical_terms: significant
   confirm: true             # run the best combination through the solver
+
+# ---- opt-in targets beyond the paper (README "Beyond the paper"); `snakemake -c2` alone ignores them
+speed_sweep:                # snakemake -c2 speed_sweep -> results/speed/sweep.csv, sweep.png
+  speeds_kmh: [10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 110, 120, 130, 140, 150, 160]
+  points: [centre]          # centre | best | worst (best/worst run the study first)
+  constant_step_length: true  # time step x (speed_kmh / speed): the study's distance per step
+  max_time_step: 5.0e-4     # s, cap of the scaled step at low speed (converged: see README)
+alias_check:                # snakemake -c2 alias_check -> results/alias_check/alias_check.csv, .png (2^8 = 256 runs)
+  reuse_study_runs: true    # the design's own runs stand in for the full-factorial points they share
+followup:                   # snakemake -c2 followup -> results/followup/ (quadratic model, optimum)
+  factors: auto             # auto (largest |main effect| / mean over the stresses) or letters, e.g. [B, C, F]
+  n_factors: 3              # factors chosen by auto
+  kind: ccd                 # ccd: face-centred central composite (2^k + 2k + 1 runs) | three_level: 3^k
+  center_points: 1
+  others: best              # best (results/optimum.csv) | centre: level of the factors not followed up
+  grid: 21                  # grid points per factor of the optimum search in [-1, 1]^k

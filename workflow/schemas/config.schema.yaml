@@ -24,6 +24,11 @@ properties:
         minimum: 3
         description: minimum resolution the design must have (error if it has less)
         default: 4
+      fold_over:
+        type: [string, "null"]
+        pattern: "^(full|[A-Z]+)$"
+        description: "run the fold-over of the design instead (all its runs plus the mirror-image runs): full (all signs reversed) or the factor letter(s) whose signs are reversed; null for the design itself"
+        default: null
   factors:
     type: object
     description: the factors by letter (A, B, ...), in design order
@@ -69,4 +74,64 @@ properties:
       significance: {enum: [me, sme], description: "Lenth margin of error (me) or simultaneous margin (sme)", default: me}
       empirical_terms: {enum: [significant, all, main], description: terms kept in the empirical functions, default: significant}
       confirm: {type: boolean, description: run the best combination of levels through the solver, default: true}
+  speed_sweep:
+    type: object
+    description: "opt-in target speed_sweep: selected points of the design over a list of speeds"
+    additionalProperties: false
+    default: {}
+    properties:
+      speeds_kmh:
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0}
+        description: wheel speeds of the sweep [km/h]
+        default: [10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 110, 120, 130, 140, 150, 160]
+      points:
+        type: array
+        minItems: 1
+        items: {enum: [centre, best, worst]}
+        description: "design points swept: centre (all factors 0), best (combined-criterion row of results/optimum.csv; runs the study first), worst (the study run with the largest normalised stress; runs the study first)"
+        default: [centre]
+      constant_step_length:
+        type: boolean
+        description: "scale solver.time_step and evaluation.output_time_step by load_case.speed_kmh / speed (the study's distance per step at every speed)"
+        default: true
+      max_time_step:
+        type: number
+        exclusiveMinimum: 0
+        description: "largest solver time step of a sweep run [s] (caps the scaled step at low speed)"
+        default: 5.0e-4
+  alias_check:
+    type: object
+    description: "opt-in target alias_check: the full 2^k factorial against the design's estimates"
+    additionalProperties: false
+    default: {}
+    properties:
+      reuse_study_runs:
+        type: boolean
+        description: "take the design's own runs (results/runs) for the full-factorial points they share instead of running them again"
+        default: true
+  followup:
+    type: object
+    description: "opt-in target followup: three-level design on the most important factors and a full quadratic model"
+    additionalProperties: false
+    default: {}
+    properties:
+      factors:
+        oneOf:
+          - {const: auto}
+          - {type: array, minItems: 1, items: {type: string, pattern: "^[A-Z]$"}}
+        description: "factor letters of the follow-up, or auto: the n_factors largest max over the stresses of |main effect| / mean (results/effects.csv; runs the study first)"
+        default: auto
+      n_factors: {type: integer, minimum: 1, maximum: 6, description: number of factors chosen by auto, default: 3}
+      kind:
+        enum: [ccd, three_level]
+        description: "ccd: face-centred central composite (alpha = 1, 2^k + 2k + center_points runs); three_level: the 3^k full factorial"
+        default: ccd
+      center_points: {type: integer, minimum: 1, description: centre runs of the ccd, default: 1}
+      others:
+        enum: [best, centre]
+        description: "level of the other factors: best (combined-criterion row of results/optimum.csv; runs the study first) or centre (coded 0)"
+        default: best
+      grid: {type: integer, minimum: 3, description: "grid points per factor of the optimum search in the box [-1, 1]^k", default: 21}
 required: [factors]

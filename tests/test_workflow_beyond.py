@@ -1,0 +1,128 @@
+"""The opt-in targets beyond the paper on the smoke config: speed sweep and follow-up end to end,
+the 256-run alias check and the fold-over option as dry runs (job counts), the default untouched.
+
+Runs ``snakemake -s <repo>/Snakefile --configfile config/test/smoke.yaml <extra.yaml> --directory <tmp>``.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from test_workflow import REPO, SMOKE, job_counts
+
+pytestmark = pytest.mark.skipif(shutil.which("snakemake") is None, reason="snakemake not installed")
+
+BEYOND = {
+    "speed_sweep": {"speeds_kmh": [30, 70, 120], "points": ["centre"]},
+    # two factors given, the others at the centre: no dependency on the study (9 runs)
+    "followup": {"factors": ["B", "F"], "kind": "ccd", "others": "centre", "grid": 11},
+}
+
+
+def run(workdir, extra, *targets, options=()):
+    """``snakemake`` on the smoke config with ``extra`` merged on top (a second --configfile)."""
+    extra_file = workdir.parent / "extra.yaml"
+    extra_file.write_text(yaml.safe_dump(extra or {}))
+    cmd = ["snakemake", "-s", str(REPO / "Snakefile"), "-c2", "--directory", str(workdir), *options,
+           "--configfile", str(SMOKE), str(extra_file), "--", *targets]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+
+
+@pytest.fixture(scope="module")
+def beyond(tmp_path_factory):
+    work = tmp_path_factory.mktemp("beyond") / "work"
+    work.mkdir()
+    res = run(work, BEYOND, "speed_sweep", "followup")
+    assert res.returncode == 0, res.stderr[-3000:]
+    return work
+
+
+def test_speed_sweep_table_and_figure(beyond):
+    r = beyond / "results" / "speed"
+    sweep = pd.read_csv(r / "sweep.csv")
+    assert list(sweep.speed_kmh) == [30.0, 70.0, 120.0] and set(sweep.point) == {"centre"}
+    # the sleeper-passing frequency v/S and the coupled wheel-track resonance are reported
+    assert np.allclose(sweep.sleeper_passing_hz, sweep.speed_kmh / 3.6 / 0.5)
+    assert sweep.f_res_sleeper_hz.between(10, 200).all()
+    assert sweep.critical_speed_sleeper_kmh.iloc[0] == pytest.approx(sweep.f_res_sleeper_hz.iloc[0] * 0.5 * 3.6)
+    # constant distance per step: time step x speed is the study's 1e-4 s x 100 km/h, capped at 5e-4 s
+    assert np.allclose(sweep.time_step * sweep.speed_kmh, 1e-4 * 100, rtol=1e-2)
+    # smooth rail: stresses and contact force stay within a few per cent of their static values
+    for name in ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "contact_force"):
+        assert sweep[f"{name}_normalised"].between(0.9, 1.2).all(), name
+    assert (r / "sweep.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    model = yaml.safe_load((r / "runs" / "centre_30.yaml").read_text())
+    assert model["wheel"]["speed"] == pytest.approx(30 / 3.6)
+
+
+def test_followup_quadratic_model_and_optimum(beyond):
+    r = beyond / "results" / "followup"
+    design = pd.read_csv(r / "design.csv", index_col="run")
+    assert len(design) == 4 + 4 + 1  # face-centred CCD in B, F
+    assert set(design.factors) == {"BF"}
+    assert (design[list("ACDEGH")] == 0).all().all()
+    assert sorted(set(design.B)) == [-1.0, 0.0, 1.0]
+    coef = pd.read_csv(r / "quadratic.csv")
+    terms = set(coef[coef.response == "sigma_rail"].term)
+    assert terms == {"mean", "B", "F", "BF", "B^2", "F^2"}
+    assert (coef.r2 > 0.95).all()
+    functions = json.loads((r / "quadratic.json").read_text())
+    assert functions["sigma_rail"]["function"]["representatives"]["B^2"] == "BB"
+    opt = pd.read_csv(r / "optimum.csv").set_index("criterion")
+    row = opt.loc["max_normalised"]
+    assert -1 <= row.B <= 1 and -1 <= row.F <= 1
+    # the confirmation run of the follow-up optimum went through the solver
+    assert np.isfinite(row.simulated_sigma_rail) and row.simulated_sigma_rail > 0
+    assert (r / "quadratic.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_opt_in_targets_rerun_nothing_and_leave_the_default_study_alone(beyond):
+    res = run(beyond, BEYOND, "speed_sweep", "followup", options=["-n"])
+    assert res.returncode == 0 and "Nothing to be done" in res.stdout + res.stderr
+    # the default target is still the paper's study: nothing of the opt-in targets in it
+    res = run(beyond, BEYOND, options=["-n"])
+    counts = job_counts(res.stdout + res.stderr)
+    assert counts.get("simulate") == 17 and "simulate_speed" not in counts and "simulate_full" not in counts
+    assert "followup_fit" not in counts
+
+
+def test_alias_check_dry_run_runs_the_full_factorial_reusing_the_design(tmp_path):
+    (tmp_path / "work").mkdir()
+    res = run(tmp_path / "work", {}, "alias_check", options=["-n"])
+    assert res.returncode == 0, res.stderr[-2000:]
+    counts = job_counts(res.stdout + res.stderr)
+    # 2^8 = 256 points: the 16 of the smoke design from results/runs, 240 new ones
+    assert counts.get("simulate") == 16 and counts.get("simulate_full") == 240
+    assert counts.get("full_responses") == 1 and counts.get("alias_check_tables") == 1
+    res = run(tmp_path / "work", {"alias_check": {"reuse_study_runs": False}}, "alias_check", options=["-n"])
+    counts = job_counts(res.stdout + res.stderr)
+    assert counts.get("simulate_full") == 256 and "simulate" not in counts
+
+
+def test_fold_over_option_doubles_the_design(tmp_path):
+    (tmp_path / "work").mkdir()
+    for fold in ("full", "E"):
+        res = run(tmp_path / "work", {"design": {"generators": ["E=BCD", "F=ACD", "G=ABC", "H=ABD"],
+                                                 "fold_over": fold}}, options=["-n"])
+        assert res.returncode == 0, res.stderr[-2000:]
+        counts = job_counts(res.stdout + res.stderr)
+        assert counts.get("simulate") == 32 + 1, (fold, counts)  # 16 runs + their mirror images + centre
+    res = run(tmp_path / "work", {"design": {"fold_over": "Z"}}, options=["-n"])
+    assert res.returncode != 0 and "Z" in res.stdout + res.stderr
+
+
+def test_speed_sweep_best_and_worst_points_run_the_study_first(tmp_path):
+    (tmp_path / "work").mkdir()
+    res = run(tmp_path / "work", {"speed_sweep": {"speeds_kmh": [50], "points": ["centre", "best", "worst"]}},
+              "speed_sweep", options=["-n"])
+    assert res.returncode == 0, res.stderr[-2000:]
+    counts = job_counts(res.stdout + res.stderr)
+    # the study (16 + 1 runs and its optimum with the confirmation run), then the checkpoint of both points
+    assert counts.get("simulate") == 17 and counts.get("confirm") == 1 and counts.get("speed_points") == 1

@@ -1,0 +1,58 @@
+# Opt-in target `alias_check`: the full 2^k factorial against the design's estimates (issue 6).
+#   snakemake -c2 alias_check      -> results/alias_check/alias_check.csv, .png
+# The design's factorial runs are points of the full factorial: with alias_check.reuse_study_runs
+# their results/runs files stand in for those full-factorial runs (identical models, no rerun).
+
+FULL_DESIGN = study.full_design(config)
+FULL_SOURCES = study.full_run_sources(FULL_DESIGN, DESIGN, config["alias_check"]["reuse_study_runs"])
+FULL_FILES = {run: f"results/runs/{src}.nc" if src else f"results/full/runs/{run}.nc"
+              for run, src in FULL_SOURCES.items()}
+
+
+use rule simulate as simulate_full with:
+    output:
+        nc="results/full/runs/{run}.nc",
+        model="results/full/runs/{run}.yaml",
+    params:
+        model=lambda w: study.model_at(config, FULL_DESIGN.coded.loc[w.run].to_dict()),
+    log:
+        "logs/full/{run}.log",
+
+
+rule full_responses:
+    input:
+        list(FULL_FILES.values()),
+    output:
+        "results/full/responses.csv",
+    params:
+        runs=list(FULL_FILES),
+    log:
+        "logs/full/responses.log",
+    script:
+        "../scripts/full_responses.py"
+
+
+rule alias_check_tables:
+    input:
+        responses="results/full/responses.csv",
+        code=ANALYSIS_CODE + BEYOND_CODE,
+    output:
+        table=report("results/alias_check/alias_check.csv", category="Beyond the paper", caption="../report/alias_check.rst"),
+        effects="results/alias_check/full_effects.csv",
+        members="results/alias_check/alias_members.csv",
+        figure=report("results/alias_check/alias_check.png", category="Beyond the paper", caption="../report/alias_check.rst"),
+    params:
+        design=lambda w: study._plain(config["design"]),
+        factors=lambda w: study._plain(config["factors"]),
+        analysis=lambda w: study._plain(config["analysis"]),
+    log:
+        "logs/alias_check.log",
+    script:
+        "../scripts/alias_check.py"
+
+
+rule alias_check:
+    """Target: the alias-check table and figure."""
+    input:
+        "results/alias_check/alias_check.csv",
+        "results/alias_check/alias_check.png",

@@ -1,0 +1,104 @@
+# Opt-in target `followup`: three-level follow-up on the most important factors, full quadratic
+# model per response, its optimum in the box [-1, 1]^k with a confirmation run (issue 6).
+#   snakemake -c2 followup         -> results/followup/{design,quadratic,optimum}.csv, quadratic.json, quadratic.png
+# The design depends on the study's results (followup.factors: auto, followup.others: best), so it is
+# a checkpoint; each follow-up run is one solver job with its model through params.
+
+_FU = config["followup"]
+_FU_INPUT = {}
+if _FU["factors"] == "auto":
+    _FU_INPUT["effects"] = "results/effects.csv"
+if _FU["others"] == "best":
+    _FU_INPUT["optimum"] = "results/optimum.csv"
+
+
+checkpoint followup_design:
+    input:
+        **_FU_INPUT,
+    output:
+        design="results/followup/design.csv",
+    params:
+        factors=lambda w: study._plain(config["factors"]),
+        followup=lambda w: study._plain(config["followup"]),
+    log:
+        "logs/followup/design.log",
+    script:
+        "../scripts/followup_design.py"
+
+
+def followup_table():
+    import pandas as pd
+
+    return pd.read_csv(checkpoints.followup_design.get().output.design, index_col="run")
+
+
+def followup_model(wildcards):
+    row = followup_table().loc[wildcards.run]
+    return study.model_at(config, {f: float(row[f]) for f in config["factors"]})
+
+
+def followup_run_files(wildcards):
+    return [f"results/followup/runs/{run}.nc" for run in followup_table().index]
+
+
+use rule simulate as simulate_followup with:
+    output:
+        nc="results/followup/runs/{run}.nc",
+        model="results/followup/runs/{run}.yaml",
+    params:
+        model=followup_model,
+    log:
+        "logs/followup/{run}.log",
+
+
+rule followup_fit:
+    input:
+        design="results/followup/design.csv",
+        runs=followup_run_files,
+        code=ANALYSIS_CODE + BEYOND_CODE,
+    output:
+        coefficients=report("results/followup/quadratic.csv", category="Beyond the paper", caption="../report/followup.rst"),
+        functions="results/followup/quadratic.json",
+        predicted="results/followup/predicted_vs_simulated.csv",
+        responses="results/followup/responses.csv",
+        optimum="results/followup/optimum_predicted.csv",
+        figure=report("results/followup/quadratic.png", category="Beyond the paper", caption="../report/followup.rst"),
+    params:
+        factors=lambda w: study._plain(config["factors"]),
+        analysis=lambda w: study._plain(config["analysis"]),
+        followup=lambda w: study._plain(config["followup"]),
+    log:
+        "logs/followup/fit.log",
+    script:
+        "../scripts/followup_fit.py"
+
+
+use rule confirm as followup_confirm with:
+    input:
+        optimum="results/followup/optimum_predicted.csv",
+        code=SOLVER_CODE,
+    output:
+        nc="results/followup/confirmation/optimum.nc",
+        model="results/followup/confirmation/optimum.yaml",
+    log:
+        "logs/followup/confirm.log",
+
+
+use rule optimum as followup_optimum with:
+    input:
+        optimum="results/followup/optimum_predicted.csv",
+        confirmation="results/followup/confirmation/optimum.nc",
+    output:
+        "results/followup/optimum.csv",
+    log:
+        "logs/followup/optimum.log",
+
+
+rule followup:
+    """Target: the follow-up design, quadratic models and their confirmed optimum."""
+    input:
+        "results/followup/design.csv",
+        "results/followup/quadratic.csv",
+        "results/followup/quadratic.json",
+        "results/followup/quadratic.png",
+        "results/followup/optimum.csv",

@@ -1,0 +1,22 @@
+"""Speed sweep table, wheel-track resonance per point and the figure."""
+import pandas as pd
+
+from railtrack import plots_beyond, study
+from railtrack.modelfile import load_model
+from railtrack.speed import wheel_track_resonance
+
+study.log_to(snakemake.log[0])
+runs = snakemake.params.runs
+paths = {run: snakemake.input[run] for run in runs}
+resonances = {}
+for point in dict.fromkeys(m["point"] for m in runs.values()):
+    first = next(r for r, m in runs.items() if m["point"] == point)
+    model = load_model(str(paths[first]).removesuffix(".nc") + ".yaml")  # the run's own model file
+    resonances[point] = wheel_track_resonance(model)
+table = study.speed_sweep_table(runs, paths, resonances)
+res = pd.DataFrame([{"point": p, **r} for p, r in resonances.items()])
+study.write_csv(table, snakemake.output.table, index=False)
+study.write_csv(res, snakemake.output.resonance, index=False)
+plots_beyond.speed_sweep(table, res, snakemake.output.figure)
+print(res.to_string())
+print(table.to_string())
