@@ -5,6 +5,8 @@
 # a checkpoint; each follow-up run is one solver job with its model through params.
 
 _FU = config["followup"]
+if _FU["factors"] != "auto":
+    study.followup_factors(config)  # letters checked when the workflow is read
 _FU_INPUT = {}
 if _FU["factors"] == "auto":
     _FU_INPUT["effects"] = "results/effects.csv"
