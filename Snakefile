@@ -21,6 +21,8 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/speed.smk"
 include: "workflow/rules/alias_check.smk"
 include: "workflow/rules/followup.smk"
+# opt-in figures: load_cases (wheel flat, random profile), receptance (exact vs FE)
+include: "workflow/rules/extras.smk"
 
 
 rule all:

@@ -1,0 +1,39 @@
+# Opt-in figures beyond the study:
+#   snakemake -c2 load_cases   the example load cases of config/models/ (wheel flat, random profile):
+#                              results/load_cases/{case}.nc and .png (contact force, lost contact shaded)
+#   snakemake -c2 receptance   exact (dynamic stiffness) vs finite-element rail receptance of the
+#                              centre-point track, 0-3 kHz: results/figures/receptance.png
+LOAD_CASES = ["wheel_flat", "random_irregularity"]
+
+
+rule load_case:
+    input:
+        model=str(Path(workflow.basedir) / "config" / "models" / "{case}.yaml"),
+        code=SOLVER_CODE + [str(_PKG / "irregularity.py")],
+    output:
+        nc="results/load_cases/{case}.nc",
+        png=report("results/load_cases/{case}.png", category="Load cases", caption="../report/load_case.rst"),
+    wildcard_constraints:
+        case="|".join(LOAD_CASES),
+    log:
+        "logs/load_cases/{case}.log",
+    script:
+        "../scripts/load_case.py"
+
+
+rule load_cases:
+    input:
+        expand("results/load_cases/{case}.png", case=LOAD_CASES),
+
+
+rule receptance:
+    input:
+        code=[str(_PKG / "exact.py"), str(_PKG / "track.py")],
+    output:
+        report("results/figures/receptance.png", category="Track", caption="../report/receptance.rst"),
+    params:
+        model=lambda w: study.model_at(config, {}),
+    log:
+        "logs/receptance.log",
+    script:
+        "../scripts/receptance.py"

@@ -1,0 +1,6 @@
+"""Exact vs finite-element receptance of the centre-point track (issue 7 figure)."""
+from railtrack.atomic import log_to
+from railtrack.exact import plot_receptance_comparison
+
+log_to(snakemake.log[0])
+plot_receptance_comparison(snakemake.params.model, snakemake.output[0], f_max=3000)
