@@ -15,6 +15,7 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 REPO = Path(__file__).resolve().parents[1]
@@ -42,7 +43,7 @@ def main():
     rows = []
     for p in sorted((work / "results" / "runs").glob("*.nc")):
         with xr.open_dataset(p) as ds:
-            rows.append({k.split(".", 1)[1]: ds.attrs[k] for k in ds.attrs if k.startswith("info.") and isinstance(ds.attrs[k], (int, float))})
+            rows.append({k.split(".", 1)[1]: float(ds.attrs[k]) for k in ds.attrs if k.startswith("info.") and isinstance(ds.attrs[k], (int, float, np.integer, np.floating))})
     t = pd.DataFrame(rows)
     n = len(t)
     inside = t["total_time"].sum()

@@ -43,7 +43,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse.linalg as sla
-from scipy.integrate import solve_ivp
 
 from .contact import ContactLaw
 from .irregularity import contact_irregularity
@@ -376,6 +375,8 @@ class _ModalSolver:
         y0 = np.concatenate([[x0, 0.0], z0.real, z0.imag])
         atol = np.full(len(y0), s["atol"])
         atol[1] = s["atol"] * 100.0  # velocity
+        from scipy.integrate import solve_ivp  # lazy: 0.2 s of every job's start-up otherwise
+
         sol = solve_ivp(rhs, (path.time[0], path.time[-1]), y0, method="LSODA", t_eval=path.time,
                         rtol=s["rtol"], atol=atol)
         if not sol.success:
