@@ -64,6 +64,7 @@ import scipy.sparse.linalg as sla
 from .errors import ModelError
 from .modal import EigenvalueProperties
 from .parameters import validate_model
+from .track import rigid_sleeper_properties, sleeper_element_properties, sleeper_stations
 
 __all__ = [
     "wavenumbers",
@@ -524,8 +525,7 @@ class ExactTrack(ExactStructure):
         s_, b = t["sleeper"], t["ballast"]
         self.sleeper_model = s_["model"]
         if s_["model"] == "beam":
-            edges = np.round(np.concatenate([[0.0], np.cumsum([g.length for g in self.segments])]), 12)
-            self.sleeper_y = y = np.unique(np.round(np.concatenate([edges, [s_["rail_seat"], s_["centre_portion"]]]), 12))
+            self.sleeper_y = y = sleeper_stations(t, self.segments, 1)
             n_sn = len(y)
             n_full = 2 * nr + n * 2 * n_sn
         else:
@@ -543,30 +543,17 @@ class ExactTrack(ExactStructure):
         self.rail_seat_nodes = np.array([self._node_at(j * S) for j in range(1, n + 1)])
         seat_full = []
         if s_["model"] == "beam":
-            Es = s_["youngs_modulus"]
-            Gs = Es / (2.0 * (1.0 + s_["poisson_ratio"]))
-            rho = s_["density"]
             self.seat_node = int(np.argmin(abs(y - s_["rail_seat"])))
-            props = []
-            for e in range(n_sn - 1):
-                ymid = 0.5 * (y[e] + y[e + 1])
-                seg = self.segments[int(np.searchsorted(edges, ymid)) - 1]
-                k_bed = b["stiffness_centre"] if ymid < s_["centre_portion"] else b["stiffness_end"]
-                props.append((y[e + 1] - y[e], Es * seg.second_moment, s_["shear_coefficient"] * Gs * seg.area,
-                              rho * seg.area, rho * seg.second_moment, k_bed, b["damping"]))
+            props = sleeper_element_properties(t, self.segments, y)
             for j in range(n):
                 base = 2 * nr + j * 2 * n_sn
                 factor = b["end_sleeper_stiffness_factor"] if j == n - 1 else 1.0
                 self.fix(base + 1)
-                for e, (L, EIs, kGAs, rA, rI, kf, cf) in enumerate(props):
+                for e, (L, EIs, kGAs, rA, rI, kf, cf, _W) in enumerate(props):
                     self.add_member([base + 2 * e, base + 2 * e + 1, base + 2 * e + 2, base + 2 * e + 3], L, EIs, kGAs, rA, rI, kf * factor, cf)
                 seat_full.append(base + 2 * self.seat_node)
         else:
-            half = sum(g.length for g in self.segments)
-            cp = s_["centre_portion"]
-            m_s = s_["rigid_mass"] or s_["density"] * sum(g.area * g.length for g in self.segments)
-            k_s = b["rigid_stiffness"] or (b["stiffness_centre"] * cp + b["stiffness_end"] * (half - cp))
-            c_s = b["rigid_damping"] if b["rigid_damping"] is not None else b["damping"] * half
+            m_s, k_s, c_s = rigid_sleeper_properties(t, self.segments)
             for j in range(n):
                 factor = b["end_sleeper_stiffness_factor"] if j == n - 1 else 1.0
                 d = 2 * nr + j

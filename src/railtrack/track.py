@@ -124,18 +124,9 @@ class TrackModel:
         sleeper_elements = []  # (sleeper, element dofs, K_b + K_f, C_f, section modulus) for stress rows
         self.sleeper_y = None
         if s["model"] == "beam":
-            y, seg_of_el = self._sleeper_mesh()
+            y = sleeper_stations(t, self.segments, s["elements_per_segment"])
             self.sleeper_y = y
-            Es = s["youngs_modulus"]
-            Gs = Es / (2.0 * (1.0 + s["poisson_ratio"]))
-            rho = s["density"]
-            el_props = []
-            for e in range(len(y) - 1):
-                seg = self.segments[seg_of_el[e]]
-                ymid = 0.5 * (y[e] + y[e + 1])
-                k_bed = b["stiffness_centre"] if ymid < s["centre_portion"] else b["stiffness_end"]
-                el_props.append((y[e + 1] - y[e], Es * seg.second_moment, s["shear_coefficient"] * Gs * seg.area,
-                                 rho * seg.area, rho * seg.second_moment, k_bed, b["damping"], seg.section_modulus))
+            el_props = sleeper_element_properties(t, self.segments, y)
             n_sn = len(y)
             self.seat_node = int(np.argmin(abs(y - s["rail_seat"])))
             for j in range(n):
@@ -153,11 +144,7 @@ class TrackModel:
                 seat_dofs.append(base + 2 * self.seat_node)
             self.sleeper_mass = sum(p[3] * p[0] for p in el_props)
         else:
-            half = sum(g.length for g in self.segments)
-            cp = s["centre_portion"]
-            m_s = s["rigid_mass"] or s["density"] * sum(g.area * g.length for g in self.segments)
-            k_s = b["rigid_stiffness"] or (b["stiffness_centre"] * cp + b["stiffness_end"] * (half - cp))
-            c_s = b["rigid_damping"] if b["rigid_damping"] is not None else b["damping"] * half
+            m_s, k_s, c_s = rigid_sleeper_properties(t, self.segments)
             self.sleeper_mass = m_s
             for j in range(n):
                 factor = b["end_sleeper_stiffness_factor"] if j == n - 1 else 1.0
@@ -194,17 +181,6 @@ class TrackModel:
         self.rail_psi_dofs = self.free_index[2 * np.arange(n_rail_nodes) + 1]
         self._stress_operators(sleeper_elements)
 
-    def _sleeper_mesh(self):
-        s = self.params["sleeper"]
-        edges = np.round(np.concatenate([[0.0], np.cumsum([g.length for g in self.segments])]), 12)
-        points = np.unique(np.round(np.concatenate([edges, [s["rail_seat"], s["centre_portion"]]]), 12))
-        y = [points[0]]
-        for a, b in zip(points[:-1], points[1:]):
-            y.extend(np.linspace(a, b, s["elements_per_segment"] + 1)[1:])
-        y = np.array(y)
-        mids = 0.5 * (y[:-1] + y[1:])
-        seg_of_el = np.searchsorted(edges, mids) - 1
-        return y, seg_of_el
 
     def _row(self, full_dofs, coeffs):
         """Sparse row on the free DOFs from coefficients on full DOFs (constrained ones drop)."""
@@ -327,6 +303,60 @@ class TrackModel:
     def bay_midpoints(self):
         """x midway between sleepers for each bay [m]."""
         return self.rail_x[self.rail_mid_nodes]
+
+
+def _segment_edges(segments):
+    return np.round(np.concatenate([[0.0], np.cumsum([g.length for g in segments])]), 12)
+
+
+def sleeper_stations(track_params: dict, segments, per_interval: int):
+    """Node positions y [m] along the half sleeper.
+
+    The breakpoints are the segment boundaries, the centre-portion edge and the rail
+    seat; each interval between them is divided into ``per_interval`` equal elements.
+    """
+    s = track_params["sleeper"]
+    points = np.unique(np.round(np.concatenate([_segment_edges(segments), [s["rail_seat"], s["centre_portion"]]]), 12))
+    y = [points[0]]
+    for a, b in zip(points[:-1], points[1:]):
+        y.extend(np.linspace(a, b, per_interval + 1)[1:])
+    return np.array(y)
+
+
+def sleeper_element_properties(track_params: dict, segments, y):
+    """Beam properties of the half-sleeper elements between the stations ``y`` [m].
+
+    Returns a list of (L, EI, kappa G A, rho A, rho I, k_bed, c_bed, W) per element: the
+    segment that holds the element, Timoshenko shear with G = E / (2 (1 + nu)), and the
+    ballast bed k_centre inside the centre portion, k_end outside, c_ball throughout.
+    """
+    s, b = track_params["sleeper"], track_params["ballast"]
+    Es = s["youngs_modulus"]
+    Gs = Es / (2.0 * (1.0 + s["poisson_ratio"]))
+    rho = s["density"]
+    edges = _segment_edges(segments)
+    out = []
+    for y0, y1 in zip(y[:-1], y[1:]):
+        ymid = 0.5 * (y0 + y1)
+        seg = segments[int(np.searchsorted(edges, ymid)) - 1]
+        k_bed = b["stiffness_centre"] if ymid < s["centre_portion"] else b["stiffness_end"]
+        out.append((y1 - y0, Es * seg.second_moment, s["shear_coefficient"] * Gs * seg.area,
+                    rho * seg.area, rho * seg.second_moment, k_bed, b["damping"], seg.section_modulus))
+    return out
+
+
+def rigid_sleeper_properties(track_params: dict, segments):
+    """Mass [kg], ballast stiffness [N/m] and damping [N s/m] of a rigid half sleeper.
+
+    Defaults: the beam sleeper's mass and the integrals of the bed stiffness and damping.
+    """
+    s, b = track_params["sleeper"], track_params["ballast"]
+    half = sum(g.length for g in segments)
+    cp = s["centre_portion"]
+    m_s = s["rigid_mass"] or s["density"] * sum(g.area * g.length for g in segments)
+    k_s = b["rigid_stiffness"] or (b["stiffness_centre"] * cp + b["stiffness_end"] * (half - cp))
+    c_s = b["rigid_damping"] if b["rigid_damping"] is not None else b["damping"] * half
+    return m_s, k_s, c_s
 
 
 def combine_rail_sides(left, right, side):
