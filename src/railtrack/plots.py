@@ -35,7 +35,7 @@ def stress_histories(ds, path):
         sec = ds[dim].values[len(ds[dim]) // 2]
         a.plot(x, ds[f"{name}_normalised"].sel({dim: sec}), lw=1)
         a.axhline(1.0, color="0.6", lw=0.8, ls="--")
-        a.set_ylabel(f"{name.split('_', 1)[1]} / static")
+        a.set_ylabel({"sigma_rail_seat": r"$\sigma_A$", "sigma_sleeper_centre": r"$\sigma_B$", "sigma_rail": r"$\sigma_C$"}[name] + " / static")
         a.set_title(f"{LABELS[name]} at {dim} {sec}", fontsize=9)
     ax[-1].set_xlabel("wheel position x [m]")
     _save(fig, path)
@@ -88,7 +88,7 @@ def half_normal(effects, names, path):
         ax.axvline(me, color="C1", ls="--", lw=0.8, label="ME")
         ax.axvline(sme, color="C3", ls=":", lw=0.8, label="SME")
         ax.set_title(LABELS.get(r, r), fontsize=8)
-        ax.set_xlabel("|effect|")
+        ax.set_xlabel("|effect| [Pa]")
         ax.legend(fontsize=6)
     axes[0][0].set_ylabel("half-normal quantile")
     _save(fig, path)
