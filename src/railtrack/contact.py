@@ -42,30 +42,28 @@ class ContactLaw:
             return (max(F, 0.0) / self.hertz_constant) ** (2.0 / 3.0)
         return self.compliance * F
 
-    def solve(self, D: float, beta: float, g: float) -> float:
-        """Contact force F from D - beta F = delta_c(F) + g F (F >= 0 for Hertz)."""
+    def solve(self, D: float, beta: float, g: float, guess: float | None = None) -> float:
+        """Contact force F from D - beta F = delta_c(F) + g F (F >= 0 for Hertz).
+
+        ``guess`` (e.g. the force of the previous time step) starts the Hertz iteration.
+        """
         c = beta + g
         if self.kind != "hertz":
             return D / (c + self.compliance)
         if D <= 0.0:
             return 0.0  # loss of contact
-        # f(d) = D - c C_H d^1.5 - d is decreasing on d in [0, D]; Newton from the linear guess,
-        # kept inside the bracket.
+        # h(d) = d + c C_H d^1.5 - D is convex and increasing in the contact deformation d, with its
+        # root in (0, D]: Newton's iterates lie right of the root after the first step and fall to it.
         CH = self.hertz_constant
-        lo, hi = 0.0, D
-        d = min(D, (D / (c * CH)) ** (2.0 / 3.0) if c > 0 else D)
-        for _ in range(60):
-            f = D - c * CH * d**1.5 - d
-            if f > 0:
-                lo = d
-            else:
-                hi = d
-            df = -1.5 * c * CH * math.sqrt(d) - 1.0
-            d_new = d - f / df
-            if not lo < d_new < hi:
-                d_new = 0.5 * (lo + hi)
-            if abs(d_new - d) <= 1e-14 * D:
-                d = d_new
+        cCH = c * CH
+        if guess is not None and guess > 0.0:
+            d = min((guess / CH) ** (2.0 / 3.0), D)
+        else:
+            d = min(D, (D / cCH) ** (2.0 / 3.0)) if cCH > 0 else D
+        for _ in range(50):
+            r = math.sqrt(d)
+            step = (d + cCH * d * r - D) / (1.0 + 1.5 * cCH * r)
+            d = min(max(d - step, 0.0), D)
+            if abs(step) <= 1e-14 * D:
                 break
-            d = d_new
         return CH * d**1.5

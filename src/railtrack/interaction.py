@@ -330,7 +330,7 @@ class _ModalSolver:
         for k in range(n - 1):
             zE = E * z + A0[k] * f
             x_pred = wheel.predict(x, v, f)
-            f_new = solve(x_pred - (c[k + 1] @ zE).real - r[k + 1], wheel.beta + alpha[k + 1], g_res[k + 1])
+            f_new = solve(x_pred - (c[k + 1] @ zE).real - r[k + 1], wheel.beta + alpha[k + 1], g_res[k + 1], f)
             z = zE + A1[k + 1] * f_new
             x, v = wheel.update(x, v, f, f_new)
             f = f_new
@@ -465,7 +465,7 @@ class _DirectSolver:
                 f_new = (F0 - w["mass"] * L_star) / (1.0 + w["mass"] * L_F)
             else:
                 x_pred = wheel.predict(x, xv, f)
-                f_new = self.contact.solve(x_pred - N @ u_star[d] - path.r[k + 1], wheel.beta + N @ q[d], g_elem[k + 1])
+                f_new = self.contact.solve(x_pred - N @ u_star[d] - path.r[k + 1], wheel.beta + N @ q[d], g_elem[k + 1], f)
             u_new = u_star + q * f_new
             acc_new = a0 * (u_new - u) - 4.0 / h * v - acc
             v = v + 0.5 * h * (acc + acc_new)
