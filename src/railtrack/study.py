@@ -196,7 +196,7 @@ def analyse_study(config: dict, design: FactorialDesign, responses: pd.DataFrame
     centre = y.loc[design.centre_runs].mean() if design.centre_runs else y.mean()
     optimum = best_levels({r: functions[r] for r in stresses}, criterion="max_normalised",
                           normalise_by={r: float(centre[r]) for r in stresses})
-    pvs = analysis.predicted_vs_simulated_for(a_cfg["empirical_terms"]) if hasattr(analysis, "predicted_vs_simulated_for") else analysis.predicted_vs_simulated
+    pvs = analysis.predicted_vs_simulated_for(a_cfg["empirical_terms"])
     return {
         "analysis": analysis,
         "effects": analysis.effects,

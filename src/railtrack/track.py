@@ -278,7 +278,7 @@ class TrackModel:
         np.add.at(f, dofs, N * force)
         return f
 
-    def rail_sigma(self, u, x_wheel, u_dot=None):
+    def rail_sigma(self, u, x_wheel):
         """sigma_C of every bay from the side of the midspan node not carrying the wheel."""
         left = self.sigma_rail_left(u)
         right = self.sigma_rail_right(u)
