@@ -8,4 +8,4 @@ wheel:
   radius: 0.525                  # m
   flat_length: 0.060             # m: loses contact once per revolution (3.30 m)
   flat_start: 4.0                # m rolled from the entry (x = 1 m + 4 m = 5 m, inside the evaluated zone)
-solver: {n_modes: 120, time_step: 2.0e-5}
+solver: {n_modes: 200, time_step: 2.0e-5}   # the impact needs more modes: 200 pairs agree with the direct solver to 0.1 %
