@@ -48,7 +48,7 @@ from .contact import ContactLaw
 from .irregularity import contact_irregularity
 from .modal import modal_analysis
 from .parameters import validate_model
-from .track import TrackModel, combine_rail_sides
+from .track import TrackModel, combine_rail_sides, unit_columns
 
 
 @dataclass
@@ -159,9 +159,7 @@ def static_references(track: TrackModel, path: WheelPath, contact: ContactLaw, F
     """
     cols, where = rail_columns(track)
     if Kinv_cols is None:
-        E = np.zeros((track.n_dof, len(cols)))
-        E[cols, np.arange(len(cols))] = 1.0
-        Kinv_cols = sla.splu(track.K.tocsc()).solve(E)
+        Kinv_cols = track.K_factor.solve(unit_columns(track.n_dof, cols))
     x_stat = (point_flexibility(Kinv_cols, where, path.dofs, path.N) + path.g_elem) * F0 + contact.deformation(F0)
     # static displacement field under F0 at each step, restricted to what the stresses need
     load_cols = where[path.dofs]  # (n, 4)
@@ -422,14 +420,12 @@ class _DirectSolver:
         M, C, K = track.M, track.C, track.K
         lu = sla.splu((K + a1 * C + a0 * M).tocsc())
         cols, where = rail_columns(track)
-        E = np.zeros((track.n_dof, len(cols)))
-        E[cols, np.arange(len(cols))] = 1.0
-        Q = lu.solve(E)
+        Q = lu.solve(unit_columns(track.n_dof, cols))
         F0 = w["static_load"]
         wheel = _Wheel(w["mass"], F0, h)
         n = len(path)
         dofs_all, N_all = path.dofs, path.N
-        u = sla.splu(K.tocsc()).solve(track.load_vector(path.x[0], F0))
+        u = track.K_factor.solve(track.load_vector(path.x[0], F0))
         v = np.zeros_like(u)
         acc = np.zeros_like(u)
         x = N_all[0] @ u[dofs_all[0]] + self.contact.deformation(F0) + path.r[0]

@@ -23,6 +23,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from .errors import ModelError
+from .track import unit_columns
 
 
 def state_matrices(M, C, K):
@@ -117,10 +118,7 @@ class ModalBasis(EigenvalueProperties):
 
     def residual_flexibility(self, cols):
         """Columns ``cols`` of G_res (dense, shape (n_dof, len(cols)))."""
-        cols = np.asarray(cols)
-        E = np.zeros((self.phi.shape[0], len(cols)))
-        E[cols, np.arange(len(cols))] = 1.0
-        return self.residual_static(E)
+        return self.residual_static(unit_columns(self.phi.shape[0], cols))
 
     def receptance(self, omega, f, rows=None, residual=False):
         """Modal frequency response sum phi phi^T f / (a (i omega - lambda)) (+ G_res f).
@@ -173,7 +171,7 @@ def modal_analysis(track, n_modes: int | None = 150, max_frequency: float | None
     """
     M, C, K = track.M, track.C, track.K
     n = M.shape[0]
-    K_factor = sla.splu(K.tocsc())
+    K_factor = track.K_factor
 
     def matvec(v):
         v1, v2 = v[:n], v[n:]

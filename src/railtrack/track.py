@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
+import scipy.sparse.linalg as sla
 
 from .beam import element_matrices, shape_functions, shear_parameter
 from .errors import ModelError
@@ -233,6 +234,13 @@ class TrackModel:
         self.sigma_rail_seat = self._operator(merge(seatD), merge(seatV), n)
         self.sigma_sleeper_centre = self._operator(cenD, cenV, n)
 
+    @property
+    def K_factor(self):
+        """Sparse LU factorisation of K, computed once and shared by the modes, statics and solvers."""
+        if getattr(self, "_K_factor", None) is None:
+            self._K_factor = sla.splu(self.K.tocsc())
+        return self._K_factor
+
     # ------------------------------------------------------------------ wheel interface
     def rail_element_at(self, x):
         """Index of the rail element containing position ``x`` and the local coordinate."""
@@ -303,6 +311,14 @@ class TrackModel:
     def bay_midpoints(self):
         """x midway between sleepers for each bay [m]."""
         return self.rail_x[self.rail_mid_nodes]
+
+
+def unit_columns(n: int, cols) -> np.ndarray:
+    """Dense (n, len(cols)) matrix whose columns are unit vectors on the DOFs ``cols``."""
+    cols = np.asarray(cols)
+    E = np.zeros((n, len(cols)))
+    E[cols, np.arange(len(cols))] = 1.0
+    return E
 
 
 def _segment_edges(segments):
