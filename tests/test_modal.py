@@ -81,16 +81,17 @@ def test_modes_satisfy_quadratic_eigenproblem_and_normalisation(small):
 # --------------------------------------------------------------------------- modal identities
 def test_complete_expansion_reproduces_flexibility(small):
     """K^-1 = -sum_n w_n Re(phi_n phi_n^T / (lam_n a_n)) over all 2N modes.
-    Rail block: 1e-10 (measured 6e-14). Whole matrix (Frobenius): 1e-5 (measured 1.1e-6) -- the
-    4-bay model has near-degenerate decoupled sleeper bending modes at 14-25 kHz (relative gaps
-    ~1e-9), whose numerically computed eigenvectors are A-orthogonal only to ~eps/gap; this
-    touches the sleeper DOFs only."""
+    Rail block: 1e-10 (measured 6e-14). Whole matrix (Frobenius): 1e-4 (measured 1.7e-5 with the
+    trapezoidal Sh1 sleeper, 1.1e-6 with the earlier rectangular one) -- the 4-bay model has
+    near-degenerate decoupled sleeper bending modes at 14-25 kHz (relative gaps ~1e-9), whose
+    numerically computed eigenvectors are A-orthogonal only to ~eps/gap; this touches the
+    sleeper DOFs only."""
     tr, full, Kinv = small
     G = full.truncated_static(np.eye(tr.n_dof))
     r = tr.rail_w_dofs[tr.rail_w_dofs >= 0]
     rb = np.ix_(r, r)
     assert np.abs(G[rb] - Kinv[rb]).max() < 1e-10 * np.abs(Kinv[rb]).max()
-    assert np.linalg.norm(G - Kinv) < 1e-5 * np.linalg.norm(Kinv)
+    assert np.linalg.norm(G - Kinv) < 1e-4 * np.linalg.norm(Kinv)
 
 
 def test_complete_expansion_reproduces_direct_receptance(small):

@@ -1,12 +1,15 @@
-"""Sections catalogue: rails, interpolated centre-level rail, five-segment sleeper and A_sleeper scaling."""
+"""Sections catalogue: rails, interpolated centre-level rail, five-segment trapezoidal sleeper, A_sleeper scaling rules."""
 
 from dataclasses import fields
 
+import numpy as np
 import pytest
+import scipy.sparse.linalg as sla
 
 from railtrack.errors import ModelError
 from railtrack.sections import (
     DEFAULT_SLEEPER_SEGMENTS,
+    RECTANGULAR_SLEEPER_SEGMENTS,
     RailSection,
     SleeperSegment,
     interpolate_rails,
@@ -14,6 +17,7 @@ from railtrack.sections import (
     rail_from_spec,
     rail_names,
     rail_section,
+    rectangle,
     scale_segments,
 )
 from railtrack.track import TrackModel
@@ -92,40 +96,142 @@ def test_explicit_rail_properties_and_missing_ones():
 
 
 def test_default_sleeper_geometry():
-    """Five segments, half length 1.35 m, mean area 0.0405 m^2 (270 kg at 2450 kg/m^3), 0.145 m
-    at the centre and 0.195 m at the rail seat (track-data.md)."""
+    """Five Sh1 segments, half length 1.35 m, mean area 0.0405 m^2 (about 270 kg at 2450 kg/m^3),
+    0.145 m high at the centre and 0.193 m at the rail seat, base 0.30 m under the rail seat and
+    wider than the top everywhere, so the bottom section modulus exceeds the top one."""
     segs = DEFAULT_SLEEPER_SEGMENTS
     assert len(segs) == 5
     assert sum(s.length for s in segs) == pytest.approx(1.35)
     assert mean_area(segs) == pytest.approx(0.0405, rel=2e-3)
     assert 2 * 1.35 * 2450 * mean_area(segs) == pytest.approx(270, rel=0.01)
-    assert segs[0].height == 0.145 and segs[2].height == 0.195
-    s = SleeperSegment(0.4, 0.25, 0.2)
-    assert (s.area, s.second_moment, s.section_modulus) == pytest.approx((0.05, 0.25 * 0.2**3 / 12, 0.25 * 0.2**2 / 6))
+    assert segs[0].height == 0.145 and segs[2].height == 0.193 and segs[2].bottom_width == 0.30
+    for g in segs:
+        assert g.bottom_width > g.top_width
+        assert g.section_modulus_bottom > g.section_modulus_top
+    assert mean_area(RECTANGULAR_SLEEPER_SEGMENTS) == pytest.approx(0.0405, rel=2e-3)
+
+
+def test_trapezoid_section_against_hand_calculation():
+    """b_top = 0.16 m, b_bottom = 0.28 m, h = 0.20 m, split by hand into a 0.16 x 0.20 rectangle
+    and two side triangles (together 0.12 m wide) with the parallel-axis theorem:
+    A = 0.044 m^2, centroid 0.090909 m above the bottom, I = 1.43030e-4 m^4,
+    W_bottom = 1.57333e-3 m^3, W_top = 1.31111e-3 m^3."""
+    bt, bb, h = 0.16, 0.28, 0.20
+    g = SleeperSegment(0.3, bt, bb, h)
+    a_r, y_r, i_r = bt * h, h / 2, bt * h**3 / 12
+    a_t, y_t, i_t = 0.5 * (bb - bt) * h, h / 3, (bb - bt) * h**3 / 36
+    area = a_r + a_t
+    yb = (a_r * y_r + a_t * y_t) / area
+    second = i_r + a_r * (y_r - yb) ** 2 + i_t + a_t * (y_t - yb) ** 2
+    assert (area, yb, second) == pytest.approx((0.044, 0.0909091, 1.43030e-4), rel=1e-5)
+    assert g.area == pytest.approx(area, rel=1e-14)
+    assert g.centroid_to_bottom == pytest.approx(yb, rel=1e-14)
+    assert g.centroid_to_top == pytest.approx(h - yb, rel=1e-14)
+    assert g.second_moment == pytest.approx(second, rel=1e-13)
+    assert g.section_modulus_bottom == pytest.approx(1.57333e-3, rel=1e-5)
+    assert g.section_modulus_top == pytest.approx(1.31111e-3, rel=1e-5)
+    # turned upside down, top and bottom swap
+    flipped = SleeperSegment(0.3, bb, bt, h)
+    assert flipped.section_modulus_top == pytest.approx(g.section_modulus_bottom, rel=1e-14)
+    assert flipped.second_moment == pytest.approx(g.second_moment, rel=1e-14)
+
+
+def test_trapezoid_with_equal_widths_is_the_rectangle():
+    b, h = 0.25, 0.2
+    for g in (SleeperSegment(0.4, b, b, h), rectangle(0.4, b, h), SleeperSegment.from_spec({"length": 0.4, "width": b, "height": h})):
+        assert (g.area, g.second_moment, g.centroid_to_bottom) == pytest.approx((b * h, b * h**3 / 12, h / 2), rel=1e-14)
+        assert (g.section_modulus_top, g.section_modulus_bottom) == pytest.approx((b * h**2 / 6, b * h**2 / 6), rel=1e-14)
+    g = SleeperSegment.from_spec({"length": 0.4, "top_width": 0.2, "bottom_width": 0.3, "height": h})
+    assert (g.top_width, g.bottom_width) == (0.2, 0.3)
 
 
 @pytest.mark.parametrize("target", [0.035, 0.046])
-def test_a_sleeper_scales_heights_at_fixed_width(target):
-    """Factor A: segment heights scale by c = target/mean at fixed width and length,
-    so A and the mean area scale by c, W by c^2 and I by c^3."""
+@pytest.mark.parametrize("rule, powers", [("height", (2, 3, 1.0)), ("width", (1, 1, 1)), ("both", (1.5, 2, 0.5))])
+def test_a_sleeper_scaling_rules(target, rule, powers):
+    """Factor A, c = target/mean: every rule gives the mean area c * mean at fixed lengths;
+    height: W ~ c^2, I ~ c^3, widths fixed; width: W, I ~ c, widths ~ c; both: W ~ c^1.5,
+    I ~ c^2, widths ~ c^0.5 (both fibres alike, the centroid moves with the height)."""
+    pw, pi, pb = powers
+    pb = 0.0 if rule == "height" else pb
     segs = DEFAULT_SLEEPER_SEGMENTS
     c = target / mean_area(segs)
-    scaled = scale_segments(segs, target)
+    scaled, width_ratio = scale_segments(segs, target, rule)
     assert mean_area(scaled) == pytest.approx(target, rel=1e-14)
+    assert width_ratio == pytest.approx(c**pb, rel=1e-14)
     for s0, s1 in zip(segs, scaled):
-        assert s1.width == s0.width and s1.length == s0.length
+        assert s1.length == s0.length
+        assert s1.bottom_width == pytest.approx(c**pb * s0.bottom_width, rel=1e-14)
+        assert s1.top_width == pytest.approx(c**pb * s0.top_width, rel=1e-14)
         assert s1.area == pytest.approx(c * s0.area, rel=1e-14)
-        assert s1.section_modulus == pytest.approx(c**2 * s0.section_modulus, rel=1e-14)
-        assert s1.second_moment == pytest.approx(c**3 * s0.second_moment, rel=1e-14)
+        assert s1.section_modulus_top == pytest.approx(c**pw * s0.section_modulus_top, rel=1e-13)
+        assert s1.section_modulus_bottom == pytest.approx(c**pw * s0.section_modulus_bottom, rel=1e-13)
+        assert s1.second_moment == pytest.approx(c**pi * s0.second_moment, rel=1e-13)
     with pytest.raises(ModelError, match="mean_area"):
         scale_segments(segs, 0.0)
+    with pytest.raises(ModelError, match="area_scaling"):
+        scale_segments(segs, target, "length")
 
 
 def test_a_sleeper_acts_in_the_track_model():
-    """The TrackModel's half-sleeper mass is density * mean_area * half length for each level."""
+    """The TrackModel's half-sleeper mass is density * mean_area * half length for each level and
+    rule; the default rule scales the heights."""
     for area in (0.035, 0.0405, 0.046):
+        for rule in ("height", "width", "both"):
+            tr = TrackModel({"track": {"sleeper": {"mean_area": area, "area_scaling": rule}}})
+            assert tr.sleeper_mass == pytest.approx(2450 * area * 1.35, rel=1e-12)
         tr = TrackModel({"track": {"sleeper": {"mean_area": area}}})
-        assert tr.sleeper_mass == pytest.approx(2450 * area * 1.35, rel=1e-12)
         c = area / mean_area(DEFAULT_SLEEPER_SEGMENTS)
         heights = [s.height for s in tr.segments]
         assert heights == pytest.approx([c * s.height for s in DEFAULT_SLEEPER_SEGMENTS], rel=1e-14)
+
+
+@pytest.mark.parametrize("rule, ratio", [("height", 1.0), ("width", 2.0), ("both", 2.0**0.5)])
+@pytest.mark.parametrize("follows", [True, False])
+def test_ballast_bed_follows_the_sleeper_width(short_model, rule, ratio, follows):
+    """Doubling the mean area: the bed stiffness and damping per metre (integrated over the rigid
+    half sleeper, and assembled in the beam sleeper's K and C) scale with the bearing width when
+    track.ballast.follows_sleeper_width, and stay put otherwise."""
+    area = 2 * mean_area(DEFAULT_SLEEPER_SEGMENTS)
+    k_c, k_e, c_b = 2.5e7, 6.0e7, 6.25e4
+    f = ratio if follows else 1.0
+    extra = {"sleeper": {"mean_area": area, "area_scaling": rule, "model": "rigid"},
+             "ballast": {"follows_sleeper_width": follows}}
+    tr = TrackModel(short_model(2, extra))
+    d = tr.seat_dofs[0]
+    assert tr.K[d, d] - 2e8 == pytest.approx(f * (k_c * 0.35 + k_e * 1.0), rel=1e-12)
+    assert tr.C[d, d] - 4e4 == pytest.approx(f * c_b * 1.35, rel=1e-12)
+    # beam sleeper: a uniform unit deflection of sleeper 1 meets the bed forces only
+    extra["sleeper"]["model"] = "beam"
+    tr = TrackModel(short_model(2, extra))
+    n_sn = len(tr.sleeper_y)
+    w = tr.free_index[2 * (len(tr.rail_x)) + 2 * np.arange(n_sn)]
+    one = np.zeros(tr.n_dof)
+    one[w] = 1.0
+    assert one @ (tr.K @ one) - 2e8 == pytest.approx(f * (k_c * 0.35 + k_e * 1.0), rel=1e-9)
+    assert one @ (tr.C @ one) - 4e4 == pytest.approx(f * c_b * 1.35, rel=1e-9)
+
+
+def test_sigma_a_and_sigma_b_use_the_bottom_and_top_fibre(short_model):
+    """A trapezoidal sleeper and the rectangle with the same A and I have the same K, M, C, so the
+    same deflection; sigma_A must then differ by W_rect / W_bottom at the rail seat and sigma_B by
+    W_rect / W_top at the centre (a load over every sleeper bends both sections)."""
+    trap = list(DEFAULT_SLEEPER_SEGMENTS)
+    rect = []
+    for g in trap:
+        h = (12 * g.second_moment / g.area) ** 0.5
+        rect.append(rectangle(g.length, g.area / h, h))
+    spec = lambda segs: [{"length": g.length, "top_width": g.top_width, "bottom_width": g.bottom_width, "height": g.height} for g in segs]
+    models = [TrackModel(short_model(4, {"sleeper": {"segments": spec(s), "mean_area": mean_area(s)},
+                                         "ballast": {"follows_sleeper_width": False}})) for s in (trap, rect)]
+    a, b = models
+    assert abs(a.K - b.K).max() < 1e-9 * abs(a.K).max() and abs(a.M - b.M).max() < 1e-9 * abs(a.M).max()
+    f = sum(a.load_vector(x, 1e5) for x in a.sleeper_positions)
+    u = sla.spsolve(a.K.tocsc(), f)
+    sa, sb = a.sigma_rail_seat(u), b.sigma_rail_seat(u)
+    ca, cb = a.sigma_sleeper_centre(u), b.sigma_sleeper_centre(u)
+    assert np.all(sb > 0) and np.all(abs(cb) > 1e-3 * sb)
+    seat, centre = trap[2], trap[0]
+    np.testing.assert_allclose(sa / sb, rect[2].section_modulus_bottom / seat.section_modulus_bottom, rtol=1e-9)
+    np.testing.assert_allclose(ca / cb, rect[0].section_modulus_top / centre.section_modulus_top, rtol=1e-9)
+    assert seat.section_modulus_bottom / rect[2].section_modulus_bottom > 1.05  # the wide base lowers sigma_A
+    assert centre.section_modulus_top / rect[0].section_modulus_top < 0.95     # the narrow top raises sigma_B

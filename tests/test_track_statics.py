@@ -13,7 +13,7 @@ import scipy.sparse.linalg as sla
 
 from railtrack.beam import element_matrices
 from railtrack.parameters import MODEL_SPEC
-from railtrack.sections import DEFAULT_SLEEPER_SEGMENTS
+from railtrack.sections import RECTANGULAR_SLEEPER_SEGMENTS
 from railtrack.track import TrackModel
 
 P = 1.0e5  # N
@@ -57,8 +57,8 @@ def test_timoshenko_reference_reduces_to_hetenyi():
 
 # --------------------------------------------------------------------------- sleeper-like beam
 def _sleeper_section():
-    """Rail-seat segment of the default half sleeper (b = 0.235 m, h = 0.195 m, concrete)."""
-    seg = DEFAULT_SLEEPER_SEGMENTS[2]
+    """Rail-seat segment of the rectangular reference half sleeper (b = 0.235 m, h = 0.195 m, concrete)."""
+    seg = RECTANGULAR_SLEEPER_SEGMENTS[2]
     s = MODEL_SPEC["track"]["sleeper"]
     Es = s["youngs_modulus"].default
     Gs = Es / (2 * (1 + s["poisson_ratio"].default))
@@ -134,7 +134,7 @@ def test_trackmodel_long_sleeper_vs_timoshenko_winkler(short_model):
     seg = tr.segments[2]
     w_ref, m_ref = timoshenko_winkler(EI, kGA, K_BED, p_pad)
     assert w_seat == pytest.approx(w_ref, rel=1e-3)
-    assert tr.sigma_rail_seat(u)[0] * seg.section_modulus == pytest.approx(m_ref, rel=1e-3)
+    assert tr.sigma_rail_seat(u)[0] * seg.section_modulus_bottom == pytest.approx(m_ref, rel=1e-3)
     # 15 m from the load the centre stress is nil next to the seat stress
     assert abs(tr.sigma_sleeper_centre(u)[0]) < 1e-6 * tr.sigma_rail_seat(u)[0]
 

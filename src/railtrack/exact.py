@@ -502,7 +502,7 @@ class ExactTrack(ExactStructure):
     """
 
     def __init__(self, model, rail_points=()):
-        from .sections import SleeperSegment, rail_from_spec, scale_segments
+        from .sections import rail_from_spec, sleeper_segments
 
         self.model = _complete_model(model)
         t = self.params = self.model["track"]
@@ -510,7 +510,13 @@ class ExactTrack(ExactStructure):
         S = self.spacing = t["sleeper_spacing"]
         r = t["rail"]
         self.rail = rail = rail_from_spec(r["section"])
-        self.segments = scale_segments(tuple(SleeperSegment(**g) for g in t["sleeper"]["segments"]), t["sleeper"]["mean_area"])
+        if t["pad"]["model"] != "point":
+            raise ModelError(
+                f"the exact dynamic-stiffness track supports track.pad.model = point only, got {t['pad']['model']!r}: "
+                "a distributed pad couples the rail members to the moving rail seat, which its members do not model; "
+                "use the finite-element TrackModel (fe_receptance) for distributed pads"
+            )
+        self.segments = sleeper_segments(t)[0]
         timo = r["theory"] == "timoshenko"
         self.rail_EI = r["youngs_modulus"] * rail.second_moment
         self.rail_kGA = r["shear_coefficient"] * r["shear_modulus"] * rail.area if timo else np.inf

@@ -37,13 +37,14 @@ class Param:
 
 
 P = Param
-_SEGMENTS_DEFAULT = [
-    {"length": 0.35, "width": 0.220, "height": 0.145},
-    {"length": 0.25, "width": 0.230, "height": 0.170},
-    {"length": 0.40, "width": 0.235, "height": 0.195},
-    {"length": 0.20, "width": 0.240, "height": 0.190},
-    {"length": 0.15, "width": 0.240, "height": 0.175},
+_SEGMENTS_DEFAULT = [  # the Sh1 sleeper's trapezoidal sections (docs/sleeper-and-pads.md)
+    {"length": 0.35, "top_width": 0.170, "bottom_width": 0.250, "height": 0.145},
+    {"length": 0.25, "top_width": 0.175, "bottom_width": 0.275, "height": 0.170},
+    {"length": 0.40, "top_width": 0.190, "bottom_width": 0.300, "height": 0.193},
+    {"length": 0.20, "top_width": 0.190, "bottom_width": 0.300, "height": 0.190},
+    {"length": 0.15, "top_width": 0.170, "bottom_width": 0.300, "height": 0.175},
 ]
+_SEGMENT_KEYS = ({"length", "width", "height"}, {"length", "top_width", "bottom_width", "height"})
 
 MODEL_SPEC: dict = {
     "track": {
@@ -62,11 +63,14 @@ MODEL_SPEC: dict = {
         "pad": {
             "stiffness": P("number", 2.0e8, "N/m", "rail pad stiffness k_pad (factor D)", minimum=0, exclusive_minimum=True),
             "damping": P("number", 4.0e4, "N s/m", "rail pad viscous damping c_pad (factor E)", minimum=0),
+            "model": P("choice", "point", "", "pad as a discrete spring-damper at the sleeper position (paper), or spread uniformly over track.pad.width along the rail (Winkler layer between the rail and the rail seat; same total stiffness and damping)", choices=("point", "distributed")),
+            "width": P("number", 0.15, "m", "length along the rail over which a distributed pad acts (pad.model: distributed); at most the sleeper spacing", minimum=0, exclusive_minimum=True),
         },
         "sleeper": {
             "model": P("choice", "beam", "", "half sleeper as a Timoshenko beam on Winkler ballast, or as a rigid mass on a discrete spring-damper", choices=("beam", "rigid")),
-            "mean_area": P("number", 0.0405, "m^2", "mean cross-sectional area of the half sleeper A_sleeper (factor A); segment heights are scaled to it", minimum=0, exclusive_minimum=True),
-            "segments": P("segments", _SEGMENTS_DEFAULT, "m", "five uniform rectangular segments from the sleeper centre outwards: length, width, height (reference shape, scaled to mean_area)"),
+            "mean_area": P("number", 0.0405, "m^2", "mean cross-sectional area of the half sleeper A_sleeper (factor A); the segments are scaled to it by area_scaling", minimum=0, exclusive_minimum=True),
+            "area_scaling": P("choice", "height", "", "how the segments are scaled to mean_area: heights (W ~ A^2, I ~ A^3), widths (W, I ~ A; the ballast bed follows the width) or both by the square root (W ~ A^1.5, I ~ A^2)", choices=("height", "width", "both")),
+            "segments": P("segments", _SEGMENTS_DEFAULT, "m", "five uniform segments from the sleeper centre outwards, each {length, top_width, bottom_width, height} (trapezoid) or {length, width, height} (rectangle); default the Sh1 sleeper, scaled to mean_area"),
             "rail_seat": P("number", 0.80, "m", "distance from the sleeper centre to the rail seat (1520 mm gauge)", minimum=0, exclusive_minimum=True),
             "centre_portion": P("number", 0.35, "m", "half length of the centre portion under which k_centre acts (0.7 m full)", minimum=0),
             "youngs_modulus": P("number", 3.8e10, "Pa", "Young's modulus of the sleeper concrete", minimum=0, exclusive_minimum=True),
@@ -80,6 +84,7 @@ MODEL_SPEC: dict = {
             "stiffness_centre": P("number", 2.5e7, "N/m per m", "ballast bed stiffness under the sleeper centre portion k_centre (factor F)", minimum=0),
             "stiffness_end": P("number", 6.0e7, "N/m per m", "ballast bed stiffness under the rail-carrying portion k_end (factor G)", minimum=0, exclusive_minimum=True),
             "damping": P("number", 6.25e4, "N s/m per m", "ballast viscous damping c_ball over the whole sleeper length (factor H)", minimum=0),
+            "follows_sleeper_width": P("bool", True, "", "the per-metre bed stiffness and damping are those of the reference segments; when area_scaling changes the sleeper width they scale with it (bed modulus x bearing width)"),
             "end_sleeper_stiffness_factor": P("number", 2.0, "1", "stiffness multiplier for the foundation of the rightmost (free) sleeper", minimum=0, exclusive_minimum=True),
             "rigid_stiffness": P("number", None, "N/m", "discrete ballast stiffness per rigid sleeper; default: integral of the bed stiffness", minimum=0, exclusive_minimum=True, nullable=True),
             "rigid_damping": P("number", None, "N s/m", "discrete ballast damping per rigid sleeper; default: integral of the bed damping", minimum=0, nullable=True),
@@ -177,12 +182,12 @@ def _check_leaf(key: str, p: Param, value):
         return value
     if p.kind == "segments":
         if not isinstance(value, list) or len(value) != 5:
-            raise ModelError(f"{key} must be a list of five segments {{length, width, height}}, got {value!r}")
+            raise ModelError(f"{key} must be a list of five segments {{length, top_width, bottom_width, height}} or {{length, width, height}}, got {value!r}")
         out = []
         for i, seg in enumerate(value):
-            if not isinstance(seg, dict) or set(seg) != {"length", "width", "height"}:
-                raise ModelError(f"{key}[{i}] must have exactly the keys length, width, height, got {seg!r}")
-            out.append({k: _check_leaf(f"{key}[{i}].{k}", Param("number", None, "m", "", minimum=0, exclusive_minimum=True), seg[k]) for k in ("length", "width", "height")})
+            if not isinstance(seg, dict) or set(seg) not in _SEGMENT_KEYS:
+                raise ModelError(f"{key}[{i}] must have exactly the keys length, top_width, bottom_width, height (trapezoid) or length, width, height (rectangle), got {seg!r}")
+            out.append({k: _check_leaf(f"{key}[{i}].{k}", Param("number", None, "m", "", minimum=0, exclusive_minimum=True), seg[k]) for k in seg})
         return out
     raise AssertionError(p.kind)
 
@@ -224,6 +229,9 @@ def validate_model(data: dict | None) -> dict:
         raise ModelError(f"track.sleeper.rail_seat = {t['sleeper']['rail_seat']} m must lie inside the half sleeper (length {half:g} m)")
     if not t["sleeper"]["centre_portion"] < half:
         raise ModelError(f"track.sleeper.centre_portion = {t['sleeper']['centre_portion']} m must be shorter than the half sleeper ({half:g} m)")
+    pad = t["pad"]
+    if pad["model"] == "distributed" and pad["width"] > t["sleeper_spacing"]:
+        raise ModelError(f"track.pad.width = {pad['width']} m must not exceed track.sleeper_spacing = {t['sleeper_spacing']} m (neighbouring distributed pads would overlap)")
     if w["contact"] == "rigid" and t["rail"]["theory"] == "timoshenko":
         raise ModelError(
             "wheel.contact = rigid needs track.rail.theory = euler-bernoulli: a Timoshenko rail on discrete pads has a "

@@ -3,7 +3,9 @@
 The structure of the paper's section 2 (Fig. 1): one rail along x from 0 to n*S, clamped
 at x = 0; sleepers at x = S, 2S, ..., nS, each a half sleeper along y from its centre
 (symmetry, y = 0) to its end; pads as massless spring-dampers between the rail node over
-each sleeper and the sleeper's rail-seat node; ballast as a viscously damped Winkler bed,
+each sleeper and the sleeper's rail-seat node (or, with ``track.pad.model: distributed``, as
+a uniform Winkler layer over ``track.pad.width`` of rail around each sleeper, between the
+rail and the rail seat); ballast as a viscously damped Winkler bed,
 k_centre on 0 <= y < centre_portion and k_end on the rest; the rightmost sleeper rests on
 a bed of doubled stiffness. The assembled sparse M, C, K describe
 ``M u'' + C u' + K u = f`` with non-proportional C.
@@ -19,7 +21,7 @@ import scipy.sparse.linalg as sla
 
 from .beam import element_matrices, shape_functions, shear_parameter
 from .errors import ModelError
-from .sections import RailSection, SleeperSegment, rail_from_spec, scale_segments
+from .sections import RailSection, SleeperSegment, rail_from_spec, sleeper_segments
 from .parameters import validate_model
 
 
@@ -72,9 +74,7 @@ class TrackModel:
         self.n_bays = t["n_bays"]
         self.spacing = t["sleeper_spacing"]
         self.rail: RailSection = rail_from_spec(t["rail"]["section"])
-        self.segments: tuple[SleeperSegment, ...] = scale_segments(
-            tuple(SleeperSegment(**s) for s in t["sleeper"]["segments"]), t["sleeper"]["mean_area"]
-        )
+        self.segments: tuple[SleeperSegment, ...] = sleeper_segments(t)[0]
         self._rows, self._cols = [], []
         self._vals = {"M": [], "C": [], "K": []}
         self._build()
@@ -122,7 +122,7 @@ class TrackModel:
         self.sleeper_model = s["model"]
         pad_k, pad_c = t["pad"]["stiffness"], t["pad"]["damping"]
         seat_dofs = []
-        sleeper_elements = []  # (sleeper, element dofs, K_b + K_f, C_f, section modulus) for stress rows
+        sleeper_elements = []  # (sleeper, element, dofs, K_b + K_f, C_f, segment) for stress rows
         self.sleeper_y = None
         if s["model"] == "beam":
             y = sleeper_stations(t, self.segments, s["elements_per_segment"])
@@ -135,13 +135,13 @@ class TrackModel:
                 n_full += 2 * n_sn
                 factor = b["end_sleeper_stiffness_factor"] if j == n - 1 else 1.0
                 fixed.append(base + 1)  # symmetry at the sleeper centre: no rotation
-                for e, (L, EI, kGA, rA, rI, kf, cf, W) in enumerate(el_props):
+                for e, (L, EI, kGA, rA, rI, kf, cf, seg) in enumerate(el_props):
                     d = [base + 2 * e, base + 2 * e + 1, base + 2 * e + 2, base + 2 * e + 3]
                     Kb, Ms, Kf, Cf = element_matrices(L, EI, kGA, rA, rI, kf * factor, cf)
                     self._add("K", d, Kb + Kf)
                     self._add("M", d, Ms)
                     self._add("C", d, Cf)
-                    sleeper_elements.append((j, e, d, Kb + Kf, Cf, W))
+                    sleeper_elements.append((j, e, d, Kb + Kf, Cf, seg))
                 seat_dofs.append(base + 2 * self.seat_node)
             self.sleeper_mass = sum(p[3] * p[0] for p in el_props)
         else:
@@ -155,11 +155,19 @@ class TrackModel:
                 self._add("K", d, np.array([[k_s * factor]]))
                 self._add("C", d, np.array([[c_s]]))
                 seat_dofs.append(d[0])
+        self.pad_on_rail_element = {}  # rail element -> [(dofs incl. seat, K block, C block)] of distributed pads
         for j in range(n):
-            d = [2 * self.rail_seat_nodes[j], seat_dofs[j]]
-            spring = np.array([[1.0, -1.0], [-1.0, 1.0]])
-            self._add("K", d, pad_k * spring)
-            self._add("C", d, pad_c * spring)
+            if t["pad"]["model"] == "point":
+                d = [2 * self.rail_seat_nodes[j], seat_dofs[j]]
+                spring = np.array([[1.0, -1.0], [-1.0, 1.0]])
+                self._add("K", d, pad_k * spring)
+                self._add("C", d, pad_c * spring)
+                continue
+            for e, d, block in distributed_pad_blocks(self.rail_x, self.rail_seat_nodes[j] * le, t["pad"]["width"], self.rail_phi):
+                d = d + [seat_dofs[j]]
+                self._add("K", d, pad_k * block)
+                self._add("C", d, pad_c * block)
+                self.pad_on_rail_element.setdefault(e, []).append((d, pad_k * block, pad_c * block))
 
         rows = np.concatenate(self._rows)
         cols = np.concatenate(self._cols)
@@ -204,27 +212,44 @@ class TrackModel:
         n = self.n_bays
         Kr = self.rail_element_stiffness
         c_foot = self.rail.neutral_axis_to_foot / self.rail.second_moment  # 1/W_foot
-        left, right = {}, {}
+        left, right, left_V, right_V = {}, {}, {}, {}
+
+        def end_moment_rows(e, dofs, i, sign):
+            """D and V rows of sign * (nodal moment i of rail element e) / W_foot, with the forces
+            of any distributed pad acting on the element."""
+            D, V = [self._row(dofs, sign * Kr[i] * c_foot)], []
+            for d, Kp, Cp in self.pad_on_rail_element.get(e, ()):
+                D.append(self._row(d, sign * Kp[i] * c_foot))
+                V.append(self._row(d, sign * Cp[i] * c_foot))
+            cat = lambda parts: (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]))
+            return cat(D), (cat(V) if V else None)
+
         for j, m in enumerate(self.rail_mid_nodes):
             dl = [2 * (m - 1), 2 * (m - 1) + 1, 2 * m, 2 * m + 1]
             dr = [2 * m, 2 * m + 1, 2 * (m + 1), 2 * (m + 1) + 1]
             # sagging moment at the node: -(end moment) of the element on its left, +(start moment) on its right
-            left[j] = self._row(dl, -Kr[3] * c_foot)
-            right[j] = self._row(dr, Kr[1] * c_foot)
-        self.sigma_rail_left = self._operator(left, {}, n)
-        self.sigma_rail_right = self._operator(right, {}, n)
+            left[j], vl = end_moment_rows(m - 1, dl, 3, -1.0)
+            right[j], vr = end_moment_rows(m, dr, 1, 1.0)
+            if vl is not None:
+                left_V[j] = vl
+            if vr is not None:
+                right_V[j] = vr
+        self.sigma_rail_left = self._operator(left, left_V, n)
+        self.sigma_rail_right = self._operator(right, right_V, n)
         if self.sleeper_model != "beam":
             self.sigma_rail_seat = self.sigma_sleeper_centre = None
             return
         seatD, seatV, cenD, cenV = {}, {}, {}, {}
-        for j, e, d, Kt, Cf, W in sleeper_elements:
+        for j, e, d, Kt, Cf, seg in sleeper_elements:
+            W = seg.section_modulus_bottom  # sigma_A: bottom fibre at the rail seat
             if e == self.seat_node - 1:  # element ending at the rail seat: half of the average
                 for rows, mat in ((seatD, Kt), (seatV, Cf)):
                     rows.setdefault(j, []).append(self._row(d, -0.5 * mat[3] / W))
             if e == self.seat_node:
                 for rows, mat in ((seatD, Kt), (seatV, Cf)):
                     rows.setdefault(j, []).append(self._row(d, 0.5 * mat[1] / W))
-            if e == 0:  # top fibre tension = -sagging moment / W
+            if e == 0:  # sigma_B: top fibre tension = -sagging moment / W_top
+                W = seg.section_modulus_top
                 cenD[j] = self._row(d, -Kt[1] / W)
                 cenV[j] = self._row(d, -Cf[1] / W)
 
@@ -339,17 +364,32 @@ def sleeper_stations(track_params: dict, segments, per_interval: int):
     return np.array(y)
 
 
+def ballast_width_factor(track_params: dict) -> float:
+    """Factor on the per-metre bed stiffness and damping for the scaled sleeper width.
+
+    The ballast keys are per metre of the reference segments. A bed of modulus k0 [N/m^3]
+    under a sleeper of bearing width b gives k0 b per metre, so when ``area_scaling``
+    changes the widths by a ratio r, ``follows_sleeper_width`` scales the bed by r; 1 when
+    the widths do not change or the bed is held fixed.
+    """
+    if not track_params["ballast"]["follows_sleeper_width"]:
+        return 1.0
+    return sleeper_segments(track_params)[1]
+
+
 def sleeper_element_properties(track_params: dict, segments, y):
     """Beam properties of the half-sleeper elements between the stations ``y`` [m].
 
-    Returns a list of (L, EI, kappa G A, rho A, rho I, k_bed, c_bed, W) per element: the
-    segment that holds the element, Timoshenko shear with G = E / (2 (1 + nu)), and the
-    ballast bed k_centre inside the centre portion, k_end outside, c_ball throughout.
+    Returns a list of (L, EI, kappa G A, rho A, rho I, k_bed, c_bed, segment) per element:
+    the segment that holds the element (its section moduli give the fibre stresses),
+    Timoshenko shear with G = E / (2 (1 + nu)), and the ballast bed k_centre inside the
+    centre portion, k_end outside, c_ball throughout, times :func:`ballast_width_factor`.
     """
     s, b = track_params["sleeper"], track_params["ballast"]
     Es = s["youngs_modulus"]
     Gs = Es / (2.0 * (1.0 + s["poisson_ratio"]))
     rho = s["density"]
+    bed = ballast_width_factor(track_params)
     edges = _segment_edges(segments)
     out = []
     for y0, y1 in zip(y[:-1], y[1:]):
@@ -357,22 +397,66 @@ def sleeper_element_properties(track_params: dict, segments, y):
         seg = segments[int(np.searchsorted(edges, ymid)) - 1]
         k_bed = b["stiffness_centre"] if ymid < s["centre_portion"] else b["stiffness_end"]
         out.append((y1 - y0, Es * seg.second_moment, s["shear_coefficient"] * Gs * seg.area,
-                    rho * seg.area, rho * seg.second_moment, k_bed, b["damping"], seg.section_modulus))
+                    rho * seg.area, rho * seg.second_moment, bed * k_bed, bed * b["damping"], seg))
     return out
 
 
 def rigid_sleeper_properties(track_params: dict, segments):
     """Mass [kg], ballast stiffness [N/m] and damping [N s/m] of a rigid half sleeper.
 
-    Defaults: the beam sleeper's mass and the integrals of the bed stiffness and damping.
+    Defaults: the beam sleeper's mass and the integrals of the bed stiffness and damping
+    (times :func:`ballast_width_factor`); explicit ``rigid_*`` values are used as given.
     """
     s, b = track_params["sleeper"], track_params["ballast"]
     half = sum(g.length for g in segments)
     cp = s["centre_portion"]
+    bed = ballast_width_factor(track_params)
     m_s = s["rigid_mass"] or s["density"] * sum(g.area * g.length for g in segments)
-    k_s = b["rigid_stiffness"] or (b["stiffness_centre"] * cp + b["stiffness_end"] * (half - cp))
-    c_s = b["rigid_damping"] if b["rigid_damping"] is not None else b["damping"] * half
+    k_s = b["rigid_stiffness"] or bed * (b["stiffness_centre"] * cp + b["stiffness_end"] * (half - cp))
+    c_s = b["rigid_damping"] if b["rigid_damping"] is not None else bed * b["damping"] * half
     return m_s, k_s, c_s
+
+
+_PAD_GAUSS_X, _PAD_GAUSS_W = np.polynomial.legendre.leggauss(4)  # exact for the degree-6 N^T N
+
+
+def distributed_pad_blocks(rail_x, x_centre: float, width: float, phi: float):
+    """Consistent matrices of one pad spread uniformly over ``width`` of rail around ``x_centre``.
+
+    The pad is a Winkler layer of stiffness k_pad / l per metre between the rail deflection
+    w(x) = N(x) . d and the rigid rail seat w_s, over the part of [x_centre - width/2,
+    x_centre + width/2] that lies on the rail (length l; a pad over the rail's end keeps
+    its whole stiffness on the part that remains). Its energy 1/2 (k_pad / l) integral of
+    (N . d - w_s)^2 dx gives, per rail element e it overlaps, the 5 x 5 block on
+    (element DOFs, seat DOF) returned here per unit k_pad (and per unit c_pad for the
+    damping): [[int N^T N, -int N^T], [-int N, int 1]] / l. The seat entries of all blocks
+    add up to 1, so the pad's total stiffness is k_pad; as width -> 0 the blocks tend to
+    the point spring at x_centre.
+
+    Returns
+    -------
+    list of (element, full rail DOFs of the element, block)
+    """
+    le = rail_x[1] - rail_x[0]
+    a = max(x_centre - 0.5 * width, rail_x[0])
+    b = min(x_centre + 0.5 * width, rail_x[-1])
+    length = b - a
+    out = []
+    first = int(np.floor((a - rail_x[0]) / le + 1e-12))
+    last = min(int(np.ceil((b - rail_x[0]) / le - 1e-12)), len(rail_x) - 1)
+    for e in range(first, last):
+        xa, xb = max(a, rail_x[e]), min(b, rail_x[e + 1])
+        if xb - xa <= 1e-12 * le:
+            continue
+        xi = ((xa + xb) / 2 + (xb - xa) / 2 * _PAD_GAUSS_X - rail_x[e]) / le
+        wts = _PAD_GAUSS_W * (xb - xa) / 2 / length
+        N = shape_functions(xi, le, phi)[0]
+        block = np.empty((5, 5))
+        block[:4, :4] = np.einsum("g,gi,gj->ij", wts, N, N)
+        block[:4, 4] = block[4, :4] = -wts @ N
+        block[4, 4] = wts.sum()
+        out.append((e, [2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3], block))
+    return out
 
 
 def combine_rail_sides(left, right, side):
