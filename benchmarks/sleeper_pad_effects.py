@@ -10,8 +10,9 @@ a      main effect of factor A (A_sleeper, 0.035 vs 0.046 m^2) on sigma_A and si
 shape  the centre-point model (config/models/centre_point.yaml) with the rectangular and the
        Sh1 sleeper: sigma_A, sigma_B, sigma_C and the contact force;
 pads   the centre-point model with point pads and pads distributed over 0.125 / 0.15 / 0.20 m,
-       with a Timoshenko and an Euler-Bernoulli rail: the maxima and the contact force's
-       dynamic increment max F / F0.
+       with a Timoshenko and an Euler-Bernoulli rail, 8 rail elements per bay (distributed pads
+       need elements shorter than the pad: docs/sleeper-and-pads.md): the maxima and the
+       contact force's dynamic increment max F / F0.
 
 Prints tables; the model runs are the study's own (railtrack.study.model_at), so the design
 and load case follow config/config.yaml.
@@ -110,13 +111,12 @@ def part_pads(jobs):
     F0 = base["wheel"]["static_load"]
     cases = {}
     for theory in ("timoshenko", "euler-bernoulli"):
-        contact = "hertz"
-        cases[(theory, "point")] = {"track.rail.theory": theory, "wheel.contact": contact}
+        rail = {"track.rail.theory": theory, "track.rail.elements_per_bay": 8}
+        cases[(theory, "point")] = rail
         for w in (0.125, 0.15, 0.20):
-            cases[(theory, f"distributed {w:g} m")] = {"track.rail.theory": theory, "wheel.contact": contact,
-                                                       "track.pad.model": "distributed", "track.pad.width": w}
+            cases[(theory, f"distributed {w:g} m")] = {**rail, "track.pad.model": "distributed", "track.pad.width": w}
     res = dict(zip(cases, _map([_with(base, s) for s in cases.values()], jobs)))
-    print("\nCentre-point model, pads (Hertz contact): max F / F0, sigma_A, sigma_B, sigma_C [MPa]")
+    print("\nCentre-point model, pads (Hertz contact, 8 rail elements per bay): max F / F0, sigma_A, sigma_B, sigma_C [MPa]")
     for (theory, pad), r in res.items():
         print(f"{theory:16s} {pad:20s} {r['contact_force'] / F0:7.4f} {r['sigma_rail_seat'] / 1e6:7.3f} "
               f"{r['sigma_sleeper_centre'] / 1e6:7.3f} {r['sigma_rail'] / 1e6:7.2f}")

@@ -64,7 +64,7 @@ MODEL_SPEC: dict = {
             "stiffness": P("number", 2.0e8, "N/m", "rail pad stiffness k_pad (factor D)", minimum=0, exclusive_minimum=True),
             "damping": P("number", 4.0e4, "N s/m", "rail pad viscous damping c_pad (factor E)", minimum=0),
             "model": P("choice", "point", "", "pad as a discrete spring-damper at the sleeper position (paper), or spread uniformly over track.pad.width along the rail (Winkler layer between the rail and the rail seat; same total stiffness and damping)", choices=("point", "distributed")),
-            "width": P("number", 0.15, "m", "length along the rail over which a distributed pad acts (pad.model: distributed); at most the sleeper spacing", minimum=0, exclusive_minimum=True),
+            "width": P("number", 0.15, "m", "length along the rail over which a distributed pad acts (pad.model: distributed); at most the sleeper spacing; 4 rail elements per 0.5 m bay give maxima within 1 %, 8 within 0.2 %", minimum=0, exclusive_minimum=True),
         },
         "sleeper": {
             "model": P("choice", "beam", "", "half sleeper as a Timoshenko beam on Winkler ballast, or as a rigid mass on a discrete spring-damper", choices=("beam", "rigid")),
