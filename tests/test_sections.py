@@ -235,3 +235,39 @@ def test_sigma_a_and_sigma_b_use_the_bottom_and_top_fibre(short_model):
     np.testing.assert_allclose(ca / cb, rect[0].section_modulus_top / centre.section_modulus_top, rtol=1e-9)
     assert seat.section_modulus_bottom / rect[2].section_modulus_bottom > 1.05  # the wide base lowers sigma_A
     assert centre.section_modulus_top / rect[0].section_modulus_top < 0.95     # the narrow top raises sigma_B
+
+
+@pytest.mark.parametrize(
+    "bad, where",
+    [
+        ({"length": 0.27, "width": 0.23, "top_width": 0.2, "height": 0.18}, "length, top_width, bottom_width, height (trapezoid) or length, width, height"),
+        ({"length": 0.27, "top_width": 0.2, "height": 0.18}, "track.sleeper.segments[4] must have exactly the keys"),
+        ({"length": 0.27, "top_width": 0.2, "bottom_width": -0.3, "height": 0.18}, "track.sleeper.segments[4].bottom_width must be > 0"),
+    ],
+)
+def test_bad_trapezoidal_segments_name_the_key(bad, where):
+    good = {"length": 0.27, "top_width": 0.2, "bottom_width": 0.3, "height": 0.18}
+    with pytest.raises(ModelError) as exc:
+        TrackModel({"track": {"sleeper": {"segments": [good] * 4 + [bad]}}})
+    assert where in str(exc.value)
+    with pytest.raises(ModelError, match="track.sleeper.area_scaling must be one of height, width, both"):
+        TrackModel({"track": {"sleeper": {"area_scaling": "depth"}}})
+
+
+@pytest.mark.parametrize("sleeper", [{"area_scaling": "width", "mean_area": 0.046}, {"area_scaling": "both", "mean_area": 0.035}])
+def test_exact_track_follows_the_scaling_rule_and_the_bed(sleeper):
+    """The exact dynamic-stiffness track builds its sleepers and beds from the same rule: its
+    receptance at 100 and 400 Hz matches the FE model of the same scaled track (8 elements per
+    bay, 4 per sleeper interval; measured 1e-5 and 7e-4, tolerance 2e-3), and the exact track with
+    the bed held fixed at the reference width differs by more (measured 4-9 % at 100 Hz)."""
+    from railtrack.exact import ExactTrack, fe_receptance
+
+    model = {"track": {"n_bays": 4, "sleeper": sleeper}}
+    ex = ExactTrack(model)
+    w = 2 * np.pi * np.array([100.0, 400.0])
+    x = 1.5 * ex.spacing
+    He = ex.receptance(w, x)
+    fe = fe_receptance(model, w, x, elements_per_bay=8, elements_per_segment=4)
+    assert np.max(np.abs(fe - He) / np.abs(He)) < 2e-3
+    fixed = ExactTrack({"track": {"n_bays": 4, "sleeper": sleeper, "ballast": {"follows_sleeper_width": False}}})
+    assert np.max(np.abs(fixed.receptance(w, x) - He) / np.abs(He)) > 0.03
