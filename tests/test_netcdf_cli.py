@@ -192,7 +192,7 @@ BAD_MODELS = {
     "unknown section": ({"trak": {"n_bays": 12}}, "trak"),
     "negative stiffness": ({"track": {"pad": {"stiffness": -2e8}}}, "track.pad.stiffness"),
     "string for number": ({"wheel": {"speed": "fast"}}, "wheel.speed"),
-    "unsigned yaml exponent": (None, "track.ballast.stiffness_end"),  # 6.0e7 is a string to YAML 1.1
+    "quoted number": (None, "track.ballast.stiffness_end"),  # a quoted "6.0e7" stays a string
     "unknown rail": ({"track": {"rail": {"section": "R99"}}}, "track.rail.section"),
     "bad rail mix": ({"track": {"rail": {"section": {"between": ["R65", "R99"], "fraction": 0.5}}}}, "track.rail.section"),
     "bad choice": ({"solver": {"method": "euler"}}, "solver.method"),
@@ -204,7 +204,7 @@ def test_cli_bad_model_file(case, tmp_path, capsys):
     data, key = BAD_MODELS[case]
     path = tmp_path / "bad.yaml"
     if data is None:
-        path.write_text("track:\n  ballast:\n    stiffness_end: 6.0e7\n")
+        path.write_text("track:\n  ballast:\n    stiffness_end: '6.0e7'\n")
     else:
         write_yaml(path, data)
     out = tmp_path / "out.nc"

@@ -25,13 +25,25 @@ def _describe(spec, prefix=""):
 
 
 def _parse_set(items):
+    from .modelfile import parse_yaml
+
     out = []
     for item in items or []:
         if "=" not in item:
             raise ModelError(f"--set takes KEY=VALUE (e.g. wheel.speed=20.0), got {item!r}")
         key, value = item.split("=", 1)
-        out.append((key.strip(), yaml.safe_load(value)))
+        out.append((key.strip(), parse_yaml(value, f"the value of --set {item!r}")))
     return out
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    print(f"railtrack: warning ({category.__name__}): {message}", file=sys.stderr)
+
+
+def _load(args):
+    from .modelfile import load_model
+
+    return load_model(args.model, _parse_set(args.set))
 
 
 def main(argv=None) -> int:
@@ -51,8 +63,9 @@ def main(argv=None) -> int:
     p.add_argument("-o", "--output", required=True, help="NetCDF file to write (written atomically)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a model key, e.g. --set solver.method=direct (repeatable)")
     p.add_argument("-q", "--quiet", action="store_true", help="do not print the maxima")
-    c = sub.add_parser("check", help="validate a model file and print it with defaults filled in")
+    c = sub.add_parser("check", help="validate a model file as simulate does (modes, profile, numerical guards, one time step) and print it with defaults filled in")
     c.add_argument("model")
+    c.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a model key (repeatable), as for simulate")
     sub.add_parser("describe", help="list every model key with unit, default and meaning")
     g = sub.add_parser("plot", help="figure of a run: contact force and irregularity (or the paper's Fig. 2 stresses)")
     g.add_argument("run", help="NetCDF file written by `railtrack simulate`")
@@ -77,21 +90,29 @@ def main(argv=None) -> int:
                 raise ModelError(f"cannot read run file {args.run}: {exc}") from None
             {"contact": plots.contact_force_history, "stresses": plots.stress_histories, "wheel": plots.wheel_histories}[args.kind](ds, args.output)
             return 0
-        from .modelfile import load_model
-        from .parameters import set_value, validate_model
+        import warnings
 
-        model = load_model(args.model)
-        if args.command == "check":
-            print(yaml.safe_dump(model, sort_keys=False), end="")
-            return 0
-        for key, value in _parse_set(args.set):
-            model = validate_model(set_value(model, key, value))
+        from .atomic import check_output_path
         from .interaction import simulate
+
+        warnings.showwarning = _show_warning
+        model = _load(args)  # all --set overrides first, then one validation
+        if args.command == "check":
+            result = simulate(model, steps=1)  # the same checks as simulate, and one time step
+            print(yaml.safe_dump(model, sort_keys=False), end="")
+            print(f"# checked: {result.info['n_dof']} DOFs, {result.info.get('n_mode_pairs', 'no')} mode pairs, "
+                  f"{result.info['n_steps']} time steps of {result.info['time_step']:.3g} s, one of them run")
+            return 0
+        inputs = [args.model, model["irregularity"]["file"] if model["irregularity"]["kind"] == "profile" else None]
+        check_output_path(args.output, inputs)  # before the solve, not after it
         from .netcdf import to_dataset, write_atomic
         from .stresses import maxima
 
         result = simulate(model)
-        write_atomic(to_dataset(result), args.output)
+        try:
+            write_atomic(to_dataset(result), args.output)
+        except OSError as exc:
+            raise ModelError(f"cannot write {args.output}: {exc.strerror or exc}") from None
         if not args.quiet:
             for name, m in maxima(result).items():
                 extra = f" at section {m['section']}" if "section" in m else ""

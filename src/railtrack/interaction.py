@@ -44,6 +44,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse.linalg as sla
 
+from . import guards
 from .contact import ContactLaw
 from .irregularity import contact_irregularity
 from .modal import modal_analysis
@@ -177,13 +178,16 @@ def static_references(track: TrackModel, path: WheelPath, contact: ContactLaw, F
     return out
 
 
-def simulate(model: dict) -> InteractionResult:
+def simulate(model: dict, steps: int | None = None) -> InteractionResult:
     """Run one wheel passage over one track model.
 
     Parameters
     ----------
     model : dict
         Model mapping (``railtrack.parameters``), validated here.
+    steps : int, optional
+        Integrate only the first ``steps`` time steps (``railtrack check``); every guard
+        before the run still looks at the whole path.
 
     Returns
     -------
@@ -198,16 +202,22 @@ def simulate(model: dict) -> InteractionResult:
     info = {"assembly_time": _time.perf_counter() - t0, "n_dof": track.n_dof, "n_steps": len(path) - 1,
             "time_step": path.dt}
     method = model["solver"]["method"]
+    info.update(guards.check_path(model, path, contact))  # step vs contact, irregularity, rail mesh
     if method == "modal":
-        res = _ModalSolver(track, path, model, contact, info).run()
+        solver = _ModalSolver(track, path, model, contact, info)
+        info.update(guards.check_modal_step(solver))  # refuses an unstable step or coupled model
     else:
-        res = _DirectSolver(track, path, model, contact, info).run()
+        solver = _DirectSolver(track, path, model, contact, info)
+    if steps is not None:  # railtrack check: a short run through the same code
+        guards.keep_first_steps(steps + 1, path, solver)
+    res = solver.run()
     t1 = _time.perf_counter()
     res.static = static_references(track, path, contact, w["static_load"])
     info["static_time"] = _time.perf_counter() - t1
     info["total_time"] = _time.perf_counter() - t0
     info["contact_loss_steps"] = int(np.count_nonzero(res.contact_force <= 0.0))
     info["contact_loss_intervals"] = res.contact_loss_intervals()
+    guards.check_result(res)  # NaN/inf in any history, the static check, plausibility
     return res
 
 

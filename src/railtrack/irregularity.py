@@ -67,17 +67,50 @@ def rail_profile(model: dict, x):
     raise AssertionError(kind)
 
 
+#: largest profile CSV read [bytes] (a 100 km profile at 1 mm spacing is ~2 GB: resample it first)
+MAX_PROFILE_BYTES = 200_000_000
+
+
 def load_profile(path):
-    """A measured profile: CSV with columns x [m], dip [m] (downwards positive), increasing x."""
+    """A measured profile: CSV with columns x [m], dip [m] (downwards positive), increasing x.
+
+    Every value must be a finite number. Messages name the file and the line, never its
+    content (an arbitrary file given by mistake is not echoed into the log).
+    """
     p = Path(path)
+    label = f"irregularity.file {str(path)!r}"
     try:
-        data = np.loadtxt(p, delimiter=",", comments="#", ndmin=2)
-    except OSError:
-        raise ModelError(f"irregularity.file {str(path)!r} does not exist") from None
-    except ValueError as exc:
-        raise ModelError(f"irregularity.file {str(path)!r} must hold two numeric columns x [m], dip [m]: {exc}") from None
-    if data.shape[1] != 2 or len(data) < 2 or np.any(np.diff(data[:, 0]) <= 0):
-        raise ModelError(f"irregularity.file {str(path)!r} must hold two columns x [m], dip [m] with increasing x")
+        if p.is_dir():
+            raise ModelError(f"{label} is a directory, not a CSV profile")
+        if p.stat().st_size > MAX_PROFILE_BYTES:
+            raise ModelError(f"{label} is larger than {MAX_PROFILE_BYTES} bytes")
+        raw = p.read_bytes()
+    except FileNotFoundError:
+        raise ModelError(f"{label} does not exist") from None
+    except OSError as exc:
+        raise ModelError(f"{label} cannot be read: {exc.strerror}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise ModelError(f"{label} is not a UTF-8 text CSV file (binary?)") from None
+    rows = []
+    for number, line in enumerate(text.splitlines(), start=1):
+        line = line.split("#", 1)[0].strip()
+        if not line:
+            continue
+        cells = line.split(",")
+        try:
+            values = [float(c) for c in cells]
+        except ValueError:
+            raise ModelError(f"{label} line {number}: expected two numbers x [m], dip [m] separated by a comma") from None
+        if len(values) != 2:
+            raise ModelError(f"{label} line {number}: expected two columns x [m], dip [m], got {len(values)}")
+        if not all(np.isfinite(values)):
+            raise ModelError(f"{label} line {number}: x and dip must be finite numbers, got NaN or inf")
+        rows.append(values)
+    data = np.array(rows, dtype=float).reshape(-1, 2)
+    if len(data) < 2 or np.any(np.diff(data[:, 0]) <= 0):
+        raise ModelError(f"{label} must hold at least two rows x [m], dip [m] with strictly increasing x")
     return data
 
 

@@ -1,25 +1,115 @@
-"""YAML model files: one track model with its load case and solver settings (SI units)."""
+"""YAML model files: one track model with its load case and solver settings (SI units).
+
+Model files are read strictly: a repeated key, more than :data:`MAX_ALIASES` aliases
+(a "billion laughs" alias bomb), a file larger than :data:`MAX_BYTES`, a binary file, a
+directory or an empty file are refused with a message. Numbers follow the YAML 1.2
+float rule (``1e8`` and ``4.0e6`` are numbers, as in YAML 1.2; YAML 1.1 reads them as
+strings).
+"""
 
 from __future__ import annotations
 
+import re
+import stat
 from pathlib import Path
 
 import yaml
 
 from .atomic import write_text
 from .errors import ModelError
-from .parameters import validate_model
+from .parameters import set_value, validate_model
+
+#: largest model or config file read [bytes]; real model files are a few kB
+MAX_BYTES = 1_000_000
+#: most aliases (*name) in one file; each can repeat a whole subtree, so many of them can explode memory
+MAX_ALIASES = 100
+
+_FLOAT_12 = re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$")
 
 
-def load_model(path) -> dict:
-    """Read and validate a YAML model file; errors name the file and the key."""
-    path = Path(path)
+class StrictLoader(yaml.SafeLoader):
+    """Safe YAML loader refusing repeated keys and alias bombs, with YAML 1.2 exponent floats."""
+
+    def __init__(self, stream):
+        super().__init__(stream)
+        self._aliases = 0
+
+    def compose_node(self, parent, index):
+        if self.check_event(yaml.AliasEvent):
+            self._aliases += 1
+            if self._aliases > MAX_ALIASES:
+                mark = self.peek_event().start_mark
+                raise yaml.YAMLError(f"more than {MAX_ALIASES} aliases (line {mark.line + 1}): refused, an alias can repeat a whole subtree")
+        return super().compose_node(parent, index)
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            try:
+                hash(key)
+            except TypeError:
+                continue  # SafeLoader reports unhashable keys itself
+            if key in seen:
+                raise yaml.YAMLError(f"key {key!r} is repeated (lines {seen[key] + 1} and {key_node.start_mark.line + 1}); "
+                                     "YAML would silently keep the last one")
+            seen[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep=deep)
+
+
+StrictLoader.yaml_implicit_resolvers = {k: list(v) for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+StrictLoader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT_12, list("-+0123456789"))
+StrictLoader.add_constructor("tag:yaml.org,2002:map", StrictLoader.construct_yaml_map)
+
+
+def parse_yaml(text: str, what: str):
+    """Parse YAML text strictly; a ModelError names ``what`` (a file, a --set value)."""
     try:
-        data = yaml.safe_load(path.read_text())
-    except FileNotFoundError:
-        raise ModelError(f"model file {path} does not exist") from None
+        return yaml.load(text, Loader=StrictLoader)
     except yaml.YAMLError as exc:
-        raise ModelError(f"model file {path} is not valid YAML: {exc}") from None
+        raise ModelError(f"{what} is not valid YAML: {exc}") from None
+
+
+def read_yaml(path, what: str = "file"):
+    """Read a YAML file strictly: a regular, readable, text file of at most MAX_BYTES, no repeated keys."""
+    path = Path(path)
+    label = f"{what} {path}"
+    try:
+        st = path.stat()
+    except FileNotFoundError:
+        raise ModelError(f"{label} does not exist") from None
+    except OSError as exc:
+        raise ModelError(f"{label} cannot be read: {exc.strerror}") from None
+    if stat.S_ISDIR(st.st_mode):
+        raise ModelError(f"{label} is a directory, not a YAML file")
+    if not stat.S_ISREG(st.st_mode):
+        raise ModelError(f"{label} is not a regular file (a device, pipe or socket)")
+    if st.st_size > MAX_BYTES:
+        raise ModelError(f"{label} has {st.st_size} bytes, more than the {MAX_BYTES} a YAML model may have")
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise ModelError(f"{label} cannot be read: {exc.strerror}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise ModelError(f"{label} is not a UTF-8 text file (binary?)") from None
+    if "\x00" in text:
+        raise ModelError(f"{label} is not a text file (it holds NUL bytes)")
+    return parse_yaml(text, label)
+
+
+def load_model(path, overrides=()) -> dict:
+    """Read a YAML model file, apply ``overrides`` [(dotted key, value), ...], then validate once.
+
+    An empty file (or one holding only comments) is refused: write ``{}`` to run the
+    default model on purpose. Errors name the file and the key.
+    """
+    data = read_yaml(path, "model file")
+    if data is None:
+        raise ModelError(f"model file {path} is empty; write {{}} in it to run the default model on purpose")
+    for key, value in overrides:
+        data = set_value(data, key, value)
     try:
         return validate_model(data)
     except ModelError as exc:

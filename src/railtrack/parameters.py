@@ -10,6 +10,7 @@ keys: it also documents them (``railtrack describe``) and lands in NetCDF attrib
 from __future__ import annotations
 
 import copy
+import difflib
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -88,7 +89,7 @@ MODEL_SPEC: dict = {
     "wheel": {
         "mass": P("number", 1925.0, "kg", "unsprung wheel mass M_a (half wheel-set)", minimum=0, exclusive_minimum=True),
         "static_load": P("number", 99.0e3, "N", "static wheel load F_0 (half the axle load)", minimum=0, exclusive_minimum=True),
-        "speed": P("number", 100.0 / 3.6, "m/s", "constant wheel speed v", minimum=0, exclusive_minimum=True),
+        "speed": P("number", 100.0 / 3.6, "m/s", "constant wheel speed v (at most 200 m/s, beyond any railway: the model has no wave radiation)", minimum=0, exclusive_minimum=True, maximum=200.0),
         "contact": P("choice", "hertz", "", "wheel-rail contact: Hertz spring with loss of contact, linear spring, or the paper's rigid constraint (eqs 5-6; needs an Euler-Bernoulli rail)", choices=("rigid", "linear", "hertz")),
         "contact_stiffness": P("number", 1.2e9, "N/m", "linear contact spring stiffness (contact: linear)", minimum=0, exclusive_minimum=True),
         "hertz_constant": P("number", 9.0e10, "N/m^1.5", "Hertz constant C_H in F = C_H d^1.5 (contact: hertz)", minimum=0, exclusive_minimum=True),
@@ -117,7 +118,7 @@ MODEL_SPEC: dict = {
         "residual": P("bool", True, "", "add the static residual flexibility of the truncated modes (modal method)"),
         "integrator": P("choice", "exponential", "", "modal time stepping: exact exponential propagation of the modes (fast) or LSODA variable-step Adams/BDF (the paper's)", choices=("exponential", "lsoda")),
         "time_step": P("number", 5.0e-5, "s", "time step of the exponential and direct integrators", minimum=0, exclusive_minimum=True),
-        "rtol": P("number", 1.0e-6, "1", "relative tolerance of LSODA", minimum=0, exclusive_minimum=True),
+        "rtol": P("number", 1.0e-6, "1", "relative tolerance of LSODA (at most 1e-3: looser tolerances give stresses off by orders of magnitude)", minimum=0, exclusive_minimum=True, maximum=1.0e-3),
         "atol": P("number", 1.0e-12, "m", "absolute tolerance of LSODA on displacements", minimum=0, exclusive_minimum=True),
     },
     "evaluation": {
@@ -192,10 +193,12 @@ def _validate(spec: dict, data, prefix: str) -> dict:
         data = {}
     if not isinstance(data, dict):
         raise ModelError(f"{prefix or 'model'} must be a mapping, got {data!r}")
-    unknown = sorted(set(data) - set(spec))
+    unknown = sorted(set(data) - set(spec), key=str)
     if unknown:
         where = prefix or "the model"
-        raise ModelError(f"unknown key {prefix + '.' if prefix else ''}{unknown[0]} in {where}: allowed keys are {', '.join(spec)}")
+        close = difflib.get_close_matches(str(unknown[0]), list(spec), n=1)
+        hint = f" (did you mean {prefix + '.' if prefix else ''}{close[0]}?)" if close else ""
+        raise ModelError(f"unknown key {prefix + '.' if prefix else ''}{unknown[0]} in {where}{hint}: allowed keys are {', '.join(spec)}")
     out = {}
     for name, sub in spec.items():
         key = f"{prefix}.{name}" if prefix else name
@@ -241,14 +244,44 @@ def validate_model(data: dict | None) -> dict:
         raise ModelError(f"wheel.flat_length = {w['flat_length']} m must be shorter than the wheel circumference {2 * math.pi * w['radius']:.3f} m")
     if not w["entry_bay"] < w["exit_bay"] <= n:
         raise ModelError(f"wheel.entry_bay ({w['entry_bay']}) must be < wheel.exit_bay ({w['exit_bay']}) <= track.n_bays ({n})")
-    if not e["first_sleeper"] <= e["last_sleeper"] <= n:
-        raise ModelError(f"evaluation.first_sleeper ({e['first_sleeper']}) must be <= evaluation.last_sleeper ({e['last_sleeper']}) <= track.n_bays ({n})")
+    if not e["first_sleeper"] < e["last_sleeper"] <= n:
+        raise ModelError(f"evaluation.first_sleeper ({e['first_sleeper']}) must be < evaluation.last_sleeper ({e['last_sleeper']}) <= track.n_bays ({n}): the zone needs at least one bay for sigma_C")
     if not (w["entry_bay"] <= e["first_sleeper"] - 1 and e["last_sleeper"] <= w["exit_bay"]):
         raise ModelError(
             f"the evaluated zone (bays {e['first_sleeper']}..{e['last_sleeper']}, x = {e['first_sleeper'] - 1}..{e['last_sleeper']} bays) "
             f"must lie on the wheel's path wheel.entry_bay..wheel.exit_bay = {w['entry_bay']}..{w['exit_bay']}"
         )
+    _check_conditioning(m)
     return m
+
+
+#: largest ratio of a support stiffness to the rail element's bending stiffness 12 EI / L^3: beyond it the
+#: factorisation of K loses more than 10 of its 16 digits (a pad of 1e30 N/m makes K exactly singular)
+MAX_STIFFNESS_RATIO = 1.0e6
+
+
+def _check_conditioning(m: dict) -> None:
+    """Stiffnesses far above the rail's own make the stiffness matrix numerically singular: refuse them."""
+    from .sections import rail_from_spec
+
+    t = m["track"]
+    rail = rail_from_spec(t["rail"]["section"])
+    le = t["sleeper_spacing"] / t["rail"]["elements_per_bay"]
+    k_rail = 12.0 * t["rail"]["youngs_modulus"] * rail.second_moment / le**3
+    half = sum(s["length"] for s in t["sleeper"]["segments"])
+    b = t["ballast"]
+    candidates = {
+        "track.pad.stiffness": (t["pad"]["stiffness"], "N/m"),
+        "track.ballast.stiffness_centre": (b["stiffness_centre"] * half, "N/m per m x 1.35 m"),
+        "track.ballast.stiffness_end": (b["stiffness_end"] * half * b["end_sleeper_stiffness_factor"], "N/m per m x 1.35 m"),
+        "track.ballast.rigid_stiffness": (b["rigid_stiffness"] or 0.0, "N/m"),
+    }
+    for key, (k, unit) in candidates.items():
+        if k > MAX_STIFFNESS_RATIO * k_rail:
+            raise ModelError(
+                f"{key} = {flatten(m)[key]:g} [{unit.split(' x ')[0]}] is {k / k_rail:.3g} times the bending stiffness of a "
+                f"rail element (12 EI / L^3 = {k_rail:.3g} N/m); above {MAX_STIFFNESS_RATIO:g} times the stiffness "
+                f"matrix is numerically singular: use at most {MAX_STIFFNESS_RATIO * k_rail / (k / flatten(m)[key]):.3g}")
 
 
 def flatten(model: dict, prefix: str = "") -> dict:
@@ -273,10 +306,28 @@ def spec_leaf(key: str) -> Param:
 
 def set_value(model: dict, key: str, value) -> dict:
     """Return a deep copy of ``model`` with the dotted ``key`` set to ``value``."""
-    out = copy.deepcopy(model)
+    parts = key.split(".") if isinstance(key, str) else [""]
+    if not all(parts):
+        raise ModelError(f"model key {key!r} must be dotted names such as track.pad.stiffness")
+    if model is not None and not isinstance(model, dict):
+        raise ModelError(f"cannot set {key}: the model must be a mapping, got {model!r}")
+    out = copy.deepcopy(model) if model is not None else {}
     node = out
-    parts = key.split(".")
-    for part in parts[:-1]:
+    for i, part in enumerate(parts[:-1]):
         node = node.setdefault(part, {})
+        if node is None:
+            node = _parent_set(out, parts[: i + 1], {})
+        if not isinstance(node, dict):
+            where = ".".join(parts[: i + 1])
+            raise ModelError(f"{key} is not a model key: {where} is a value ({node!r}), not a section")
     node[parts[-1]] = value
     return out
+
+
+def _parent_set(root: dict, parts, value):
+    """Set root[p0][p1]... = value (the sections exist) and return value."""
+    node = root
+    for part in parts[:-1]:
+        node = node[part]
+    node[parts[-1]] = value
+    return value
