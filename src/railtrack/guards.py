@@ -36,6 +36,7 @@ import warnings
 import numpy as np
 
 from .errors import ModelError
+from .speed import contact_stiffness  # linearised at F0: Hertz 1.5 C_H^(2/3) F0^(1/3), linear k_c, rigid inf
 
 
 class RailtrackAccuracyWarning(UserWarning):
@@ -61,17 +62,14 @@ MIN_MODE_BAND_RATIO = 3.0
 MAX_STATIC_ERROR = 0.02
 #: static wheel displacement / rail height: refuse above (small-deflection theory, linear track)
 MAX_DEFLECTION_PER_RAIL_HEIGHT = 0.1
+#: wheel positions along the path at which the coupled wheel-track eigenvalues are computed
+N_PATH_SAMPLES = 24
+#: an eigenvalue with Re(mu) > GROWTH_TOLERANCE |mu|max grows (below: round-off)
+GROWTH_TOLERANCE = 1e-6
+#: refuse when the coupled model is unstable at more than this fraction of the sampled positions (warn above 0)
+MAX_UNSTABLE_FRACTION = 0.5
 #: lightly damped: coupled eigenvalues with a damping ratio below this count as resonances
 MAX_RESONANCE_DAMPING = 0.7
-
-
-def contact_stiffness(contact, F0: float) -> float:
-    """Contact stiffness [N/m] linearised at the static load: Hertz dF/d delta, linear k_c, rigid inf."""
-    if contact.kind == "hertz":
-        return 1.5 * contact.hertz_constant ** (2.0 / 3.0) * F0 ** (1.0 / 3.0)
-    if contact.kind == "linear":
-        return 1.0 / contact.compliance
-    return math.inf
 
 
 def _warn(message: str):
@@ -187,27 +185,35 @@ def check_modal_step(solver) -> dict:
     """
     mb, path, model = solver.basis, solver.path, solver.model
     w, s = model["wheel"], model["solver"]
-    k = contact_stiffness(solver.contact, w["static_load"])
+    k = contact_stiffness(w)
     steps = _probe_steps(path, solver.track.spacing)
     f_top = float(mb.frequencies.max())
     info = {"guard_contact_stiffness": k, "guard_top_mode_frequency": f_top}
-    growth, f_res = -math.inf, 0.0
-    for j in steps:
+    flex = max(float((solver.c[j] @ (-solver.g[j] / mb.lam)).real + solver.g_res[j]) for j in steps)
+    check_deflection(model, (flex + (0.0 if math.isinf(k) else 1.0 / k)) * w["static_load"], solver.track.rail.height, info)
+    growth, f_res, unstable = [], 0.0, 0
+    samples = np.unique(np.linspace(0, len(path.x) - 1, N_PATH_SAMPLES).astype(int))
+    for j in samples:
         mu = coupled_eigenvalues(mb.lam, solver.g[j], solver.c[j], solver.g_res[j], w["mass"], k)
         mu = mu[np.abs(mu) > 0]
         light = -mu.real / np.abs(mu) < MAX_RESONANCE_DAMPING
-        growth = max(growth, float(mu.real.max()))
+        growth.append(float(mu.real.max()))
+        unstable += growth[-1] > GROWTH_TOLERANCE * float(np.abs(mu).max())
         f_res = max(f_res, float(np.abs(mu[light]).max() / (2 * math.pi)) if light.any() else 0.0)
     info["guard_coupled_resonance"] = f_res
-    info["guard_coupled_growth_rate"] = growth
-    if growth > 0.0:
-        f_wc = wheel_contact_resonance(model, k)
-        raise NumericalGuardError(
-            f"the wheel on the modal track is unstable (an eigenvalue of the coupled model grows at {growth:.3g} 1/s): "
-            f"the resonance of wheel.mass = {w['mass']:g} kg on the contact ({k:.3g} N/m at F0, {f_wc:.4g} Hz) lies "
-            f"beyond the kept modes (up to {f_top:.4g} Hz, solver.n_modes = {s['n_modes']}), where the track is only "
-            f"its static residual flexibility; raise solver.n_modes or solver.max_frequency above {f_wc:.4g} Hz, or use "
-            f"solver.method = direct")
+    info["guard_coupled_growth_rate"] = max(growth)
+    info["guard_coupled_unstable_fraction"] = fraction = unstable / len(samples)
+    f_wc = wheel_contact_resonance(model, k)
+    reason = (f"the wheel on the modal track is unstable at {100 * fraction:.0f} % of the wheel positions sampled "
+              f"(an eigenvalue of the coupled model grows at up to {max(growth):.3g} 1/s): the resonance of wheel.mass = "
+              f"{w['mass']:g} kg on the contact ({k:.3g} N/m at F0, {f_wc:.4g} Hz) is too close to or beyond the kept "
+              f"modes (up to {f_top:.4g} Hz, solver.n_modes = {s['n_modes']}), where the track is only its static "
+              f"residual flexibility")
+    advice = "raise solver.n_modes (or solver.max_frequency) or use solver.method = direct"
+    if fraction > MAX_UNSTABLE_FRACTION:
+        raise NumericalGuardError(f"{reason}; {advice}")
+    if fraction > 0:
+        _warn(f"{reason}; the growth is local, the results may still hold: compare with solver.method = direct or {advice}")
     if s["integrator"] == "exponential":
         accel = solver.accel_form
 
@@ -223,19 +229,18 @@ def check_modal_step(solver) -> dict:
             raise NumericalGuardError(
                 f"solver.time_step = {s['time_step']:g} s is beyond the stability limit {limit:.3g} s of the modal "
                 f"exponential integrator for this contact (stiffness {k:.3g} N/m linearised at F0), wheel mass "
-                f"{w['mass']:g} kg and {mb.n_pairs:g} mode pairs: one step amplifies by {rho:.4g}; use "
+                f"{w['mass']:g} kg and {mb.n_pairs:g} mode pairs: one step amplifies by 1 + {rho - 1:.2g}; use "
                 f"solver.time_step <= {0.9 * limit:.3g} s (or solver.method = direct)")
-    flex = max(float((solver.c[j] @ (-solver.g[j] / mb.lam)).real + solver.g_res[j]) for j in steps)
     check_mode_band(model, path, info, f_top, flex + (0.0 if math.isinf(k) else 1.0 / k), k)
     return info
 
 
-def check_path(model, path, contact) -> dict:
+def check_path(model, path) -> dict:
     """Before any solver work, for both methods: the step against the contact, the irregularity and the rail mesh.
 
     (The direct solver, Newmark average acceleration, is unconditionally stable: these are its only step limits.)
     """
-    k = contact_stiffness(contact, model["wheel"]["static_load"])
+    k = contact_stiffness(model["wheel"])
     info = {"guard_contact_stiffness": k}
     check_step_accuracy(model, path, k, info)
     return info
@@ -340,6 +345,17 @@ def check_finite(result):
                 f"{result.model['solver']['method']})")
 
 
+def check_deflection(model, x_max, height, info):
+    """Plausibility: the static wheel displacement must be small against the rail height (linear track theory)."""
+    info["guard_static_deflection"] = x_max
+    if x_max > MAX_DEFLECTION_PER_RAIL_HEIGHT * height:
+        raise NumericalGuardError(
+            f"the static wheel displacement reaches {x_max:.3g} m, more than {MAX_DEFLECTION_PER_RAIL_HEIGHT:g} x the "
+            f"rail height ({height:g} m): the linear small-deflection track model does not hold there; check "
+            f"track.sleeper_spacing = {model['track']['sleeper_spacing']:g} m, the pad and ballast stiffnesses and "
+            f"wheel.static_load = {model['wheel']['static_load']:g} N")
+
+
 def check_result(result):
     """After the run: finite histories, the static check of the start, plausibility. Adds to ``result.info``."""
     check_finite(result)
@@ -352,15 +368,7 @@ def check_result(result):
         _warn(f"the static wheel displacement at the start is {x0:.4g} m with the kept modes against {x_ref:.4g} m "
               f"from the full stiffness matrix ({100 * err:.2g} % off, more than {100 * MAX_STATIC_ERROR:g} %): keep "
               f"solver.residual = true or raise solver.n_modes")
-    height = result.track.rail.height
-    x_max = float(np.max(np.abs(result.static["wheel_displacement"])))
-    info["guard_static_deflection"] = x_max
-    if x_max > MAX_DEFLECTION_PER_RAIL_HEIGHT * height:
-        raise NumericalGuardError(
-            f"the static wheel displacement reaches {x_max:.3g} m, more than {MAX_DEFLECTION_PER_RAIL_HEIGHT:g} x the "
-            f"rail height ({height:g} m): the linear small-deflection track model does not hold there; check "
-            f"track.sleeper_spacing = {model['track']['sleeper_spacing']:g} m, the pad and ballast stiffnesses and "
-            f"wheel.static_load = {model['wheel']['static_load']:g} N")
+    check_deflection(model, float(np.max(np.abs(result.static["wheel_displacement"]))), result.track.rail.height, info)
     return info
 
 

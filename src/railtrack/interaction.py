@@ -202,7 +202,7 @@ def simulate(model: dict, steps: int | None = None) -> InteractionResult:
     info = {"assembly_time": _time.perf_counter() - t0, "n_dof": track.n_dof, "n_steps": len(path) - 1,
             "time_step": path.dt}
     method = model["solver"]["method"]
-    info.update(guards.check_path(model, path, contact))  # step vs contact, irregularity, rail mesh
+    info.update(guards.check_path(model, path))  # step vs contact, irregularity, rail mesh
     if method == "modal":
         solver = _ModalSolver(track, path, model, contact, info)
         info.update(guards.check_modal_step(solver))  # refuses an unstable step or coupled model

@@ -1,7 +1,7 @@
 """YAML model files: one track model with its load case and solver settings (SI units).
 
-Model files are read strictly: a repeated key, more than :data:`MAX_ALIASES` aliases
-(a "billion laughs" alias bomb), a file larger than :data:`MAX_BYTES`, a binary file, a
+Model files are read strictly: a repeated key, a document expanding to more than :data:`MAX_NODES`
+values through its aliases (a "billion laughs" alias bomb), a file larger than :data:`MAX_BYTES`, a binary file, a
 directory or an empty file are refused with a message. Numbers follow the YAML 1.2
 float rule (``1e8`` and ``4.0e6`` are numbers, as in YAML 1.2; YAML 1.1 reads them as
 strings).
@@ -21,26 +21,40 @@ from .parameters import set_value, validate_model
 
 #: largest model or config file read [bytes]; real model files are a few kB
 MAX_BYTES = 1_000_000
-#: most aliases (*name) in one file; each can repeat a whole subtree, so many of them can explode memory
-MAX_ALIASES = 100
+#: most values a document may expand to through its aliases (*name repeats a whole subtree: a 1 kB
+#: "billion laughs" file expands to 10^9 values); real model files have a few hundred
+MAX_NODES = 100_000
 
 _FLOAT_12 = re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$")
 
 
+def _expanded_size(node, memo) -> int:
+    """Number of values ``node`` stands for with every alias expanded (memoised per node)."""
+    key = id(node)
+    if key in memo:
+        if memo[key] is None:
+            raise yaml.YAMLError("a recursive alias (an anchor used inside itself): refused")
+        return memo[key]
+    memo[key] = None
+    if isinstance(node, yaml.SequenceNode):
+        size = 1 + sum(_expanded_size(n, memo) for n in node.value)
+    elif isinstance(node, yaml.MappingNode):
+        size = 1 + sum(_expanded_size(k, memo) + _expanded_size(v, memo) for k, v in node.value)
+    else:
+        size = 1
+    memo[key] = size
+    return size
+
+
 class StrictLoader(yaml.SafeLoader):
-    """Safe YAML loader refusing repeated keys and alias bombs, with YAML 1.2 exponent floats."""
+    """Safe YAML loader refusing repeated keys and alias bombs (expanded size), with YAML 1.2 exponent floats."""
 
-    def __init__(self, stream):
-        super().__init__(stream)
-        self._aliases = 0
-
-    def compose_node(self, parent, index):
-        if self.check_event(yaml.AliasEvent):
-            self._aliases += 1
-            if self._aliases > MAX_ALIASES:
-                mark = self.peek_event().start_mark
-                raise yaml.YAMLError(f"more than {MAX_ALIASES} aliases (line {mark.line + 1}): refused, an alias can repeat a whole subtree")
-        return super().compose_node(parent, index)
+    def construct_document(self, node):
+        size = _expanded_size(node, {})
+        if size > MAX_NODES:
+            raise yaml.YAMLError(f"the document expands to {size:.3g} values through its aliases (at most {MAX_NODES} "
+                                 "allowed): refused, an alias bomb")
+        return super().construct_document(node)
 
     def construct_mapping(self, node, deep=False):
         seen = {}

@@ -49,8 +49,25 @@ def _plain(obj):
     return obj
 
 
+def check_config_file(path) -> None:
+    """Read a study config file strictly: a repeated key (e.g. a factor letter) is an error.
+
+    Snakemake's own YAML loader silently keeps the last of repeated keys.
+    """
+    from .modelfile import read_yaml
+
+    read_yaml(path, "config file")
+
+
 def check_factors(factors: dict) -> None:
-    """Each factor: a model key, two distinct levels valid for that key."""
+    """Each factor: a model key of its own, two distinct levels valid for that key."""
+    keys = {}
+    for letter, f in factors.items():
+        key = f.get("key") if isinstance(f, dict) else None
+        if key in keys:
+            raise ModelError(f"factors.{letter}.key = {key!r} is also the key of factor {keys[key]}: the later factor would "
+                             f"overwrite the earlier one and its effect would come out exactly 0; give each factor its own key")
+        keys[key] = letter
     for letter, f in factors.items():
         where = f"factors.{letter}"
         key = f.get("key")
@@ -261,11 +278,20 @@ def speed_runs(config: dict) -> dict:
     from .speed import speed_label
 
     sw = config["speed_sweep"]
+    speeds = sorted(float(v) for v in sw["speeds_kmh"])
+    for a, b in zip(speeds, speeds[1:]):
+        if b - a <= SPEED_RESOLUTION_KMH or speed_label(a) == speed_label(b):
+            raise ModelError(f"speed_sweep.speeds_kmh: {a:g} and {b:g} km/h are the same or nearly the same speed "
+                             f"(closer than {SPEED_RESOLUTION_KMH:g} km/h); list each speed once")
     out = {}
     for point in sw["points"]:
         for kmh in sw["speeds_kmh"]:
             out[f"{point}_{speed_label(kmh)}"] = {"point": point, "speed_kmh": float(kmh)}
     return out
+
+
+#: speeds of a sweep closer than this are one speed repeated [km/h]
+SPEED_RESOLUTION_KMH = 0.01
 
 
 def speed_point_model(config: dict, coded: dict, kmh: float) -> dict:

@@ -6,6 +6,8 @@ from snakemake.utils import validate
 import railtrack
 from railtrack import study
 
+for _configfile in workflow.configfiles:  # Snakemake's loader keeps the last of repeated keys: refuse them
+    study.check_config_file(_configfile)
 validate(config, "../schemas/config.schema.yaml")
 study.check_factors(config["factors"])
 DESIGN = study.build_design(config)

@@ -1,5 +1,12 @@
-"""One track model through the interaction solver: NetCDF history and its model file."""
+"""One track model through the interaction solver: NetCDF history and its model file.
+
+A run that fails a numerical guard (or any model check) fails its own job, the run id
+and the reason in the log and on the console.
+"""
+import sys
+
 from railtrack.atomic import log_to
+from railtrack.errors import ModelError
 from railtrack.interaction import simulate
 from railtrack.modelfile import dump_model
 from railtrack.netcdf import to_dataset, write_atomic
@@ -7,7 +14,13 @@ from railtrack.stresses import maxima
 
 log_to(snakemake.log[0])
 model = snakemake.params.model
-result = simulate(model)
+try:
+    result = simulate(model)
+except ModelError as exc:
+    message = f"railtrack: run {snakemake.wildcards.run} failed: {exc}"
+    print(message)
+    print(message, file=sys.__stderr__)
+    sys.exit(1)
 write_atomic(to_dataset(result), snakemake.output.nc)
 dump_model(model, snakemake.output.model)
 print({k: v for k, v in result.info.items()})
