@@ -66,8 +66,9 @@ MAX_DEFLECTION_PER_RAIL_HEIGHT = 0.1
 N_PATH_SAMPLES = 24
 #: an eigenvalue with Re(mu) > GROWTH_TOLERANCE |mu|max grows (below: round-off)
 GROWTH_TOLERANCE = 1e-6
-#: refuse when the coupled model is unstable at more than this fraction of the sampled positions (warn above 0)
-MAX_UNSTABLE_FRACTION = 0.5
+#: refuse when the coupled model is unstable at more than the first fraction of the sampled positions, warn
+#: above the second (an isolated position, e.g. the entry next to the clamped end, grows only briefly)
+MAX_UNSTABLE_FRACTION = (0.5, 0.2)
 #: lightly damped: coupled eigenvalues with a damping ratio below this count as resonances
 MAX_RESONANCE_DAMPING = 0.7
 
@@ -210,9 +211,9 @@ def check_modal_step(solver) -> dict:
               f"modes (up to {f_top:.4g} Hz, solver.n_modes = {s['n_modes']}), where the track is only its static "
               f"residual flexibility")
     advice = "raise solver.n_modes (or solver.max_frequency) or use solver.method = direct"
-    if fraction > MAX_UNSTABLE_FRACTION:
+    if fraction > MAX_UNSTABLE_FRACTION[0]:
         raise NumericalGuardError(f"{reason}; {advice}")
-    if fraction > 0:
+    if fraction > MAX_UNSTABLE_FRACTION[1]:
         _warn(f"{reason}; the growth is local, the results may still hold: compare with solver.method = direct or {advice}")
     if s["integrator"] == "exponential":
         accel = solver.accel_form
