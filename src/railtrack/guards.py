@@ -1,9 +1,10 @@
 """Numerical guards of one run: stability and accuracy limits measured, recorded, enforced.
 
 A printed stress must be right within a stated tolerance or come with a warning or an
-error saying why. :func:`check_run` is called by :func:`railtrack.interaction.simulate`
-before the time integration (step limits) and :func:`check_result` after it (NaN/inf,
-the static check, plausibility). Every measured figure lands in ``result.info`` and so
+error saying why. :func:`railtrack.interaction.simulate` calls :func:`check_path` (step
+against the contact, the irregularity and the rail mesh) and :func:`check_modal_step`
+(coupled model, step stability, mode band, plausibility) before the time integration and
+:func:`check_result` after it (NaN/inf, the static check, plausibility). Every measured figure lands in ``result.info`` and so
 in the NetCDF attributes (``info.guard_*``). ``docs/guards.md`` lists the criteria.
 
 Stability of the modal exponential integrator
@@ -18,14 +19,20 @@ wheel frozen at one position, one step is a linear map of the state
 The run is refused when rho > 1 + 1e-9 at the worst of a few positions in a bay (the
 limit is found by bisection and named in the message).
 
+Stability of the coupled model
+------------------------------
+The wheel on the truncated modal track (kept modes + static residual flexibility) through
+the contact spring has continuous-time eigenvalues mu. A stiff contact or a light wheel
+whose resonance lies near or beyond the kept modes, or a run without residual terms, can
+make some grow (Re mu > 0): the run then diverges whatever the step. Refused when that
+holds at most sampled wheel positions.
+
 Accuracy
 --------
-The coupled wheel-track system (kept modes + residual flexibility + contact spring +
-wheel mass) has continuous-time eigenvalues mu; the highest lightly damped one,
-f_contact = |mu| / 2 pi, is the contact resonance, the shortest period that matters.
-The step must resolve it (``MIN_STEPS_PER_PERIOD``), and also the shortest irregularity
-wavelength passed at speed v; the wheel must not jump over rail elements; the kept mode
-band must reach above the wheel-on-track resonance and the sleeper-passing frequency v/S.
+The step must resolve the resonance of the wheel on the contact spring and the shortest
+irregularity wavelength passed at speed v; the wheel must not jump over rail elements;
+the kept mode band must reach above the wheel-on-track resonance and the sleeper-passing
+frequency v/S; the static start must match the full stiffness matrix.
 """
 
 from __future__ import annotations
@@ -205,7 +212,8 @@ def check_modal_step(solver) -> dict:
     info["guard_coupled_growth_rate"] = max(growth)
     info["guard_coupled_unstable_fraction"] = fraction = unstable / len(samples)
     f_wc = wheel_contact_resonance(model, k)
-    reason = (f"the wheel on the modal track is unstable at {100 * fraction:.0f} % of the wheel positions sampled "
+    where = f"at {100 * fraction:.0f} % of the wheel positions sampled"
+    reason = (f"the wheel on the modal track is unstable {where} "
               f"(an eigenvalue of the coupled model grows at up to {max(growth):.3g} 1/s): the resonance of wheel.mass = "
               f"{w['mass']:g} kg on the contact ({k:.3g} N/m at F0, {f_wc:.4g} Hz) is too close to or beyond the kept "
               f"modes (up to {f_top:.4g} Hz, solver.n_modes = {s['n_modes']}), where the track is only its static "
@@ -227,6 +235,9 @@ def check_modal_step(solver) -> dict:
         info["guard_step_amplification"] = rho
         if rho > 1.0 + STABILITY_TOLERANCE:
             limit = min(stability_limit(lambda hh, j=j: radius(hh, j), h) for j in steps)
+            if limit == 0.0:
+                raise NumericalGuardError(f"{reason.replace(where, 'in the middle of its path')} and the modal "
+                                          f"exponential step amplifies by 1 + {rho - 1:.2g} at any step; {advice}")
             raise NumericalGuardError(
                 f"solver.time_step = {s['time_step']:g} s is beyond the stability limit {limit:.3g} s of the modal "
                 f"exponential integrator for this contact (stiffness {k:.3g} N/m linearised at F0), wheel mass "
