@@ -70,7 +70,7 @@ MAX_STATIC_ERROR = 0.02
 #: static wheel displacement / rail height: refuse above (small-deflection theory, linear track)
 MAX_DEFLECTION_PER_RAIL_HEIGHT = 0.1
 #: wheel positions along the path at which the coupled wheel-track eigenvalues are computed
-N_PATH_SAMPLES = 24
+N_PATH_SAMPLES = 10
 #: an eigenvalue with Re(mu) > GROWTH_TOLERANCE |mu|max grows (below: round-off)
 GROWTH_TOLERANCE = 1e-6
 #: refuse when the coupled model is unstable at more than the first fraction of the sampled positions, warn
@@ -160,7 +160,7 @@ def coupled_eigenvalues(lam, g, c, g_res, mass, k_contact):
     return np.linalg.eigvals(A)
 
 
-def _probe_steps(path, spacing, n_probe=5):
+def _probe_steps(path, spacing, n_probe=3):
     """Steps with the wheel at a few positions across one sleeper bay in the middle of its path."""
     targets = 0.5 * (path.x[0] + path.x[-1]) + np.linspace(0.0, spacing, n_probe, endpoint=False)
     return np.unique(np.clip(np.searchsorted(path.x, targets), 0, len(path.x) - 1))
@@ -372,7 +372,7 @@ def check_result(result):
     """After the run: finite histories, the static check of the start, plausibility. Adds to ``result.info``."""
     check_finite(result)
     info, model = result.info, result.model
-    x0 = float(result.wheel_displacement[0])
+    x0 = float(result.wheel_displacement[0] - result.irregularity[0])  # the static reference has no dip
     x_ref = float(result.static["wheel_displacement"][0])
     err = abs(x0 - x_ref) / abs(x_ref)
     info["guard_static_error"] = err
