@@ -4,7 +4,21 @@ from pathlib import Path
 from snakemake.utils import validate
 
 import railtrack
-from railtrack import study
+from railtrack import snakemake_locks, study
+
+# A killed run (SIGKILL, power loss) leaves its lock behind: remove it when its process is gone, so that
+# a plain `snakemake -c2` resumes (rerun-incomplete in profiles/default reruns its unfinished jobs).
+if workflow.is_main_process:
+    _released = snakemake_locks.release_stale_locks()
+    if _released:
+        logger.warning(_released)
+    if not any(Path(".snakemake/locks").glob("*.lock")):
+        snakemake_locks.claim()
+
+
+onstart:
+    snakemake_locks.claim()  # this process holds the lock now
+
 
 validate(config, "../schemas/config.schema.yaml")
 study.check_factors(config["factors"])
