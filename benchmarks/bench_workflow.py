@@ -3,7 +3,7 @@
     python benchmarks/bench_workflow.py [--configfile FILE] [--keep DIR]
 
 Runs the study in a fresh temporary working directory, then reads the per-run timings that every
-NetCDF file carries (info.* attributes) and Snakemake's per-job wall times from the benchmark files.
+NetCDF file carries (info_* attributes) and Snakemake's per-job wall times from the benchmark files.
 """
 
 from __future__ import annotations
@@ -43,7 +43,7 @@ def main():
     rows = []
     for p in sorted((work / "results" / "runs").glob("*.nc")):
         with xr.open_dataset(p) as ds:
-            rows.append({k.split(".", 1)[1]: float(ds.attrs[k]) for k in ds.attrs if k.startswith("info.") and isinstance(ds.attrs[k], (int, float, np.integer, np.floating))})
+            rows.append({k.split("_", 1)[1]: float(ds.attrs[k]) for k in ds.attrs if k.startswith("info_") and isinstance(ds.attrs[k], (int, float, np.integer, np.floating))})
     t = pd.DataFrame(rows)
     n = len(t)
     inside = t["total_time"].sum()

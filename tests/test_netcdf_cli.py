@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+import importlib.util
+import json
 import os
+import re
+import shutil
+from pathlib import Path
 import subprocess
 import sys
 
@@ -14,7 +19,7 @@ import yaml
 import railtrack
 from railtrack import cli
 from railtrack.interaction import simulate
-from railtrack.netcdf import to_dataset, write_atomic
+from railtrack.netcdf import info_of, model_of, to_dataset, write_atomic
 from railtrack.stresses import maxima
 
 # A small model: 12 bays, 30 mode pairs, wheel over bays 2..10, zone sleepers 4..9.
@@ -104,16 +109,18 @@ def test_dataset_attributes_hold_model_and_version(small_run):
     a = ds.attrs
     assert a["railtrack_version"] == railtrack.__version__
     assert a["Conventions"].startswith("CF-")
-    assert a["track.pad.stiffness"] == 1.5e8
-    assert a["track.pad.stiffness.units"] == "N/m"
-    assert a["track.n_bays"] == 12
-    assert a["wheel.speed"] == pytest.approx(100 / 3.6) and a["wheel.speed.units"] == "m/s"
-    assert a["wheel.static_load.units"] == "N"
-    assert a["solver.method"] == "modal"
-    assert a["solver.residual"] == 1  # booleans as integers (netCDF has no bool attribute)
-    assert a["solver.max_frequency"] == "none"
-    assert a["track.rail.section"] == "R65"
-    assert a["info.n_steps"] == result.info["n_steps"]
+    assert all(re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", k) for k in a), [k for k in a if "." in k]
+    model = model_of(ds)
+    assert model == result.model  # the whole model, nested, exactly as run
+    assert model["track"]["pad"]["stiffness"] == 1.5e8 and model["track"]["n_bays"] == 12
+    assert model["solver"]["residual"] is True and model["solver"]["max_frequency"] is None
+    units = json.loads(a["railtrack_model_units"])
+    assert units["track.pad.stiffness"] == "N/m" and units["wheel.speed"] == "m/s"
+    assert units["wheel.static_load"] == "N"
+    assert a["info_n_steps"] == result.info["n_steps"]
+    assert info_of(ds)["n_steps"] == result.info["n_steps"]
+    flags = ds["in_contact"].attrs
+    assert list(flags["flag_values"]) == [0, 1] and flags["flag_meanings"].split() == ["contact_lost", "in_contact"]
 
 
 def test_write_atomic_roundtrip(small_run, tmp_path):
@@ -128,8 +135,9 @@ def test_write_atomic_roundtrip(small_run, tmp_path):
     assert back["sigma_rail_seat"].attrs["units"] == "Pa"
     assert float(back["max_sigma_rail"]) == float(ds["max_sigma_rail"])
     assert back.attrs["railtrack_version"] == railtrack.__version__
-    assert back.attrs["track.pad.stiffness"] == 1.5e8
-    assert back.attrs["track.pad.stiffness.units"] == "N/m"
+    assert model_of(back) == result.model  # exact round trip through the file
+    assert info_of(back) == json.loads(json.dumps(result.info))
+    assert ds["in_contact"].dtype == back["in_contact"].dtype
 
 
 def _failing_to_netcdf(self, path, *args, **kwargs):
@@ -167,9 +175,9 @@ def test_cli_simulate_small_model(tmp_path, capsys):
     assert "contact_force" in printed and "sigma_rail_seat" in printed and str(out) in printed
     with xr.open_dataset(out, engine="netcdf4") as ds:
         ds.load()
-    assert ds.attrs["solver.n_modes"] == 25
-    assert ds.attrs["wheel.speed"] == 20.0
-    assert ds.attrs["info.n_mode_pairs"] == 25
+    assert model_of(ds)["solver"]["n_modes"] == 25
+    assert model_of(ds)["wheel"]["speed"] == 20.0
+    assert ds.attrs["info_n_mode_pairs"] == 25
     assert 0.9e5 < float(ds["max_contact_force"]) < 1.2e5  # ~F0 = 99 kN at 72 km/h
     assert sorted(os.listdir(out.parent)) == ["small.nc"]
 
@@ -248,3 +256,20 @@ def test_cli_set_without_equals(tmp_path, capsys):
     model = write_yaml(tmp_path / "small.yaml", SMALL)
     assert cli.main(["simulate", str(model), "-o", str(tmp_path / "o.nc"), "--set", "wheel.speed"]) == 2
     assert "KEY=VALUE" in capsys.readouterr().err
+
+
+# --------------------------------------------------------------------- CF conventions
+CF_TABLES = Path(__file__).parent / "data" / "cf"  # local copies of the CF tables: no network
+
+
+@pytest.mark.skipif(importlib.util.find_spec("cfchecker") is None, reason="cfchecker not installed (pip install cfchecker)")
+def test_netcdf_passes_the_cf_checker(small_run, tmp_path):
+    _, ds = small_run
+    path = write_atomic(ds, tmp_path / "run.nc")
+    res = subprocess.run([sys.executable, "-m", "cfchecker.cfchecks", "-v", "1.8", "-s", str(CF_TABLES / "standard-name-table.xml"),
+                          "-a", str(CF_TABLES / "area-type-table.xml"), "-r", str(CF_TABLES / "region-names.xml"),
+                          str(path)], capture_output=True, text=True, timeout=120)
+    out = res.stdout + res.stderr
+    counts = dict(re.findall(r"^(ERRORS|WARNINGS) (?:detected|given): (\d+)", out, re.M))
+    assert counts == {"ERRORS": "0", "WARNINGS": "0"}, "\n".join(
+        line for line in out.splitlines() if line.startswith(("ERROR", "WARN")))

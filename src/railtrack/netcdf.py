@@ -1,4 +1,10 @@
-"""One NetCDF file per run: histories, maxima and every input as attributes (CF-style)."""
+"""One NetCDF file per run: histories, maxima and every input as attributes (CF-1.8).
+
+The model is stored once, as the JSON global attribute ``railtrack_model`` (read it back with
+:func:`model_of`; it round-trips exactly), its units as ``railtrack_model_units``; the solver
+statistics as ``railtrack_info`` (:func:`info_of`) and, where scalar, also flat as ``info_<key>``.
+CF allows only letters, digits and underscores in attribute names, so there are no dotted names.
+"""
 
 from __future__ import annotations
 
@@ -24,6 +30,29 @@ def _attr(value):
     return json.dumps(value)
 
 
+MODEL_ATTR = "railtrack_model"
+MODEL_UNITS_ATTR = "railtrack_model_units"
+INFO_ATTR = "railtrack_info"
+
+
+def model_of(ds) -> dict:
+    """The model (nested dict, exactly as run) stored in a run's dataset."""
+    return json.loads(ds.attrs[MODEL_ATTR])
+
+
+def info_of(ds) -> dict:
+    """The solver statistics (``InteractionResult.info``) stored in a run's dataset."""
+    return json.loads(ds.attrs[INFO_ATTR])
+
+
+def _json_default(value):
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"{type(value).__name__} is not JSON serialisable")
+
+
 def to_dataset(result) -> xr.Dataset:
     """Convert an :class:`~railtrack.interaction.InteractionResult` to an xarray Dataset.
 
@@ -38,7 +67,7 @@ def to_dataset(result) -> xr.Dataset:
     mx = maxima(result)
     F0 = model["wheel"]["static_load"]
     coords = {
-        "time": ("time", result.time[sl], {"units": "s", "long_name": "time since the wheel left its entry position", "standard_name": "time"}),
+        "time": ("time", result.time[sl], {"units": "s", "long_name": "time since the wheel left its entry position"}),
         "sleeper": ("sleeper", sleepers, {"units": "1", "long_name": "sleeper number counted from the clamped rail end (sleeper j at x = j S)"}),
         "bay": ("bay", bays, {"units": "1", "long_name": "bay number (bay j between sleepers j-1 and j)"}),
     }
@@ -51,7 +80,8 @@ def to_dataset(result) -> xr.Dataset:
         "wheel_displacement_normalised": (("time",), (result.wheel_displacement / result.static["wheel_displacement"])[sl], {"units": "1", "long_name": "wheel displacement / static displacement"}),
         "contact_force_normalised": (("time",), result.contact_force[sl] / F0, {"units": "1", "long_name": "contact force / static wheel load F0"}),
         "irregularity": (("time",), result.irregularity[sl], {"units": "m", "long_name": "rail dip plus wheel radius loss at the contact, downwards positive"}),
-        "in_contact": (("time",), (result.contact_force[sl] > 0).astype("i1"), {"units": "1", "long_name": "1 in contact, 0 contact lost", "flag_values": "0 1"}),
+        "in_contact": (("time",), (result.contact_force[sl] > 0).astype("i1"), {"units": "1", "long_name": "wheel-rail contact state",
+                                                                                "flag_values": np.array([0, 1], dtype="i1"), "flag_meanings": "contact_lost in_contact"}),
     }
     for name, (idx, arr) in zone_histories(result).items():
         dim, long_name = STRESSES[name]
@@ -76,13 +106,12 @@ def to_dataset(result) -> xr.Dataset:
         "railtrack_version": __version__,
         "references": "G. Bureika, R. Subacius, Mathematical model of dynamic interaction between wheel-set and rail track; J.C.O. Nielsen, Vehicle System Dynamics 23 (1994) 115-132",
     }
-    for key, value in flatten(model).items():
-        attrs[key] = _attr(value)
-        unit = spec_leaf(key).unit
-        if unit:
-            attrs[f"{key}.units"] = unit
+    attrs[MODEL_ATTR] = json.dumps(model)
+    attrs[MODEL_UNITS_ATTR] = json.dumps({k: u for k in flatten(model) if (u := spec_leaf(k).unit)})
+    attrs[INFO_ATTR] = json.dumps(result.info, default=_json_default)
     for key, value in result.info.items():
-        attrs[f"info.{key}"] = _attr(value)
+        if isinstance(value, (bool, int, float, str, np.integer, np.floating)):
+            attrs[f"info_{key}"] = _attr(value)
     ds.attrs = attrs
     return ds
 

@@ -9,6 +9,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy import stats  # noqa: E402
 
+from .netcdf import model_of  # noqa: E402
+
 LABELS = {
     "sigma_rail_seat": r"$\sigma_A$ sleeper, rail seat, bottom",
     "sigma_sleeper_centre": r"$\sigma_B$ sleeper centre, top",
@@ -54,7 +56,7 @@ def wheel_histories(ds, path):
     ax[1].set_xlabel("wheel position x [m]")
     for s in ds.sleeper.values:
         for a in ax:
-            a.axvline(s * float(ds.attrs["track.sleeper_spacing"]), color="0.85", lw=0.5, zorder=0)
+            a.axvline(s * model_of(ds)["track"]["sleeper_spacing"], color="0.85", lw=0.5, zorder=0)
     _save(fig, path)
 
 
@@ -130,7 +132,7 @@ def contact_force_history(ds, path):
     fig, ax = plt.subplots(2, 1, figsize=(8, 5), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
     x = ds.wheel_position.values
     ax[0].plot(x, ds.contact_force.values / 1e3, lw=0.8)
-    ax[0].axhline(float(ds.attrs["wheel.static_load"]) / 1e3, color="0.6", lw=0.8, ls="--", label="static load")
+    ax[0].axhline(model_of(ds)["wheel"]["static_load"] / 1e3, color="0.6", lw=0.8, ls="--", label="static load")
     lost = ds.in_contact.values == 0
     if lost.any():
         ax[0].fill_between(x, 0, 1, where=lost, transform=ax[0].get_xaxis_transform(), color="C3", alpha=0.3, label="contact lost")

@@ -174,8 +174,8 @@ def read_responses(paths) -> pd.DataFrame:
                     if sec in attrs:
                         row[f"{name}_{sec}"] = int(attrs[sec])
                 row[f"{name}_position"] = float(attrs.get("wheel_position", np.nan))
-            row["solve_time"] = float(ds.attrs.get("info.solve_time", np.nan))
-            row["total_time"] = float(ds.attrs.get("info.total_time", np.nan))
+            row["solve_time"] = float(ds.attrs.get("info_solve_time", np.nan))
+            row["total_time"] = float(ds.attrs.get("info_total_time", np.nan))
             rows.append(row)
     return pd.DataFrame(rows).set_index("run").sort_index()
 
@@ -289,8 +289,8 @@ def read_sweep_maxima(path) -> dict:
                 row[name] = float(ds[var])
                 row[f"{name}_normalised"] = float(ds[var].attrs.get("normalised", np.nan))
         row["min_contact_force"] = float(ds["min_contact_force"]) if "min_contact_force" in ds else np.nan
-        row["time_step"] = float(ds.attrs.get("info.time_step", np.nan))
-        row["solve_time"] = float(ds.attrs.get("info.solve_time", np.nan))
+        row["time_step"] = float(ds.attrs.get("info_time_step", np.nan))
+        row["solve_time"] = float(ds.attrs.get("info_solve_time", np.nan))
     return row
 
 
