@@ -3,25 +3,50 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+from pathlib import Path
 
 import yaml
 
+from . import __version__
 from .errors import ModelError
 
 
-def _describe(spec, prefix=""):
-    from .parameters import Param
+def describe_rows(spec=None, prefix=""):
+    """One dict per model key: key, unit, choices, default (JSON-ready) and meaning."""
+    from .parameters import MODEL_SPEC, Param
 
-    for name, sub in spec.items():
+    rows = []
+    for name, sub in (MODEL_SPEC if spec is None else spec).items():
         key = f"{prefix}.{name}" if prefix else name
         if isinstance(sub, Param):
-            unit = f" [{sub.unit}]" if sub.unit else ""
-            choices = f" one of {', '.join(sub.choices)};" if sub.choices else ""
             default = sub.default if sub.kind != "segments" else "(five segments)"
-            print(f"{key}{unit}:{choices} default {default!r}\n    {sub.doc}")
+            rows.append({"key": key, "unit": sub.unit or "", "choices": list(sub.choices or []),
+                         "default": default, "doc": sub.doc})
         else:
-            _describe(sub, key)
+            rows.extend(describe_rows(sub, key))
+    return rows
+
+
+def _describe(fmt: str) -> str:
+    rows = describe_rows()
+    if fmt == "json":
+        import json
+
+        return json.dumps(rows, indent=1, default=str) + "\n"
+    if fmt == "markdown":
+        cell = lambda text: str(text).replace("|", "\\|")  # noqa: E731
+        lines = ["| key | unit | default | allowed | meaning |", "|---|---|---|---|---|"]
+        lines += [f"| `{r['key']}` | {cell(r['unit'])} | `{r['default']!r}` | {cell(', '.join(r['choices']))} | {cell(r['doc'])} |"
+                  for r in rows]
+        return "\n".join(lines) + "\n"
+    out = []
+    for r in rows:
+        unit = f" [{r['unit']}]" if r["unit"] else ""
+        choices = f" one of {', '.join(r['choices'])};" if r["choices"] else ""
+        out.append(f"{r['key']}{unit}:{choices} default {r['default']!r}\n    {r['doc']}\n")
+    return "".join(out)
 
 
 def _parse_set(items):
@@ -32,6 +57,15 @@ def _parse_set(items):
         key, value = item.split("=", 1)
         out.append((key.strip(), yaml.safe_load(value)))
     return out
+
+
+def _make_parent(path) -> None:
+    """Create the folder of an output file, or say why it cannot be made."""
+    parent = Path(path).expanduser().parent
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ModelError(f"cannot create the output folder {parent}: {exc.strerror or exc}") from None
 
 
 def main(argv=None) -> int:
@@ -45,6 +79,7 @@ def main(argv=None) -> int:
         ),
         epilog="Model files are YAML in SI units; `railtrack describe` lists every key. Example: config/models/centre_point.yaml",
     )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("simulate", help="run one wheel passage over one track model and write a NetCDF file")
     p.add_argument("model", help="YAML model file")
@@ -53,7 +88,9 @@ def main(argv=None) -> int:
     p.add_argument("-q", "--quiet", action="store_true", help="do not print the maxima")
     c = sub.add_parser("check", help="validate a model file and print it with defaults filled in")
     c.add_argument("model")
-    sub.add_parser("describe", help="list every model key with unit, default and meaning")
+    d = sub.add_parser("describe", help="list every model key with unit, default and meaning")
+    d.add_argument("--format", choices=("text", "markdown", "json"), default="text",
+                   help="text (default), a markdown table for docs, or JSON for tools")
     g = sub.add_parser("plot", help="figure of a run: contact force and irregularity (or the paper's Fig. 2 stresses)")
     g.add_argument("run", help="NetCDF file written by `railtrack simulate`")
     g.add_argument("-o", "--output", required=True, help="PNG file")
@@ -61,9 +98,8 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         if args.command == "describe":
-            from .parameters import MODEL_SPEC
-
-            _describe(MODEL_SPEC)
+            sys.stdout.write(_describe(args.format))
+            sys.stdout.flush()
             return 0
         if args.command == "plot":
             import xarray as xr
@@ -75,6 +111,7 @@ def main(argv=None) -> int:
                     ds.load()
             except (FileNotFoundError, OSError, ValueError) as exc:
                 raise ModelError(f"cannot read run file {args.run}: {exc}") from None
+            _make_parent(args.output)
             {"contact": plots.contact_force_history, "stresses": plots.stress_histories, "wheel": plots.wheel_histories}[args.kind](ds, args.output)
             return 0
         from .modelfile import load_model
@@ -104,6 +141,10 @@ def main(argv=None) -> int:
     except ModelError as exc:
         print(f"railtrack: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # `railtrack describe | head`: the reader left; end quietly like other tools
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # no second error when Python flushes stdout at exit
+        return 141  # 128 + SIGPIPE, what a shell reports for a tool killed by the closed pipe
 
 
 if __name__ == "__main__":

@@ -48,6 +48,7 @@ from .contact import ContactLaw
 from .irregularity import contact_irregularity
 from .modal import modal_analysis
 from .parameters import validate_model
+from .progress import Progress
 from .track import TrackModel, combine_rail_sides, unit_columns
 
 
@@ -319,13 +320,20 @@ class _ModalSolver:
         if self.accel_form:
             d = self.d
             gain = 1.0 + Ma * (np.einsum("kr,kr->k", d, A1) + np.einsum("kr,kr->k", c, lam * self.g)).real
+            tick = Progress(n - 1, "modal solver")
             for k in range(n - 1):
+                if k % tick.every == 0:
+                    tick(k)
                 zE = E * z + A0[k] * f
                 f = (F0 - Ma * (d[k + 1] @ zE).real) / gain[k + 1]
                 z = zE + A1[k + 1] * f
                 Z[k + 1], F[k + 1] = z, f
+            tick.close()
             return Z, np.einsum("kr,kr->k", Z, c).real, F
+        tick = Progress(n - 1, "modal solver")
         for k in range(n - 1):
+            if k % tick.every == 0:
+                tick(k)
             zE = E * z + A0[k] * f
             x_pred = wheel.predict(x, v, f)
             f_new = solve(x_pred - (c[k + 1] @ zE).real - r[k + 1], wheel.beta + alpha[k + 1], g_res[k + 1], f)
@@ -333,6 +341,7 @@ class _ModalSolver:
             x, v = wheel.update(x, v, f, f_new)
             f = f_new
             Z[k + 1], x_a[k + 1], F[k + 1] = z, x, f
+        tick.close()
         return Z, x_a, F
 
     def _lsoda(self):
@@ -363,7 +372,13 @@ class _ModalSolver:
                 f = self.contact.solve(xa - (cN @ z).real - path.irregularity(X), 0.0, gr)
             return f, gk
 
+        tick = Progress(len(path) - 1, "LSODA")
+        rhs_calls = [0]
+
         def rhs(t, y):
+            rhs_calls[0] += 1
+            if rhs_calls[0] % 200 == 0:  # time as a fraction of the passage, in steps of the output grid
+                tick((t - path.time[0]) / path.dt)
             z = y[2 : 2 + r] + 1j * y[2 + r :]
             f, gk = force(t, y[0], z)
             dz = lam * z + gk * f
@@ -377,6 +392,7 @@ class _ModalSolver:
 
         sol = solve_ivp(rhs, (path.time[0], path.time[-1]), y0, method="LSODA", t_eval=path.time,
                         rtol=s["rtol"], atol=atol)
+        tick.close()
         if not sol.success:
             raise RuntimeError(f"LSODA failed: {sol.message}")
         self.info["lsoda_rhs_evaluations"] = int(sol.nfev)
@@ -447,7 +463,10 @@ class _DirectSolver:
         t = _time.perf_counter()
         rigid = self.contact.kind == "rigid"
         vs = path.speed
+        tick = Progress(n - 1, "direct solver")
         for k in range(n - 1):
+            if k % tick.every == 0:
+                tick(k)
             d, N = dofs_all[k + 1], N_all[k + 1]
             u_star = lu.solve(M @ (a0 * u + 4.0 / h * v + acc) + C @ (a1 * u + v))
             q = Q[:, where[d]] @ N
@@ -472,6 +491,7 @@ class _DirectSolver:
                 x, xv = wheel.update(x, xv, f, f_new)
             f = f_new
             store(k + 1)
+        tick.close()
         self.info["solve_time"] = _time.perf_counter() - t
         self.info["integrator"] = "newmark"
         return _result(track, path, self.model, x_a, w_rail, F, sig, self.info)
