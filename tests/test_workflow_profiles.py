@@ -1,0 +1,110 @@
+"""The workflow's profiles as users meet them: the default profile applies, a killed study resumes with a
+plain rerun, and the SLURM profile runs the smoke study where a SLURM cluster answers."""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+SMOKE = REPO / "config" / "test" / "smoke.yaml"
+_BESIDE = Path(sys.executable).with_name("snakemake")  # the environment's own, also when it is not on PATH
+SNAKEMAKE = str(_BESIDE) if _BESIDE.is_file() else shutil.which("snakemake")
+
+pytestmark = pytest.mark.skipif(SNAKEMAKE is None, reason="snakemake not installed")
+
+
+def plain(workdir, *args, timeout=600):
+    """`snakemake` as a user types it in the working directory: no -c, no --unlock, no --rerun-incomplete."""
+    cmd = [SNAKEMAKE, "-s", str(REPO / "Snakefile"), *args, "--configfile", str(SMOKE)]  # it takes nargs=+
+    return subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout)
+
+
+def test_default_profile_is_applied(tmp_path):
+    res = plain(tmp_path, "results/design/design.csv")  # a real run without -c: cores come from the profile
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert "Using workflow specific profile" in res.stderr and "profiles/default" in res.stderr
+    assert (tmp_path / "results" / "design" / "design.csv").is_file()
+
+
+RUN_TARGETS = [f"results/runs/r{i:02d}.nc" for i in range(1, 5)]
+
+
+def _interrupt_midway(workdir, sig):
+    """Start the runs of RUN_TARGETS, send `sig` to the whole process group once one has finished."""
+    proc = subprocess.Popen([SNAKEMAKE, "-s", str(REPO / "Snakefile"), *RUN_TARGETS, "--configfile", str(SMOKE)],
+                            cwd=workdir, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    runs = workdir / "results" / "runs"
+    try:
+        deadline = time.monotonic() + 300
+        while not list(runs.glob("*.yaml")):
+            assert proc.poll() is None, "the study ended before it could be interrupted"
+            assert time.monotonic() < deadline
+            time.sleep(0.05)
+    finally:
+        os.killpg(proc.pid, sig)
+        proc.wait(timeout=120)
+    done = len(list(runs.glob("*.yaml")))
+    assert 1 <= done < len(RUN_TARGETS), f"{done} runs finished: not interrupted midway"
+    return done
+
+
+def _resumes(workdir, done):
+    res = plain(workdir, *RUN_TARGETS)
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert all((workdir / t).is_file() for t in RUN_TARGETS)
+    n_jobs = int(next(line.split()[1] for line in res.stderr.splitlines() if line.startswith("total ")))
+    assert n_jobs <= len(RUN_TARGETS) - done + 1  # finished runs are kept (+1: a job interrupted as it ended)
+    return res
+
+
+def test_study_killed_with_sigkill_resumes_with_a_plain_rerun(tmp_path):
+    done = _interrupt_midway(tmp_path, signal.SIGKILL)
+    assert list((tmp_path / ".snakemake" / "locks").glob("*.lock"))  # the killed process left its lock
+    res = _resumes(tmp_path, done)
+    assert "removed the lock left by a killed snakemake run" in res.stderr
+    again = plain(tmp_path, *RUN_TARGETS)
+    assert again.returncode == 0 and "Nothing to be done" in again.stderr
+
+
+def test_study_interrupted_with_ctrl_c_resumes_with_a_plain_rerun(tmp_path):
+    done = _interrupt_midway(tmp_path, signal.SIGINT)
+    _resumes(tmp_path, done)
+
+
+def _slurm_answers() -> bool:
+    if shutil.which("sbatch") is None or shutil.which("sinfo") is None:
+        return False
+    try:
+        res = subprocess.run(["sinfo", "-h", "-o", "%t"], capture_output=True, text=True, timeout=20)
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+    return res.returncode == 0 and bool(res.stdout.split())
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(importlib.util.find_spec("snakemake_executor_plugin_slurm") is None,
+                    reason="snakemake-executor-plugin-slurm not installed (pip install -e '.[slurm]')")
+@pytest.mark.skipif(not _slurm_answers(), reason="no SLURM cluster answers (sbatch/sinfo)")
+def test_smoke_study_through_slurm(tmp_path):
+    args = ["--profile", str(REPO / "profiles" / "slurm"), "--directory", str(tmp_path),
+            "--slurm-init-seconds-before-status-checks", "5"]
+    sacct = subprocess.run(["sacct", "-n", "-X", "-o", "JobID"], capture_output=True, text=True) if shutil.which("sacct") else None
+    if sacct is None or sacct.returncode != 0:  # no accounting database: ask squeue instead (docs/cluster.md)
+        args += ["--slurm-status-command", "squeue"]
+    res = plain(REPO, *args, timeout=1800)
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert "submitted with SLURM jobid" in res.stderr + res.stdout
+    resp = pd.read_csv(tmp_path / "results" / "responses.csv", index_col="run")
+    assert len(resp) == 17 and np.isfinite(resp["sigma_rail_seat"]).all()
+    assert (resp["sigma_rail_seat"] > 0).all()
