@@ -118,3 +118,25 @@ def test_solver_loops_report_progress_on_a_terminal(monkeypatch, method):
     simulate(model)
     label = {"modal": "modal solver", "direct": "direct solver"}[method]
     assert f"\r{label}: " in tty.getvalue() and f"{label}: done in" in tty.getvalue()
+
+
+NO_SNAKEMAKE = """
+import importlib.abc, sys
+class Block(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path=None, target=None):
+        if name == "snakemake" or name.startswith("snakemake."):
+            raise ImportError("snakemake is not installed (blocked by the test)")
+sys.meta_path.insert(0, Block())
+import railtrack.doe, railtrack.exact, railtrack.netcdf, railtrack.plots, railtrack.speed, railtrack.study
+from railtrack import cli
+sys.exit(cli.main(sys.argv[1:]))
+"""
+
+
+def test_library_and_cli_work_without_snakemake(tmp_path):
+    model = tmp_path / "tiny.yaml"
+    model.write_text(yaml.safe_dump(TINY))
+    res = subprocess.run([sys.executable, "-c", NO_SNAKEMAKE, "simulate", str(model), "-o", str(tmp_path / "r.nc")],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert (tmp_path / "r.nc").is_file() and "sigma_rail_seat" in res.stdout

@@ -6,10 +6,9 @@ import importlib.util
 import json
 import os
 import re
-import shutil
-from pathlib import Path
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest

@@ -9,7 +9,6 @@ from __future__ import annotations
 import re
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -49,6 +48,13 @@ def smoke_study(tmp_path_factory):
     res = snakemake(work)
     assert res.returncode == 0, res.stderr[-3000:]
     return work
+
+
+def test_every_solver_job_writes_a_benchmark(smoke_study):
+    tsv = sorted((smoke_study / "logs" / "benchmarks" / "simulate").glob("*.tsv"))
+    assert [p.stem for p in tsv] == sorted(pd.read_csv(smoke_study / "results" / "design" / "design.csv")["run"])
+    bench = pd.read_csv(tsv[0], sep="\t")
+    assert {"s", "max_rss"} <= set(bench.columns) and 0 < bench["s"].iloc[0] < 600
 
 
 def test_smoke_outputs_exist_and_make_sense(smoke_study):

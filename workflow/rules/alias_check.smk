@@ -17,6 +17,8 @@ use rule simulate as simulate_full with:
         model=lambda w: study.model_at(config, FULL_DESIGN.coded.loc[w.run].to_dict()),
     log:
         "logs/full/{run}.log",
+    benchmark:
+        "logs/benchmarks/full/{run}.tsv"
 
 
 rule full_responses:

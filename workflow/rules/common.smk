@@ -44,3 +44,45 @@ FIGURES = expand("results/figures/{name}.png", name=FIGURE_NAMES)
 
 def run_model(wildcards):
     return MODELS[wildcards.run]
+
+
+# ---- opt-in targets: speed sweep (speed.smk) and follow-up (followup.smk) ----------------------------
+# package files of the opt-in targets (Snakemake does not see edits to the imported package)
+BEYOND_CODE = [str(_PKG / f) for f in ("speed.py", "plots_beyond.py")]
+SPEED_RUNS = study.speed_runs(config)  # run id "{point}_{kmh}" -> {point, speed_kmh}
+_SPEED_STUDY_POINTS = [p for p in config["speed_sweep"]["points"] if p != "centre"]
+
+
+def speed_point_levels(point):
+    if point == "centre":
+        return {}
+    import json
+
+    with open(checkpoints.speed_points.get().output[0]) as fh:
+        return json.load(fh)[point]
+
+
+def speed_run_model(wildcards):
+    meta = SPEED_RUNS[wildcards.run]
+    return study.speed_point_model(config, speed_point_levels(meta["point"]), meta["speed_kmh"])
+
+
+def speed_run_files(wildcards):
+    if _SPEED_STUDY_POINTS:
+        checkpoints.speed_points.get()  # the study first; then the runs' models are known
+    return {run: f"results/speed/runs/{run}.nc" for run in SPEED_RUNS}
+
+
+def followup_table():
+    import pandas as pd
+
+    return pd.read_csv(checkpoints.followup_design.get().output.design, index_col="run")
+
+
+def followup_model(wildcards):
+    row = followup_table().loc[wildcards.run]
+    return study.model_at(config, {f: float(row[f]) for f in config["factors"]})
+
+
+def followup_run_files(wildcards):
+    return [f"results/followup/runs/{run}.nc" for run in followup_table().index]

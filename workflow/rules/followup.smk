@@ -2,7 +2,8 @@
 # model per response, its optimum in the box [-1, 1]^k with a confirmation run (issue 6).
 #   snakemake -c2 followup         -> results/followup/{design,quadratic,optimum}.csv, quadratic.json, quadratic.png
 # The design depends on the study's results (followup.factors: auto, followup.others: best), so it is
-# a checkpoint; each follow-up run is one solver job with its model through params.
+# a checkpoint; each follow-up run is one solver job with its model through params (input functions in
+# common.smk).
 
 _FU = config["followup"]
 if _FU["factors"] != "auto":
@@ -28,21 +29,6 @@ checkpoint followup_design:
         "../scripts/followup_design.py"
 
 
-def followup_table():
-    import pandas as pd
-
-    return pd.read_csv(checkpoints.followup_design.get().output.design, index_col="run")
-
-
-def followup_model(wildcards):
-    row = followup_table().loc[wildcards.run]
-    return study.model_at(config, {f: float(row[f]) for f in config["factors"]})
-
-
-def followup_run_files(wildcards):
-    return [f"results/followup/runs/{run}.nc" for run in followup_table().index]
-
-
 use rule simulate as simulate_followup with:
     output:
         nc="results/followup/runs/{run}.nc",
@@ -51,6 +37,8 @@ use rule simulate as simulate_followup with:
         model=followup_model,
     log:
         "logs/followup/{run}.log",
+    benchmark:
+        "logs/benchmarks/followup/{run}.tsv"
 
 
 rule followup_fit:

@@ -13,6 +13,8 @@ rule simulate:
         code=SOLVER_CODE,
     log:
         "logs/simulate/{run}.log",
+    benchmark:
+        "logs/benchmarks/simulate/{run}.tsv"
     resources:
         mem_mb=1000,
         runtime=10,

@@ -4,10 +4,7 @@
 # from the config; `best` and `worst` come from the study's results through the checkpoint
 # speed_point, so asking for them runs the study first.
 
-# package files of the opt-in targets (Snakemake does not see edits to the imported package)
-BEYOND_CODE = [str(_PKG / f) for f in ("speed.py", "plots_beyond.py")]
-SPEED_RUNS = study.speed_runs(config)  # run id "{point}_{kmh}" -> {point, speed_kmh}
-_SPEED_STUDY_POINTS = [p for p in config["speed_sweep"]["points"] if p != "centre"]
+# The runs (SPEED_RUNS) and the input functions are in common.smk.
 _SPEED_STUDY_INPUT = {"best": "results/optimum.csv", "worst": "results/responses.csv"}
 
 
@@ -26,26 +23,6 @@ checkpoint speed_points:
         "../scripts/speed_point.py"
 
 
-def speed_point_levels(point):
-    if point == "centre":
-        return {}
-    import json
-
-    with open(checkpoints.speed_points.get().output[0]) as fh:
-        return json.load(fh)[point]
-
-
-def speed_run_model(wildcards):
-    meta = SPEED_RUNS[wildcards.run]
-    return study.speed_point_model(config, speed_point_levels(meta["point"]), meta["speed_kmh"])
-
-
-def speed_run_files(wildcards):
-    if _SPEED_STUDY_POINTS:
-        checkpoints.speed_points.get()  # the study first; then the runs' models are known
-    return {run: f"results/speed/runs/{run}.nc" for run in SPEED_RUNS}
-
-
 use rule simulate as simulate_speed with:
     output:
         nc="results/speed/runs/{run}.nc",
@@ -54,6 +31,8 @@ use rule simulate as simulate_speed with:
         model=speed_run_model,
     log:
         "logs/speed/{run}.log",
+    benchmark:
+        "logs/benchmarks/speed/{run}.tsv"
 
 
 rule speed_sweep_table:
