@@ -23,6 +23,8 @@ include: "workflow/rules/alias_check.smk"
 include: "workflow/rules/followup.smk"
 # opt-in figures: load_cases (wheel flat, random profile), receptance (exact vs FE)
 include: "workflow/rules/extras.smk"
+# report pages: verification summary, findings (after the other rule files: it looks for their outputs)
+include: "workflow/rules/report.smk"
 
 
 rule all:
@@ -35,3 +37,4 @@ rule all:
         "results/empirical.csv",
         "results/optimum.csv",
         FIGURES,
+        REPORT_PAGES,

@@ -145,3 +145,58 @@ def test_report_shows_the_figures_with_captions(smoke_study):
     assert res.returncode == 0, res.stderr[-2000:]
     html = (smoke_study / "results" / "report.html").read_text(errors="replace")
     assert "stress_histories.png" in html and "Half-normal plots" in html
+
+
+BROWSER = next((shutil.which(b) for b in ("chromium", "chromium-browser", "google-chrome") if shutil.which(b)), None)
+# Appended to a copy of the report: show every embedded figure as an <img>, as the report's own pages do,
+# and write name and decoded pixel size of each into the page, for --dump-dom to return.
+FIGURE_PROBE = """<script>
+(() => {
+  const box = document.createElement("div");
+  box.id = "figure-box";
+  for (const [path, r] of Object.entries(results)) {
+    if (!(r.mime_type || "").startsWith("image/")) continue;
+    const img = new Image();
+    img.dataset.path = path;
+    img.src = r.data_uri;  // an image in the document holds the load event until it is decoded
+    box.appendChild(img);
+  }
+  document.body.appendChild(box);
+  window.addEventListener("load", () => {
+    const out = document.createElement("pre");
+    out.id = "figure-probe";
+    out.textContent = [...box.querySelectorAll("img")].map(
+      (img) => img.dataset.path + " " + (img.complete ? img.naturalWidth + "x" + img.naturalHeight : "unloaded")).join("\\n");
+    document.body.appendChild(out);
+  });
+})();
+</script>"""
+
+
+@pytest.mark.skipif(BROWSER is None, reason="no chromium/chrome browser installed")
+def test_report_opens_in_a_headless_browser_with_every_figure(smoke_study, tmp_path):
+    report = smoke_study / "results" / "report.html"
+    if not report.is_file():
+        assert snakemake(smoke_study, "--report", str(report)).returncode == 0
+    html = report.read_text(errors="replace")
+    cut = html.rindex("</body>")
+    probe = tmp_path / "report.html"
+    probe.write_text(html[:cut] + FIGURE_PROBE + html[cut:])
+    res = subprocess.run([BROWSER, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                          "--disable-dev-shm-usage", "--no-first-run", "--virtual-time-budget=20000", "--dump-dom",
+                          probe.as_uri()], capture_output=True, text=True, timeout=300)
+    dom = res.stdout
+    m = re.search(r'<pre id="figure-probe">(.*?)</pre>', dom, re.S)
+    assert m, f"the report did not load in {BROWSER}: {res.stderr[-2000:]}"
+    shown = dict(line.rsplit(" ", 1) for line in m.group(1).splitlines())
+    figures = sorted(str(p.relative_to(smoke_study)) for p in (smoke_study / "results" / "figures").glob("*.png"))
+    assert sorted(shown) == figures and len(figures) == 6
+    for path, size in shown.items():
+        w, h = (int(v) for v in size.split("x"))  # "unreadable" fails here
+        assert w > 200 and h > 200, (path, size)
+    # the report's own page was built by its scripts: navigation with the categories, including the
+    # verification summary
+    text = re.sub(r"<[^>]+>", " ", re.sub(r"<script.*?</script>", "", dom, flags=re.S))
+    for category in ("Figures", "Analysis", "Verification"):
+        assert category in text, category
+
