@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-from railtrack.exact import ExactTrack, exact_modes, fe_receptance, _with_mesh
+from railtrack.exact import ExactTrack, _with_mesh, exact_modes, fe_receptance
 from railtrack.modal import modal_analysis
 from railtrack.track import TrackModel
 

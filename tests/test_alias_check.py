@@ -6,8 +6,16 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from railtrack.doe import (DesignError, FactorialDesign, alias_comparison, analyse, chain_members,
-                           fraction_responses, full_effects, standard_design)
+from railtrack.doe import (
+    DesignError,
+    FactorialDesign,
+    alias_comparison,
+    analyse,
+    chain_members,
+    fraction_responses,
+    full_effects,
+    standard_design,
+)
 
 LETTERS = list("ABCDEFGH")
 

@@ -9,8 +9,16 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from railtrack.doe import (DesignError, EmpiricalFunction, FactorialDesign, analyse,
-                           best_levels, lenth, standard_design, to_physical)
+from railtrack.doe import (
+    DesignError,
+    EmpiricalFunction,
+    FactorialDesign,
+    analyse,
+    best_levels,
+    lenth,
+    standard_design,
+    to_physical,
+)
 
 # Montgomery, Design and Analysis of Experiments, Example 6.2 (filtration rate,
 # 2^4 full factorial), responses in standard order (1), a, b, ab, c, ...

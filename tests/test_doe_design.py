@@ -10,8 +10,15 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from railtrack.doe import (DesignError, FactorialDesign, STUDY_FACTORS, max_resolution,
-                           standard_design, to_coded, to_physical)
+from railtrack.doe import (
+    STUDY_FACTORS,
+    DesignError,
+    FactorialDesign,
+    max_resolution,
+    standard_design,
+    to_coded,
+    to_physical,
+)
 
 LETTERS = list("ABCDEFGH")
 

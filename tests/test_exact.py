@@ -3,11 +3,13 @@
 import numpy as np
 import pytest
 
+import railtrack.exact as exact_mod
 from railtrack.beam import closed_form_stiffness
 from railtrack.errors import ModelError
 from railtrack.exact import (
     ExactStructure,
     ExactTrack,
+    _with_mesh,
     exact_modes,
     fe_receptance,
     member_stiffness,
@@ -15,9 +17,7 @@ from railtrack.exact import (
     plot_receptance_comparison,
     solve_eigen,
     wavenumbers,
-    _with_mesh,
 )
-import railtrack.exact as exact_mod
 from railtrack.modal import modal_analysis
 from railtrack.track import TrackModel
 

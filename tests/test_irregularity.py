@@ -8,7 +8,7 @@ from scipy.integrate import quad
 
 from railtrack.errors import ModelError
 from railtrack.interaction import simulate
-from railtrack.irregularity import random_profile, rail_profile, spectrum, wheel_flat
+from railtrack.irregularity import rail_profile, random_profile, spectrum, wheel_flat
 from railtrack.parameters import validate_model
 
 SHORT = {

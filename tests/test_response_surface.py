@@ -8,8 +8,17 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from railtrack.doe import (DesignError, EmpiricalFunction, canonical_analysis, central_composite,
-                           fit_quadratic, model_matrix, optimise, quadratic_terms, three_level)
+from railtrack.doe import (
+    DesignError,
+    EmpiricalFunction,
+    canonical_analysis,
+    central_composite,
+    fit_quadratic,
+    model_matrix,
+    optimise,
+    quadratic_terms,
+    three_level,
+)
 
 
 @pytest.mark.parametrize("k, runs", [(1, 2 + 2 + 1), (2, 4 + 4 + 1), (3, 8 + 6 + 1), (4, 16 + 8 + 1)])

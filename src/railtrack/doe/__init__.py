@@ -25,6 +25,7 @@ Example
 ['ABCF', 'ABDG', 'CDFG']
 """
 
+from .alias_check import alias_comparison, chain_members, fraction_responses, full_effects
 from .analysis import Analysis, analyse
 from .coding import to_coded, to_physical
 from .design import STANDARD_DESIGNS, STUDY_FACTORS, FactorialDesign, standard_design
@@ -33,9 +34,16 @@ from .errors import DesignError
 from .generators import max_resolution
 from .lenth import LenthResult, lenth
 from .optimum import best_levels
-from .alias_check import alias_comparison, chain_members, fraction_responses, full_effects
-from .response_surface import (QuadraticFit, canonical_analysis, central_composite, fit_quadratic,
-                               model_matrix, optimise, quadratic_terms, three_level)
+from .response_surface import (
+    QuadraticFit,
+    canonical_analysis,
+    central_composite,
+    fit_quadratic,
+    model_matrix,
+    optimise,
+    quadratic_terms,
+    three_level,
+)
 
 __all__ = [
     "FactorialDesign", "standard_design", "STANDARD_DESIGNS", "STUDY_FACTORS",

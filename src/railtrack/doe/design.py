@@ -21,8 +21,15 @@ import pandas as pd
 from .aliasing import AliasClass, alias_classes
 from .coding import to_physical
 from .errors import DesignError
-from .generators import (Generator, check_factors, defining_group, generators_from_group,
-                         max_resolution, parse_generators, roman)
+from .generators import (
+    Generator,
+    check_factors,
+    defining_group,
+    generators_from_group,
+    max_resolution,
+    parse_generators,
+    roman,
+)
 from .words import mask_of, signed_word_str, word_length, word_sort_key
 
 __all__ = ["FactorialDesign", "standard_design", "STANDARD_DESIGNS", "STUDY_FACTORS"]
