@@ -3,6 +3,7 @@ plain rerun, and the SLURM profile runs the smoke study where a SLURM cluster an
 
 from __future__ import annotations
 
+import base64
 import importlib.util
 import os
 import shutil
@@ -37,49 +38,52 @@ def test_default_profile_is_applied(tmp_path):
     assert (tmp_path / "results" / "design" / "design.csv").is_file()
 
 
-RUN_TARGETS = [f"results/runs/r{i:02d}.nc" for i in range(1, 5)]
+RUN_TARGETS = [f"results/runs/r{i:02d}.nc" for i in range(1, 7)]
+
+
+def _finished(workdir):
+    """Runs that Snakemake has recorded as finished: metadata written, no incomplete marker."""
+    meta = workdir / ".snakemake"
+    out = []
+    for target in RUN_TARGETS:
+        key = base64.b64encode(target.encode()).decode()
+        if (meta / "metadata" / key).is_file() and not (meta / "incomplete" / key).exists():
+            out.append(target)
+    return out
 
 
 def _interrupt_midway(workdir, sig):
-    """Start the runs of RUN_TARGETS, send `sig` to the whole process group once one has finished."""
+    """Run RUN_TARGETS, send `sig` to the whole process group once one more run has finished."""
+    before = len(_finished(workdir))
     proc = subprocess.Popen([SNAKEMAKE, "-s", str(REPO / "Snakefile"), *RUN_TARGETS, "--configfile", str(SMOKE)],
                             cwd=workdir, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    runs = workdir / "results" / "runs"
     try:
         deadline = time.monotonic() + 300
-        while not list(runs.glob("*.yaml")):
+        while len(_finished(workdir)) <= before:
             assert proc.poll() is None, "the study ended before it could be interrupted"
             assert time.monotonic() < deadline
             time.sleep(0.05)
     finally:
         os.killpg(proc.pid, sig)
         proc.wait(timeout=120)
-    done = len(list(runs.glob("*.yaml")))
-    assert 1 <= done < len(RUN_TARGETS), f"{done} runs finished: not interrupted midway"
+    done = len(_finished(workdir))
+    assert before < done < len(RUN_TARGETS), f"{done} runs finished: not interrupted midway"
     return done
 
 
-def _resumes(workdir, done):
-    res = plain(workdir, *RUN_TARGETS)
+def test_study_resumes_after_ctrl_c_and_after_sigkill_with_a_plain_rerun(tmp_path):
+    locks = tmp_path / ".snakemake" / "locks"
+    _interrupt_midway(tmp_path, signal.SIGINT)  # Ctrl-C: snakemake stops its jobs and releases the lock
+    assert not list(locks.glob("*.lock"))
+    done = _interrupt_midway(tmp_path, signal.SIGKILL)  # the plain rerun resumes; now kill it outright
+    assert list(locks.glob("*.lock"))  # the killed process left its lock behind
+    res = plain(tmp_path, *RUN_TARGETS)  # no --unlock, no --rerun-incomplete
     assert res.returncode == 0, res.stderr[-3000:]
-    assert all((workdir / t).is_file() for t in RUN_TARGETS)
-    n_jobs = int(next(line.split()[1] for line in res.stderr.splitlines() if line.startswith("total ")))
-    assert n_jobs <= len(RUN_TARGETS) - done + 1  # finished runs are kept (+1: a job interrupted as it ended)
-    return res
-
-
-def test_study_killed_with_sigkill_resumes_with_a_plain_rerun(tmp_path):
-    done = _interrupt_midway(tmp_path, signal.SIGKILL)
-    assert list((tmp_path / ".snakemake" / "locks").glob("*.lock"))  # the killed process left its lock
-    res = _resumes(tmp_path, done)
     assert "removed the lock left by a killed snakemake run" in res.stderr
-    again = plain(tmp_path, *RUN_TARGETS)
-    assert again.returncode == 0 and "Nothing to be done" in again.stderr
-
-
-def test_study_interrupted_with_ctrl_c_resumes_with_a_plain_rerun(tmp_path):
-    done = _interrupt_midway(tmp_path, signal.SIGINT)
-    _resumes(tmp_path, done)
+    assert all((tmp_path / t).is_file() for t in RUN_TARGETS)
+    n_jobs = int(next(line.split()[1] for line in res.stderr.splitlines() if line.startswith("total ")))
+    assert n_jobs == len(RUN_TARGETS) - done, res.stderr  # the finished runs are kept, the rest rerun
+    assert not list(locks.glob("*.lock"))
 
 
 def _slurm_answers() -> bool:
