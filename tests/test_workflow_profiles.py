@@ -1,5 +1,6 @@
-"""The workflow's profiles as users meet them: the default profile applies, a killed study resumes with a
-plain rerun, and the SLURM profile runs the smoke study where a SLURM cluster answers."""
+"""The workflow's profiles as users meet them: with the default profile a study interrupted by Ctrl-C or
+killed resumes with a plain `snakemake` (no -c, no flags), and the SLURM profile runs the smoke study where
+a SLURM cluster answers."""
 
 from __future__ import annotations
 
@@ -29,13 +30,6 @@ def plain(workdir, *args, timeout=600):
     """`snakemake` as a user types it in the working directory: no -c, no --unlock, no --rerun-incomplete."""
     cmd = [SNAKEMAKE, "-s", str(REPO / "Snakefile"), *args, "--configfile", str(SMOKE)]  # it takes nargs=+
     return subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout)
-
-
-def test_default_profile_is_applied(tmp_path):
-    res = plain(tmp_path, "results/design/design.csv")  # a real run without -c: cores come from the profile
-    assert res.returncode == 0, res.stderr[-2000:]
-    assert "Using workflow specific profile" in res.stderr and "profiles/default" in res.stderr
-    assert (tmp_path / "results" / "design" / "design.csv").is_file()
 
 
 RUN_TARGETS = [f"results/runs/r{i:02d}.nc" for i in range(1, 7)]
@@ -77,8 +71,11 @@ def test_study_resumes_after_ctrl_c_and_after_sigkill_with_a_plain_rerun(tmp_pat
     assert not list(locks.glob("*.lock"))
     done = _interrupt_midway(tmp_path, signal.SIGKILL)  # the plain rerun resumes; now kill it outright
     assert list(locks.glob("*.lock"))  # the killed process left its lock behind
-    res = plain(tmp_path, *RUN_TARGETS)  # no --unlock, no --rerun-incomplete
+    res = plain(tmp_path, *RUN_TARGETS)  # no -c, no --unlock, no --rerun-incomplete
     assert res.returncode == 0, res.stderr[-3000:]
+    # the default profile applies: it gives the cores (a real run without -c fails otherwise) and
+    # rerun-incomplete
+    assert "Using workflow specific profile" in res.stderr and "profiles/default" in res.stderr
     assert "removed the lock left by a killed snakemake run" in res.stderr
     assert all((tmp_path / t).is_file() for t in RUN_TARGETS)
     n_jobs = int(next(line.split()[1] for line in res.stderr.splitlines() if line.startswith("total ")))
