@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ctypes.util
 import importlib.util
 import json
 import os
@@ -261,7 +262,8 @@ def test_cli_set_without_equals(tmp_path, capsys):
 CF_TABLES = Path(__file__).parent / "data" / "cf"  # local copies of the CF tables: no network
 
 
-@pytest.mark.skipif(importlib.util.find_spec("cfchecker") is None, reason="cfchecker not installed (pip install cfchecker)")
+@pytest.mark.skipif(importlib.util.find_spec("cfchecker") is None or ctypes.util.find_library("udunits2") is None,
+                    reason="cfchecker or the udunits2 library not installed (pip install cfchecker; libudunits2-0)")
 def test_netcdf_passes_the_cf_checker(small_run, tmp_path):
     _, ds = small_run
     path = write_atomic(ds, tmp_path / "run.nc")
