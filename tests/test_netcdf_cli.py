@@ -18,6 +18,7 @@ import yaml
 
 import railtrack
 from railtrack import cli
+from railtrack.errors import ModelError
 from railtrack.interaction import simulate
 from railtrack.netcdf import info_of, model_of, to_dataset, write_atomic
 from railtrack.stresses import maxima
@@ -121,6 +122,18 @@ def test_dataset_attributes_hold_model_and_version(small_run):
     assert info_of(ds)["n_steps"] == result.info["n_steps"]
     flags = ds["in_contact"].attrs
     assert list(flags["flag_values"]) == [0, 1] and flags["flag_meanings"].split() == ["contact_lost", "in_contact"]
+
+
+def test_model_of_reads_files_with_dotted_model_attributes(small_run):
+    _, ds = small_run
+    old = ds.copy()
+    old.attrs = {"track.sleeper_spacing": 0.5, "track.sleeper_spacing.units": "m", "wheel.static_load": 9.9e4,
+                 "info.n_steps": 10, "solver.method": "modal"}  # the attributes of earlier versions
+    assert model_of(old) == {"track": {"sleeper_spacing": 0.5}, "wheel": {"static_load": 9.9e4},
+                             "solver": {"method": "modal"}}
+    old.attrs = {"title": "x"}
+    with pytest.raises(ModelError, match="railtrack_model"):
+        model_of(old)
 
 
 def test_write_atomic_roundtrip(small_run, tmp_path):

@@ -16,6 +16,7 @@ import xarray as xr
 
 from . import __version__
 from .atomic import atomic_path
+from .errors import ModelError
 from .parameters import flatten, spec_leaf
 from .stresses import STRESSES, maxima, zone, zone_histories
 
@@ -36,8 +37,24 @@ INFO_ATTR = "railtrack_info"
 
 
 def model_of(ds) -> dict:
-    """The model (nested dict, exactly as run) stored in a run's dataset."""
-    return json.loads(ds.attrs[MODEL_ATTR])
+    """The model (nested dict, exactly as run) stored in a run's dataset.
+
+    Files of earlier railtrack versions held one dotted attribute per model key (``track.sleeper_spacing``);
+    their model is rebuilt from those (booleans come back as 0/1, None as "none").
+    """
+    if MODEL_ATTR in ds.attrs:
+        return json.loads(ds.attrs[MODEL_ATTR])
+    model = {}
+    for key, value in ds.attrs.items():
+        if "." in key and not key.endswith(".units") and not key.startswith("info."):
+            *path, leaf = key.split(".")
+            node = model
+            for part in path:
+                node = node.setdefault(part, {})
+            node[leaf] = value.item() if isinstance(value, np.generic) else value
+    if not model:
+        raise ModelError(f"the dataset holds no railtrack model (no {MODEL_ATTR!r} attribute)")
+    return model
 
 
 def info_of(ds) -> dict:
