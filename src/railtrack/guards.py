@@ -5,7 +5,7 @@ error saying why. :func:`railtrack.interaction.simulate` calls :func:`check_path
 against the contact, the irregularity and the rail mesh) and :func:`check_modal_step`
 (coupled model, step stability, mode band, plausibility) before the time integration and
 :func:`check_result` after it (NaN/inf, the static check, plausibility). Every measured figure lands in ``result.info`` and so
-in the NetCDF attributes (``info.guard_*``). ``docs/guards.md`` lists the criteria.
+in the NetCDF attributes (``info_guard_*``). ``docs/guards.md`` lists the criteria.
 
 Stability of the modal exponential integrator
 ---------------------------------------------
