@@ -40,7 +40,7 @@ base_model:                 # every other model key (see `railtrack describe`), 
     rail: {theory: timoshenko, elements_per_bay: 4}
     sleeper: {model: beam, elements_per_segment: 2}
   solver: {method: modal, n_modes: 80, residual: true, integrator: exponential, time_step: 5.0e-5}
-  evaluation: {first_sleeper: 8, last_sleeper: 18, output_time_step: 2.0e-4}
+  evaluation: {first_sleeper: 12, last_sleeper: 19, output_time_step: 2.0e-4}
 
 analysis:
   responses: [sigma_rail_seat, sigma_sleeper_centre, sigma_rail, contact_force, wheel_displacement]

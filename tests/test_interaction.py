@@ -22,7 +22,7 @@ import pytest
 
 from railtrack.interaction import element_flexibility, simulate
 from railtrack.modelfile import load_model
-from railtrack.stresses import maxima, zone
+from railtrack.stresses import section_maxima, maxima, zone
 from railtrack.track import TrackModel
 
 CENTRE_POINT = Path(__file__).resolve().parents[1] / "config" / "models" / "centre_point.yaml"
@@ -36,7 +36,8 @@ def model(n_bays=12, entry=3, exit=8, first=5, last=7, **settings):
         "track": {"n_bays": n_bays},
         "wheel": {"entry_bay": entry, "exit_bay": exit},
         "evaluation": {"first_sleeper": first, "last_sleeper": last},
-        "solver": {},
+        # a short verification track has no room for the load ramp: start in static equilibrium
+        "solver": {"start": "rest"},
     }
     for key, value in settings.items():
         *parents, leaf = key.split("__")
@@ -81,7 +82,7 @@ def test_centre_point_model_is_the_papers(centre_point):
     assert m["track"]["n_bays"] == 25 and m["track"]["rail"]["theory"] == "timoshenko"
     assert m["wheel"]["speed"] == pytest.approx(100 / 3.6)
     assert m["wheel"]["contact"] == "hertz"
-    assert result.info["n_steps"] == 7200  # 20 bays of 0.5 m at 100 km/h, dt = 5e-5 s
+    assert result.info["n_steps"] == 6840  # 19 bays (2 .. 21) of 0.5 m at 100 km/h, dt = 5e-5 s
 
 
 def test_modal_vs_direct_centre_point(centre_point):
@@ -95,10 +96,11 @@ def test_modal_vs_direct_centre_point(centre_point):
     assert modal.info["n_mode_pairs"] == 80 and modal.model["solver"]["residual"]
     for key in MAXIMA_KEYS:
         assert rel_dev(mm[key]["value"], md[key]["value"]) < 0.005, key
-    for key in STRESS_KEYS:
-        # the same section carries the maximum, at (nearly) the same wheel position
-        assert mm[key]["section"] == md[key]["section"], key
-        assert abs(mm[key]["position"] - md[key]["position"]) < 0.05, key
+    # every section's maximum, not only the zone's: in the steady moving-load response all sections
+    # carry nearly the same maximum (which one is largest is a 1e-4 matter), so compare them all
+    sec_m, sec_d = section_maxima(modal), section_maxima(direct)
+    for key in MAXIMA_KEYS:
+        np.testing.assert_allclose(sec_m[key][1], sec_d[key][1], rtol=0.005, err_msg=key)
     # sanity of the dynamic level: a few per cent above static, no loss of contact
     assert 1.0 < md["contact_force"]["normalised"] < 1.1
     assert direct.info["contact_loss_steps"] == 0 and modal.info["contact_loss_steps"] == 0

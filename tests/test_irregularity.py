@@ -14,7 +14,7 @@ from railtrack.parameters import validate_model
 SHORT = {
     "track": {"n_bays": 12, "rail": {"section": "R65", "elements_per_bay": 2}, "sleeper": {"elements_per_segment": 1}},
     "wheel": {"entry_bay": 2.0, "exit_bay": 10.0},
-    "solver": {"method": "direct", "time_step": 5e-5},
+    "solver": {"method": "direct", "time_step": 5e-5, "start": "rest"},  # short track: no room for the load ramp
     "evaluation": {"first_sleeper": 4, "last_sleeper": 9},
 }
 

@@ -21,7 +21,7 @@ from railtrack.stresses import maxima
 SMALL = {
     "track": {"n_bays": 12, "pad": {"stiffness": 1.5e8}},
     "wheel": {"entry_bay": 2, "exit_bay": 10},
-    "solver": {"n_modes": 30},
+    "solver": {"n_modes": 30, "start": "rest"},  # short track: no room for the load ramp
     "evaluation": {"first_sleeper": 4, "last_sleeper": 9},
 }
 

@@ -31,5 +31,5 @@ solver:
   integrator: exponential
   time_step: 5.0e-5                # s
 evaluation:
-  first_sleeper: 8
-  last_sleeper: 18
+  first_sleeper: 12                # after the 8-bay load ramp from bay 2 (solver.start: ramp)
+  last_sleeper: 19

@@ -7,5 +7,9 @@ wheel:
   contact: hertz
   radius: 0.525                  # m
   flat_length: 0.060             # m: loses contact once per revolution (3.30 m)
+  exit_bay: 22.0
   flat_start: 4.0                # m rolled from the entry (x = 1 m + 4 m = 5 m, inside the evaluated zone)
-solver: {n_modes: 200, time_step: 2.0e-5}   # the impact needs more modes: 200 pairs agree with the direct solver to 0.1 %
+solver: {n_modes: 200, time_step: 2.0e-5, start: rest}   # the impact needs more modes: 200 pairs agree with the direct solver to 0.1 %
+# a load case, not a steady moving-load response: the wheel starts loaded (solver.start: rest) and the
+# evaluated zone is sleepers 8-18 of the paper's geometry
+evaluation: {first_sleeper: 8, last_sleeper: 18}

@@ -31,14 +31,24 @@ node crossing hits the wheel with a velocity jump ~ 2 v F/(kappa G A): spurious
 contact-force ripple at v/L_e, growing with speed and not vanishing with mesh
 refinement. The exact local flexibility g_e(X) is added in series with the contact
 (static references included), which makes the path smooth and the maxima mesh-converged.
-It is left out for the rigid contact (Euler-Bernoulli rail only, where the Hermite
-interpolation is already C1 and g_e <= L^3/(192 EI) is negligible).
+It is applied with every contact law (for an Euler-Bernoulli rail g_e <= L^3/(192 EI) is
+negligible).
+
+Rigid contact with a Timoshenko rail: the rail's slope kinks by dtheta = R / (kappa G A)
+at a pad carrying the force R (shear-force jump). The kink needs no impulse: the beam
+has a finite point impedance Z = 2 sqrt(kappa G A rho A), so following it takes a finite
+force jump of about Z v dtheta. The displacement form of the constraint (the modal
+solvers with the residual terms, the direct solver) follows it: the contact force drops
+by that much after every sleeper, as with the Hertz spring. The acceleration form of
+eq. 6 (rigid contact without the residual terms) cannot, because it misses the jump of
+v N' u at each node, and is refused for a Timoshenko rail.
 """
 
 from __future__ import annotations
 
 import math
 import time as _time
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -72,10 +82,17 @@ class InteractionResult:
     static: dict
     info: dict = field(default_factory=dict)
     irregularity: np.ndarray | None = None
+    load_factor: np.ndarray | None = None  # applied fraction of the static wheel load (solver.start: ramp)
+
+    @property
+    def contact_lost(self):
+        """Steps without contact force under a (partly) applied wheel load."""
+        lost = self.contact_force <= 0.0
+        return lost if self.load_factor is None else lost & (self.load_factor > 0.0)
 
     def contact_loss_intervals(self):
         """Wheel positions [m] where contact was lost and recovered: [(x_lost, x_recovered), ...]."""
-        lost = self.contact_force <= 0.0
+        lost = self.contact_lost
         edges = np.flatnonzero(np.diff(np.concatenate([[False], lost, [False]]).astype(int)))
         x = self.wheel_position
         return [(float(x[a]), float(x[min(b, len(x) - 1)])) for a, b in zip(edges[::2], edges[1::2])]
@@ -95,11 +112,11 @@ class WheelPath:
         self.time = np.arange(n + 1) * self.dt
         self.x = np.minimum(self.x_start + self.speed * self.time, self.x_end)
         self.dofs, self.N, self.dN, self.d2N = track.interpolation(self.x, derivatives=True)
-        # element-interior flexibility under the wheel (module docstring); not with the rigid contact
-        rigid = model["wheel"]["contact"] == "rigid"
-        self.g_elem = np.zeros(len(self.x)) if rigid else element_flexibility(track, self.x)
+        # element-interior flexibility under the wheel (module docstring), with every contact law
+        self.g_elem = element_flexibility(track, self.x)
         self.model = model
         self.r = self.irregularity(self.x)
+        self.load_factor = load_ramp(self.x - self.x_start, s["ramp_length"] * S if s["start"] == "ramp" else 0.0)
 
     def irregularity(self, x):
         """Rail dip plus wheel radius loss at the contact [m] (railtrack.irregularity)."""
@@ -107,6 +124,24 @@ class WheelPath:
 
     def __len__(self):
         return len(self.time)
+
+
+def load_ramp(distance, length):
+    """Fraction of the static wheel load applied after rolling ``distance`` [m] (``solver.start: ramp``).
+
+    The load rises from 0 to 1 over ``length`` [m] as the integral of a Blackman window:
+    every derivative is continuous at both ends and the spectrum of its rate falls below
+    1e-3 of its mean beyond three times the inverse ramp duration, so a ramp long against
+    the periods of the wheel-on-track mode and of its beat with the sleeper passing
+    (about 26 ms and 60 ms on the centre-point track at 100 km/h) builds up the steady
+    moving-load response with almost no free vibration. ``length`` 0: the full load at once.
+    """
+    d = np.asarray(distance, dtype=float)
+    if length <= 0.0:
+        return np.ones_like(d)
+    tau = np.clip(d / length, 0.0, 1.0)
+    two_pi = 2.0 * np.pi
+    return (0.42 * tau - 0.5 * np.sin(two_pi * tau) / two_pi + 0.08 * np.sin(2 * two_pi * tau) / (2 * two_pi)) / 0.42
 
 
 def element_flexibility(track: TrackModel, x) -> np.ndarray:
@@ -199,31 +234,68 @@ def simulate(model: dict) -> InteractionResult:
             "time_step": path.dt}
     method = model["solver"]["method"]
     if method == "modal":
-        res = _ModalSolver(track, path, model, contact, info).run()
+        solver = _ModalSolver(track, path, model, contact, info)
+        res = solver.run()
     else:
         res = _DirectSolver(track, path, model, contact, info).run()
     t1 = _time.perf_counter()
     res.static = static_references(track, path, contact, w["static_load"])
     info["static_time"] = _time.perf_counter() - t1
+    if method == "modal" and not model["solver"]["residual"]:
+        _warn_truncation_bias(res, solver.truncated_static_stresses(w["static_load"]))
     info["total_time"] = _time.perf_counter() - t0
-    info["contact_loss_steps"] = int(np.count_nonzero(res.contact_force <= 0.0))
+    info["contact_loss_steps"] = int(np.count_nonzero(res.contact_lost))
     info["contact_loss_intervals"] = res.contact_loss_intervals()
+    from .stresses import steadiness
+
+    info.update(steadiness(res))
+    if not info["steady"]:
+        warnings.warn(
+            f"zone maxima not steady ({info['steady_flags']}): a start-up transient or end effect exceeds "
+            f"evaluation.steady_tolerance = {model['evaluation']['steady_tolerance']:g} of the maximum; lengthen "
+            "solver.ramp_length / the run-in or move the evaluated zone away from the ends", RuntimeWarning, stacklevel=2)
     return res
 
 
+def _warn_truncation_bias(res, truncated):
+    """solver.residual = false: the kept modes' share of the static stresses, in info and a warning.
+
+    Without the residual terms the stresses are the kept modes' sum only; the static
+    part the truncated modes carry is missing, and the kept modes' sum oscillates about
+    the static stress distribution (80 mode pairs on the centre-point track: sigma_C
+    0.50 x, sigma_A 1.25 x, sigma_B 2.3 x the full static maxima; the dynamic maxima
+    come out at 0.50 x, 1.30 x and 2.4 x their static values). The ratio of the kept
+    modes' static stress maximum to the full static one over the evaluated zone
+    measures that bias for this run.
+    """
+    from .stresses import zone
+
+    sleepers, bays, _ = zone(res)
+    ratios = {}
+    for name, sig in truncated.items():
+        idx = sleepers if name != "sigma_rail" else bays
+        ratios[name] = float(sig[:, idx - 1].max() / res.static[name][:, idx - 1].max())
+        res.info[f"truncation_static_ratio.{name}"] = ratios[name]
+    listing = ", ".join(f"{k} {v:.2f}" for k, v in ratios.items())
+    warnings.warn(
+        f"solver.residual = false: the {res.info['n_mode_pairs']:g} kept mode pairs give this multiple of the "
+        f"static stresses ({listing}); the stresses are off by these factors. Use solver.residual = true for stresses",
+        RuntimeWarning, stacklevel=3)
+
+
 class _Wheel:
-    """Trapezoidal-rule wheel: x_{k+1} = x_pred - h^2/(4 M_a) F_{k+1}."""
+    """Trapezoidal-rule wheel: x_{k+1} = x_pred - h^2/(4 M_a) F_{k+1}; ``load[k]`` the wheel load at step k."""
 
     def __init__(self, mass, load, dt):
-        self.m, self.F0, self.h = mass, load, dt
+        self.m, self.load, self.h = mass, load, dt
         self.beta = dt * dt / (4.0 * mass)
 
-    def predict(self, x, v, F):
-        acc = (self.F0 - F) / self.m
-        return x + self.h * v + 0.25 * self.h**2 * acc + self.beta * self.F0
+    def predict(self, k, x, v, F):
+        acc = (self.load[k] - F) / self.m
+        return x + self.h * v + 0.25 * self.h**2 * acc + self.beta * self.load[k + 1]
 
-    def update(self, x, v, F, F_new):
-        acc, acc_new = (self.F0 - F) / self.m, (self.F0 - F_new) / self.m
+    def update(self, k, x, v, F, F_new):
+        acc, acc_new = (self.load[k] - F) / self.m, (self.load[k + 1] - F_new) / self.m
         return x + self.h * v + 0.25 * self.h**2 * (acc + acc_new), v + 0.5 * self.h * (acc + acc_new)
 
 
@@ -234,7 +306,7 @@ def _result(track, path, model, x_a, w_rail, F, sig, info):
         model=model, track=track, time=path.time, wheel_position=path.x, wheel_displacement=x_a,
         rail_displacement=w_rail, contact_force=F, sigma_rail_seat=sig.get("rail_seat"),
         sigma_sleeper_centre=sig.get("sleeper_centre"), sigma_rail=sigma_rail, static={}, info=info,
-        irregularity=path.r,
+        irregularity=path.r, load_factor=path.load_factor,
     )
 
 
@@ -292,9 +364,25 @@ class _ModalSolver:
         return _result(self.track, self.path, self.model, x_a, w_rail, F, sig, self.info)
 
     def _initial(self, F0):
-        z0 = -self.g[0] * F0 / self.basis.lam  # static equilibrium of every mode
-        x0 = (self.c[0] @ z0).real + self.g_res[0] * F0 + self.contact.deformation(F0) + self.path.r[0]
-        return z0, x0
+        """Modal state, wheel displacement and wheel velocity at t = 0 (``solver.start``).
+
+        ``rest``: every mode in static equilibrium under F0, the wheel at rest.
+        ``moving``: the quasi-steady state of F0 moving at v, to first order in the rate
+        of change of the modal load: z = -g F0 / lam - (dg/dt) F0 / lam^2 with
+        dg/dt = v dg/dX (the damped modes' lag behind the load), and the wheel moving
+        with the static deflection line, x_a' = v d(x_stat)/dX. Neither excites the
+        wheel-on-track mode with more than the start's second-order mismatch.
+        """
+        lam, g, c, g_res, r, dt = self.basis.lam, self.g, self.c, self.g_res, self.path.r, self.path.dt
+        F0 = F0 * self.path.load_factor[0]  # 0 with solver.start = ramp: everything at rest, unloaded
+        z0 = -g[0] * F0 / lam  # static equilibrium of every mode
+        v0 = 0.0
+        if self.model["solver"]["start"] == "moving":
+            z0 = z0 - (g[1] - g[0]) / dt * F0 / lam**2
+            x_stat = [(c[k] @ (-g[k] * F0 / lam)).real + g_res[k] * F0 + r[k] for k in (0, 1)]
+            v0 = (x_stat[1] - x_stat[0]) / dt
+        x0 = (c[0] @ z0).real + g_res[0] * F0 + self.contact.deformation(F0) + r[0]
+        return z0, x0, v0
 
     def _exponential(self):
         mb, path, w = self.basis, self.path, self.model["wheel"]
@@ -306,14 +394,15 @@ class _ModalSolver:
         A0 = (I0 - I1)[None, :] * self.g  # weight of F_k in the step k -> k+1
         A1 = I1[None, :] * self.g  # weight of F_{k+1}
         alpha = np.einsum("kr,kr->k", self.c, A1).real
-        wheel = _Wheel(w["mass"], w["static_load"], h)
         F0, Ma = w["static_load"], w["mass"]
+        load = F0 * path.load_factor
+        wheel = _Wheel(Ma, load, h)
         n = len(path)
         Z = np.empty((n, len(lam)), complex)
         x_a = np.empty(n)
         F = np.empty(n)
-        z, x = self._initial(F0)
-        v, f = 0.0, F0
+        z, x, v = self._initial(F0)
+        f = load[0]
         Z[0], x_a[0], F[0] = z, x, f
         c, g_res, solve, r = self.c, self.g_res, self.contact.solve, path.r
         if self.accel_form:
@@ -321,16 +410,16 @@ class _ModalSolver:
             gain = 1.0 + Ma * (np.einsum("kr,kr->k", d, A1) + np.einsum("kr,kr->k", c, lam * self.g)).real
             for k in range(n - 1):
                 zE = E * z + A0[k] * f
-                f = (F0 - Ma * (d[k + 1] @ zE).real) / gain[k + 1]
+                f = (load[k + 1] - Ma * (d[k + 1] @ zE).real) / gain[k + 1]
                 z = zE + A1[k + 1] * f
                 Z[k + 1], F[k + 1] = z, f
             return Z, np.einsum("kr,kr->k", Z, c).real, F
         for k in range(n - 1):
             zE = E * z + A0[k] * f
-            x_pred = wheel.predict(x, v, f)
+            x_pred = wheel.predict(k, x, v, f)
             f_new = solve(x_pred - (c[k + 1] @ zE).real - r[k + 1], wheel.beta + alpha[k + 1], g_res[k + 1], f)
             z = zE + A1[k + 1] * f_new
-            x, v = wheel.update(x, v, f, f_new)
+            x, v = wheel.update(k, x, v, f, f_new)
             f = f_new
             Z[k + 1], x_a[k + 1], F[k + 1] = z, x, f
         return Z, x_a, F
@@ -341,9 +430,9 @@ class _ModalSolver:
         lam, a, weight, phi = mb.lam, mb.a, mb.weight, mb.phi
         m, F0, v = w["mass"], w["static_load"], path.speed
         r = len(lam)
+        ramp = s["ramp_length"] * track.spacing if s["start"] == "ramp" else 0.0
         accel_form = self.contact.kind == "rigid" and not self.residual
         G_cols, where = (self.G_cols, self.where) if self.residual else (None, None)
-        elem = self.contact.kind != "rigid"
 
         def force(t, xa, z):
             X = min(path.x_start + v * t, path.x_end)
@@ -355,11 +444,10 @@ class _ModalSolver:
                 # paper eq. 6: x_a'' = v^2 N'' u + 2 v N' u' + N u'', u' = Re(phi w lam z)
                 rhs = v * v * ((d2N @ P) * weight) @ z + 2 * v * ((dN @ P) * weight) @ (lam * z) + cN @ (lam * lam * z)
                 inst = (cN @ (lam * gk)).real
-                f = (F0 / m - rhs.real) / (1.0 / m + inst)
+                f = (F0 * load_ramp(v * t, ramp) / m - rhs.real) / (1.0 / m + inst)
             else:
                 gr = point_flexibility(G_cols, where, dofs[None], N[None])[0] if self.residual else 0.0
-                if elem:
-                    gr += element_flexibility(track, X)[0]
+                gr += element_flexibility(track, X)[0]
                 f = self.contact.solve(xa - (cN @ z).real - path.irregularity(X), 0.0, gr)
             return f, gk
 
@@ -367,10 +455,10 @@ class _ModalSolver:
             z = y[2 : 2 + r] + 1j * y[2 + r :]
             f, gk = force(t, y[0], z)
             dz = lam * z + gk * f
-            return np.concatenate([[y[1], (F0 - f) / m], dz.real, dz.imag])
+            return np.concatenate([[y[1], (F0 * load_ramp(v * t, ramp) - f) / m], dz.real, dz.imag])
 
-        z0, x0 = self._initial(F0)
-        y0 = np.concatenate([[x0, 0.0], z0.real, z0.imag])
+        z0, x0, v0 = self._initial(F0)
+        y0 = np.concatenate([[x0, v0], z0.real, z0.imag])
         atol = np.full(len(y0), s["atol"])
         atol[1] = s["atol"] * 100.0  # velocity
         from scipy.integrate import solve_ivp  # lazy: 0.2 s of every job's start-up otherwise
@@ -386,6 +474,16 @@ class _ModalSolver:
         if accel_form:
             x_a = np.einsum("kr,kr->k", Z, self.c).real  # the constraint holds; LSODA's x_a drifts
         return Z, x_a, F
+
+    def truncated_static_stresses(self, F0):
+        """Static stresses of the kept modes alone under F0 at every step (no residual terms)."""
+        z = -self.g * F0 / self.basis.lam  # quasi-static modal state: lam z + g F0 = 0, no velocity terms
+        sig = self._stresses(z, np.full(len(z), F0))
+        side = self.track.wheel_side(self.path.x)
+        out = {"sigma_rail": combine_rail_sides(sig["rail_left"], sig["rail_right"], side)}
+        if "rail_seat" in sig:
+            out["sigma_rail_seat"], out["sigma_sleeper_centre"] = sig["rail_seat"], sig["sleeper_centre"]
+        return out
 
     def _stresses(self, Z, F):
         mb = self.basis
@@ -421,15 +519,25 @@ class _DirectSolver:
         lu = sla.splu((K + a1 * C + a0 * M).tocsc())
         cols, where = rail_columns(track)
         Q = lu.solve(unit_columns(track.n_dof, cols))
-        F0 = w["static_load"]
-        wheel = _Wheel(w["mass"], F0, h)
+        load = w["static_load"] * path.load_factor
+        F0 = load[0]  # 0 with solver.start = ramp
+        wheel = _Wheel(w["mass"], load, h)
         n = len(path)
         dofs_all, N_all = path.dofs, path.N
         u = track.K_factor.solve(track.load_vector(path.x[0], F0))
         v = np.zeros_like(u)
         acc = np.zeros_like(u)
+        xv = 0.0
+        if self.model["solver"]["start"] == "moving":
+            # quasi-steady start (see _ModalSolver._initial): u = u_s - K^-1 C u_s', u' = u_s',
+            # which leaves M u'' = 0 consistent
+            u_next = track.K_factor.solve(track.load_vector(path.x[1], F0))
+            x_stat = [N_all[k] @ uk[dofs_all[k]] + path.g_elem[k] * F0 + path.r[k] for k, uk in ((0, u), (1, u_next))]
+            xv = (x_stat[1] - x_stat[0]) / h
+            v = (u_next - u) / h
+            u = u - track.K_factor.solve(C @ v)
         x = N_all[0] @ u[dofs_all[0]] + self.contact.deformation(F0) + path.r[0]
-        f, xv = F0, 0.0
+        f = F0
         ops = _operators(track)
         sig = {k: np.empty((n, op.D.shape[0])) for k, op in ops.items()}
         x_a, F, w_rail = np.empty(n), np.empty(n), np.empty(n)
@@ -445,7 +553,9 @@ class _DirectSolver:
         store(0)
         self.info["precompute_time"] = _time.perf_counter() - t
         t = _time.perf_counter()
-        rigid = self.contact.kind == "rigid"
+        # the paper's eq. 6 (acceleration form) for the rigid contact on an Euler-Bernoulli rail; on a
+        # Timoshenko rail the constraint on displacements (contact.solve, zero compliance) follows the kinks
+        rigid = self.contact.kind == "rigid" and not np.isfinite(track.rail_kGA)
         vs = path.speed
         for k in range(n - 1):
             d, N = dofs_all[k + 1], N_all[k + 1]
@@ -458,9 +568,9 @@ class _DirectSolver:
                 vel_star = v + 0.5 * h * (acc + acc_star)
                 L_star = vs * vs * d2N @ u_star[d] + 2 * vs * dN @ vel_star[d] + N @ acc_star[d]
                 L_F = vs * vs * d2N @ q[d] + vs * h * a0 * dN @ q[d] + a0 * N @ q[d]
-                f_new = (F0 - w["mass"] * L_star) / (1.0 + w["mass"] * L_F)
+                f_new = (load[k + 1] - w["mass"] * L_star) / (1.0 + w["mass"] * L_F)
             else:
-                x_pred = wheel.predict(x, xv, f)
+                x_pred = wheel.predict(k, x, xv, f)
                 f_new = self.contact.solve(x_pred - N @ u_star[d] - path.r[k + 1], wheel.beta + N @ q[d], g_elem[k + 1], f)
             u_new = u_star + q * f_new
             acc_new = a0 * (u_new - u) - 4.0 / h * v - acc
@@ -469,7 +579,7 @@ class _DirectSolver:
             if rigid:
                 x, xv = N @ u[d], 0.0
             else:
-                x, xv = wheel.update(x, xv, f, f_new)
+                x, xv = wheel.update(k, x, xv, f, f_new)
             f = f_new
             store(k + 1)
         self.info["solve_time"] = _time.perf_counter() - t

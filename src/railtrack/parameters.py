@@ -89,14 +89,14 @@ MODEL_SPEC: dict = {
         "mass": P("number", 1925.0, "kg", "unsprung wheel mass M_a (half wheel-set)", minimum=0, exclusive_minimum=True),
         "static_load": P("number", 99.0e3, "N", "static wheel load F_0 (half the axle load)", minimum=0, exclusive_minimum=True),
         "speed": P("number", 100.0 / 3.6, "m/s", "constant wheel speed v", minimum=0, exclusive_minimum=True),
-        "contact": P("choice", "hertz", "", "wheel-rail contact: Hertz spring with loss of contact, linear spring, or the paper's rigid constraint (eqs 5-6; needs an Euler-Bernoulli rail)", choices=("rigid", "linear", "hertz")),
+        "contact": P("choice", "hertz", "", "wheel-rail contact: Hertz spring with loss of contact, linear spring, or the paper's rigid constraint (eqs 5-6)", choices=("rigid", "linear", "hertz")),
         "contact_stiffness": P("number", 1.2e9, "N/m", "linear contact spring stiffness (contact: linear)", minimum=0, exclusive_minimum=True),
         "hertz_constant": P("number", 9.0e10, "N/m^1.5", "Hertz constant C_H in F = C_H d^1.5 (contact: hertz)", minimum=0, exclusive_minimum=True),
         "radius": P("number", 0.525, "m", "wheel rolling radius (2M62: 1050 mm new wheel)", minimum=0, exclusive_minimum=True),
         "flat_length": P("number", 0.0, "m", "length of a rounded wheel flat (0: round wheel); depth l^2/(16 R)", minimum=0),
         "flat_start": P("number", 0.0, "m", "rolled distance from the entry position at which the flat first reaches the rail", minimum=0),
         "entry_bay": P("number", 2.0, "bays", "wheel start position, in sleeper spacings from the left end", minimum=0),
-        "exit_bay": P("number", 22.0, "bays", "wheel end position, in sleeper spacings from the left end", minimum=0),
+        "exit_bay": P("number", 21.0, "bays", "wheel end position, in sleeper spacings from the left end", minimum=0),
     },
     "irregularity": {
         "kind": P("choice", "none", "", "vertical rail-top irregularity: none, a (1 - cos) dip, a random profile from a spectrum, or a measured profile file", choices=("none", "sinusoidal", "random", "profile")),
@@ -116,13 +116,16 @@ MODEL_SPEC: dict = {
         "max_frequency": P("number", None, "Hz", "keep instead every mode up to this undamped frequency (overrides n_modes)", minimum=0, exclusive_minimum=True, nullable=True),
         "residual": P("bool", True, "", "add the static residual flexibility of the truncated modes (modal method)"),
         "integrator": P("choice", "exponential", "", "modal time stepping: exact exponential propagation of the modes (fast) or LSODA variable-step Adams/BDF (the paper's)", choices=("exponential", "lsoda")),
+        "start": P("choice", "ramp", "", "start of the run: ramp (unloaded track at rest, the wheel load rising smoothly over ramp_length: the steady moving-load response builds up with almost no free vibration), moving (quasi-steady: modes and wheel as under F0 already moving at v along the static deflection line) or rest (static deflection under F0, wheel at rest: the paper's, with a start-up transient)", choices=("ramp", "moving", "rest")),
+        "ramp_length": P("number", 8.0, "bays", "distance over which the wheel load rises from 0 to F0 (solver.start: ramp), in sleeper spacings", minimum=0, exclusive_minimum=True),
         "time_step": P("number", 5.0e-5, "s", "time step of the exponential and direct integrators", minimum=0, exclusive_minimum=True),
         "rtol": P("number", 1.0e-6, "1", "relative tolerance of LSODA", minimum=0, exclusive_minimum=True),
         "atol": P("number", 1.0e-12, "m", "absolute tolerance of LSODA on displacements", minimum=0, exclusive_minimum=True),
     },
     "evaluation": {
-        "first_sleeper": P("integer", 8, "1", "first sleeper (1-based, counted from the left end) of the evaluated zone", minimum=1),
-        "last_sleeper": P("integer", 18, "1", "last sleeper of the evaluated zone; the bays between first_sleeper and last_sleeper are evaluated for the rail", minimum=1),
+        "first_sleeper": P("integer", 12, "1", "first sleeper (1-based, counted from the left end) of the evaluated zone", minimum=1),
+        "last_sleeper": P("integer", 19, "1", "last sleeper of the evaluated zone; the bays between first_sleeper and last_sleeper are evaluated for the rail", minimum=1),
+        "steady_tolerance": P("number", 1.0e-3, "1", "a run is flagged when the maxima of the zone's first and second half, or of an edge section and the interior, differ by more than this fraction of the zone maximum (start-up transient or end effect)", minimum=0, exclusive_minimum=True),
         "output_time_step": P("number", 2.0e-4, "s", "time spacing of the stored histories (maxima use every step)", minimum=0, exclusive_minimum=True),
     },
 }
@@ -224,11 +227,12 @@ def validate_model(data: dict | None) -> dict:
         raise ModelError(f"track.sleeper.rail_seat = {t['sleeper']['rail_seat']} m must lie inside the half sleeper (length {half:g} m)")
     if not t["sleeper"]["centre_portion"] < half:
         raise ModelError(f"track.sleeper.centre_portion = {t['sleeper']['centre_portion']} m must be shorter than the half sleeper ({half:g} m)")
-    if w["contact"] == "rigid" and t["rail"]["theory"] == "timoshenko":
+    if w["contact"] == "rigid" and t["rail"]["theory"] == "timoshenko" and not m["solver"]["residual"] and m["solver"]["method"] == "modal":
         raise ModelError(
-            "wheel.contact = rigid needs track.rail.theory = euler-bernoulli: a Timoshenko rail on discrete pads has a "
-            "slope kink (shear-force jump) at every pad, which a rigid wheel can only follow with an impulse; "
-            "use wheel.contact = hertz or linear with a Timoshenko rail"
+            "wheel.contact = rigid with track.rail.theory = timoshenko needs solver.residual = true: without the residual "
+            "terms the rigid contact is the acceleration form of eq. 6, which misses the finite force jump Z v dtheta at "
+            "every pad's slope kink (dtheta = shear-force jump / kappa G A); with the residual terms the constraint is "
+            "solved on displacements and follows the kinks"
         )
     irr = m["irregularity"]
     if w["contact"] == "rigid" and (irr["kind"] != "none" or w["flat_length"] > 0):

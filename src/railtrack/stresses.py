@@ -77,3 +77,59 @@ def maxima(result) -> dict:
                      "normalised": float(arr[k] / ref)}
     out["min_contact_force"] = {"value": float(result.contact_force[in_zone].min())}
     return out
+
+
+STEADY_RESPONSES = ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "contact_force")
+
+
+def section_maxima(result) -> dict:
+    """Per-section maxima over the run: ``{name: (section numbers, maxima)}`` for the zone.
+
+    Stresses per sleeper / bay of the zone; the contact force per bay the wheel is in
+    (bay j: wheel between sleepers j-1 and j).
+    """
+    out = {name: (idx, arr.max(axis=0)) for name, (idx, arr) in zone_histories(result).items()}
+    _, bays, in_zone = zone(result)
+    bay_of_wheel = np.ceil(result.wheel_position / result.track.spacing - 1e-9).astype(int)
+    F = result.contact_force
+    out["contact_force"] = (bays, np.array([F[in_zone & (bay_of_wheel == j)].max() for j in bays]))
+    return out
+
+
+def steadiness(result) -> dict:
+    """Is the zone maximum the steady moving-load response, not a start-up or end effect?
+
+    For each of sigma_A, sigma_B, sigma_C and the contact force, from the per-section
+    maxima m_j of the zone (:func:`section_maxima`), relative to the zone maximum:
+
+    - ``half_difference``: |max of the first half of the sections - max of the second
+      half|. On a uniform track in steady state every section carries the same maximum
+      (to the periodic scatter, ~2e-4 here); a decaying start-up transient makes the
+      first half larger, an end effect the second;
+    - ``edge_excess``: how much the first or last section's maximum exceeds the largest
+      maximum of the interior sections (0 when an interior section carries it).
+
+    A response is flagged (``flags``: ``name:transient`` / ``name:edge``) when either
+    exceeds ``evaluation.steady_tolerance``. Returns flat keys for ``result.info``:
+    ``steady`` (bool), ``steady_flags`` (comma-separated), ``steady.<name>.half_difference``,
+    ``steady.<name>.edge_excess``.
+    """
+    tol = result.model["evaluation"]["steady_tolerance"]
+    out, flags = {}, []
+    for name, (idx, m) in section_maxima(result).items():
+        if name not in STEADY_RESPONSES:
+            continue
+        top = m.max()
+        half = len(m) // 2
+        diff = abs(m[:half].max() - m[-half:].max()) / top if half else 0.0
+        edge = max(m[0], m[-1]) - m[1:-1].max() if len(m) > 2 else 0.0
+        edge = max(edge, 0.0) / top
+        out[f"steady.{name}.half_difference"] = float(diff)
+        out[f"steady.{name}.edge_excess"] = float(edge)
+        if diff > tol:
+            flags.append(f"{name}:transient")
+        if edge > tol:
+            flags.append(f"{name}:edge")
+    out["steady_flags"] = ",".join(flags)
+    out["steady"] = not flags
+    return out

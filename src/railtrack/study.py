@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import copy
 import json
+import logging
 from pathlib import Path
 
 import numpy as np
@@ -176,8 +177,14 @@ def read_responses(paths) -> pd.DataFrame:
                 row[f"{name}_position"] = float(attrs.get("wheel_position", np.nan))
             row["solve_time"] = float(ds.attrs.get("info.solve_time", np.nan))
             row["total_time"] = float(ds.attrs.get("info.total_time", np.nan))
+            # the run's steadiness check (railtrack.stresses.steadiness): start-up transient / end effect
+            row["steady"] = bool(ds.attrs.get("info.steady", True))
+            row["steady_flags"] = str(ds.attrs.get("info.steady_flags", ""))
             rows.append(row)
-    return pd.DataFrame(rows).set_index("run").sort_index()
+    df = pd.DataFrame(rows).set_index("run").sort_index()
+    for run, flags in df.loc[~df["steady"], "steady_flags"].items():
+        logging.getLogger(__name__).warning("run %s: zone maxima not steady (%s)", run, flags)
+    return df
 
 
 def analyse_study(config: dict, design: FactorialDesign, responses: pd.DataFrame) -> dict:

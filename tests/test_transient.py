@@ -1,0 +1,151 @@
+"""Start-up transient, steadiness flags, rigid contact on a Timoshenko rail, residual-term warning.
+
+- the zone maxima do not depend on the run-in: doubling it (load ramp and distance to the zone)
+  changes sigma_A, sigma_B, sigma_C and the contact force by < 0.3 % on the study's centre point
+  and on its lowest-damping corner (c_pad and c_ball low); measured <= 0.06 %;
+- the paper's start (static deflection, wheel at rest, zone six bays after it) is flagged as
+  transient at the low-damping corner, a zone reaching the free end as an edge effect;
+- rigid contact with a Timoshenko rail converges in the mode count, and agrees with Hertz;
+- solver.residual = false warns with the kept modes' share of the static stresses.
+"""
+
+import copy
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from railtrack import study
+from railtrack.interaction import load_ramp, simulate
+from railtrack.parameters import set_value
+from railtrack.stresses import maxima
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+KEYS = ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "contact_force")
+LOW_DAMPING = {"E": -1, "H": -1}  # c_pad and c_ball low, every other factor at its centre
+
+
+def _with(model, **keys):
+    m = copy.deepcopy(model)
+    for key, value in keys.items():
+        m = set_value(m, key.replace("__", "."), value)
+    return m
+
+
+def doubled_run_in(model):
+    """The same track and zone length with the load ramp and the run-in to the zone doubled."""
+    s, e, w = model["solver"], model["evaluation"], model["wheel"]
+    run_in = e["first_sleeper"] - w["entry_bay"]
+    shift = int(run_in)
+    n = model["track"]["n_bays"] + shift
+    return _with(model, solver__ramp_length=2 * s["ramp_length"], track__n_bays=n,
+                 wheel__exit_bay=w["exit_bay"] + shift, evaluation__first_sleeper=e["first_sleeper"] + shift,
+                 evaluation__last_sleeper=e["last_sleeper"] + shift,
+                 solver__n_modes=int(round(s["n_modes"] * n / model["track"]["n_bays"])))  # same frequency coverage
+
+
+def test_load_ramp_is_smooth_and_complete():
+    d = np.linspace(-1.0, 5.0, 601)
+    s = load_ramp(d, 4.0)
+    assert s[0] == 0.0 and s[-1] == 1.0 and np.all(np.diff(s) >= 0)
+    assert load_ramp(2.0, 4.0) == pytest.approx(0.5)  # symmetric about the middle
+    # the rate is a Blackman window: zero with its slope at both ends
+    rate = np.gradient(s, d)
+    assert rate[d <= 0.02].max() < 1e-4 and rate[(d >= 3.98)].max() < 1e-4
+    assert np.all(load_ramp(d, 0.0) == 1.0)
+
+
+@pytest.mark.parametrize("point", [{}, LOW_DAMPING], ids=["centre", "low-damping"])
+def test_maxima_independent_of_the_run_in(point):
+    base = study.model_at(CONFIG, point)
+    r1, r2 = simulate(base), simulate(doubled_run_in(base))
+    m1, m2 = maxima(r1), maxima(r2)
+    for key in KEYS:
+        assert abs(m1[key]["value"] / m2[key]["value"] - 1.0) < 0.003, key
+    assert r1.info["steady"] and r2.info["steady"], (r1.info["steady_flags"], r2.info["steady_flags"])
+
+
+def test_papers_start_is_flagged_as_transient():
+    """Static start, wheel at rest, zone sleepers 8-18: the wheel-on-track mode has not decayed."""
+    m = _with(study.model_at(CONFIG, LOW_DAMPING), solver__start="rest", wheel__exit_bay=22.0,
+              evaluation__first_sleeper=8, evaluation__last_sleeper=18)
+    with pytest.warns(RuntimeWarning, match="not steady"):
+        r = simulate(m)
+    assert not r.info["steady"] and "contact_force:transient" in r.info["steady_flags"]
+    assert r.info["steady.contact_force.half_difference"] > 0.005  # measured 1.2 %
+
+
+def test_zone_at_the_free_end_is_flagged_as_edge():
+    # sleeper 21, four bays from the free end at 25, carries about 0.6 % more than the uniform track
+    m = _with(study.model_at(CONFIG, {}), wheel__exit_bay=23.0, evaluation__last_sleeper=21)
+    with pytest.warns(RuntimeWarning, match="not steady"):
+        r = simulate(m)
+    assert "sigma_rail_seat:edge" in r.info["steady_flags"]
+    assert r.info["steady.sigma_rail_seat.edge_excess"] > 0.002
+
+
+@pytest.fixture(scope="module")
+def rigid_runs():
+    base = _with(study.model_at(CONFIG, {}), wheel__contact="rigid")
+    runs = {n: maxima(simulate(_with(base, solver__n_modes=n))) for n in (25, 80, 200)}
+    runs["hertz"] = maxima(simulate(study.model_at(CONFIG, {})))
+    return runs
+
+
+def test_rigid_contact_timoshenko_converges_in_modes(rigid_runs):
+    """Measured (25 / 80 / 200 pairs): sigma_A 3.078 / 3.072 / 3.076 MPa, sigma_C 40.25 / 40.28 / 40.29 MPa,
+    sigma_B 1.445 / 1.462 / 1.452 MPa, contact force 101.8 / 101.6 / 103.1 kN. The stresses converge; the
+    force's peak grows at 200 pairs: a short spike after each pad kink that the high modes resolve."""
+    ref = rigid_runs[80]
+    for n in (25, 200):
+        for key, tol in (("sigma_rail_seat", 0.005), ("sigma_rail", 0.005), ("sigma_sleeper_centre", 0.015)):
+            assert abs(rigid_runs[n][key]["value"] / ref[key]["value"] - 1) < tol, (n, key)
+    assert abs(rigid_runs[25]["contact_force"]["value"] / ref["contact_force"]["value"] - 1) < 0.005
+    assert abs(rigid_runs[200]["contact_force"]["value"] / ref["contact_force"]["value"] - 1) < 0.02
+
+
+def test_rigid_against_hertz(rigid_runs):
+    """Measured at 80 pairs: sigma_A +0.23 %, sigma_B +0.95 %, sigma_C -0.15 %, force +0.17 %."""
+    for key in KEYS:
+        assert abs(rigid_runs[80][key]["value"] / rigid_runs["hertz"][key]["value"] - 1) < 0.012, key
+
+
+def test_rigid_lsoda_matches_exponential():
+    m = _with(study.model_at(CONFIG, {}), wheel__contact="rigid", solver__n_modes=25,
+              track__n_bays=16, wheel__exit_bay=13.0, evaluation__first_sleeper=11, evaluation__last_sleeper=12)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # a two-sleeper zone: the edge flag is expected
+        a = maxima(simulate(m))
+        b = maxima(simulate(_with(m, solver__integrator="lsoda")))
+    for key in KEYS:
+        assert abs(a[key]["value"] / b[key]["value"] - 1) < 1e-3, key
+
+
+def test_rigid_timoshenko_without_residual_is_refused():
+    from railtrack.errors import ModelError
+
+    with pytest.raises(ModelError, match="solver.residual = true"):
+        study.model_at(_with_config(wheel_contact="rigid", residual=False), {})
+
+
+def _with_config(wheel_contact, residual):
+    cfg = copy.deepcopy(CONFIG)
+    cfg["load_case"]["contact"] = wheel_contact
+    cfg["base_model"]["solver"]["residual"] = residual
+    return cfg
+
+
+def test_no_residual_warns_with_the_bias():
+    m = _with(study.model_at(CONFIG, {}), solver__residual=False)
+    with pytest.warns(RuntimeWarning, match="solver.residual = false"):
+        r = simulate(m)
+    mx = maxima(r)
+    # the ratio named in the warning predicts the dynamic bias: measured 1.25 vs 1.30 (sigma_A),
+    # 2.29 vs 2.41 (sigma_B), 0.50 vs 0.50 (sigma_C)
+    for key in ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail"):
+        ratio = r.info[f"truncation_static_ratio.{key}"]
+        assert abs(ratio - 1.0) > 0.2, key
+        assert mx[key]["normalised"] == pytest.approx(ratio, rel=0.08), key
