@@ -34,4 +34,5 @@ rule all:
         "results/curvature.csv",
         "results/empirical.csv",
         "results/optimum.csv",
+        "results/findings.md",
         FIGURES,

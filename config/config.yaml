@@ -36,11 +36,11 @@ load_case:
 
 base_model:                 # every other model key (see `railtrack describe`), SI units
   track:
-    n_bays: 25
+    n_bays: 33              # the wheel's load ramp (16 bays from bay 2) ends 2 bays before the zone
     rail: {theory: timoshenko, elements_per_bay: 4}
     sleeper: {model: beam, elements_per_segment: 2}
-  solver: {method: modal, n_modes: 80, residual: true, integrator: exponential, time_step: 5.0e-5}
-  evaluation: {first_sleeper: 12, last_sleeper: 19, output_time_step: 2.0e-4}
+  solver: {method: modal, n_modes: 106, residual: true, integrator: exponential, time_step: 5.0e-5}
+  evaluation: {first_sleeper: 20, last_sleeper: 27, output_time_step: 2.0e-4}
 
 analysis:
   responses: [sigma_rail_seat, sigma_sleeper_centre, sigma_rail, contact_force, wheel_displacement]

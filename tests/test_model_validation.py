@@ -174,8 +174,8 @@ def test_bad_sleeper_segments(segments, where):
     [
         ({"track": {"sleeper": {"rail_seat": 2.0}}}, ["track.sleeper.rail_seat", "2.0", "1.35"]),
         ({"track": {"sleeper": {"centre_portion": 1.4}}}, ["track.sleeper.centre_portion", "1.4", "1.35"]),
-        ({"wheel": {"exit_bay": 30}}, ["wheel.exit_bay", "30", "track.n_bays (25)"]),
-        ({"wheel": {"entry_bay": 23}}, ["wheel.entry_bay", "23"]),
+        ({"wheel": {"exit_bay": 40}}, ["wheel.exit_bay", "40", "track.n_bays (33)"]),
+        ({"wheel": {"entry_bay": 30}}, ["wheel.entry_bay", "30"]),
         ({"evaluation": {"first_sleeper": 20, "last_sleeper": 10}}, ["evaluation.first_sleeper", "20", "10"]),
         ({"evaluation": {"first_sleeper": 1}}, ["evaluated zone", "wheel.entry_bay"]),
         ({"track": 5}, ["track", "mapping", "5"]),

@@ -74,6 +74,11 @@ def test_smoke_outputs_exist_and_make_sense(smoke_study):
     for f in ("stress_histories", "wheel_histories", "main_effects", "half_normal", "interaction", "predicted_vs_simulated"):
         png = r / "figures" / f"{f}.png"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # the findings page comes from these tables: the centre run's sigma_C as written in responses.csv
+    findings = (r / "findings.md").read_text()
+    assert f"| σC | {resp.loc['c1', 'sigma_rail'] * 1e-6:.4g} | MPa |" in findings
+    n_flagged = int((~resp["steady"].astype(bool)).sum())
+    assert f"{n_flagged} of {len(resp)} runs flagged" in findings
     with xr.open_dataset(r / "runs" / "c1.nc") as ds:
         assert ds.sigma_rail.attrs["units"] == "Pa"
         assert float(ds.max_sigma_rail) == pytest.approx(resp.loc["c1", "sigma_rail"])

@@ -1,7 +1,7 @@
 # The paper's centre-point track (all eight factors at coded level 0) under the 2M62 wheel at 100 km/h.
 # SI units. Every key is listed with its unit and meaning by `railtrack describe`.
 track:
-  n_bays: 25
+  n_bays: 33                       # wheel from bay 2, load ramp of 16 bays, zone 20-27, exit 29
   sleeper_spacing: 0.50            # m, factor B (0.42 .. 0.58)
   rail:
     section: {between: [R65, R75], fraction: 0.5}   # factor C, centre level: properties interpolated
@@ -26,10 +26,10 @@ wheel:
   hertz_constant: 9.0e+10          # N/m^1.5
 solver:
   method: modal
-  n_modes: 80                      # + residual terms: maxima within 0.3 % of the direct solver
+  n_modes: 106                     # + residual terms (up to ~590 Hz, as 80 pairs on 25 bays)
   residual: true
   integrator: exponential
   time_step: 5.0e-5                # s
 evaluation:
-  first_sleeper: 12                # after the 8-bay load ramp from bay 2 (solver.start: ramp)
-  last_sleeper: 19
+  first_sleeper: 20                # after the 16-bay load ramp from bay 2 (solver.start: ramp)
+  last_sleeper: 27

@@ -1,6 +1,7 @@
 # Centre-point track under a 2M62 wheel with a 60 mm rounded flat (depth l^2/16R = 0.43 mm) at 100 km/h:
 # Hertz contact, loss and recovery of contact reported. `railtrack simulate config/models/wheel_flat.yaml -o flat.nc`
 track:
+  n_bays: 25
   rail: {section: {between: [R65, R75], fraction: 0.5}}
 wheel:
   speed: 27.777777777777779      # m/s (100 km/h)

@@ -47,7 +47,7 @@ _SEGMENTS_DEFAULT = [
 
 MODEL_SPEC: dict = {
     "track": {
-        "n_bays": P("integer", 25, "1", "number of sleeper bays (and sleepers) in the half-track model", minimum=2),
+        "n_bays": P("integer", 33, "1", "number of sleeper bays (and sleepers) in the half-track model", minimum=2),
         "sleeper_spacing": P("number", 0.50, "m", "sleeper distance S (factor B)", minimum=0, exclusive_minimum=True),
         "rail": {
             "section": P("rail", "R65", "", "catalogue rail (R65, R75, UIC60), {between: [R65, R75], fraction: f}, or explicit properties (factor C)"),
@@ -96,7 +96,7 @@ MODEL_SPEC: dict = {
         "flat_length": P("number", 0.0, "m", "length of a rounded wheel flat (0: round wheel); depth l^2/(16 R)", minimum=0),
         "flat_start": P("number", 0.0, "m", "rolled distance from the entry position at which the flat first reaches the rail", minimum=0),
         "entry_bay": P("number", 2.0, "bays", "wheel start position, in sleeper spacings from the left end", minimum=0),
-        "exit_bay": P("number", 21.0, "bays", "wheel end position, in sleeper spacings from the left end", minimum=0),
+        "exit_bay": P("number", 29.0, "bays", "wheel end position, in sleeper spacings from the left end", minimum=0),
     },
     "irregularity": {
         "kind": P("choice", "none", "", "vertical rail-top irregularity: none, a (1 - cos) dip, a random profile from a spectrum, or a measured profile file", choices=("none", "sinusoidal", "random", "profile")),
@@ -117,14 +117,14 @@ MODEL_SPEC: dict = {
         "residual": P("bool", True, "", "add the static residual flexibility of the truncated modes (modal method)"),
         "integrator": P("choice", "exponential", "", "modal time stepping: exact exponential propagation of the modes (fast) or LSODA variable-step Adams/BDF (the paper's)", choices=("exponential", "lsoda")),
         "start": P("choice", "ramp", "", "start of the run: ramp (unloaded track at rest, the wheel load rising smoothly over ramp_length: the steady moving-load response builds up with almost no free vibration), moving (quasi-steady: modes and wheel as under F0 already moving at v along the static deflection line) or rest (static deflection under F0, wheel at rest: the paper's, with a start-up transient)", choices=("ramp", "moving", "rest")),
-        "ramp_length": P("number", 8.0, "bays", "distance over which the wheel load rises from 0 to F0 (solver.start: ramp), in sleeper spacings", minimum=0, exclusive_minimum=True),
+        "ramp_length": P("number", 16.0, "bays", "distance over which the wheel load rises from 0 to F0 (solver.start: ramp), in sleeper spacings", minimum=0, exclusive_minimum=True),
         "time_step": P("number", 5.0e-5, "s", "time step of the exponential and direct integrators", minimum=0, exclusive_minimum=True),
         "rtol": P("number", 1.0e-6, "1", "relative tolerance of LSODA", minimum=0, exclusive_minimum=True),
         "atol": P("number", 1.0e-12, "m", "absolute tolerance of LSODA on displacements", minimum=0, exclusive_minimum=True),
     },
     "evaluation": {
-        "first_sleeper": P("integer", 12, "1", "first sleeper (1-based, counted from the left end) of the evaluated zone", minimum=1),
-        "last_sleeper": P("integer", 19, "1", "last sleeper of the evaluated zone; the bays between first_sleeper and last_sleeper are evaluated for the rail", minimum=1),
+        "first_sleeper": P("integer", 20, "1", "first sleeper (1-based, counted from the left end) of the evaluated zone", minimum=1),
+        "last_sleeper": P("integer", 27, "1", "last sleeper of the evaluated zone; the bays between first_sleeper and last_sleeper are evaluated for the rail", minimum=1),
         "steady_tolerance": P("number", 1.0e-3, "1", "a run is flagged when the maxima of the zone's first and second half, or of an edge section and the interior, differ by more than this fraction of the zone maximum (start-up transient or end effect)", minimum=0, exclusive_minimum=True),
         "output_time_step": P("number", 2.0e-4, "s", "time spacing of the stored histories (maxima use every step)", minimum=0, exclusive_minimum=True),
     },

@@ -43,3 +43,42 @@ rule optimum:
         "logs/optimum.log",
     script:
         "../scripts/optimum.py"
+
+
+rule findings:
+    """results/findings.md: centre maxima, largest effects, curvature, best levels, steadiness flags;
+    with the paper's method beside the default when `snakemake -c2 paper` has run."""
+    input:
+        "results/design/design.csv",
+        "results/responses.csv",
+        "results/effects.csv",
+        "results/curvature.csv",
+        "results/optimum.csv",
+        code=[str(_PKG / "findings.py")],
+    output:
+        report("results/findings.md", category="Analysis", caption="../report/findings.rst"),
+    params:
+        results="results",
+        paper="results/paper/results",
+    log:
+        "logs/findings.log",
+    script:
+        "../scripts/findings.py"
+
+
+rule paper:
+    """Opt-in: the paper's method (config/paper.yaml) as a study of its own under results/paper/,
+    then the findings page with both."""
+    input:
+        code=SOLVER_CODE,
+    output:
+        "results/paper/results/responses.csv",
+        "results/paper/results/findings.md",
+    threads: workflow.cores
+    log:
+        "logs/paper.log",
+    params:
+        snakemake=f"{sys.executable} -m snakemake",
+    shell:
+        "{params.snakemake} --snakefile {workflow.main_snakefile} --configfile {workflow.basedir}/config/paper.yaml "
+        "--directory results/paper -c{threads} > {log} 2>&1"

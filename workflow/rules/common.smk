@@ -1,4 +1,5 @@
 # Helpers shared by the rules: config validation, the design and one model per run.
+import sys
 from pathlib import Path
 
 from snakemake.utils import validate
