@@ -117,6 +117,7 @@ def scaled_model(base, n):
     m["track"]["n_bays"] = n
     m["wheel"]["entry_bay"], m["wheel"]["exit_bay"] = 2, n - 3
     m["evaluation"]["first_sleeper"], m["evaluation"]["last_sleeper"] = 8, n - 7
+    m["solver"]["start"] = "rest"  # the zone begins six bays after the entry: no room for the load ramp
     return m
 
 

@@ -6,8 +6,8 @@ For each point of the study (``centre``; ``low_damping``: c_pad and c_ball low, 
 the centre; any design run id such as ``r16``) it runs
 
 1. the default: load ramp (``solver.start: ramp``, 16 bays from bay 2), zone sleepers 20-27,
-   33 bays, 106 mode pairs;
-2. the same with the ramp and the run-in to the zone doubled (51 bays, 164 mode pairs: the
+   36 bays, 116 mode pairs;
+2. the same with the ramp and the run-in to the zone doubled (54 bays, 174 mode pairs: the
    same frequency coverage);
 3. the paper's geometry and start: 25 bays, the wheel loaded and at rest at bay 2
    (``solver.start: rest``), zone sleepers 8-18, 80 mode pairs;

@@ -36,10 +36,10 @@ load_case:
 
 base_model:                 # every other model key (see `railtrack describe`), SI units
   track:
-    n_bays: 33              # the wheel's load ramp (16 bays from bay 2) ends 2 bays before the zone
+    n_bays: 36              # load ramp of 16 bays from bay 2, zone sleepers 20-27, free end 9 bays beyond
     rail: {theory: timoshenko, elements_per_bay: 4}
     sleeper: {model: beam, elements_per_segment: 2}
-  solver: {method: modal, n_modes: 106, residual: true, integrator: exponential, time_step: 5.0e-5}
+  solver: {method: modal, n_modes: 116, residual: true, integrator: exponential, time_step: 5.0e-5}
   evaluation: {first_sleeper: 20, last_sleeper: 27, output_time_step: 2.0e-4}
 
 analysis:

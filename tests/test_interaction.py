@@ -79,7 +79,7 @@ def centre_point():
 def test_centre_point_model_is_the_papers(centre_point):
     result, _ = centre_point(method="direct")
     m = result.model
-    assert m["track"]["n_bays"] == 33 and m["track"]["rail"]["theory"] == "timoshenko"
+    assert m["track"]["n_bays"] == 36 and m["track"]["rail"]["theory"] == "timoshenko"
     assert m["wheel"]["speed"] == pytest.approx(100 / 3.6)
     assert m["wheel"]["contact"] == "hertz"
     assert result.info["n_steps"] == 9720  # 27 bays (2 .. 29) of 0.5 m at 100 km/h, dt = 5e-5 s
@@ -88,12 +88,12 @@ def test_centre_point_model_is_the_papers(centre_point):
 def test_modal_vs_direct_centre_point(centre_point):
     """Issue 3: maxima of sigma_A, sigma_B, sigma_C and the contact force agree within 0.5 %.
 
-    The modal run is the model file as it stands (106 mode pairs with the residual
+    The modal run is the model file as it stands (116 mode pairs with the residual
     terms). Measured: F 0.03 %, sigma_A 0.21 %, sigma_B 0.08 %, sigma_C 0.01 %.
     """
     direct, md = centre_point(method="direct")
     modal, mm = centre_point()
-    assert modal.info["n_mode_pairs"] == 106 and modal.model["solver"]["residual"]
+    assert modal.info["n_mode_pairs"] == 116 and modal.model["solver"]["residual"]
     for key in MAXIMA_KEYS:
         assert rel_dev(mm[key]["value"], md[key]["value"]) < 0.005, key
     # every section's maximum, not only the zone's: in the steady moving-load response all sections
@@ -110,13 +110,13 @@ def test_modal_vs_direct_centre_point(centre_point):
     assert np.abs(modal.contact_force - direct.contact_force)[in_zone].max() < 0.01 * F0
 
 
-# 40 / 80 / 120 mode pairs per 25 bays: the same frequency coverage on the 33-bay centre-point track
-MODE_COUNTS = (53, 106, 158)
+# 40 / 80 / 120 mode pairs per 25 bays: the same frequency coverage on the 36-bay centre-point track
+MODE_COUNTS = (58, 116, 173)
 
 
 @pytest.mark.parametrize("n_modes", MODE_COUNTS)
 def test_modal_with_residual_converged_at_few_modes(centre_point, n_modes):
-    """With the residual flexibility even 53 mode pairs (up to ~190 Hz) give the maxima to 0.5 %."""
+    """With the residual flexibility even 58 mode pairs (up to ~190 Hz) give the maxima to 0.5 %."""
     _, md = centre_point(method="direct")
     _, mm = centre_point(n_modes=n_modes)
     for key in MAXIMA_KEYS:
@@ -129,7 +129,7 @@ def test_mode_convergence_and_residual_terms(centre_point):
     Without the residual the wheel runs below its static level (paper's truncation
     error: the truncated modes' static deflection is missing), and only slowly rises
     with the number of modes (measured mean 0.73 / 0.92 / 0.97 at 40 / 80 / 120 modes on 25 bays;
-    here 53 / 106 / 158 on 33 bays, the same frequency coverage);
+    here 58 / 116 / 173 on 36 bays, the same frequency coverage);
     with it the wheel displacement history matches the direct solution at every mode
     count (mean 1.0009 for both, history error <= 1.1e-3 at 40 modes and falling).
     """

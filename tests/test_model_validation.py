@@ -174,7 +174,7 @@ def test_bad_sleeper_segments(segments, where):
     [
         ({"track": {"sleeper": {"rail_seat": 2.0}}}, ["track.sleeper.rail_seat", "2.0", "1.35"]),
         ({"track": {"sleeper": {"centre_portion": 1.4}}}, ["track.sleeper.centre_portion", "1.4", "1.35"]),
-        ({"wheel": {"exit_bay": 40}}, ["wheel.exit_bay", "40", "track.n_bays (33)"]),
+        ({"wheel": {"exit_bay": 40}}, ["wheel.exit_bay", "40", "track.n_bays (36)"]),
         ({"wheel": {"entry_bay": 30}}, ["wheel.entry_bay", "30"]),
         ({"evaluation": {"first_sleeper": 20, "last_sleeper": 10}}, ["evaluation.first_sleeper", "20", "10"]),
         ({"evaluation": {"first_sleeper": 1}}, ["evaluated zone", "wheel.entry_bay"]),

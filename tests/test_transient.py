@@ -83,8 +83,8 @@ def test_papers_start_is_flagged_as_transient():
 
 
 def test_zone_at_the_free_end_is_flagged_as_edge():
-    # sleeper 29, four bays from the free end at 33, carries about 0.6 % more than the uniform track
-    m = _with(study.model_at(CONFIG, {}), wheel__exit_bay=31.0, evaluation__last_sleeper=29)
+    # sleeper 32, four bays from the free end at 36, carries about 0.6 % more than the uniform track
+    m = _with(study.model_at(CONFIG, {}), wheel__exit_bay=34.0, evaluation__last_sleeper=32)
     with pytest.warns(RuntimeWarning, match="not steady"):
         r = simulate(m)
     assert "sigma_rail_seat:edge" in r.info["steady_flags"]

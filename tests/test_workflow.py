@@ -79,6 +79,11 @@ def test_smoke_outputs_exist_and_make_sense(smoke_study):
     assert f"| σC | {resp.loc['c1', 'sigma_rail'] * 1e-6:.4g} | MPa |" in findings
     n_flagged = int((~resp["steady"].astype(bool)).sum())
     assert f"{n_flagged} of {len(resp)} runs flagged" in findings
+    # the comparison table of two studies (here the study against itself: every difference 0)
+    from railtrack.findings import study_findings
+
+    both = study_findings(r, paper_directory=r)
+    assert "The paper's method against the default" in both and both.count("+0.00 %") == 4
     with xr.open_dataset(r / "runs" / "c1.nc") as ds:
         assert ds.sigma_rail.attrs["units"] == "Pa"
         assert float(ds.max_sigma_rail) == pytest.approx(resp.loc["c1", "sigma_rail"])

@@ -1,7 +1,7 @@
 # The paper's centre-point track (all eight factors at coded level 0) under the 2M62 wheel at 100 km/h.
 # SI units. Every key is listed with its unit and meaning by `railtrack describe`.
 track:
-  n_bays: 33                       # wheel from bay 2, load ramp of 16 bays, zone 20-27, exit 29
+  n_bays: 36                       # wheel from bay 2, load ramp of 16 bays, zone 20-27, exit 29
   sleeper_spacing: 0.50            # m, factor B (0.42 .. 0.58)
   rail:
     section: {between: [R65, R75], fraction: 0.5}   # factor C, centre level: properties interpolated
@@ -26,7 +26,7 @@ wheel:
   hertz_constant: 9.0e+10          # N/m^1.5
 solver:
   method: modal
-  n_modes: 106                     # + residual terms (up to ~590 Hz, as 80 pairs on 25 bays)
+  n_modes: 116                     # + residual terms (up to ~590 Hz, as 80 pairs on 25 bays)
   residual: true
   integrator: exponential
   time_step: 5.0e-5                # s

@@ -10,5 +10,5 @@ base_model:
     rail: {theory: timoshenko, elements_per_bay: 2}
     sleeper: {model: beam, elements_per_segment: 1}
   wheel: {entry_bay: 2.0, exit_bay: 9.0}
-  solver: {method: modal, n_modes: 40, residual: true, integrator: exponential, time_step: 1.0e-4, ramp_length: 2.0}
+  solver: {method: modal, n_modes: 40, residual: true, integrator: exponential, time_step: 1.0e-4, start: rest}   # short track: no room for the load ramp
   evaluation: {first_sleeper: 5, last_sleeper: 8, output_time_step: 5.0e-4}

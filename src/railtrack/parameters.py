@@ -47,7 +47,7 @@ _SEGMENTS_DEFAULT = [
 
 MODEL_SPEC: dict = {
     "track": {
-        "n_bays": P("integer", 33, "1", "number of sleeper bays (and sleepers) in the half-track model", minimum=2),
+        "n_bays": P("integer", 36, "1", "number of sleeper bays (and sleepers) in the half-track model", minimum=2),
         "sleeper_spacing": P("number", 0.50, "m", "sleeper distance S (factor B)", minimum=0, exclusive_minimum=True),
         "rail": {
             "section": P("rail", "R65", "", "catalogue rail (R65, R75, UIC60), {between: [R65, R75], fraction: f}, or explicit properties (factor C)"),

@@ -45,6 +45,9 @@ rule optimum:
         "../scripts/optimum.py"
 
 
+PAPER_RESPONSES = "results/paper/results/responses.csv"
+
+
 rule findings:
     """results/findings.md: centre maxima, largest effects, curvature, best levels, steadiness flags;
     with the paper's method beside the default when `snakemake -c2 paper` has run."""
@@ -55,6 +58,8 @@ rule findings:
         "results/curvature.csv",
         "results/optimum.csv",
         code=[str(_PKG / "findings.py")],
+        # once `snakemake -c2 paper` has run, its responses join the page (and a newer paper run refreshes it)
+        paper=lambda w: [PAPER_RESPONSES] if Path(PAPER_RESPONSES).exists() else [],
     output:
         report("results/findings.md", category="Analysis", caption="../report/findings.rst"),
     params:
