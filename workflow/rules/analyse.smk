@@ -79,7 +79,7 @@ rule paper:
     output:
         "results/paper/results/responses.csv",
         "results/paper/results/findings.md",
-    threads: workflow.cores
+    threads: 2  # scaled down to --cores by Snakemake; the nested study gets -c{threads}
     log:
         "logs/paper.log",
     params:
