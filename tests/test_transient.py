@@ -137,11 +137,17 @@ def test_rigid_lsoda_matches_exponential():
         assert abs(a[key]["value"] / b[key]["value"] - 1) < 1e-3, key
 
 
-def test_rigid_timoshenko_without_residual_is_refused():
+def test_rigid_timoshenko_without_residual_or_direct_is_refused():
     from railtrack.errors import ModelError
+    from railtrack.parameters import validate_model
 
     with pytest.raises(ModelError, match="solver.residual = true"):
         study.model_at(_with_config(wheel_contact="rigid", residual=False), {})
+    with pytest.raises(ModelError, match="solver.method = modal"):
+        validate_model({"wheel": {"contact": "rigid"}, "solver": {"method": "direct"}})
+    # Euler-Bernoulli: the paper's eq. 6 in both solvers
+    validate_model({"wheel": {"contact": "rigid"}, "solver": {"method": "direct"},
+                    "track": {"rail": {"theory": "euler-bernoulli"}}})
 
 
 def _with_config(wheel_contact, residual):

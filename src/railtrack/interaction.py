@@ -37,11 +37,12 @@ negligible).
 Rigid contact with a Timoshenko rail: the rail's slope kinks by dtheta = R / (kappa G A)
 at a pad carrying the force R (shear-force jump). The kink needs no impulse: the beam
 has a finite point impedance Z = 2 sqrt(kappa G A rho A), so following it takes a finite
-force jump of about Z v dtheta. The displacement form of the constraint (the modal
-solvers with the residual terms, the direct solver) follows it: the contact force drops
-by that much after every sleeper, as with the Hertz spring. The acceleration form of
-eq. 6 (rigid contact without the residual terms) cannot, because it misses the jump of
-v N' u at each node, and is refused for a Timoshenko rail.
+force jump of about Z v dtheta. The displacement form of the constraint in the modal
+solvers with the residual terms follows it: the contact force drops by that much after
+every sleeper, as with the Hertz spring. The acceleration form of eq. 6 (rigid contact
+without the residual terms) cannot, because it misses the jump of v N' u at each node;
+the direct solver's Newmark rule leaves the constraint force oscillating from step to
+step after each kink. Both are refused for a Timoshenko rail (parameters.validate_model).
 """
 
 from __future__ import annotations
@@ -553,9 +554,8 @@ class _DirectSolver:
         store(0)
         self.info["precompute_time"] = _time.perf_counter() - t
         t = _time.perf_counter()
-        # the paper's eq. 6 (acceleration form) for the rigid contact on an Euler-Bernoulli rail; on a
-        # Timoshenko rail the constraint on displacements (contact.solve, zero compliance) follows the kinks
-        rigid = self.contact.kind == "rigid" and not np.isfinite(track.rail_kGA)
+        # the paper's eq. 6 (acceleration form): rigid contact on an Euler-Bernoulli rail only (validate_model)
+        rigid = self.contact.kind == "rigid"
         vs = path.speed
         for k in range(n - 1):
             d, N = dofs_all[k + 1], N_all[k + 1]

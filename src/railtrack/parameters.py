@@ -227,6 +227,13 @@ def validate_model(data: dict | None) -> dict:
         raise ModelError(f"track.sleeper.rail_seat = {t['sleeper']['rail_seat']} m must lie inside the half sleeper (length {half:g} m)")
     if not t["sleeper"]["centre_portion"] < half:
         raise ModelError(f"track.sleeper.centre_portion = {t['sleeper']['centre_portion']} m must be shorter than the half sleeper ({half:g} m)")
+    if w["contact"] == "rigid" and t["rail"]["theory"] == "timoshenko" and m["solver"]["method"] == "direct":
+        raise ModelError(
+            "wheel.contact = rigid with track.rail.theory = timoshenko needs solver.method = modal: on the full "
+            "finite-element rail a rigid constraint has no compliance at the rail nodes, and after every pad's slope "
+            "kink Newmark's average-acceleration rule leaves the contact force oscillating undamped from step to step "
+            "(+-8 kN at dt = 5e-5 s, growing as the step shrinks); the modal solver with the residual terms is well posed"
+        )
     if w["contact"] == "rigid" and t["rail"]["theory"] == "timoshenko" and not m["solver"]["residual"] and m["solver"]["method"] == "modal":
         raise ModelError(
             "wheel.contact = rigid with track.rail.theory = timoshenko needs solver.residual = true: without the residual "
