@@ -36,5 +36,6 @@ rule all:
         "results/curvature.csv",
         "results/empirical.csv",
         "results/optimum.csv",
+        "results/findings.md",
         FIGURES,
         REPORT_PAGES,

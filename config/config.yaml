@@ -36,11 +36,11 @@ load_case:
 
 base_model:                 # every other model key (see `railtrack describe`), SI units
   track:
-    n_bays: 25
+    n_bays: 36              # load ramp of 16 bays from bay 2, zone sleepers 20-27, free end 9 bays beyond
     rail: {theory: timoshenko, elements_per_bay: 4}
     sleeper: {model: beam, elements_per_segment: 2}
-  solver: {method: modal, n_modes: 80, residual: true, integrator: exponential, time_step: 5.0e-5}
-  evaluation: {first_sleeper: 8, last_sleeper: 18, output_time_step: 2.0e-4}
+  solver: {method: modal, n_modes: 116, residual: true, integrator: exponential, time_step: 5.0e-5}
+  evaluation: {first_sleeper: 20, last_sleeper: 27, output_time_step: 2.0e-4}
 
 analysis:
   responses: [sigma_rail_seat, sigma_sleeper_centre, sigma_rail, contact_force, wheel_displacement]
