@@ -48,7 +48,7 @@ def test_describe_formats_list_every_key(capsys):
     assert all(line.count(" | ") == 4 for line in md[2:])  # a '|' in a meaning is escaped
     assert cli.main(["describe"]) == 0
     text = capsys.readouterr().out
-    assert text.startswith("track.n_bays [1]: default 25\n") and text.count("\n    ") == len(rows)
+    assert text.startswith("track.n_bays [1]: default 36\n") and text.count("\n    ") == len(rows)
 
 
 def test_describe_into_a_closed_pipe_has_no_traceback():
