@@ -254,3 +254,21 @@ def test_mesh_convergence_of_lowest_25_frequencies():
     assert len(f1) == len(f2) == 25
     assert np.abs(f2 / f1 - 1).max() < 5e-3
     assert np.abs(z2 - z1).max() < 5e-3
+
+
+# --------------------------------------------------------------------------- determinism
+def test_modal_runs_are_bit_identical(short_model):
+    """Two modal runs of the same model give identical arrays, bit for bit (ARPACK starts from a
+    fixed vector; with its default random start the eigenvalues differed by ~2e-16 between runs)."""
+    from railtrack.interaction import simulate
+    from railtrack.netcdf import to_dataset
+
+    model = short_model(8)
+    model["solver"] = {"n_modes": 30, "time_step": 2e-4}
+    ds1, ds2 = (to_dataset(simulate(model)) for _ in range(2))
+    assert set(ds1.data_vars) == set(ds2.data_vars)
+    for name in ds1.data_vars:
+        assert np.array_equal(ds1[name].values, ds2[name].values), name
+    tr = TrackModel(model)
+    b1, b2 = modal_analysis(tr, n_modes=30), modal_analysis(tr, n_modes=30)
+    assert np.array_equal(b1.lam, b2.lam) and np.array_equal(b1.phi, b2.phi)

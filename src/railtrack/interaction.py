@@ -48,6 +48,7 @@ from .contact import ContactLaw
 from .irregularity import contact_irregularity
 from .modal import modal_analysis
 from .parameters import validate_model
+from .threads import with_limited_blas
 from .track import TrackModel, combine_rail_sides, unit_columns
 
 
@@ -177,6 +178,7 @@ def static_references(track: TrackModel, path: WheelPath, contact: ContactLaw, F
     return out
 
 
+@with_limited_blas
 def simulate(model: dict) -> InteractionResult:
     """Run one wheel passage over one track model.
 

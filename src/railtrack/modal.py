@@ -23,6 +23,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from .errors import ModelError
+from .threads import with_limited_blas
 from .track import unit_columns
 
 
@@ -146,6 +147,7 @@ class ModalBasis(EigenvalueProperties):
         return H
 
 
+@with_limited_blas
 def modal_analysis(track, n_modes: int | None = 150, max_frequency: float | None = None, tol: float = 0.0,
                    method: str = "arpack") -> ModalBasis:
     """Lowest complex modes of a :class:`~railtrack.track.TrackModel` (paper eq. 3).
@@ -185,11 +187,14 @@ def modal_analysis(track, n_modes: int | None = 150, max_frequency: float | None
         lam, vec = dense()
     elif method == "arpack":
         op = sla.LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=float)
+        # a fixed start vector: ARPACK's default is random, which makes the modes (and every result)
+        # differ between runs in the last digits; a seeded generic vector keeps runs bit-identical
+        v0 = np.random.default_rng(2 * n).standard_normal(2 * n)
         want = 2 * (n_modes or 50) + 4
         while True:
             k = min(want, 2 * n - 2)
             # a Krylov space of k + 80 was measured 10-30 % faster than ARPACK's suggested 2k + 1
-            mu, vec = sla.eigs(op, k=k, which="LM", tol=tol, ncv=min(2 * n, k + 80))
+            mu, vec = sla.eigs(op, k=k, which="LM", tol=tol, ncv=min(2 * n, k + 80), v0=v0)
             lam = -1.0 / mu
             top = np.abs(lam).max() / (2 * np.pi)
             if max_frequency is None or top > max_frequency or k >= 2 * n - 2:
