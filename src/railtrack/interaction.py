@@ -49,6 +49,7 @@ from .irregularity import contact_irregularity
 from .modal import modal_analysis
 from .parameters import validate_model
 from .threads import with_limited_blas
+from .stresses import zone_sections
 from .track import TrackModel, combine_rail_sides, unit_columns
 
 
@@ -56,8 +57,9 @@ from .track import TrackModel, combine_rail_sides, unit_columns
 class InteractionResult:
     """Histories at every time step of one run (all SI).
 
-    ``sigma_*`` hold every sleeper / bay of the model (columns); the evaluated zone and
-    the maxima are picked by :mod:`railtrack.stresses`.
+    ``sigma_*`` hold the sleepers / bays of the evaluated zone (columns; their numbers in
+    ``sections["sleeper"]`` and ``sections["bay"]``), at every step, so that the maxima of
+    :mod:`railtrack.stresses` see every step; ``static[sigma_*]`` the same columns.
     """
 
     model: dict
@@ -73,6 +75,7 @@ class InteractionResult:
     static: dict
     info: dict = field(default_factory=dict)
     irregularity: np.ndarray | None = None
+    sections: dict = field(default_factory=dict)
 
     def contact_loss_intervals(self):
         """Wheel positions [m] where contact was lost and recovered: [(x_lost, x_recovered), ...]."""
@@ -135,46 +138,89 @@ def element_flexibility(track: TrackModel, x) -> np.ndarray:
     return out
 
 
-def rail_columns(track: TrackModel):
-    """Free rail DOFs (w and psi) and a map free DOF -> column among them."""
-    cols = np.concatenate([track.rail_w_dofs, track.rail_psi_dofs])
-    cols = np.sort(cols[cols >= 0])
-    where = np.full(track.n_dof, -1)
-    where[cols] = np.arange(len(cols))
-    return cols, where
+class PathFlexibility:
+    """Static flexibility K^-1 as seen by the wheel along its path and by the evaluated sections.
+
+    For a symmetric flexibility G (K^-1, or the residual flexibility G_res of the truncated
+    modes) the wheel at step k sees N_k^T G[d_k, d_k] N_k, d_k the four DOFs of the rail
+    element under it, and stress section s sees (D G)[s, d_k] N_k = (G D^T)[d_k, s] N_k.
+    So only the diagonal 4x4 element blocks of G along the path and the columns G D^T of
+    the evaluated sections are formed (K^-1 in batches of ``batch`` columns): memory
+    O(n_dof x batch), never G's columns on every rail DOF.
+
+    Attributes
+    ----------
+    elem_dofs : ndarray, shape (n_el, 4)
+        DOFs of the rail elements the wheel passes; ``step_elem`` maps step -> row.
+    Kinv_blocks : ndarray, shape (n_el, 4, 4)
+        K^-1[d, d] for each of them.
+    Kinv_DT : dict
+        K^-1 D^T (n_dof, n_sections) per stress operator.
+    """
+
+    def __init__(self, track: TrackModel, path: WheelPath, ops: dict, sections: dict, batch: int = 256):
+        self.path, self.ops = path, ops
+        self.side = track.wheel_side(path.x, sections["bay"])  # which element of each bay carries the wheel
+        self.elem_dofs, self.step_elem = np.unique(path.dofs, axis=0, return_inverse=True)
+        self.step_elem = self.step_elem.ravel()
+        self._index = {tuple(d): i for i, d in enumerate(self.elem_dofs)}
+        self.Kinv_blocks = self.element_blocks(track.K_factor.solve, track.n_dof, self.elem_dofs, batch)
+        self.Kinv_DT = {name: track.K_factor.solve(op.D.T.toarray()) for name, op in ops.items()}
+
+    @staticmethod
+    def element_blocks(solve, n_dof, elem_dofs, batch=256):
+        """G[d, d] for each row d of ``elem_dofs``; ``solve(X)`` = G X for dense X (n_dof, m)."""
+        out = np.empty((len(elem_dofs), 4, 4))
+        for b0 in range(0, len(elem_dofs), batch):
+            d = elem_dofs[b0 : b0 + batch]
+            cols = np.unique(d)
+            Y = solve(unit_columns(n_dof, cols))
+            out[b0 : b0 + batch] = Y[d[:, :, None], np.searchsorted(cols, d)[:, None, :]]
+        return out
+
+    def point(self, blocks):
+        """N_k^T G[d_k, d_k] N_k at every step, from element blocks of G."""
+        N = self.path.N
+        return np.einsum("ki,kij,kj->k", N, blocks[self.step_elem], N)
+
+    def influence(self, GDT):
+        """Stress per unit wheel load at every step, (n_t, n_sections), from G D^T."""
+        return np.einsum("kjs,kj->ks", GDT[self.path.dofs], self.path.N)
+
+    def residual(self, basis):
+        """Element blocks and G_res D^T of the residual flexibility of a modal basis.
+
+        G_res = K^-1 + sum_kept weight Re(phi phi^T / (lambda a)) (ModalBasis.residual_static).
+        """
+        d = basis.weight / (basis.lam * basis.a)
+        P = basis.phi[self.elem_dofs]  # (n_el, 4, r)
+        blocks = self.Kinv_blocks + np.einsum("eir,r,ejr->eij", P, d, P).real
+        GDT = {name: KD + ((basis.phi * d) @ (basis.phi.T @ self.ops[name].D.T.toarray())).real
+               for name, KD in self.Kinv_DT.items()}
+        return blocks, GDT
+
+    def residual_block_at(self, dofs, blocks, basis):
+        """G_res[dofs, dofs] of one element (LSODA's positions between the steps)."""
+        i = self._index.get(tuple(dofs))
+        if i is not None:
+            return blocks[i]
+        return self.element_blocks(basis.residual_static, basis.phi.shape[0], np.asarray(dofs)[None])[0]
 
 
-def point_flexibility(G_cols, where, dofs, N):
-    """N^T G N at every step, from the rail columns G_cols of a flexibility matrix."""
-    c = where[dofs]  # (n, 4)
-    Gpp = G_cols[dofs[:, :, None], c[:, None, :]]  # (n, 4, 4)
-    return np.einsum("ki,kij,kj->k", N, Gpp, N)
-
-
-def static_references(track: TrackModel, path: WheelPath, contact: ContactLaw, F0: float, Kinv_cols=None):
+def static_references(track: TrackModel, path: WheelPath, contact: ContactLaw, F0: float, flex: PathFlexibility):
     """Static wheel displacement and stress influence lines along the path.
 
     Returns a dict with ``wheel_displacement`` (n_t,) for F0 standing at X(t), and the
-    static stresses at every step (for the quasi-static check) and their maxima over
-    the path per section (the normalisers of the paper's Fig. 2).
+    static stresses of the evaluated sections at every step (for the quasi-static check;
+    their maxima over the path per section are the normalisers of the paper's Fig. 2).
     """
-    cols, where = rail_columns(track)
-    if Kinv_cols is None:
-        Kinv_cols = track.K_factor.solve(unit_columns(track.n_dof, cols))
-    x_stat = (point_flexibility(Kinv_cols, where, path.dofs, path.N) + path.g_elem) * F0 + contact.deformation(F0)
-    # static displacement field under F0 at each step, restricted to what the stresses need
-    load_cols = where[path.dofs]  # (n, 4)
+    x_stat = (flex.point(flex.Kinv_blocks) + path.g_elem) * F0 + contact.deformation(F0)
     out = {"wheel_displacement": x_stat}
-
-    def line(op):
-        R = op.D @ Kinv_cols  # (n_sec, n_cols)
-        return np.einsum("skj,kj->ks", R[:, load_cols], path.N) * F0
-
-    side = track.wheel_side(path.x)
-    out["sigma_rail"] = combine_rail_sides(line(track.sigma_rail_left), line(track.sigma_rail_right), side)
-    if track.sigma_rail_seat is not None:
-        out["sigma_rail_seat"] = line(track.sigma_rail_seat)
-        out["sigma_sleeper_centre"] = line(track.sigma_sleeper_centre)
+    line = {name: flex.influence(KD) * F0 for name, KD in flex.Kinv_DT.items()}
+    out["sigma_rail"] = combine_rail_sides(line["rail_left"], line["rail_right"], flex.side)
+    if "rail_seat" in line:
+        out["sigma_rail_seat"] = line["rail_seat"]
+        out["sigma_sleeper_centre"] = line["sleeper_centre"]
     return out
 
 
@@ -199,13 +245,18 @@ def simulate(model: dict) -> InteractionResult:
     contact = ContactLaw(w["contact"], w["contact_stiffness"], w["hertz_constant"])
     info = {"assembly_time": _time.perf_counter() - t0, "n_dof": track.n_dof, "n_steps": len(path) - 1,
             "time_step": path.dt}
+    t1 = _time.perf_counter()
+    ops, sections = zone_operators(track, model)
+    flex = PathFlexibility(track, path, ops, sections)
+    info["flexibility_time"] = _time.perf_counter() - t1
     method = model["solver"]["method"]
     if method == "modal":
-        res = _ModalSolver(track, path, model, contact, info).run()
+        res = _ModalSolver(track, path, model, contact, info, ops, flex).run()
     else:
-        res = _DirectSolver(track, path, model, contact, info).run()
+        res = _DirectSolver(track, path, model, contact, info, ops, flex).run()
+    res.sections = sections
     t1 = _time.perf_counter()
-    res.static = static_references(track, path, contact, w["static_load"])
+    res.static = static_references(track, path, contact, w["static_load"], flex)
     info["static_time"] = _time.perf_counter() - t1
     info["total_time"] = _time.perf_counter() - t0
     info["contact_loss_steps"] = int(np.count_nonzero(res.contact_force <= 0.0))
@@ -229,8 +280,7 @@ class _Wheel:
         return x + self.h * v + 0.25 * self.h**2 * (acc + acc_new), v + 0.5 * self.h * (acc + acc_new)
 
 
-def _result(track, path, model, x_a, w_rail, F, sig, info):
-    side = track.wheel_side(path.x)
+def _result(track, path, model, x_a, w_rail, F, sig, info, side):
     sigma_rail = combine_rail_sides(sig["rail_left"], sig["rail_right"], side)
     return InteractionResult(
         model=model, track=track, time=path.time, wheel_position=path.x, wheel_displacement=x_a,
@@ -240,17 +290,39 @@ def _result(track, path, model, x_a, w_rail, F, sig, info):
     )
 
 
-def _operators(track):
-    ops = {"rail_left": track.sigma_rail_left, "rail_right": track.sigma_rail_right}
+def zone_operators(track, model):
+    """Stress operators of the evaluated sections only, and the section numbers they hold.
+
+    Only the zone's sleepers and bays are recovered (every step): the cost of the stress
+    recovery then does not grow with the track length.
+    """
+    sleepers, bays = zone_sections(model)
+    ops = {"rail_left": track.sigma_rail_left.rows(bays - 1), "rail_right": track.sigma_rail_right.rows(bays - 1)}
     if track.sigma_rail_seat is not None:
-        ops["rail_seat"] = track.sigma_rail_seat
-        ops["sleeper_centre"] = track.sigma_sleeper_centre
-    return ops
+        ops["rail_seat"] = track.sigma_rail_seat.rows(sleepers - 1)
+        ops["sleeper_centre"] = track.sigma_sleeper_centre.rows(sleepers - 1)
+    return ops, {"sleeper": sleepers, "bay": bays}
+
+
+def _chunks(n, size):
+    """Consecutive step ranges [k0, k1) covering 0..n."""
+    return [(k0, min(n, k0 + size)) for k0 in range(0, n, size)]
 
 
 class _ModalSolver:
-    def __init__(self, track, path, model, contact, info):
+    """Modal time stepping; the per-step modal vectors are formed in chunks of steps.
+
+    N^T phi at every step (and what follows from it) would be (n_steps, n_modes) complex
+    arrays, growing with the square of the track length at a fixed mode band; they are
+    formed for ``chunk`` steps at a time, and the modal coordinates are turned into the
+    outputs chunk by chunk, so memory stays O(chunk x n_modes).
+    """
+
+    CHUNK_BYTES = 2**24  # per (chunk, n_modes) complex array
+
+    def __init__(self, track, path, model, contact, info, ops, flex):
         self.track, self.path, self.model, self.contact, self.info = track, path, model, contact, info
+        self.ops, self.flex = ops, flex
         s = model["solver"]
         t = _time.perf_counter()
         self.basis = mb = modal_analysis(track, n_modes=s["n_modes"], max_frequency=s["max_frequency"])
@@ -258,44 +330,68 @@ class _ModalSolver:
         info["n_mode_pairs"] = mb.n_pairs
         info["max_mode_frequency"] = float(mb.frequencies.max())
         t = _time.perf_counter()
-        self.cols, self.where = rail_columns(track)
-        C_raw = np.einsum("ki,kir->kr", path.N, mb.phi[path.dofs])  # N^T phi at every step
-        self.g = C_raw / mb.a  # modal load per unit contact force
-        self.c = C_raw * mb.weight  # rail deflection under the wheel = Re(c . z)
+        self.chunk = max(64, self.CHUNK_BYTES // (16 * len(mb.lam)))
         self.residual = s["residual"]
         if self.residual:
-            self.G_cols = mb.residual_flexibility(self.cols)
-            self.g_res = point_flexibility(self.G_cols, self.where, path.dofs, path.N) + path.g_elem
+            self.G_blocks, GDT = flex.residual(mb)
+            self.g_res = flex.point(self.G_blocks) + path.g_elem
+            self.stress_residual = {name: flex.influence(GDT[name]) for name in ops}  # (n_t, n_sec) per unit F
         else:
             self.g_res = path.g_elem.copy()
         self.accel_form = contact.kind == "rigid" and not self.residual
-        if self.accel_form:
-            # rail-head acceleration under the wheel, paper eq. 6: Re(d . z) + Re(c . lam g) F with
-            # d = v^2 N''phi w + 2 v N'phi w lam + N phi w lam^2
-            v = path.speed
-            cd1 = np.einsum("ki,kir->kr", path.dN, mb.phi[path.dofs]) * mb.weight
-            cd2 = np.einsum("ki,kir->kr", path.d2N, mb.phi[path.dofs]) * mb.weight
-            self.d = v * v * cd2 + 2 * v * cd1 * mb.lam + self.c * mb.lam**2
+        # modal stress operators: sigma = Re(z . SZ) + Re(g . SV) F (see _stresses)
+        self.SZ, self.SV = {}, {}
+        for name, op in ops.items():
+            SD = op.D @ (mb.phi * mb.weight)
+            SVw = op.V @ (mb.phi * mb.weight)
+            self.SZ[name] = (SD + SVw * mb.lam).T
+            self.SV[name] = SVw.T if SVw.any() else None
         info["precompute_time"] = _time.perf_counter() - t
+
+    def vectors(self, k0, k1):
+        """Modal vectors of steps k0..k1-1: g (modal load per unit contact force), c (rail
+        deflection under the wheel = Re(c . z)) and, for the acceleration form, d."""
+        mb, path = self.basis, self.path
+        P = mb.phi[path.dofs[k0:k1]]  # (m, 4, r)
+        C_raw = np.einsum("ki,kir->kr", path.N[k0:k1], P)  # N^T phi
+        g, c = C_raw / mb.a, C_raw * mb.weight
+        if not self.accel_form:
+            return g, c, None
+        # rail-head acceleration under the wheel, paper eq. 6: Re(d . z) + Re(c . lam g) F with
+        # d = v^2 N''phi w + 2 v N'phi w lam + N phi w lam^2
+        v = path.speed
+        cd1 = np.einsum("ki,kir->kr", path.dN[k0:k1], P) * mb.weight
+        cd2 = np.einsum("ki,kir->kr", path.d2N[k0:k1], P) * mb.weight
+        return g, c, v * v * cd2 + 2 * v * cd1 * mb.lam + c * mb.lam**2
 
     def run(self):
         s = self.model["solver"]
+        n = len(self.path)
+        self.x_a, self.F, self.w_rail = np.empty(n), np.empty(n), np.empty(n)
+        self.sig = {name: np.empty((n, op.D.shape[0])) for name, op in self.ops.items()}
+        self.info["stress_time"] = 0.0
         t = _time.perf_counter()
         if s["integrator"] == "exponential":
-            Z, x_a, F = self._exponential()
+            self._exponential()
         else:
-            Z, x_a, F = self._lsoda()
-        self.info["solve_time"] = _time.perf_counter() - t
+            self._lsoda()
+        self.info["solve_time"] = _time.perf_counter() - t - self.info["stress_time"]
         self.info["integrator"] = s["integrator"]
+        return _result(self.track, self.path, self.model, self.x_a, self.w_rail, self.F, self.sig, self.info,
+                       self.flex.side)
+
+    def _outputs(self, k0, k1, Z, c, g):
+        """Rail deflection and zone stresses of steps k0..k1-1 from their modal coordinates Z."""
         t = _time.perf_counter()
-        w_rail = np.einsum("kr,kr->k", Z, self.c).real + self.g_res * F
-        sig = self._stresses(Z, F)
-        self.info["stress_time"] = _time.perf_counter() - t
-        return _result(self.track, self.path, self.model, x_a, w_rail, F, sig, self.info)
+        F = self.F[k0:k1]
+        self.w_rail[k0:k1] = np.einsum("kr,kr->k", Z, c).real + self.g_res[k0:k1] * F
+        self._stresses(k0, k1, Z, g, F)
+        self.info["stress_time"] += _time.perf_counter() - t
 
     def _initial(self, F0):
-        z0 = -self.g[0] * F0 / self.basis.lam  # static equilibrium of every mode
-        x0 = (self.c[0] @ z0).real + self.g_res[0] * F0 + self.contact.deformation(F0) + self.path.r[0]
+        g0, c0, _ = self.vectors(0, 1)
+        z0 = -g0[0] * F0 / self.basis.lam  # static equilibrium of every mode
+        x0 = (c0[0] @ z0).real + self.g_res[0] * F0 + self.contact.deformation(F0) + self.path.r[0]
         return z0, x0
 
     def _exponential(self):
@@ -305,37 +401,44 @@ class _ModalSolver:
         E = np.exp(lam * h)
         I0 = (E - 1.0) / lam
         I1 = (E - 1.0 - lam * h) / (lam * lam * h)
-        A0 = (I0 - I1)[None, :] * self.g  # weight of F_k in the step k -> k+1
-        A1 = I1[None, :] * self.g  # weight of F_{k+1}
-        alpha = np.einsum("kr,kr->k", self.c, A1).real
         wheel = _Wheel(w["mass"], w["static_load"], h)
         F0, Ma = w["static_load"], w["mass"]
         n = len(path)
-        Z = np.empty((n, len(lam)), complex)
-        x_a = np.empty(n)
-        F = np.empty(n)
         z, x = self._initial(F0)
         v, f = 0.0, F0
-        Z[0], x_a[0], F[0] = z, x, f
-        c, g_res, solve, r = self.c, self.g_res, self.contact.solve, path.r
-        if self.accel_form:
-            d = self.d
-            gain = 1.0 + Ma * (np.einsum("kr,kr->k", d, A1) + np.einsum("kr,kr->k", c, lam * self.g)).real
-            for k in range(n - 1):
-                zE = E * z + A0[k] * f
-                f = (F0 - Ma * (d[k + 1] @ zE).real) / gain[k + 1]
-                z = zE + A1[k + 1] * f
-                Z[k + 1], F[k + 1] = z, f
-            return Z, np.einsum("kr,kr->k", Z, c).real, F
-        for k in range(n - 1):
-            zE = E * z + A0[k] * f
-            x_pred = wheel.predict(x, v, f)
-            f_new = solve(x_pred - (c[k + 1] @ zE).real - r[k + 1], wheel.beta + alpha[k + 1], g_res[k + 1], f)
-            z = zE + A1[k + 1] * f_new
-            x, v = wheel.update(x, v, f, f_new)
-            f = f_new
-            Z[k + 1], x_a[k + 1], F[k + 1] = z, x, f
-        return Z, x_a, F
+        g_res, solve, r = self.g_res, self.contact.solve, path.r
+        x_a, F = self.x_a, self.F
+        x_a[0], F[0] = x, f
+        for c0, c1 in _chunks(n, self.chunk):
+            # chunk of steps c0..c1-1; its vectors from c0 - 1 on (the step into c0 starts there)
+            s0 = max(c0 - 1, 0)
+            g, c, d = self.vectors(s0, c1)
+            A0 = (I0 - I1)[None, :] * g  # weight of F_k in the step k -> k+1
+            A1 = I1[None, :] * g  # weight of F_{k+1}
+            alpha = np.einsum("kr,kr->k", c, A1).real
+            Z = np.empty((c1 - s0, len(lam)), complex)
+            Z[0] = z
+            o = s0  # row j of the chunk arrays is step s0 + j
+            if self.accel_form:
+                gain = 1.0 + Ma * (np.einsum("kr,kr->k", d, A1) + np.einsum("kr,kr->k", c, lam * g)).real
+                for k in range(max(c0, 1) - 1, c1 - 1):
+                    j = k - o
+                    zE = E * z + A0[j] * f
+                    f = (F0 - Ma * (d[j + 1] @ zE).real) / gain[j + 1]
+                    z = zE + A1[j + 1] * f
+                    Z[j + 1], F[k + 1] = z, f
+                x_a[s0:c1] = np.einsum("kr,kr->k", Z, c).real
+            else:
+                for k in range(max(c0, 1) - 1, c1 - 1):
+                    j = k - o
+                    zE = E * z + A0[j] * f
+                    x_pred = wheel.predict(x, v, f)
+                    f_new = solve(x_pred - (c[j + 1] @ zE).real - r[k + 1], wheel.beta + alpha[j + 1], g_res[k + 1], f)
+                    z = zE + A1[j + 1] * f_new
+                    x, v = wheel.update(x, v, f, f_new)
+                    f = f_new
+                    Z[j + 1], x_a[k + 1], F[k + 1] = z, x, f
+            self._outputs(s0, c1, Z, c, g)
 
     def _lsoda(self):
         mb, path, track, w = self.basis, self.path, self.track, self.model["wheel"]
@@ -343,8 +446,7 @@ class _ModalSolver:
         lam, a, weight, phi = mb.lam, mb.a, mb.weight, mb.phi
         m, F0, v = w["mass"], w["static_load"], path.speed
         r = len(lam)
-        accel_form = self.contact.kind == "rigid" and not self.residual
-        G_cols, where = (self.G_cols, self.where) if self.residual else (None, None)
+        accel_form = self.accel_form
         elem = self.contact.kind != "rigid"
 
         def force(t, xa, z):
@@ -359,7 +461,7 @@ class _ModalSolver:
                 inst = (cN @ (lam * gk)).real
                 f = (F0 / m - rhs.real) / (1.0 / m + inst)
             else:
-                gr = point_flexibility(G_cols, where, dofs[None], N[None])[0] if self.residual else 0.0
+                gr = N @ self.flex.residual_block_at(dofs, self.G_blocks, mb) @ N if self.residual else 0.0
                 if elem:
                     gr += element_flexibility(track, X)[0]
                 f = self.contact.solve(xa - (cN @ z).real - path.irregularity(X), 0.0, gr)
@@ -382,37 +484,36 @@ class _ModalSolver:
         if not sol.success:
             raise RuntimeError(f"LSODA failed: {sol.message}")
         self.info["lsoda_rhs_evaluations"] = int(sol.nfev)
-        Z = (sol.y[2 : 2 + r] + 1j * sol.y[2 + r :]).T
-        x_a = sol.y[0]
-        F = np.array([force(tk, xk, zk)[0] for tk, xk, zk in zip(path.time, x_a, Z)])
-        if accel_form:
-            x_a = np.einsum("kr,kr->k", Z, self.c).real  # the constraint holds; LSODA's x_a drifts
-        return Z, x_a, F
+        Z_all = (sol.y[2 : 2 + r] + 1j * sol.y[2 + r :]).T
+        self.F[:] = [force(tk, xk, zk)[0] for tk, xk, zk in zip(path.time, sol.y[0], Z_all)]
+        self.x_a[:] = sol.y[0]
+        for c0, c1 in _chunks(len(path), self.chunk):
+            g, c, _ = self.vectors(c0, c1)
+            if accel_form:
+                self.x_a[c0:c1] = np.einsum("kr,kr->k", Z_all[c0:c1], c).real  # the constraint holds; LSODA's x_a drifts
+            self._outputs(c0, c1, Z_all[c0:c1], c, g)
 
-    def _stresses(self, Z, F):
-        mb = self.basis
-        out = {}
-        for name, op in _operators(self.track).items():
-            SD = op.D @ (mb.phi * mb.weight)
-            SVw = op.V @ (mb.phi * mb.weight)
-            # velocities from the modal equations, u' = Re(phi w (lam z + g F)): with truncated modes the
-            # g F part does not vanish, and leaving it out biases the damping-force moments
-            sig = (Z @ (SD + SVw * mb.lam).T).real
-            if SVw.any():
-                sig += (self.g @ SVw.T).real * F[:, None]
+    def _stresses(self, k0, k1, Z, g, F):
+        """Zone stresses of steps k0..k1-1 into self.sig.
+
+        Velocities come from the modal equations, u' = Re(phi w (lam z + g F)): with truncated
+        modes the g F part does not vanish, and leaving it out biases the damping-force moments.
+        """
+        for name in self.ops:
+            sig = (Z @ self.SZ[name]).real
+            if self.SV[name] is not None:
+                sig += (g @ self.SV[name]).real * F[:, None]
             if self.residual:
-                R = op.D @ self.G_cols
-                load_cols = self.where[self.path.dofs]
-                sig += np.einsum("skj,kj->ks", R[:, load_cols], self.path.N) * F[:, None]
-            out[name] = sig
-        return out
+                sig += self.stress_residual[name][k0:k1] * F[:, None]
+            self.sig[name][k0:k1] = sig
 
 
 class _DirectSolver:
     """Newmark average acceleration on the full FE model, one factorisation."""
 
-    def __init__(self, track, path, model, contact, info):
+    def __init__(self, track, path, model, contact, info, ops, flex):
         self.track, self.path, self.model, self.contact, self.info = track, path, model, contact, info
+        self.ops, self.flex = ops, flex
 
     def run(self):
         track, path, w = self.track, self.path, self.model["wheel"]
@@ -421,8 +522,9 @@ class _DirectSolver:
         a0, a1 = 4.0 / h**2, 2.0 / h
         M, C, K = track.M, track.C, track.K
         lu = sla.splu((K + a1 * C + a0 * M).tocsc())
-        cols, where = rail_columns(track)
-        Q = lu.solve(unit_columns(track.n_dof, cols))
+        # dynamic flexibility on the DOFs of the element under the wheel, formed as the wheel enters it
+        elem_dofs, step_elem = self.flex.elem_dofs, self.flex.step_elem
+        e_now, Qe = -1, None
         F0 = w["static_load"]
         wheel = _Wheel(w["mass"], F0, h)
         n = len(path)
@@ -432,7 +534,7 @@ class _DirectSolver:
         acc = np.zeros_like(u)
         x = N_all[0] @ u[dofs_all[0]] + self.contact.deformation(F0) + path.r[0]
         f, xv = F0, 0.0
-        ops = _operators(track)
+        ops = self.ops
         sig = {k: np.empty((n, op.D.shape[0])) for k, op in ops.items()}
         x_a, F, w_rail = np.empty(n), np.empty(n), np.empty(n)
         g_elem = path.g_elem
@@ -452,7 +554,10 @@ class _DirectSolver:
         for k in range(n - 1):
             d, N = dofs_all[k + 1], N_all[k + 1]
             u_star = lu.solve(M @ (a0 * u + 4.0 / h * v + acc) + C @ (a1 * u + v))
-            q = Q[:, where[d]] @ N
+            if step_elem[k + 1] != e_now:
+                e_now = step_elem[k + 1]
+                Qe = lu.solve(unit_columns(track.n_dof, elem_dofs[e_now]))
+            q = Qe @ N
             if rigid:
                 # paper eq. 6 at t_{k+1}: F = F0 - M_a (v^2 N'' u + 2 v N' u' + N u''), all affine in F
                 dN, d2N = path.dN[k + 1], path.d2N[k + 1]
@@ -476,4 +581,4 @@ class _DirectSolver:
             store(k + 1)
         self.info["solve_time"] = _time.perf_counter() - t
         self.info["integrator"] = "newmark"
-        return _result(track, path, self.model, x_a, w_rail, F, sig, self.info)
+        return _result(track, path, self.model, x_a, w_rail, F, sig, self.info, self.flex.side)

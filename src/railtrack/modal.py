@@ -147,6 +147,19 @@ class ModalBasis(EigenvalueProperties):
         return H
 
 
+def undamped_mode_count(track, frequency: float) -> int:
+    """Number of undamped natural frequencies of the track below ``frequency`` [Hz].
+
+    Sylvester's law of inertia: the count of negative eigenvalues of K - omega^2 M, read
+    off the pivots of its symmetric (no-pivoting) sparse LDL^T factorisation. One sparse
+    factorisation: cheap next to the eigen-solution, whose size it sets (the damped pencil
+    has about as many eigenvalue pairs below the same frequency; the caller verifies).
+    """
+    D = (track.K - (2.0 * np.pi * frequency) ** 2 * track.M).tocsc()
+    lu = sla.splu(D, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    return int(np.count_nonzero(lu.U.diagonal() < 0.0))
+
+
 @with_limited_blas
 def modal_analysis(track, n_modes: int | None = 150, max_frequency: float | None = None, tol: float = 0.0,
                    method: str = "arpack") -> ModalBasis:
@@ -190,7 +203,11 @@ def modal_analysis(track, n_modes: int | None = 150, max_frequency: float | None
         # a fixed start vector: ARPACK's default is random, which makes the modes (and every result)
         # differ between runs in the last digits; a seeded generic vector keeps runs bit-identical
         v0 = np.random.default_rng(2 * n).standard_normal(2 * n)
-        want = 2 * (n_modes or 50) + 4
+        if max_frequency is None:
+            want = 2 * (n_modes or 50) + 4
+        else:
+            # one Arnoldi run of the right size: the undamped count below 1.05 f_max, with a margin
+            want = 2 * undamped_mode_count(track, 1.05 * max_frequency) + 8
         while True:
             k = min(want, 2 * n - 2)
             # a Krylov space of k + 80 was measured 10-30 % faster than ARPACK's suggested 2k + 1

@@ -11,7 +11,7 @@ import xarray as xr
 from . import __version__
 from .atomic import atomic_path
 from .parameters import flatten, spec_leaf
-from .stresses import STRESSES, maxima, zone, zone_histories
+from .stresses import STRESSES, maxima, section_columns, zone, zone_histories
 
 
 def _attr(value):
@@ -55,7 +55,7 @@ def to_dataset(result) -> xr.Dataset:
     }
     for name, (idx, arr) in zone_histories(result).items():
         dim, long_name = STRESSES[name]
-        static = result.static[name][:, idx - 1].max(axis=0)
+        static = result.static[name][:, section_columns(result, dim, idx)].max(axis=0)
         data[name] = (("time", dim), arr[sl], {"units": "Pa", "long_name": long_name + ", tension positive"})
         data[f"static_{name}"] = ((dim,), static, {"units": "Pa", "long_name": f"largest static {name} under F0 anywhere on the wheel path"})
         data[f"{name}_normalised"] = (("time", dim), arr[sl] / static, {"units": "1", "long_name": f"{name} / static_{name}"})

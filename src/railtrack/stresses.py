@@ -17,16 +17,33 @@ STRESSES = {
 }
 
 
+def zone_sections(model):
+    """Sleeper numbers and bay numbers of the evaluated zone of a (validated) model.
+
+    Sleeper j stands at x = j S; bay j lies between sleepers j-1 and j (sleeper 0 being
+    the clamped rail end).
+    """
+    e = model["evaluation"]
+    return np.arange(e["first_sleeper"], e["last_sleeper"] + 1), np.arange(e["first_sleeper"] + 1, e["last_sleeper"] + 1)
+
+
+def section_columns(result, kind, sections):
+    """Columns of the result's stress arrays holding the given sleeper or bay numbers."""
+    held = result.sections[kind]
+    cols = np.searchsorted(held, sections)
+    if np.any(cols >= len(held)) or np.any(held[np.minimum(cols, len(held) - 1)] != sections):
+        raise ValueError(f"{kind}s {sections} are not all among the recovered ones {held}")
+    return cols
+
+
 def zone(result):
     """Sleeper numbers, bay numbers and the time mask of the evaluated zone.
 
-    Sleeper j stands at x = j S; bay j lies between sleepers j-1 and j (sleeper 0 being
-    the clamped rail end). The time mask keeps the steps with the wheel inside the zone.
+    The time mask keeps the steps with the wheel inside the zone (see :func:`zone_sections`).
     """
     e = result.model["evaluation"]
     S = result.track.spacing
-    sleepers = np.arange(e["first_sleeper"], e["last_sleeper"] + 1)
-    bays = np.arange(e["first_sleeper"] + 1, e["last_sleeper"] + 1)
+    sleepers, bays = zone_sections(result.model)
     x = result.wheel_position
     in_zone = (x >= (e["first_sleeper"]) * S - 1e-12) & (x <= e["last_sleeper"] * S + 1e-12)
     return sleepers, bays, in_zone
@@ -41,7 +58,7 @@ def zone_histories(result):
         if arr is None:
             continue
         idx = sleepers if kind == "sleeper" else bays
-        out[name] = (idx, arr[:, idx - 1])
+        out[name] = (idx, arr[:, section_columns(result, kind, idx)])
     return out
 
 
@@ -57,7 +74,7 @@ def maxima(result) -> dict:
     out = {}
     for name, (idx, arr) in zone_histories(result).items():
         k, j = np.unravel_index(np.argmax(arr), arr.shape)
-        static = result.static[name][:, idx - 1].max(axis=0)
+        static = result.static[name][:, section_columns(result, STRESSES[name][0], idx)].max(axis=0)
         out[name] = {
             "value": float(arr[k, j]),
             "section": int(idx[j]),

@@ -39,6 +39,10 @@ class StressOperator:
             s = s + self.V @ u_dot
         return s
 
+    def rows(self, index):
+        """The operator of the sections ``index`` (0-based rows) only."""
+        return StressOperator(self.D[index], self.V[index])
+
 
 class TrackModel:
     """Assembled finite-element half-track model.
@@ -292,14 +296,15 @@ class TrackModel:
         right = self.sigma_rail_right(u)
         return combine_rail_sides(left, right, self.wheel_side(x_wheel))
 
-    def wheel_side(self, x_wheel):
+    def wheel_side(self, x_wheel, bays=None):
         """For each bay: +1 if the wheel is in the element right of midspan, -1 left, 0 neither.
 
-        ``x_wheel`` may be an array of positions (result shape (..., n_bays)).
+        ``x_wheel`` may be an array of positions (result shape (..., n_bays)); ``bays``
+        (bay numbers, bay j between sleepers j-1 and j) restricts the columns.
         """
         e, _ = self.rail_element_at(x_wheel)
         e = np.asarray(e)[..., None]
-        m = self.rail_mid_nodes
+        m = self.rail_mid_nodes if bays is None else self.rail_mid_nodes[np.asarray(bays) - 1]
         return np.where(e == m, 1, np.where(e == m - 1, -1, 0))
 
     @property
