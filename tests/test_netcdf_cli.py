@@ -14,7 +14,7 @@ import yaml
 import railtrack
 from railtrack import cli
 from railtrack.interaction import simulate
-from railtrack.netcdf import to_dataset, write_atomic
+from railtrack.netcdf import to_dataset, write_atomic, write_run
 from railtrack.stresses import maxima
 
 # A small model: 12 bays, 30 mode pairs, wheel over bays 2..10, zone sleepers 4..9.
@@ -130,6 +130,20 @@ def test_write_atomic_roundtrip(small_run, tmp_path):
     assert back.attrs["railtrack_version"] == railtrack.__version__
     assert back.attrs["track.pad.stiffness"] == 1.5e8
     assert back.attrs["track.pad.stiffness.units"] == "N/m"
+
+
+def test_write_run_equals_the_xarray_file(small_run, tmp_path):
+    """The light netCDF4 writer (no xarray import) gives the file xarray writes from to_dataset:
+    identical variables, attributes and on-disk dtypes after reading both back."""
+    result, ds = small_run
+    write_atomic(ds, tmp_path / "xr.nc")
+    write_run(result, tmp_path / "light.nc")
+    with xr.open_dataset(tmp_path / "xr.nc") as a, xr.open_dataset(tmp_path / "light.nc") as b:
+        a.load(), b.load()
+        xr.testing.assert_identical(a, b)
+        for name in a.variables:
+            assert a[name].encoding.get("dtype") == b[name].encoding.get("dtype"), name
+    assert sorted(os.listdir(tmp_path)) == ["light.nc", "xr.nc"]
 
 
 def _failing_to_netcdf(self, path, *args, **kwargs):

@@ -87,11 +87,11 @@ def main(argv=None) -> int:
         for key, value in _parse_set(args.set):
             model = validate_model(set_value(model, key, value))
         from .interaction import simulate
-        from .netcdf import to_dataset, write_atomic
+        from .netcdf import write_run
         from .stresses import maxima
 
         result = simulate(model)
-        write_atomic(to_dataset(result), args.output)
+        write_run(result, args.output)
         if not args.quiet:
             for name, m in maxima(result).items():
                 extra = f" at section {m['section']}" if "section" in m else ""

@@ -1,4 +1,9 @@
-"""One NetCDF file per run: histories, maxima and every input as attributes (CF-style)."""
+"""One NetCDF file per run: histories, maxima and every input as attributes (CF-style).
+
+:func:`to_dataset` gives the run as an xarray Dataset; :func:`write_run` writes the same
+file straight through netCDF4, without importing xarray and pandas (a third of a
+second of every ``railtrack simulate`` process otherwise).
+"""
 
 from __future__ import annotations
 
@@ -6,7 +11,6 @@ import json
 from pathlib import Path
 
 import numpy as np
-import xarray as xr
 
 from . import __version__
 from .atomic import atomic_path
@@ -24,12 +28,23 @@ def _attr(value):
     return json.dumps(value)
 
 
-def to_dataset(result) -> xr.Dataset:
+def to_dataset(result):
     """Convert an :class:`~railtrack.interaction.InteractionResult` to an xarray Dataset.
 
     Histories are thinned to ``evaluation.output_time_step``; the maxima (scalar
     variables ``max_*``) come from every time step.
     """
+    import xarray as xr
+
+    coords, data, attrs = run_variables(result)
+    ds = xr.Dataset({k: xr.Variable(*v) for k, v in data.items()}, coords={k: xr.Variable(*v) for k, v in coords.items()})
+    ds.attrs = attrs
+    return ds
+
+
+def run_variables(result):
+    """The run's variables as plain arrays: ``coords``, ``data`` (name -> (dims, values, attrs)) and
+    the global attributes (see :func:`to_dataset`)."""
     model = result.model
     dt = result.info["time_step"]
     stride = max(1, int(round(model["evaluation"]["output_time_step"] / dt)))
@@ -68,7 +83,6 @@ def to_dataset(result) -> xr.Dataset:
         data[f"max_{name}"] = ((), m["value"], {"units": unit, "long_name": f"maximum {name} with the wheel in the evaluated zone",
                                                "time": m["time"], "wheel_position": m["position"], "normalised": m["normalised"]})
     data["min_contact_force"] = ((), mx["min_contact_force"]["value"], {"units": "N", "long_name": "minimum contact force with the wheel in the evaluated zone (0: loss of contact)"})
-    ds = xr.Dataset({k: xr.Variable(*v) for k, v in data.items()}, coords={k: xr.Variable(*v) for k, v in coords.items()})
     attrs = {
         "title": "railtrack: moving wheel-set mass on a flexible half track",
         "Conventions": "CF-1.8",
@@ -83,11 +97,30 @@ def to_dataset(result) -> xr.Dataset:
             attrs[f"{key}.units"] = unit
     for key, value in result.info.items():
         attrs[f"info.{key}"] = _attr(value)
-    ds.attrs = attrs
-    return ds
+    return coords, data, attrs
 
 
-def write_atomic(ds: xr.Dataset, path) -> Path:
+def write_run(result, path) -> Path:
+    """Write the run's NetCDF file (the content of :func:`to_dataset`) atomically with netCDF4."""
+    import netCDF4
+
+    coords, data, attrs = run_variables(result)
+    with atomic_path(path) as tmp:
+        with netCDF4.Dataset(tmp, "w", format="NETCDF4") as nc:
+            for name, (dims, values, _) in coords.items():
+                nc.createDimension(dims, len(values))
+            for name, (dims, values, var_attrs) in {**coords, **data}.items():
+                values = np.asarray(values)
+                dims = (dims,) if isinstance(dims, str) else dims
+                fill = np.nan if values.dtype.kind == "f" else None  # as xarray writes floats
+                var = nc.createVariable(name, values.dtype, dims, fill_value=fill)
+                var.setncatts(var_attrs)
+                var[...] = values
+            nc.setncatts(attrs)
+    return Path(path)
+
+
+def write_atomic(ds, path) -> Path:
     """Write ``ds`` to ``path`` atomically (see :mod:`railtrack.atomic`)."""
     with atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="netcdf4")
