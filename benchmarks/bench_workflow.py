@@ -3,12 +3,18 @@
     python benchmarks/bench_workflow.py [--configfile FILE] [--keep DIR]
 
 Runs the study in a fresh temporary working directory, then reads the per-run timings that every
-NetCDF file carries (info.* attributes) and Snakemake's per-job wall times from the benchmark files.
+NetCDF file carries (info.* attributes) and Snakemake's per-job start and end times (its metadata
+records), so that the solver's own time can be set against each job's wall time. The CPU time
+(user + system) of the whole study is printed as well: on a busy shared machine, CPU time / 2 cores
+is the better estimate of an idle machine's wall time.
 """
 
 from __future__ import annotations
 
 import argparse
+import base64
+import json
+import resource
 import shutil
 import subprocess
 import tempfile
@@ -32,8 +38,11 @@ def main():
     if args.configfile:
         cmd += ["--configfile", str(Path(args.configfile).resolve())]
     t0 = time.perf_counter()
+    ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     subprocess.run(cmd, check=True, capture_output=True)
     wall = time.perf_counter() - t0
+    ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime)
     t1 = time.perf_counter()
     subprocess.run(cmd + ["-n"], check=True, capture_output=True)
     noop = time.perf_counter() - t1
@@ -57,8 +66,29 @@ def main():
     ideal = inside / 2.0
     print(f"solver work inside the jobs: {inside:.1f} s (ideal on 2 cores {ideal:.1f} s); "
           f"workflow overhead (process start, imports, scheduling, analysis and figures): {wall - ideal:.1f} s")
+    print(f"CPU time of the whole study (user + system, all processes): {cpu:.1f} s, / 2 cores = {cpu / 2:.1f} s")
+    jobs = job_wall_times(work, "results/runs/")
+    if jobs:
+        j = np.array([jobs[k] for k in sorted(jobs) if k.endswith(".nc")])
+        print(f"simulate jobs: wall per job {j.mean():.2f} s mean ({j.min():.2f} .. {j.max():.2f}); solver inside "
+              f"{t['total_time'].mean():.2f} s mean: per-job overhead {j.mean() - t['total_time'].mean():.2f} s "
+              f"(process start, imports, Snakemake's script preamble, NetCDF writing)")
     if not args.keep:
         shutil.rmtree(work, ignore_errors=True)
+
+
+def job_wall_times(work, prefix):
+    """Output path -> job wall time [s] from Snakemake's metadata records (start and end time of the job)."""
+    out = {}
+    for f in (work / ".snakemake" / "metadata").glob("*"):
+        try:
+            name = base64.urlsafe_b64decode(f.name + "=" * (-len(f.name) % 4)).decode()
+            rec = json.loads(f.read_text())
+            if name.startswith(prefix) and rec.get("starttime") and rec.get("endtime"):
+                out[name] = float(rec["endtime"]) - float(rec["starttime"])
+        except (ValueError, UnicodeDecodeError, OSError):
+            continue
+    return out
 
 
 if __name__ == "__main__":

@@ -17,7 +17,7 @@ _PKG = Path(railtrack.__file__).parent
 # Snakemake does not see edits to the imported package: list the files each stage depends on.
 SOLVER_CODE = sorted(str(_PKG / f) for f in (
     "beam.py", "contact.py", "interaction.py", "modal.py", "netcdf.py", "parameters.py",
-    "sections.py", "stresses.py", "track.py", "data/sections.yaml"))
+    "sections.py", "stresses.py", "threads.py", "track.py", "data/sections.yaml"))
 ANALYSIS_CODE = sorted(str(p) for p in (_PKG / "doe").glob("*.py")) + [str(_PKG / "study.py")]
 PLOT_CODE = [str(_PKG / "plots.py")]
 
