@@ -27,6 +27,11 @@ from .threads import with_limited_blas
 from .track import unit_columns
 
 
+DENSE_MAX_DOF = 1500
+"""Largest track (DOFs) whose modes may come from a dense eigen-solution of B^-1 A: that forms
+two dense 2N x 2N matrices (2 x 72 MB at this size), so longer tracks always use ARPACK."""
+
+
 def state_matrices(M, C, K):
     """The first-order pencil (A, B) of ``M u'' + C u' + K u = f`` (sparse)."""
     Z = sp.csc_matrix(M.shape)
@@ -218,7 +223,7 @@ def modal_analysis(track, n_modes: int | None = 150, max_frequency: float | None
                 break
             # eigenvalue count grows about linearly with frequency here: extrapolate, with a margin
             want = int(np.ceil(1.15 * k * max_frequency / top)) + 8
-            if want > 2 * n // 3:  # Arnoldi on most of the spectrum is slower than a dense solve
+            if want > 2 * n // 3 and n <= DENSE_MAX_DOF:  # Arnoldi on most of the spectrum is slower than a dense solve
                 lam, vec = dense()
                 break
     else:
