@@ -215,8 +215,10 @@ def modal_analysis(track, n_modes: int | None = 150, max_frequency: float | None
             want = 2 * undamped_mode_count(track, 1.05 * max_frequency) + 8
         while True:
             k = min(want, 2 * n - 2)
-            # a Krylov space of k + 80 was measured 10-30 % faster than ARPACK's suggested 2k + 1
-            mu, vec = sla.eigs(op, k=k, which="LM", tol=tol, ncv=min(2 * n, k + 80), v0=v0)
+            # Krylov space: k + 80 was measured 10-30 % faster than ARPACK's suggested 2k + 1 for k ~ 160;
+            # for the many clustered modes of long tracks 1.5 k is faster (k = 366: 4.5 s against 5.6 s)
+            ncv = k + 80 if k < 240 else 3 * k // 2
+            mu, vec = sla.eigs(op, k=k, which="LM", tol=tol, ncv=min(2 * n, ncv), v0=v0)
             lam = -1.0 / mu
             top = np.abs(lam).max() / (2 * np.pi)
             if max_frequency is None or top > max_frequency or k >= 2 * n - 2:
