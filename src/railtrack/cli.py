@@ -8,6 +8,7 @@ import sys
 import yaml
 
 from .errors import ModelError
+from .threads import limit_blas_at_start
 
 
 def _describe(spec, prefix=""):
@@ -60,6 +61,7 @@ def main(argv=None) -> int:
     g.add_argument("--kind", choices=("contact", "stresses", "wheel"), default="contact")
     args = parser.parse_args(argv)
     try:
+        limit_blas_at_start()
         if args.command == "describe":
             from .parameters import MODEL_SPEC
 

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import functools
 import os
+import sys
 from contextlib import nullcontext
 
 from .errors import ModelError
@@ -36,6 +37,23 @@ def blas_thread_limit() -> int | None:
     if n < 1:
         raise ModelError(f"environment variable {ENV} = {raw!r}: allowed are a positive integer (BLAS threads) or 0 / none (no limit)")
     return n
+
+
+def limit_blas_at_start():
+    """In a fresh process, before numpy is imported: start BLAS with the thread limit.
+
+    Sets ``OPENBLAS_NUM_THREADS``, ``OMP_NUM_THREADS`` and ``MKL_NUM_THREADS`` (those not set
+    already) to :func:`blas_thread_limit`, so that OpenBLAS does not start a thread pool that
+    the limit leaves idle (its start-up costs CPU on a busy machine). Does nothing once numpy
+    is loaded: then only threadpoolctl (:func:`limited_blas`) can change the pools. For
+    command-line entry points, whose process railtrack owns.
+    """
+    if "numpy" in sys.modules:
+        return
+    n = blas_thread_limit()
+    if n is not None:
+        for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+            os.environ.setdefault(var, str(n))
 
 
 def limited_blas():
