@@ -65,7 +65,7 @@ print(json.dumps(out))
 
 def run_child(spec, env=None):
     t = time.perf_counter()
-    p = subprocess.run([sys.executable, "-c", CHILD, json.dumps(spec)], capture_output=True, text=True,
+    p = subprocess.run([sys.executable, "-c", CHILD, json.dumps(spec)], capture_output=True, text=True, check=False,
                        env={**os.environ, **(env or {})})
     if p.returncode:
         raise RuntimeError(p.stderr)
@@ -95,7 +95,7 @@ def cli_wall(model, env, repeat, extra=()):
         for _ in range(repeat):
             t, c = time.perf_counter(), _children_cpu()
             p = subprocess.run(RAILTRACK + ["simulate", str(model), "-o", f"{tmp}/run.nc", *extra],
-                               capture_output=True, text=True, env={**os.environ, **env})
+                               capture_output=True, text=True, check=False, env={**os.environ, **env})
             times.append(time.perf_counter() - t)
             cpus.append(_children_cpu() - c)
             if p.returncode:
@@ -148,7 +148,7 @@ def startup(args):
     print(f"  process wall {wall:.2f} s, CPU {cpu:.2f} s; last run: {inside[0] if inside else ''}")
     with tempfile.TemporaryDirectory() as tmp:
         p = subprocess.run([sys.executable, "-X", "importtime", "-m", "railtrack.cli", "simulate", str(DEFAULT_MODEL),
-                            "-o", f"{tmp}/run.nc", "-q"], capture_output=True, text=True, env={**os.environ, **env})
+                            "-o", f"{tmp}/run.nc", "-q"], capture_output=True, text=True, check=False, env={**os.environ, **env})
     cum = {}
     for line in p.stderr.splitlines():
         if line.startswith("import time:") and "|" in line and "cumulative" not in line:

@@ -48,8 +48,8 @@ from .contact import ContactLaw
 from .irregularity import contact_irregularity
 from .modal import modal_analysis
 from .parameters import validate_model
-from .threads import with_limited_blas
 from .stresses import zone_sections
+from .threads import with_limited_blas
 from .track import TrackModel, combine_rail_sides, unit_columns
 
 

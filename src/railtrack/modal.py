@@ -26,7 +26,6 @@ from .errors import ModelError
 from .threads import with_limited_blas
 from .track import unit_columns
 
-
 DENSE_MAX_DOF = 1500
 """Largest track (DOFs) whose modes may come from a dense eigen-solution of B^-1 A: that forms
 two dense 2N x 2N matrices (2 x 72 MB at this size), so longer tracks always use ARPACK."""

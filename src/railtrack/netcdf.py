@@ -105,18 +105,17 @@ def write_run(result, path) -> Path:
     import netCDF4
 
     coords, data, attrs = run_variables(result)
-    with atomic_path(path) as tmp:
-        with netCDF4.Dataset(tmp, "w", format="NETCDF4") as nc:
-            for name, (dims, values, _) in coords.items():
-                nc.createDimension(dims, len(values))
-            for name, (dims, values, var_attrs) in {**coords, **data}.items():
-                values = np.asarray(values)
-                dims = (dims,) if isinstance(dims, str) else dims
-                fill = np.nan if values.dtype.kind == "f" else None  # as xarray writes floats
-                var = nc.createVariable(name, values.dtype, dims, fill_value=fill)
-                var.setncatts(var_attrs)
-                var[...] = values
-            nc.setncatts(attrs)
+    with atomic_path(path) as tmp, netCDF4.Dataset(tmp, "w", format="NETCDF4") as nc:
+        for dims, values, _ in coords.values():
+            nc.createDimension(dims, len(values))
+        for name, (dims, values, var_attrs) in {**coords, **data}.items():
+            values = np.asarray(values)
+            dims = (dims,) if isinstance(dims, str) else dims
+            fill = np.nan if values.dtype.kind == "f" else None  # as xarray writes floats
+            var = nc.createVariable(name, values.dtype, dims, fill_value=fill)
+            var.setncatts(var_attrs)
+            var[...] = values
+        nc.setncatts(attrs)
     return Path(path)
 
 
