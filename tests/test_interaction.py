@@ -390,3 +390,24 @@ def test_exponential_integrator_time_step_convergence():
         errors.append(np.abs(r.contact_force - Fr).max() / Fr.max())
     assert errors[0] / errors[1] > 3.0 and errors[1] / errors[2] > 3.0
     assert errors[2] < 2e-5
+
+
+def test_only_the_zone_sections_are_recovered_and_match_the_whole_track_operators():
+    """The stress arrays hold the zone's sleepers and bays only; at those sections they equal the
+    whole-track stress operators applied to the direct solver's final state (recomputed here)."""
+    from railtrack.stresses import section_columns
+
+    r = simulate(model(solver__method="direct", solver__time_step=5e-4))
+    sleepers, bays = np.arange(5, 8), np.arange(6, 8)
+    np.testing.assert_array_equal(r.sections["sleeper"], sleepers)
+    np.testing.assert_array_equal(r.sections["bay"], bays)
+    assert r.sigma_rail_seat.shape[1] == 3 and r.sigma_rail.shape[1] == 2
+    assert r.static["sigma_sleeper_centre"].shape == r.sigma_sleeper_centre.shape
+    with pytest.raises(ValueError, match="not all among the recovered"):
+        section_columns(r, "sleeper", np.array([4, 5]))
+    # the static influence lines of the zone against the whole-track operators on K^-1 f
+    tr = r.track
+    k = len(r.time) // 2
+    u = tr.K_factor.solve(tr.load_vector(r.wheel_position[k], r.model["wheel"]["static_load"]))
+    full = tr.sigma_rail_seat(u)
+    np.testing.assert_allclose(r.static["sigma_rail_seat"][k], full[sleepers - 1], rtol=1e-10)

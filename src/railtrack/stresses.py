@@ -28,8 +28,14 @@ def zone_sections(model):
 
 
 def section_columns(result, kind, sections):
-    """Columns of the result's stress arrays holding the given sleeper or bay numbers."""
-    held = result.sections[kind]
+    """Columns of the result's stress arrays holding the given sleeper or bay numbers.
+
+    ``result.sections[kind]`` lists the sections the arrays hold; without it they hold every
+    section of the track, column j being section j + 1.
+    """
+    held = result.sections.get(kind) if result.sections else None
+    if held is None:
+        return np.asarray(sections) - 1
     cols = np.searchsorted(held, sections)
     if np.any(cols >= len(held)) or np.any(held[np.minimum(cols, len(held) - 1)] != sections):
         raise ValueError(f"{kind}s {sections} are not all among the recovered ones {held}")
