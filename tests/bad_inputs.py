@@ -14,7 +14,7 @@ import yaml
 SMALL = {
     "track": {"n_bays": 12, "pad": {"stiffness": 1.5e8}},
     "wheel": {"entry_bay": 2, "exit_bay": 10},
-    "solver": {"n_modes": 30},
+    "solver": {"n_modes": 30, "start": "rest"},  # a short track: no room for the default 16-bay load ramp
     "evaluation": {"first_sleeper": 4, "last_sleeper": 9},
 }
 

@@ -18,7 +18,7 @@ from railtrack.parameters import MODEL_SPEC
 TINY = {
     "track": {"n_bays": 10, "rail": {"elements_per_bay": 2}, "sleeper": {"elements_per_segment": 1}},
     "wheel": {"entry_bay": 2, "exit_bay": 7},
-    "solver": {"n_modes": 20, "time_step": 2.0e-4},
+    "solver": {"n_modes": 20, "time_step": 2.0e-4, "start": "rest"},
     "evaluation": {"first_sleeper": 4, "last_sleeper": 6},
 }
 

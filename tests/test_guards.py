@@ -100,12 +100,13 @@ def test_nan_in_any_history_is_refused():
         setattr(bad, name, arr)
         with pytest.raises(guards.NumericalGuardError, match=f"{name} is not finite .* from step 7"):
             guards.check_finite(bad)
-    assert guards.check_result(res)["guard_static_error"] < 1e-6  # residual terms: the static start is exact
+    assert res.info["guard_static_error"] < 1e-6  # residual terms: the modal static flexibility is exact
 
 
 def test_default_run_records_its_guard_figures():
     with warnings.catch_warnings():
         warnings.simplefilter("error", guards.RailtrackAccuracyWarning)  # the small model is inside every bound
+        warnings.filterwarnings("ignore", "zone maxima not steady")  # but too short for a steady zone
         info = simulate(SMALL).info
     for key in ("guard_contact_stiffness", "guard_step_amplification", "guard_coupled_resonance",
                 "guard_steps_per_contact_period", "guard_travel_per_rail_element", "guard_mode_band_ratio",
@@ -151,10 +152,10 @@ def test_disk_full_is_a_message(tmp_path, monkeypatch, capsys):
     model = tmp_path / "m.yaml"
     model.write_text(small())
 
-    def full(ds, path):
+    def full(result, path):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
 
-    monkeypatch.setattr(netcdf, "write_atomic", full)
+    monkeypatch.setattr(netcdf, "write_run", full)
     assert cli.main(["simulate", str(model), "-o", str(tmp_path / "out.nc"), "-q"]) == 2
     err = capsys.readouterr().err
     assert "No space left on device" in err and "out.nc" in err and "Traceback" not in err

@@ -104,21 +104,28 @@ def rigid_runs():
     base = _with(hertz, wheel__contact="rigid")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RailtrackAccuracyWarning)  # 25 pairs: sigma_B's sections differ by 0.1-0.2 %
-        runs = {n: maxima(simulate(_with(base, solver__n_modes=n))) for n in (25, 80, 200)}
+        runs = {n: maxima(simulate(_with(base, solver__n_modes=n))) for n in (25, 80, 160)}
     runs["hertz"] = maxima(simulate(_with(hertz, solver__n_modes=80)))
+    runs["base"] = base
     return runs
 
 
 def test_rigid_contact_timoshenko_converges_in_modes(rigid_runs):
-    """Measured (25 / 80 / 200 pairs): sigma_A 3.078 / 3.072 / 3.076 MPa, sigma_C 40.25 / 40.28 / 40.29 MPa,
-    sigma_B 1.445 / 1.462 / 1.452 MPa, contact force 101.8 / 101.6 / 103.1 kN. The stresses converge; the
-    force's peak grows at 200 pairs: a short spike after each pad kink that the high modes resolve."""
+    """Rigid contact on the Timoshenko rail, 25 / 80 / 160 pairs (measured on the default track with the Sh1
+    sleeper: 160 pairs sigma_A 2.830, sigma_B 1.605, sigma_C 40.30 MPa, force 102.0 kN). The stresses converge; the
+    force's peak grows slowly with the mode count: a short spike after each pad kink that the high modes resolve.
+    At 200 pairs (3.7 kHz) the wheel held rigidly on the residual flexibility makes the coupled model unstable
+    (the measured spike sharpened as the step shrank): the guard refuses it."""
     ref = rigid_runs[80]
-    for n in (25, 200):
+    for n in (25, 160):
         for key, tol in (("sigma_rail_seat", 0.005), ("sigma_rail", 0.005), ("sigma_sleeper_centre", 0.015)):
             assert abs(rigid_runs[n][key]["value"] / ref[key]["value"] - 1) < tol, (n, key)
     assert abs(rigid_runs[25]["contact_force"]["value"] / ref["contact_force"]["value"] - 1) < 0.005
-    assert abs(rigid_runs[200]["contact_force"]["value"] / ref["contact_force"]["value"] - 1) < 0.02
+    assert abs(rigid_runs[160]["contact_force"]["value"] / ref["contact_force"]["value"] - 1) < 0.02
+    from railtrack.guards import NumericalGuardError
+
+    with pytest.raises(NumericalGuardError, match="unstable"):
+        simulate(_with(rigid_runs["base"], solver__n_modes=200))
 
 
 def test_rigid_against_hertz(rigid_runs):

@@ -11,6 +11,7 @@ import yaml
 
 from . import __version__
 from .errors import ModelError
+from .threads import limit_blas_at_start
 
 
 def describe_rows(spec=None, prefix=""):
@@ -110,6 +111,7 @@ def main(argv=None) -> int:
     g.add_argument("--kind", choices=("contact", "stresses", "wheel"), default="contact")
     args = parser.parse_args(argv)
     try:
+        limit_blas_at_start()
         if args.command == "describe":
             sys.stdout.write(_describe(args.format))
             sys.stdout.flush()
@@ -142,12 +144,12 @@ def main(argv=None) -> int:
             return 0
         inputs = [args.model, model["irregularity"]["file"] if model["irregularity"]["kind"] == "profile" else None]
         check_output_path(args.output, inputs)  # before the solve, not after it
-        from .netcdf import to_dataset, write_atomic
+        from .netcdf import write_run
         from .stresses import maxima
 
         result = simulate(model)
         try:
-            write_atomic(to_dataset(result), args.output)
+            write_run(result, args.output)
         except OSError as exc:
             raise ModelError(f"cannot write {args.output}: {exc.strerror or exc}") from None
         if not args.quiet:

@@ -4,7 +4,7 @@ A printed stress must be right within a stated tolerance or come with a warning 
 error saying why. :func:`railtrack.interaction.simulate` calls :func:`check_path` (step
 against the contact, the irregularity and the rail mesh) and :func:`check_modal_step`
 (coupled model, step stability, mode band, plausibility) before the time integration and
-:func:`check_result` after it (NaN/inf, the static check, plausibility). Every measured figure lands in ``result.info`` and so
+:func:`check_result` after it (NaN/inf, plausibility; the static check of the modes runs before it). Every measured figure lands in ``result.info`` and so
 in the NetCDF attributes (``info_guard_*``). ``docs/guards.md`` lists the criteria.
 
 Stability of the modal exponential integrator
@@ -197,12 +197,15 @@ def check_modal_step(solver) -> dict:
     steps = _probe_steps(path, solver.track.spacing)
     f_top = float(mb.frequencies.max())
     info = {"guard_contact_stiffness": k, "guard_top_mode_frequency": f_top}
-    flex = max(float((solver.c[j] @ (-solver.g[j] / mb.lam)).real + solver.g_res[j]) for j in steps)
+    samples = np.unique(np.linspace(0, len(path.x) - 1, N_PATH_SAMPLES).astype(int))
+    vec = {j: solver.vectors(j, j + 1) for j in np.union1d(steps, samples)}  # g, c, d of one step each
+    g, c = ({j: v[i][0] for j, v in vec.items()} for i in (0, 1))
+    flex = max(float((c[j] @ (-g[j] / mb.lam)).real + solver.g_res[j]) for j in steps)
+    check_static_flexibility(solver, steps, g, c, info)
     check_deflection(model, (flex + (0.0 if math.isinf(k) else 1.0 / k)) * w["static_load"], solver.track.rail.height, info)
     growth, f_res, unstable = [], 0.0, 0
-    samples = np.unique(np.linspace(0, len(path.x) - 1, N_PATH_SAMPLES).astype(int))
     for j in samples:
-        mu = coupled_eigenvalues(mb.lam, solver.g[j], solver.c[j], solver.g_res[j], w["mass"], k)
+        mu = coupled_eigenvalues(mb.lam, g[j], c[j], solver.g_res[j], w["mass"], k)
         mu = mu[np.abs(mu) > 0]
         light = -mu.real / np.abs(mu) < MAX_RESONANCE_DAMPING
         growth.append(float(mu.real.max()))
@@ -227,8 +230,8 @@ def check_modal_step(solver) -> dict:
         accel = solver.accel_form
 
         def radius(h, j):
-            a = (solver.d[j], w["mass"]) if accel else None
-            return spectral_radius(exponential_step_matrix(mb.lam, solver.g[j], solver.c[j], solver.g_res[j], w["mass"], k, h, a))
+            a = (vec[j][2][0], w["mass"]) if accel else None
+            return spectral_radius(exponential_step_matrix(mb.lam, g[j], c[j], solver.g_res[j], w["mass"], k, h, a))
 
         h = path.dt
         rho = max(radius(h, j) for j in steps)
@@ -254,8 +257,25 @@ def check_path(model, path) -> dict:
     """
     k = contact_stiffness(model["wheel"])
     info = {"guard_contact_stiffness": k}
+    check_load_ramp(model)
     check_step_accuracy(model, path, k, info)
     return info
+
+
+def check_load_ramp(model):
+    """The wheel load ramp (``solver.start: ramp``) must be complete before the evaluated zone.
+
+    Checked for every run rather than in the model validation: a track model that is only
+    assembled (statics, modes, receptance) has no wheel path to ramp along.
+    """
+    w, e = model["wheel"], model["evaluation"]
+    sv = model["solver"]
+    if sv["start"] == "ramp" and w["entry_bay"] + sv["ramp_length"] > e["first_sleeper"] - 1:
+        raise ModelError(
+            f"solver.ramp_length = {sv['ramp_length']:g} bays: the wheel load ramp from wheel.entry_bay = {w['entry_bay']:g} "
+            f"must end before the evaluated zone (evaluation.first_sleeper = {e['first_sleeper']}, i.e. by bay "
+            f"{e['first_sleeper'] - 1}), or the zone sees a partly applied load; shorten the ramp, move the zone, "
+            f"lengthen the track (track.n_bays) or use solver.start = moving or rest")
 
 
 def wheel_contact_resonance(model, k) -> float:
@@ -368,18 +388,29 @@ def check_deflection(model, x_max, height, info):
             f"wheel.static_load = {model['wheel']['static_load']:g} N")
 
 
-def check_result(result):
-    """After the run: finite histories, the static check of the start, plausibility. Adds to ``result.info``."""
-    check_finite(result)
-    info, model = result.info, result.model
-    x0 = float(result.wheel_displacement[0] - result.irregularity[0])  # the static reference has no dip
-    x_ref = float(result.static["wheel_displacement"][0])
-    err = abs(x0 - x_ref) / abs(x_ref)
+def check_static_flexibility(solver, steps, g, c, info):
+    """The static check: the kept modes plus the residual terms against K^-1 under the wheel.
+
+    The static point flexibility of the modal model (sum of the kept modes' static
+    contributions, plus the residual flexibility when ``solver.residual``) is compared with
+    the one from the full stiffness matrix at the probe steps; the largest relative
+    difference lands in ``info["guard_static_error"]``. It is round-off with the residual
+    terms and the truncation error without them.
+    """
+    mb, flex = solver.basis, solver.flex
+    exact = flex.point(flex.Kinv_blocks) + solver.path.g_elem
+    err = max(abs(float((c[j] @ (-g[j] / mb.lam)).real + solver.g_res[j]) - exact[j]) / abs(exact[j]) for j in steps)
     info["guard_static_error"] = err
     if err > MAX_STATIC_ERROR:
-        _warn(f"the static wheel displacement at the start is {x0:.4g} m with the kept modes against {x_ref:.4g} m "
-              f"from the full stiffness matrix ({100 * err:.2g} % off, more than {100 * MAX_STATIC_ERROR:g} %): keep "
-              f"solver.residual = true or raise solver.n_modes")
+        _warn(f"the static wheel displacement with the kept modes is {100 * err:.2g} % off the one from the full "
+              f"stiffness matrix (more than {100 * MAX_STATIC_ERROR:g} %): keep solver.residual = true or raise "
+              f"solver.n_modes")
+
+
+def check_result(result):
+    """After the run: finite histories and plausibility. Adds to ``result.info``."""
+    check_finite(result)
+    info, model = result.info, result.model
     check_deflection(model, float(np.max(np.abs(result.static["wheel_displacement"]))), result.track.rail.height, info)
     return info
 

@@ -23,7 +23,12 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from .errors import ModelError
+from .threads import with_limited_blas
 from .track import unit_columns
+
+DENSE_MAX_DOF = 1500
+"""Largest track (DOFs) whose modes may come from a dense eigen-solution of B^-1 A: that forms
+two dense 2N x 2N matrices (2 x 72 MB at this size), so longer tracks always use ARPACK."""
 
 
 def state_matrices(M, C, K):
@@ -146,6 +151,20 @@ class ModalBasis(EigenvalueProperties):
         return H
 
 
+def undamped_mode_count(track, frequency: float) -> int:
+    """Number of undamped natural frequencies of the track below ``frequency`` [Hz].
+
+    Sylvester's law of inertia: the count of negative eigenvalues of K - omega^2 M, read
+    off the pivots of its symmetric (no-pivoting) sparse LDL^T factorisation. One sparse
+    factorisation: cheap next to the eigen-solution, whose size it sets (the damped pencil
+    has about as many eigenvalue pairs below the same frequency; the caller verifies).
+    """
+    D = (track.K - (2.0 * np.pi * frequency) ** 2 * track.M).tocsc()
+    lu = sla.splu(D, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    return int(np.count_nonzero(lu.U.diagonal() < 0.0))
+
+
+@with_limited_blas
 def modal_analysis(track, n_modes: int | None = 150, max_frequency: float | None = None, tol: float = 0.0,
                    method: str = "arpack") -> ModalBasis:
     """Lowest complex modes of a :class:`~railtrack.track.TrackModel` (paper eq. 3).
@@ -185,18 +204,27 @@ def modal_analysis(track, n_modes: int | None = 150, max_frequency: float | None
         lam, vec = dense()
     elif method == "arpack":
         op = sla.LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=float)
-        want = 2 * (n_modes or 50) + 4
+        # a fixed start vector: ARPACK's default is random, which makes the modes (and every result)
+        # differ between runs in the last digits; a seeded generic vector keeps runs bit-identical
+        v0 = np.random.default_rng(2 * n).standard_normal(2 * n)
+        if max_frequency is None:
+            want = 2 * (n_modes or 50) + 4
+        else:
+            # one Arnoldi run of the right size: the undamped count below 1.05 f_max, with a margin
+            want = 2 * undamped_mode_count(track, 1.05 * max_frequency) + 8
         while True:
             k = min(want, 2 * n - 2)
-            # a Krylov space of k + 80 was measured 10-30 % faster than ARPACK's suggested 2k + 1
-            mu, vec = sla.eigs(op, k=k, which="LM", tol=tol, ncv=min(2 * n, k + 80))
+            # Krylov space: k + 80 was measured 10-30 % faster than ARPACK's suggested 2k + 1 for k ~ 160;
+            # for the many clustered modes of long tracks 1.5 k is faster (k = 366: 4.5 s against 5.6 s)
+            ncv = k + 80 if k < 240 else 3 * k // 2
+            mu, vec = sla.eigs(op, k=k, which="LM", tol=tol, ncv=min(2 * n, ncv), v0=v0)
             lam = -1.0 / mu
             top = np.abs(lam).max() / (2 * np.pi)
             if max_frequency is None or top > max_frequency or k >= 2 * n - 2:
                 break
             # eigenvalue count grows about linearly with frequency here: extrapolate, with a margin
             want = int(np.ceil(1.15 * k * max_frequency / top)) + 8
-            if want > 2 * n // 3:  # Arnoldi on most of the spectrum is slower than a dense solve
+            if want > 2 * n // 3 and n <= DENSE_MAX_DOF:  # Arnoldi on most of the spectrum is slower than a dense solve
                 lam, vec = dense()
                 break
     else:

@@ -4,6 +4,10 @@ The model is stored once, as the JSON global attribute ``railtrack_model`` (read
 :func:`model_of`; it round-trips exactly), its units as ``railtrack_model_units``; the solver
 statistics as ``railtrack_info`` (:func:`info_of`) and, where scalar, also flat as ``info_<key>``.
 CF allows only letters, digits and underscores in attribute names, so there are no dotted names.
+
+:func:`to_dataset` gives the run as an xarray Dataset; :func:`write_run` writes the same
+file straight through netCDF4, without importing xarray and pandas (a third of a
+second of every ``railtrack simulate`` process otherwise).
 """
 
 from __future__ import annotations
@@ -12,13 +16,12 @@ import json
 from pathlib import Path
 
 import numpy as np
-import xarray as xr
 
 from . import __version__
 from .atomic import atomic_path
 from .errors import ModelError
 from .parameters import flatten, spec_leaf
-from .stresses import STRESSES, maxima, zone, zone_histories
+from .stresses import STRESSES, maxima, section_columns, zone, zone_histories
 
 
 def _attr(value):
@@ -70,12 +73,23 @@ def _json_default(value):
     raise TypeError(f"{type(value).__name__} is not JSON serialisable")
 
 
-def to_dataset(result) -> xr.Dataset:
+def to_dataset(result):
     """Convert an :class:`~railtrack.interaction.InteractionResult` to an xarray Dataset.
 
     Histories are thinned to ``evaluation.output_time_step``; the maxima (scalar
     variables ``max_*``) come from every time step.
     """
+    import xarray as xr
+
+    coords, data, attrs = run_variables(result)
+    ds = xr.Dataset({k: xr.Variable(*v) for k, v in data.items()}, coords={k: xr.Variable(*v) for k, v in coords.items()})
+    ds.attrs = attrs
+    return ds
+
+
+def run_variables(result):
+    """The run's variables as plain arrays: ``coords``, ``data`` (name -> (dims, values, attrs)) and
+    the global attributes (see :func:`to_dataset`)."""
     model = result.model
     dt = result.info["time_step"]
     stride = max(1, int(round(model["evaluation"]["output_time_step"] / dt)))
@@ -102,7 +116,7 @@ def to_dataset(result) -> xr.Dataset:
     }
     for name, (idx, arr) in zone_histories(result).items():
         dim, long_name = STRESSES[name]
-        static = result.static[name][:, idx - 1].max(axis=0)
+        static = result.static[name][:, section_columns(result, dim, idx)].max(axis=0)
         data[name] = (("time", dim), arr[sl], {"units": "Pa", "long_name": long_name + ", tension positive"})
         data[f"static_{name}"] = ((dim,), static, {"units": "Pa", "long_name": f"largest static {name} under F0 anywhere on the wheel path"})
         data[f"{name}_normalised"] = (("time", dim), arr[sl] / static, {"units": "1", "long_name": f"{name} / static_{name}"})
@@ -115,7 +129,6 @@ def to_dataset(result) -> xr.Dataset:
         data[f"max_{name}"] = ((), m["value"], {"units": unit, "long_name": f"maximum {name} with the wheel in the evaluated zone",
                                                "time": m["time"], "wheel_position": m["position"], "normalised": m["normalised"]})
     data["min_contact_force"] = ((), mx["min_contact_force"]["value"], {"units": "N", "long_name": "minimum contact force with the wheel in the evaluated zone (0: loss of contact)"})
-    ds = xr.Dataset({k: xr.Variable(*v) for k, v in data.items()}, coords={k: xr.Variable(*v) for k, v in coords.items()})
     attrs = {
         "title": "railtrack: moving wheel-set mass on a flexible half track",
         "Conventions": "CF-1.8",
@@ -129,11 +142,29 @@ def to_dataset(result) -> xr.Dataset:
     for key, value in result.info.items():
         if isinstance(value, (bool, int, float, str, np.integer, np.floating)):
             attrs[f"info_{key}"] = _attr(value)
-    ds.attrs = attrs
-    return ds
+    return coords, data, attrs
 
 
-def write_atomic(ds: xr.Dataset, path) -> Path:
+def write_run(result, path) -> Path:
+    """Write the run's NetCDF file (the content of :func:`to_dataset`) atomically with netCDF4."""
+    import netCDF4
+
+    coords, data, attrs = run_variables(result)
+    with atomic_path(path) as tmp, netCDF4.Dataset(tmp, "w", format="NETCDF4") as nc:
+        for dims, values, _ in coords.values():
+            nc.createDimension(dims, len(values))
+        for name, (dims, values, var_attrs) in {**coords, **data}.items():
+            values = np.asarray(values)
+            dims = (dims,) if isinstance(dims, str) else dims
+            fill = np.nan if values.dtype.kind == "f" else None  # as xarray writes floats
+            var = nc.createVariable(name, values.dtype, dims, fill_value=fill)
+            var.setncatts(var_attrs)
+            var[...] = values
+        nc.setncatts(attrs)
+    return Path(path)
+
+
+def write_atomic(ds, path) -> Path:
     """Write ``ds`` to ``path`` atomically (see :mod:`railtrack.atomic`)."""
     with atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="netcdf4")

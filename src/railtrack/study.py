@@ -140,7 +140,11 @@ def model_at(config: dict, coded: dict) -> dict:
     m = base_model(config)
     for letter, f in config["factors"].items():
         m = set_value(m, f["key"], factor_value(f, float(coded.get(letter, 0.0))))
-    return _plain(validate_model(m))
+    m = validate_model(m)
+    from .guards import check_load_ramp
+
+    check_load_ramp(m)  # before any job runs: the wheel path of every run of the study
+    return _plain(m)
 
 
 def run_models(config: dict, design: FactorialDesign | None = None) -> dict:
