@@ -7,10 +7,13 @@ from snakemake.utils import min_version
 
 min_version("9.0")
 
+
 # the default study; --configfile FILE is merged on top of it
 configfile: str(Path(workflow.basedir) / "config" / "config.yaml")
 
+
 report: "workflow/report/workflow.rst"
+
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/design.smk"

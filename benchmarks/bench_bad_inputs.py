@@ -37,11 +37,12 @@ def run_case(case: str) -> str:
     with tempfile.TemporaryDirectory() as d:
         call, argv, (outcome, words) = materialise(case, Path(d))
         if call is not None:
-            code = ("import sys; sys.path.insert(0, %r); import bad_inputs; "
-                    "from railtrack.errors import ModelError\n"
-                    "try:\n    bad_inputs.STUDY_CALLS[%r](%r)\n"
-                    "except ModelError as e:\n    print('MODELERROR', e); sys.exit(2)\n") % (
-                str(Path(__file__).parents[1] / "tests"), CASES[case][2], argv[0])
+            code = (
+                "import sys; sys.path.insert(0, %r); import bad_inputs; "
+                "from railtrack.errors import ModelError\n"
+                "try:\n    bad_inputs.STUDY_CALLS[%r](%r)\n"
+                "except ModelError as e:\n    print('MODELERROR', e); sys.exit(2)\n"
+            ) % (str(Path(__file__).parents[1] / "tests"), CASES[case][2], argv[0])
             cmd = [sys.executable, "-c", code]
         else:
             cmd = [sys.executable, "-m", "railtrack.cli", *argv]

@@ -36,16 +36,24 @@ def timings(n_bays, n_modes):
     s = 2j * np.pi * 1000.0
     f = np.zeros(ex.n_dof, complex)
     f[ex.rail_dof(ex.spacing * (n_bays // 2 + 0.5))] = 1.0
-    print(f"\n{n_bays}-bay track: {ex.n_dof} exact DOFs, {ex.nnz} non-zeros, {len(ex._types)} distinct members "
-          f"({len(ex._members)} members)")
+    print(
+        f"\n{n_bays}-bay track: {ex.n_dof} exact DOFs, {ex.nnz} non-zeros, {len(ex._types)} distinct members "
+        f"({len(ex._members)} members)"
+    )
     print(f"  E_t(omega) assembly, dense      {1e3 * best(lambda: ex.matrix(s), number=20):8.3f} ms")
     print(f"  E_t(omega) assembly, sparse     {1e3 * best(lambda: ex.matrix(s, sparse=True), number=20):8.3f} ms")
-    print(f"  E_t and dE/ds (9 evaluations)   {1e3 * best(lambda: ex.matrix_and_derivative(s, sparse=True), number=10):8.3f} ms")
+    print(
+        f"  E_t and dE/ds (9 evaluations)   {1e3 * best(lambda: ex.matrix_and_derivative(s, sparse=True), number=10):8.3f} ms"
+    )
     print(f"  assembly + sparse LU solve      {1e3 * best(lambda: ex.solve(s, f), number=20):8.3f} ms per frequency")
     w = 2 * np.pi * np.linspace(5, 3000, 50)
     x = ex.spacing * (n_bays // 2 + 0.5)
-    print(f"  exact receptance               {1e3 * best(lambda: ex.receptance(w, x), repeat=3) / len(w):8.3f} ms per frequency")
-    print(f"  FE receptance (4/2 mesh)       {1e3 * best(lambda: fe_receptance(ex.model, w, x), repeat=3) / len(w):8.3f} ms per frequency")
+    print(
+        f"  exact receptance               {1e3 * best(lambda: ex.receptance(w, x), repeat=3) / len(w):8.3f} ms per frequency"
+    )
+    print(
+        f"  FE receptance (4/2 mesh)       {1e3 * best(lambda: fe_receptance(ex.model, w, x), repeat=3) / len(w):8.3f} ms per frequency"
+    )
     fe = TrackModel(_with_mesh(ex.model, 8, 4))
     t = time.perf_counter()
     basis = modal_analysis(fe, n_modes=n_modes)
@@ -54,8 +62,10 @@ def timings(n_bays, n_modes):
     modes = exact_modes(ex, start=(fe, basis))
     t_ex = time.perf_counter() - t
     print(f"  FE start modes (8/4 mesh, {fe.n_dof} DOFs, {n_modes} pairs)   {t_fe:8.3f} s")
-    print(f"  non-linear eigen-solve, {len(modes.lam)} modes      {t_ex:8.3f} s  ({1e3 * t_ex / len(modes.lam):.1f} ms per mode, "
-          f"Newton iterations {modes.iterations.min()}-{modes.iterations.max()}, max residual {modes.residual.max():.1e})")
+    print(
+        f"  non-linear eigen-solve, {len(modes.lam)} modes      {t_ex:8.3f} s  ({1e3 * t_ex / len(modes.lam):.1f} ms per mode, "
+        f"Newton iterations {modes.iterations.min()}-{modes.iterations.max()}, max residual {modes.residual.max():.1e})"
+    )
     print(f"  highest mode {modes.frequencies.max():.0f} Hz")
 
 
@@ -63,7 +73,9 @@ def convergence(n_bays=5, n_modes=20, meshes=((2, 1), (4, 2), (8, 4), (16, 8))):
     ex = ExactTrack({"track": {"n_bays": n_bays}})
     fine = TrackModel(_with_mesh(ex.model, *meshes[-1]))
     modes = exact_modes(ex, start=(fine, modal_analysis(fine, n_modes=n_modes)))
-    print(f"\nFE -> exact, {n_bays}-bay track, lowest {len(modes.lam)} modes ({modes.frequencies.min():.0f}-{modes.frequencies.max():.0f} Hz)")
+    print(
+        f"\nFE -> exact, {n_bays}-bay track, lowest {len(modes.lam)} modes ({modes.frequencies.min():.0f}-{modes.frequencies.max():.0f} Hz)"
+    )
     print("  mesh (el./bay, el./segment)   max |dlam|/|lam|   median    max |da|/|a|   max |dphi|/|phi|")
     for m in meshes:
         fe = TrackModel(_with_mesh(ex.model, *m))

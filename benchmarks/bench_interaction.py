@@ -52,8 +52,12 @@ from railtrack.stresses import maxima  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 CENTRE_POINT = ROOT / "config" / "models" / "centre_point.yaml"
 KEYS = ("contact_force", "sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail")
-LABEL = {"contact_force": "Fmax [kN]", "sigma_rail_seat": "sA [MPa]", "sigma_sleeper_centre": "sB [MPa]",
-         "sigma_rail": "sC [MPa]"}
+LABEL = {
+    "contact_force": "Fmax [kN]",
+    "sigma_rail_seat": "sA [MPa]",
+    "sigma_sleeper_centre": "sB [MPa]",
+    "sigma_rail": "sC [MPa]",
+}
 SCALE = {"contact_force": 1e-3, "sigma_rail_seat": 1e-6, "sigma_sleeper_centre": 1e-6, "sigma_rail": 1e-6}
 PHASES = ("assembly_time", "modal_time", "precompute_time", "solve_time", "stress_time", "static_time", "total_time")
 
@@ -85,28 +89,39 @@ def fmt_t(info, key):
 
 def centre_point(repeat):
     base = load_model(CENTRE_POINT)
-    print("== centre-point model (config/models/centre_point.yaml): 25 bays, S = 0.50 m, 100 km/h, Hertz, "
-          f"dt = {base['solver']['time_step']:g} s")
+    print(
+        "== centre-point model (config/models/centre_point.yaml): 25 bays, S = 0.50 m, 100 km/h, Hertz, "
+        f"dt = {base['solver']['time_step']:g} s"
+    )
     direct = best_of(with_solver(base, method="direct"), repeat)
     md = maxima(direct)
     rows = [("direct (Newmark)", direct, md)]
     for n in (40, 80, 120, 160):
         r = best_of(with_solver(base, method="modal", n_modes=n), repeat)
         rows.append((f"modal {n:3d} pairs", r, maxima(r)))
-    print(f"{'solver':18s} {'DOF':>5s} {'steps':>6s} {'modes':>6s} {'f_max':>7s} | {'assem':>7s} {'modal':>7s} "
-          f"{'precomp':>7s} {'solve':>7s} {'stress':>7s} {'static':>7s} {'total':>7s}  [s] | us/step")
+    print(
+        f"{'solver':18s} {'DOF':>5s} {'steps':>6s} {'modes':>6s} {'f_max':>7s} | {'assem':>7s} {'modal':>7s} "
+        f"{'precomp':>7s} {'solve':>7s} {'stress':>7s} {'static':>7s} {'total':>7s}  [s] | us/step"
+    )
     for name, r, _ in rows:
         i = r.info
         nm = f"{i['n_mode_pairs']:6.0f}" if "n_mode_pairs" in i else "     -"
         fm = f"{i['max_mode_frequency']:6.0f}Hz" if "max_mode_frequency" in i else "      -"
-        print(f"{name:18s} {i['n_dof']:5d} {i['n_steps']:6d} {nm} {fm} | " + " ".join(fmt_t(i, k) for k in PHASES)
-              + f" | {1e6 * i['solve_time'] / i['n_steps']:6.1f}")
+        print(
+            f"{name:18s} {i['n_dof']:5d} {i['n_steps']:6d} {nm} {fm} | "
+            + " ".join(fmt_t(i, k) for k in PHASES)
+            + f" | {1e6 * i['solve_time'] / i['n_steps']:6.1f}"
+        )
     print()
     print(f"{'solver':18s} " + " ".join(f"{LABEL[k]:>11s}" for k in KEYS) + "   max |dev| from direct")
     for name, r, m in rows:
         devs = [m[k]["value"] / md[k]["value"] - 1.0 for k in KEYS]
         vals = " ".join(f"{m[k]['value'] * SCALE[k]:11.4f}" for k in KEYS)
-        dev = "" if r is direct else "   " + " ".join(f"{100 * d:+.3f}%" for d in devs) + f"  (max {100 * max(map(abs, devs)):.3f} %)"
+        dev = (
+            ""
+            if r is direct
+            else "   " + " ".join(f"{100 * d:+.3f}%" for d in devs) + f"  (max {100 * max(map(abs, devs)):.3f} %)"
+        )
         print(f"{name:18s} {vals}{dev}")
     print()
     return rows
@@ -124,24 +139,32 @@ def scaled_model(base, n):
 def scaling(repeat, full_coverage=False):
     base = load_model(CENTRE_POINT)
     print("== growth with the number of sleeper bays (path bays 2..n-3, zone sleepers 8..n-7)")
-    print(f"{'n_bays':>6s} {'DOF':>5s} {'steps':>6s} | {'solver':22s} {'modes':>6s} {'f_max':>7s} | {'modal':>7s} "
-          f"{'solve':>7s} {'stress':>7s} {'total':>7s} [s] | us/step | Fmax [kN]")
+    print(
+        f"{'n_bays':>6s} {'DOF':>5s} {'steps':>6s} | {'solver':22s} {'modes':>6s} {'f_max':>7s} | {'modal':>7s} "
+        f"{'solve':>7s} {'stress':>7s} {'total':>7s} [s] | us/step | Fmax [kN]"
+    )
     ref = {}
     for n in (25, 50, 100):
         m = scaled_model(base, n)
-        cases = [("modal fixed", "modal, 120 pairs", with_solver(m, n_modes=120)),
-                 ("modal ~190 Hz", f"modal, {40 * n // 25} pairs (~190Hz)", with_solver(m, n_modes=40 * n // 25))]
+        cases = [
+            ("modal fixed", "modal, 120 pairs", with_solver(m, n_modes=120)),
+            ("modal ~190 Hz", f"modal, {40 * n // 25} pairs (~190Hz)", with_solver(m, n_modes=40 * n // 25)),
+        ]
         if full_coverage:
-            cases.append(("modal ~1.1 kHz", f"modal, {120 * n // 25} pairs (~1.1k)", with_solver(m, n_modes=120 * n // 25)))
+            cases.append(
+                ("modal ~1.1 kHz", f"modal, {120 * n // 25} pairs (~1.1k)", with_solver(m, n_modes=120 * n // 25))
+            )
         cases.append(("direct", "direct", with_solver(m, method="direct")))
         for key, name, mm in cases:
             r = best_of(mm, repeat if n < 100 else 1)
             i = r.info
             nm = f"{i['n_mode_pairs']:6.0f}" if "n_mode_pairs" in i else "     -"
             fm = f"{i['max_mode_frequency']:6.0f}Hz" if "max_mode_frequency" in i else "      -"
-            print(f"{n:6d} {i['n_dof']:5d} {i['n_steps']:6d} | {name:22s} {nm} {fm} | {fmt_t(i, 'modal_time')} "
-                  f"{fmt_t(i, 'solve_time')} {fmt_t(i, 'stress_time')} {fmt_t(i, 'total_time')}     | "
-                  f"{1e6 * i['solve_time'] / i['n_steps']:7.1f} | {maxima(r)['contact_force']['value'] * 1e-3:8.3f}")
+            print(
+                f"{n:6d} {i['n_dof']:5d} {i['n_steps']:6d} | {name:22s} {nm} {fm} | {fmt_t(i, 'modal_time')} "
+                f"{fmt_t(i, 'solve_time')} {fmt_t(i, 'stress_time')} {fmt_t(i, 'total_time')}     | "
+                f"{1e6 * i['solve_time'] / i['n_steps']:7.1f} | {maxima(r)['contact_force']['value'] * 1e-3:8.3f}"
+            )
             ref.setdefault(key, []).append((n, i))
         print()
     print("ratios to n_bays = 25 (steps grow 1 : 2.25 : 4.75 with the path):")
@@ -149,9 +172,11 @@ def scaling(repeat, full_coverage=False):
         i25 = pts[0][1]
         parts = []
         for n, i in pts[1:]:
-            parts.append(f"n={n}: solve x{i['solve_time'] / i25['solve_time']:.2f}"
-                         + (f", modal analysis x{i['modal_time'] / i25['modal_time']:.2f}" if "modal_time" in i else "")
-                         + f", total x{i['total_time'] / i25['total_time']:.2f}")
+            parts.append(
+                f"n={n}: solve x{i['solve_time'] / i25['solve_time']:.2f}"
+                + (f", modal analysis x{i['modal_time'] / i25['modal_time']:.2f}" if "modal_time" in i else "")
+                + f", total x{i['total_time'] / i25['total_time']:.2f}"
+            )
         print(f"  {name:18s} " + "; ".join(parts))
 
 
@@ -162,8 +187,10 @@ def main(argv=None):
     p.add_argument("--blas-threads", default="1", help="BLAS/OpenMP threads (default 1)")
     p.add_argument("--full-coverage", action="store_true", help="also scale the mode count to keep ~1.1 kHz (slow)")
     args = p.parse_args(argv)
-    print(f"railtrack {__version__}, Python {platform.python_version()}, numpy {np.__version__}, "
-          f"{os.cpu_count()} CPUs, BLAS threads {BLAS_THREADS}, load average {os.getloadavg()[0]:.2f}")
+    print(
+        f"railtrack {__version__}, Python {platform.python_version()}, numpy {np.__version__}, "
+        f"{os.cpu_count()} CPUs, BLAS threads {BLAS_THREADS}, load average {os.getloadavg()[0]:.2f}"
+    )
     centre_point(args.repeat)
     if not args.skip_scaling:
         scaling(args.repeat, args.full_coverage)

@@ -65,8 +65,13 @@ print(json.dumps(out))
 
 def run_child(spec, env=None):
     t = time.perf_counter()
-    p = subprocess.run([sys.executable, "-c", CHILD, json.dumps(spec)], capture_output=True, text=True, check=False,
-                       env={**os.environ, **(env or {})})
+    p = subprocess.run(
+        [sys.executable, "-c", CHILD, json.dumps(spec)],
+        capture_output=True,
+        text=True,
+        check=False,
+        env={**os.environ, **(env or {})},
+    )
     if p.returncode:
         raise RuntimeError(p.stderr)
     out = json.loads(p.stdout.strip().splitlines()[-1])
@@ -94,8 +99,13 @@ def cli_wall(model, env, repeat, extra=()):
     with tempfile.TemporaryDirectory() as tmp:
         for _ in range(repeat):
             t, c = time.perf_counter(), _children_cpu()
-            p = subprocess.run(RAILTRACK + ["simulate", str(model), "-o", f"{tmp}/run.nc", *extra],
-                               capture_output=True, text=True, check=False, env={**os.environ, **env})
+            p = subprocess.run(
+                RAILTRACK + ["simulate", str(model), "-o", f"{tmp}/run.nc", *extra],
+                capture_output=True,
+                text=True,
+                check=False,
+                env={**os.environ, **env},
+            )
             times.append(time.perf_counter() - t)
             cpus.append(_children_cpu() - c)
             if p.returncode:
@@ -121,11 +131,18 @@ class Busy:
 
 
 def threads(args):
-    print(f"== BLAS threads: `railtrack simulate` of {DEFAULT_MODEL.name}, best of {args.repeat}, "
-          f"{args.busy} spinning process(es) meanwhile, {os.cpu_count()} cores")
-    clean = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "RAILTRACK_THREADS")}
-    cases = [("railtrack limit (default)", {}), ("OPENBLAS_NUM_THREADS=1", {"OPENBLAS_NUM_THREADS": "1"}),
-             ("no limit (RAILTRACK_THREADS=0)", {"RAILTRACK_THREADS": "0"})]
+    print(
+        f"== BLAS threads: `railtrack simulate` of {DEFAULT_MODEL.name}, best of {args.repeat}, "
+        f"{args.busy} spinning process(es) meanwhile, {os.cpu_count()} cores"
+    )
+    clean = {
+        k: v for k, v in os.environ.items() if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "RAILTRACK_THREADS")
+    }
+    cases = [
+        ("railtrack limit (default)", {}),
+        ("OPENBLAS_NUM_THREADS=1", {"OPENBLAS_NUM_THREADS": "1"}),
+        ("no limit (RAILTRACK_THREADS=0)", {"RAILTRACK_THREADS": "0"}),
+    ]
     saved = dict(os.environ)
     os.environ.clear()
     os.environ.update(clean)
@@ -147,48 +164,106 @@ def startup(args):
     inside = [line for line in printed.splitlines() if line.startswith("solve time")]
     print(f"  process wall {wall:.2f} s, CPU {cpu:.2f} s; last run: {inside[0] if inside else ''}")
     with tempfile.TemporaryDirectory() as tmp:
-        p = subprocess.run([sys.executable, "-X", "importtime", "-m", "railtrack.cli", "simulate", str(DEFAULT_MODEL),
-                            "-o", f"{tmp}/run.nc", "-q"], capture_output=True, text=True, check=False, env={**os.environ, **env})
+        p = subprocess.run(
+            [
+                sys.executable,
+                "-X",
+                "importtime",
+                "-m",
+                "railtrack.cli",
+                "simulate",
+                str(DEFAULT_MODEL),
+                "-o",
+                f"{tmp}/run.nc",
+                "-q",
+            ],
+            capture_output=True,
+            text=True,
+            check=False,
+            env={**os.environ, **env},
+        )
     cum = {}
     for line in p.stderr.splitlines():
         if line.startswith("import time:") and "|" in line and "cumulative" not in line:
             _, c, name = line.split("|")
             cum[name.strip()] = int(c) / 1e6
-    for name in ("numpy", "scipy.sparse", "scipy.sparse.linalg", "scipy.linalg", "yaml", "threadpoolctl",
-                 "netCDF4", "xarray", "pandas", "matplotlib", "railtrack.interaction", "railtrack.netcdf"):
+    for name in (
+        "numpy",
+        "scipy.sparse",
+        "scipy.sparse.linalg",
+        "scipy.linalg",
+        "yaml",
+        "threadpoolctl",
+        "netCDF4",
+        "xarray",
+        "pandas",
+        "matplotlib",
+        "railtrack.interaction",
+        "railtrack.netcdf",
+    ):
         print(f"  {name:24s} " + (f"{cum[name]:.3f} s (cumulative, first import)" if name in cum else "not imported"))
 
 
 def scaling(args):
-    print(f"== scaling: centre-point track, n_bays {args.bays}, max_frequency {args.max_frequency} Hz, "
-          f"OPENBLAS_NUM_THREADS=1, best of {args.repeat}")
-    cols = ("modal_time", "flexibility_time", "precompute_time", "solve_time", "stress_time", "static_time", "total_time")
-    print(f"{'bays':>4s} {'DOF':>5s} {'steps':>6s} {'pairs':>5s} " + " ".join(f"{c[:-5]:>9s}" for c in cols)
-          + f" {'s/m':>6s} {'s/m excl. modal':>15s} {'RSS MB':>7s}")
+    print(
+        f"== scaling: centre-point track, n_bays {args.bays}, max_frequency {args.max_frequency} Hz, "
+        f"OPENBLAS_NUM_THREADS=1, best of {args.repeat}"
+    )
+    cols = (
+        "modal_time",
+        "flexibility_time",
+        "precompute_time",
+        "solve_time",
+        "stress_time",
+        "static_time",
+        "total_time",
+    )
+    print(
+        f"{'bays':>4s} {'DOF':>5s} {'steps':>6s} {'pairs':>5s} "
+        + " ".join(f"{c[:-5]:>9s}" for c in cols)
+        + f" {'s/m':>6s} {'s/m excl. modal':>15s} {'RSS MB':>7s}"
+    )
     for n in args.bays:
         c = n // 2
-        spec = {"model": str(DEFAULT_MODEL), "set": {
-            "track.n_bays": n, "wheel.entry_bay": 2, "wheel.exit_bay": n - 3,
-            "evaluation.first_sleeper": c - 5, "evaluation.last_sleeper": c + 5,
-            "solver.max_frequency": args.max_frequency}}
+        spec = {
+            "model": str(DEFAULT_MODEL),
+            "set": {
+                "track.n_bays": n,
+                "wheel.entry_bay": 2,
+                "wheel.exit_bay": n - 3,
+                "evaluation.first_sleeper": c - 5,
+                "evaluation.last_sleeper": c + 5,
+                "solver.max_frequency": args.max_frequency,
+            },
+        }
         r = best([run_child(spec, {"OPENBLAS_NUM_THREADS": "1"}) for _ in range(args.repeat)])
         per_m = r["total_time"] / r["travel"]
         per_m_rest = (r["total_time"] - r["modal_time"]) / r["travel"]
-        print(f"{n:4d} {r['n_dof']:5d} {r['n_steps']:6d} {r['n_mode_pairs']:5.0f} "
-              + " ".join(f"{r.get(c, 0.0):9.3f}" for c in cols) + f" {per_m:6.3f} {per_m_rest:15.4f} {r['peak_rss_mb']:7.0f}")
+        print(
+            f"{n:4d} {r['n_dof']:5d} {r['n_steps']:6d} {r['n_mode_pairs']:5.0f} "
+            + " ".join(f"{r.get(c, 0.0):9.3f}" for c in cols)
+            + f" {per_m:6.3f} {per_m_rest:15.4f} {r['peak_rss_mb']:7.0f}"
+        )
 
 
 def peer(args):
-    print(f"== peer case {PEER_MODEL.name}: whole `railtrack simulate` processes and the solver inside, best of {args.repeat}")
+    print(
+        f"== peer case {PEER_MODEL.name}: whole `railtrack simulate` processes and the solver inside, best of {args.repeat}"
+    )
     env = {"OPENBLAS_NUM_THREADS": "1"}
     keys = ("contact_force", "wheel_displacement", "sigma_rail", "min_contact_force")
     rows = []
-    for label, sets in (("modal, dt 5e-5", {}), ("modal, dt 2e-4", {"solver.time_step": 2e-4}),
-                        ("direct, dt 5e-5", {"solver.method": "direct"}),
-                        ("direct, dt 2e-4", {"solver.method": "direct", "solver.time_step": 2e-4}),
-                        ("direct, dt 1.25e-5 (reference)", {"solver.method": "direct", "solver.time_step": 1.25e-5})):
+    for label, sets in (
+        ("modal, dt 5e-5", {}),
+        ("modal, dt 2e-4", {"solver.time_step": 2e-4}),
+        ("direct, dt 5e-5", {"solver.method": "direct"}),
+        ("direct, dt 2e-4", {"solver.method": "direct", "solver.time_step": 2e-4}),
+        ("direct, dt 1.25e-5 (reference)", {"solver.method": "direct", "solver.time_step": 1.25e-5}),
+    ):
         extra = [a for k, v in sets.items() for a in ("--set", f"{k}={v}")]
-        wall, cpu = cli_wall(PEER_MODEL, env, args.repeat, extra)[:2] if "reference" not in label else (float("nan"),) * 2
+        wall, cpu = (
+            cli_wall(PEER_MODEL, env, args.repeat, extra)[:2] if "reference" not in label else (float("nan"),) * 2
+        )
         r = best([run_child({"model": str(PEER_MODEL), "set": sets}, env) for _ in range(args.repeat)])
         rows.append((label, wall, cpu, r))
     ref = rows[-1][3]["maxima"]
@@ -198,9 +273,11 @@ def peer(args):
         dev = " ".join(f"{m[k]:13.6g} ({m[k] / ref[k] - 1:+.2%})" for k in keys)
         print(f"  {label:32s} {wall:5.2f}s {cpu:5.2f}s {r['total_time']:6.3f}s {dev}")
     modal = {label: r["total_time"] for label, _, _, r in rows}
-    print(f"  inside, direct / modal at dt 5e-5: {modal['direct, dt 5e-5'] / modal['modal, dt 5e-5']:.1f}x; "
-          f"direct dt 5e-5 / modal dt 2e-4: {modal['direct, dt 5e-5'] / modal['modal, dt 2e-4']:.1f}x; "
-          f"both at dt 2e-4: {modal['direct, dt 2e-4'] / modal['modal, dt 2e-4']:.1f}x")
+    print(
+        f"  inside, direct / modal at dt 5e-5: {modal['direct, dt 5e-5'] / modal['modal, dt 5e-5']:.1f}x; "
+        f"direct dt 5e-5 / modal dt 2e-4: {modal['direct, dt 5e-5'] / modal['modal, dt 2e-4']:.1f}x; "
+        f"both at dt 2e-4: {modal['direct, dt 2e-4'] / modal['modal, dt 2e-4']:.1f}x"
+    )
 
 
 def main(argv=None):

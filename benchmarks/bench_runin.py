@@ -47,13 +47,22 @@ PHASES = ("modal_time", "solve_time", "stress_time", "static_time", "total_time"
 def variants(model):
     n, s = model["track"]["n_bays"], model["solver"]
     shift = model["evaluation"]["first_sleeper"] - int(model["wheel"]["entry_bay"])
-    doubled = {"track.n_bays": n + shift, "solver.ramp_length": 2 * s["ramp_length"],
-               "wheel.exit_bay": model["wheel"]["exit_bay"] + shift,
-               "evaluation.first_sleeper": model["evaluation"]["first_sleeper"] + shift,
-               "evaluation.last_sleeper": model["evaluation"]["last_sleeper"] + shift,
-               "solver.n_modes": int(round(s["n_modes"] * (n + shift) / n))}
-    paper = {"track.n_bays": 25, "solver.start": "rest", "wheel.exit_bay": 22.0, "evaluation.first_sleeper": 8,
-             "evaluation.last_sleeper": 18, "solver.n_modes": int(round(s["n_modes"] * 25 / n))}
+    doubled = {
+        "track.n_bays": n + shift,
+        "solver.ramp_length": 2 * s["ramp_length"],
+        "wheel.exit_bay": model["wheel"]["exit_bay"] + shift,
+        "evaluation.first_sleeper": model["evaluation"]["first_sleeper"] + shift,
+        "evaluation.last_sleeper": model["evaluation"]["last_sleeper"] + shift,
+        "solver.n_modes": int(round(s["n_modes"] * (n + shift) / n)),
+    }
+    paper = {
+        "track.n_bays": 25,
+        "solver.start": "rest",
+        "wheel.exit_bay": 22.0,
+        "evaluation.first_sleeper": 8,
+        "evaluation.last_sleeper": 18,
+        "solver.n_modes": int(round(s["n_modes"] * 25 / n)),
+    }
     return {"default": {}, "doubled run-in": doubled, "paper geometry": paper}
 
 
@@ -82,7 +91,13 @@ def main(argv=None):
     design = study.build_design(config)
     print(f"python {sys.version.split()[0]}, BLAS threads 1, repeat {args.repeat}")
     for point in args.points.split(","):
-        coded = {} if point == "centre" else {"E": -1, "H": -1} if point == "low_damping" else design.coded.loc[point].to_dict()
+        coded = (
+            {}
+            if point == "centre"
+            else {"E": -1, "H": -1}
+            if point == "low_damping"
+            else design.coded.loc[point].to_dict()
+        )
         base = study.model_at(config, coded)
         results = {}
         for name, keys in variants(base).items():
@@ -93,13 +108,27 @@ def main(argv=None):
             results[name] = (maxima(r), r.info, m)
         ref = results["doubled run-in"][0]
         print(f"\n== {point}")
-        print(f"{'variant':16s} {'bays':>4s} {'modes':>5s} " + " ".join(f"{k[:12]:>20s}" for k in KEYS)
-              + "  " + " ".join(f"{p[:-5]:>7s}" for p in PHASES) + "  flags")
+        print(
+            f"{'variant':16s} {'bays':>4s} {'modes':>5s} "
+            + " ".join(f"{k[:12]:>20s}" for k in KEYS)
+            + "  "
+            + " ".join(f"{p[:-5]:>7s}" for p in PHASES)
+            + "  flags"
+        )
         for name, (mx, info, m) in results.items():
-            cells = [f"{mx[k]['value'] * SCALE[k]:8.4f} ({100 * (mx[k]['value'] / ref[k]['value'] - 1):+6.2f}%)" for k in KEYS]
+            cells = [
+                f"{mx[k]['value'] * SCALE[k]:8.4f} ({100 * (mx[k]['value'] / ref[k]['value'] - 1):+6.2f}%)"
+                for k in KEYS
+            ]
             times = [f"{info[p]:7.3f}" for p in PHASES]
-            print(f"{name:16s} {m['track']['n_bays']:4d} {m['solver']['n_modes']:5d} " + " ".join(f"{c:>20s}" for c in cells)
-                  + "  " + " ".join(times) + "  " + (info["steady_flags"] or "steady"))
+            print(
+                f"{name:16s} {m['track']['n_bays']:4d} {m['solver']['n_modes']:5d} "
+                + " ".join(f"{c:>20s}" for c in cells)
+                + "  "
+                + " ".join(times)
+                + "  "
+                + (info["steady_flags"] or "steady")
+            )
 
 
 if __name__ == "__main__":

@@ -48,13 +48,16 @@ def main(argv=None):
         model, label = CENTRE_POINT, "centre point (built in: R65..R75@0.50, all factors at level 0)"
 
     print(f"railtrack mode benchmark -- {label}")
-    print(f"python {platform.python_version()}, numpy {np.__version__}, scipy {scipy.__version__}, "
-          f"{os.cpu_count()} CPUs")
+    print(
+        f"python {platform.python_version()}, numpy {np.__version__}, scipy {scipy.__version__}, {os.cpu_count()} CPUs"
+    )
     t_asm, track = best_time(lambda: TrackModel(model), args.repeat)
     t = track.params
-    print(f"track: {t['n_bays']} bays x {t['sleeper_spacing']} m, rail {track.rail.name} ({t['rail']['theory']}, "
-          f"{t['rail']['elements_per_bay']} el/bay), sleeper {t['sleeper']['model']} "
-          f"({t['sleeper']['elements_per_segment']} el/interval)")
+    print(
+        f"track: {t['n_bays']} bays x {t['sleeper_spacing']} m, rail {track.rail.name} ({t['rail']['theory']}, "
+        f"{t['rail']['elements_per_bay']} el/bay), sleeper {t['sleeper']['model']} "
+        f"({t['sleeper']['elements_per_segment']} el/interval)"
+    )
     print(f"free DOFs:            {track.n_dof}  (state dimension {2 * track.n_dof})")
     print(f"nonzeros M / C / K:   {track.M.nnz} / {track.C.nnz} / {track.K.nnz}")
     print(f"assembly time:        {1e3 * t_asm:8.1f} ms")
@@ -65,8 +68,10 @@ def main(argv=None):
         t0 = time.perf_counter()
         b = modal_analysis(track, n_modes=None, max_frequency=fmax)
         dt = time.perf_counter() - t0
-        print(f"ARPACK, modes <= {fmax:5.0f} Hz: {dt:8.2f} s  ({b.n_pairs:g} mode pairs, "
-              f"highest {b.frequencies.max():.0f} Hz)")
+        print(
+            f"ARPACK, modes <= {fmax:5.0f} Hz: {dt:8.2f} s  ({b.n_pairs:g} mode pairs, "
+            f"highest {b.frequencies.max():.0f} Hz)"
+        )
 
     order = np.argsort(basis.frequencies)
     f, zeta = basis.frequencies[order], basis.damping_ratios[order]

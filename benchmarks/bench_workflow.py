@@ -52,27 +52,47 @@ def main():
     rows = []
     for p in sorted((work / "results" / "runs").glob("*.nc")):
         with xr.open_dataset(p) as ds:
-            rows.append({k.split("_", 1)[1]: float(ds.attrs[k]) for k in ds.attrs if k.startswith("info_") and isinstance(ds.attrs[k], (int, float, np.integer, np.floating))})
+            rows.append(
+                {
+                    k.split("_", 1)[1]: float(ds.attrs[k])
+                    for k in ds.attrs
+                    if k.startswith("info_") and isinstance(ds.attrs[k], (int, float, np.integer, np.floating))
+                }
+            )
     t = pd.DataFrame(rows)
     n = len(t)
     inside = t["total_time"].sum()
-    print(f"default study from clean with snakemake -c2: {wall:.1f} s wall for {n} solver runs (+ design, analysis, confirmation, figures)")
+    print(
+        f"default study from clean with snakemake -c2: {wall:.1f} s wall for {n} solver runs (+ design, analysis, confirmation, figures)"
+    )
     print(f"no-op rerun (dry run, DAG only): {noop:.1f} s")
     print("per solver job, seconds (mean / max over runs):")
-    for col in ("assembly_time", "modal_time", "precompute_time", "solve_time", "stress_time", "static_time", "total_time"):
+    for col in (
+        "assembly_time",
+        "modal_time",
+        "precompute_time",
+        "solve_time",
+        "stress_time",
+        "static_time",
+        "total_time",
+    ):
         if col in t:
             print(f"  {col:16s} {t[col].mean():6.3f} / {t[col].max():6.3f}")
     print(f"  steps per run    {t['n_steps'].mean():.0f}, mode pairs {t['n_mode_pairs'].mean():.0f}")
     ideal = inside / 2.0
-    print(f"solver work inside the jobs: {inside:.1f} s (ideal on 2 cores {ideal:.1f} s); "
-          f"workflow overhead (process start, imports, scheduling, analysis and figures): {wall - ideal:.1f} s")
+    print(
+        f"solver work inside the jobs: {inside:.1f} s (ideal on 2 cores {ideal:.1f} s); "
+        f"workflow overhead (process start, imports, scheduling, analysis and figures): {wall - ideal:.1f} s"
+    )
     print(f"CPU time of the whole study (user + system, all processes): {cpu:.1f} s, / 2 cores = {cpu / 2:.1f} s")
     jobs = job_wall_times(work, "results/runs/")
     if jobs:
         j = np.array([jobs[k] for k in sorted(jobs) if k.endswith(".nc")])
-        print(f"simulate jobs: wall per job {j.mean():.2f} s mean ({j.min():.2f} .. {j.max():.2f}); solver inside "
-              f"{t['total_time'].mean():.2f} s mean: per-job overhead {j.mean() - t['total_time'].mean():.2f} s "
-              f"(process start, imports, Snakemake's script preamble, NetCDF writing)")
+        print(
+            f"simulate jobs: wall per job {j.mean():.2f} s mean ({j.min():.2f} .. {j.max():.2f}); solver inside "
+            f"{t['total_time'].mean():.2f} s mean: per-job overhead {j.mean() - t['total_time'].mean():.2f} s "
+            f"(process start, imports, Snakemake's script preamble, NetCDF writing)"
+        )
     if not args.keep:
         shutil.rmtree(work, ignore_errors=True)
 

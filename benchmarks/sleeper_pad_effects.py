@@ -70,8 +70,11 @@ def part_a(config, jobs):
         "Sh1, width, bed follows": {"track.sleeper.area_scaling": "width"},
         "Sh1, width, bed fixed": {"track.sleeper.area_scaling": "width", "track.ballast.follows_sleeper_width": False},
         "Sh1, both, bed follows": {"track.sleeper.area_scaling": "both"},
-        "rectangle, width, bed fixed": {"track.sleeper.segments": RECTANGLE, "track.sleeper.area_scaling": "width",
-                                        "track.ballast.follows_sleeper_width": False},
+        "rectangle, width, bed fixed": {
+            "track.sleeper.segments": RECTANGLE,
+            "track.sleeper.area_scaling": "width",
+            "track.ballast.follows_sleeper_width": False,
+        },
         "rectangle, width, bed follows": {"track.sleeper.segments": RECTANGLE, "track.sleeper.area_scaling": "width"},
     }
     print(f"\nMain effect of A (A+ minus A- mean over the {len(coded)} factorial runs) [MPa]")
@@ -84,8 +87,11 @@ def part_a(config, jobs):
         lo = [r for r, a in zip(res, coded["A"]) if a < 0]
         eff = {k: (sum(r[k] for r in hi) / len(hi) - sum(r[k] for r in lo) / len(lo)) / 1e6 for k in KEYS[:2]}
         mean = {k: sum(r[k] for r in res) / len(res) / 1e6 for k in KEYS[:2]}
-        print(f"{name:34s} {eff['sigma_rail_seat']:8.3f} {eff['sigma_sleeper_centre']:8.3f} "
-              f"{mean['sigma_rail_seat']:8.3f} {mean['sigma_sleeper_centre']:8.3f}  {time.perf_counter() - t0:6.0f}", flush=True)
+        print(
+            f"{name:34s} {eff['sigma_rail_seat']:8.3f} {eff['sigma_sleeper_centre']:8.3f} "
+            f"{mean['sigma_rail_seat']:8.3f} {mean['sigma_sleeper_centre']:8.3f}  {time.perf_counter() - t0:6.0f}",
+            flush=True,
+        )
 
 
 def _centre():
@@ -98,12 +104,16 @@ def part_shape(jobs):
     res = dict(zip(cases, _map([_with(base, s) for s in cases.values()], jobs)))
     print("\nCentre-point model, sleeper shape: sigma_A, sigma_B, sigma_C [MPa], max F / F0")
     for name, r in res.items():
-        print(f"{name:16s} {r['sigma_rail_seat'] / 1e6:7.3f} {r['sigma_sleeper_centre'] / 1e6:7.3f} "
-              f"{r['sigma_rail'] / 1e6:7.2f} {r['contact_force'] / base['wheel']['static_load']:7.4f}")
+        print(
+            f"{name:16s} {r['sigma_rail_seat'] / 1e6:7.3f} {r['sigma_sleeper_centre'] / 1e6:7.3f} "
+            f"{r['sigma_rail'] / 1e6:7.2f} {r['contact_force'] / base['wheel']['static_load']:7.4f}"
+        )
     a, b = res["rectangle"], res["Sh1 trapezoid"]
-    print(f"Sh1 / rectangle - 1: sigma_A {b['sigma_rail_seat'] / a['sigma_rail_seat'] - 1:+.2%}, "
-          f"sigma_B {b['sigma_sleeper_centre'] / a['sigma_sleeper_centre'] - 1:+.2%}, "
-          f"sigma_C {b['sigma_rail'] / a['sigma_rail'] - 1:+.2%}, F {b['contact_force'] / a['contact_force'] - 1:+.2%}")
+    print(
+        f"Sh1 / rectangle - 1: sigma_A {b['sigma_rail_seat'] / a['sigma_rail_seat'] - 1:+.2%}, "
+        f"sigma_B {b['sigma_sleeper_centre'] / a['sigma_sleeper_centre'] - 1:+.2%}, "
+        f"sigma_C {b['sigma_rail'] / a['sigma_rail'] - 1:+.2%}, F {b['contact_force'] / a['contact_force'] - 1:+.2%}"
+    )
 
 
 def part_pads(jobs):
@@ -116,10 +126,14 @@ def part_pads(jobs):
         for w in (0.125, 0.15, 0.20):
             cases[(theory, f"distributed {w:g} m")] = {**rail, "track.pad.model": "distributed", "track.pad.width": w}
     res = dict(zip(cases, _map([_with(base, s) for s in cases.values()], jobs)))
-    print("\nCentre-point model, pads (Hertz contact, 8 rail elements per bay): max F / F0, sigma_A, sigma_B, sigma_C [MPa]")
+    print(
+        "\nCentre-point model, pads (Hertz contact, 8 rail elements per bay): max F / F0, sigma_A, sigma_B, sigma_C [MPa]"
+    )
     for (theory, pad), r in res.items():
-        print(f"{theory:16s} {pad:20s} {r['contact_force'] / F0:7.4f} {r['sigma_rail_seat'] / 1e6:7.3f} "
-              f"{r['sigma_sleeper_centre'] / 1e6:7.3f} {r['sigma_rail'] / 1e6:7.2f}")
+        print(
+            f"{theory:16s} {pad:20s} {r['contact_force'] / F0:7.4f} {r['sigma_rail_seat'] / 1e6:7.3f} "
+            f"{r['sigma_sleeper_centre'] / 1e6:7.3f} {r['sigma_rail'] / 1e6:7.2f}"
+        )
 
 
 def main(argv=None):

@@ -35,13 +35,18 @@ def small(**changes) -> str:
 
 SIM = ["simulate", "{d}/m.yaml", "-o", "{d}/out.nc", "-q"]
 CHECK = ["check", "{d}/m.yaml"]
-_BOMB = "a: &a [x, x, x, x, x, x, x, x, x, x]\n" + "".join(
-    f"{c}: &{c} [{', '.join(['*' + p] * 10)}]\n" for p, c in zip("abcdefgh", "bcdefghi")) + "track: {n_bays: 12}\n"
+_BOMB = (
+    "a: &a [x, x, x, x, x, x, x, x, x, x]\n"
+    + "".join(f"{c}: &{c} [{', '.join(['*' + p] * 10)}]\n" for p, c in zip("abcdefgh", "bcdefghi"))
+    + "track: {n_bays: 12}\n"
+)
 _STUDY = {
     "design": {"generators": ["C=AB"], "center_points": 0},
-    "factors": {"A": {"name": "k_pad", "key": "track.pad.stiffness", "low": 1.0e8, "high": 3.0e8},
-                "B": {"name": "c_pad", "key": "track.pad.damping", "low": 2.0e4, "high": 6.0e4},
-                "C": {"name": "S", "key": "track.sleeper_spacing", "low": 0.42, "high": 0.58}},
+    "factors": {
+        "A": {"name": "k_pad", "key": "track.pad.stiffness", "low": 1.0e8, "high": 3.0e8},
+        "B": {"name": "c_pad", "key": "track.pad.damping", "low": 2.0e4, "high": 6.0e4},
+        "C": {"name": "S", "key": "track.sleeper_spacing", "low": 0.42, "high": 0.58},
+    },
     "speed_sweep": {"speeds_kmh": [50, 100], "points": ["centre"]},
 }
 
@@ -59,74 +64,285 @@ def _study(**changes) -> str:
     return yaml.safe_dump(c, sort_keys=False)
 
 
-_DUP_LETTER = ("design: {generators: ['C=AB'], center_points: 0}\nfactors:\n"
-               "  A: {name: k_pad, key: track.pad.stiffness, low: 1.0e+8, high: 3.0e+8}\n"
-               "  B: {name: c_pad, key: track.pad.damping, low: 2.0e+4, high: 6.0e+4}\n"
-               "  A: {name: S, key: track.sleeper_spacing, low: 0.42, high: 0.58}\n")
+_DUP_LETTER = (
+    "design: {generators: ['C=AB'], center_points: 0}\nfactors:\n"
+    "  A: {name: k_pad, key: track.pad.stiffness, low: 1.0e+8, high: 3.0e+8}\n"
+    "  B: {name: c_pad, key: track.pad.damping, low: 2.0e+4, high: 6.0e+4}\n"
+    "  A: {name: S, key: track.sleeper_spacing, low: 0.42, high: 0.58}\n"
+)
 
 CASES = {
     # ---- irregularity profile CSV
-    "profile NaN": ("profile CSV", {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}/p.csv"}), "p.csv": "0,0\n1,nan\n20,0\n"}, SIM, ("error", ["irregularity.file", "line 2", "finite"])),
-    "profile inf": ("profile CSV", {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}/p.csv"}), "p.csv": "0,0\n1,inf\n20,0\n"}, SIM, ("error", ["irregularity.file", "finite"])),
-    "profile not increasing": ("profile CSV", {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}/p.csv"}), "p.csv": "0,0\n1,0\n1,0\n"}, SIM, ("error", ["irregularity.file", "increasing"])),
-    "profile one column": ("profile CSV", {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}/p.csv"}), "p.csv": "0\n1\n"}, SIM, ("error", ["irregularity.file", "two columns"])),
-    "profile is a directory": ("profile CSV", {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}"})}, SIM, ("error", ["irregularity.file", "directory"])),
-    "profile binary": ("profile CSV", {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}/p.csv"}), "p.csv": b"\x89PNG\r\n\x1a\n\xff\xfe\x00"}, SIM, ("error", ["irregularity.file", "text"])),
-    "profile secret not echoed": ("profile CSV", {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}/p.csv"}), "p.csv": "password=hunter2\n"}, SIM, ("error", ["irregularity.file", "line 1", "!hunter2"])),
+    "profile NaN": (
+        "profile CSV",
+        {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}/p.csv"}), "p.csv": "0,0\n1,nan\n20,0\n"},
+        SIM,
+        ("error", ["irregularity.file", "line 2", "finite"]),
+    ),
+    "profile inf": (
+        "profile CSV",
+        {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}/p.csv"}), "p.csv": "0,0\n1,inf\n20,0\n"},
+        SIM,
+        ("error", ["irregularity.file", "finite"]),
+    ),
+    "profile not increasing": (
+        "profile CSV",
+        {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}/p.csv"}), "p.csv": "0,0\n1,0\n1,0\n"},
+        SIM,
+        ("error", ["irregularity.file", "increasing"]),
+    ),
+    "profile one column": (
+        "profile CSV",
+        {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}/p.csv"}), "p.csv": "0\n1\n"},
+        SIM,
+        ("error", ["irregularity.file", "two columns"]),
+    ),
+    "profile is a directory": (
+        "profile CSV",
+        {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}"})},
+        SIM,
+        ("error", ["irregularity.file", "directory"]),
+    ),
+    "profile binary": (
+        "profile CSV",
+        {
+            "m.yaml": small(irregularity={"kind": "profile", "file": "{d}/p.csv"}),
+            "p.csv": b"\x89PNG\r\n\x1a\n\xff\xfe\x00",
+        },
+        SIM,
+        ("error", ["irregularity.file", "text"]),
+    ),
+    "profile secret not echoed": (
+        "profile CSV",
+        {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}/p.csv"}), "p.csv": "password=hunter2\n"},
+        SIM,
+        ("error", ["irregularity.file", "line 1", "!hunter2"]),
+    ),
     # ---- repeated keys
-    "repeated model key": ("repeated keys", {"m.yaml": "track:\n  n_bays: 12\n  n_bays: 14\n"}, CHECK, ("error", ["n_bays", "repeated", "lines 2 and 3"])),
-    "repeated section": ("repeated keys", {"m.yaml": "wheel: {speed: 20.0}\nwheel: {mass: 1000.0}\n"}, CHECK, ("error", ["wheel", "repeated"])),
+    "repeated model key": (
+        "repeated keys",
+        {"m.yaml": "track:\n  n_bays: 12\n  n_bays: 14\n"},
+        CHECK,
+        ("error", ["n_bays", "repeated", "lines 2 and 3"]),
+    ),
+    "repeated section": (
+        "repeated keys",
+        {"m.yaml": "wheel: {speed: 20.0}\nwheel: {mass: 1000.0}\n"},
+        CHECK,
+        ("error", ["wheel", "repeated"]),
+    ),
     "repeated factor letter": ("repeated keys", {"c.yaml": _DUP_LETTER}, "config_file", ("error", ["'A'", "repeated"])),
     # ---- factors
-    "two factors one key": ("factors on one key", {"c.yaml": _study(factors__B__key="track.pad.stiffness", factors__B__low=1.0e8, factors__B__high=2.0e8)}, "factors", ("error", ["factors.B.key", "track.pad.stiffness", "factor A"])),
+    "two factors one key": (
+        "factors on one key",
+        {"c.yaml": _study(factors__B__key="track.pad.stiffness", factors__B__low=1.0e8, factors__B__high=2.0e8)},
+        "factors",
+        ("error", ["factors.B.key", "track.pad.stiffness", "factor A"]),
+    ),
     # ---- speed sweep
-    "repeated sweep speed": ("sweep speeds", {"c.yaml": _study(speed_sweep__speeds_kmh=[50, 100, 50])}, "speeds", ("error", ["speed_sweep.speeds_kmh", "50"])),
-    "near-repeated sweep speed": ("sweep speeds", {"c.yaml": _study(speed_sweep__speeds_kmh=[50, 100, 100.000001])}, "speeds", ("error", ["speed_sweep.speeds_kmh", "100"])),
+    "repeated sweep speed": (
+        "sweep speeds",
+        {"c.yaml": _study(speed_sweep__speeds_kmh=[50, 100, 50])},
+        "speeds",
+        ("error", ["speed_sweep.speeds_kmh", "50"]),
+    ),
+    "near-repeated sweep speed": (
+        "sweep speeds",
+        {"c.yaml": _study(speed_sweep__speeds_kmh=[50, 100, 100.000001])},
+        "speeds",
+        ("error", ["speed_sweep.speeds_kmh", "100"]),
+    ),
     # ---- evaluated zone
-    "first == last sleeper": ("zone", {"m.yaml": small(evaluation={"first_sleeper": 6, "last_sleeper": 6})}, SIM, ("error", ["evaluation.first_sleeper", "evaluation.last_sleeper", "6"])),
+    "first == last sleeper": (
+        "zone",
+        {"m.yaml": small(evaluation={"first_sleeper": 6, "last_sleeper": 6})},
+        SIM,
+        ("error", ["evaluation.first_sleeper", "evaluation.last_sleeper", "6"]),
+    ),
     # ---- conditioning
-    "pad stiffness 1e30": ("singular stiffness", {"m.yaml": small(track__pad__stiffness=1.0e30)}, SIM, ("error", ["track.pad.stiffness", "1e+30", "singular"])),
-    "ballast stiffness 1e30": ("singular stiffness", {"m.yaml": small(track__ballast={"stiffness_end": 1.0e30})}, SIM, ("error", ["track.ballast.stiffness_end", "singular"])),
+    "pad stiffness 1e30": (
+        "singular stiffness",
+        {"m.yaml": small(track__pad__stiffness=1.0e30)},
+        SIM,
+        ("error", ["track.pad.stiffness", "1e+30", "singular"]),
+    ),
+    "ballast stiffness 1e30": (
+        "singular stiffness",
+        {"m.yaml": small(track__ballast={"stiffness_end": 1.0e30})},
+        SIM,
+        ("error", ["track.ballast.stiffness_end", "singular"]),
+    ),
     # ---- speed and step
     "speed 1e5 m/s": ("speed and step", {"m.yaml": small(wheel__speed=1.0e5)}, SIM, ("error", ["wheel.speed", "200"])),
-    "time_step 1 s": ("speed and step", {"m.yaml": small(solver__time_step=1.0)}, SIM, ("error", ["solver.time_step", "rail element"])),
-    "step longer than a bay": ("speed and step", {"m.yaml": small(solver__time_step=0.02)}, SIM, ("error", ["solver.time_step", "rail element"])),
+    "time_step 1 s": (
+        "speed and step",
+        {"m.yaml": small(solver__time_step=1.0)},
+        SIM,
+        ("error", ["solver.time_step", "rail element"]),
+    ),
+    "step longer than a bay": (
+        "speed and step",
+        {"m.yaml": small(solver__time_step=0.02)},
+        SIM,
+        ("error", ["solver.time_step", "rail element"]),
+    ),
     # ---- --set
-    "--set into a value": ("--set", {"m.yaml": small()}, SIM + ["--set", "track.pad.stiffness.x=1"], ("error", ["track.pad.stiffness.x", "not a model key"])),
-    "--set YAML error": ("--set", {"m.yaml": small()}, SIM + ["--set", "wheel.speed=[1, 2"], ("error", ["--set", "wheel.speed", "YAML"])),
+    "--set into a value": (
+        "--set",
+        {"m.yaml": small()},
+        SIM + ["--set", "track.pad.stiffness.x=1"],
+        ("error", ["track.pad.stiffness.x", "not a model key"]),
+    ),
+    "--set YAML error": (
+        "--set",
+        {"m.yaml": small()},
+        SIM + ["--set", "wheel.speed=[1, 2"],
+        ("error", ["--set", "wheel.speed", "YAML"]),
+    ),
     "--set empty key": ("--set", {"m.yaml": small()}, SIM + ["--set", "track..n_bays=3"], ("error", ["track..n_bays"])),
-    "--set misspelt key": ("--set", {"m.yaml": small()}, SIM + ["--set", "wheel.sped=20"], ("error", ["wheel.sped", "did you mean wheel.speed"])),
-    "--set moves the zone": ("--set", {"m.yaml": small()}, CHECK + ["--set", "evaluation.first_sleeper=3", "--set", "wheel.entry_bay=1"], ("ok", [])),
+    "--set misspelt key": (
+        "--set",
+        {"m.yaml": small()},
+        SIM + ["--set", "wheel.sped=20"],
+        ("error", ["wheel.sped", "did you mean wheel.speed"]),
+    ),
+    "--set moves the zone": (
+        "--set",
+        {"m.yaml": small()},
+        CHECK + ["--set", "evaluation.first_sleeper=3", "--set", "wheel.entry_bay=1"],
+        ("ok", []),
+    ),
     "--set 1e8": ("numbers 1e8", {"m.yaml": small()}, CHECK + ["--set", "track.pad.stiffness=1e8"], ("ok", [])),
     # ---- model file itself
     "model is a directory": ("model path", {}, ["check", "{d}"], ("error", ["is a directory"])),
-    "model is binary": ("model path", {"m.yaml": b"\x7fELF\x02\x01\x01\x00\xff\xfe\xfd"}, CHECK, ("error", ["model file", "text"])),
+    "model is binary": (
+        "model path",
+        {"m.yaml": b"\x7fELF\x02\x01\x01\x00\xff\xfe\xfd"},
+        CHECK,
+        ("error", ["model file", "text"]),
+    ),
     "model is a device": ("model path", {}, ["check", "/dev/zero"], ("error", ["/dev/zero", "regular"])),
     "alias bomb": ("alias bomb", {"m.yaml": _BOMB}, CHECK, ("error", ["aliases", "alias bomb"])),
     "empty model file": ("empty model", {"m.yaml": ""}, SIM, ("error", ["empty", "{}"])),
     "comments only": ("empty model", {"m.yaml": "# nothing here\n"}, SIM, ("error", ["empty"])),
     "explicit {} runs the defaults": ("empty model", {"m.yaml": "{}\n"}, CHECK, ("ok", [])),
     # ---- check = simulate's validation
-    "check: more modes than DOFs": ("check parity", {"m.yaml": small(track__n_bays=3, wheel__entry_bay=0.5, wheel__exit_bay=3, evaluation={"first_sleeper": 2, "last_sleeper": 3}, solver__n_modes=5000)}, CHECK, ("error", ["solver.n_modes", "5000"])),
-    "check: max_frequency below first mode": ("check parity", {"m.yaml": small(solver__max_frequency=1.0)}, CHECK, ("error", ["solver.max_frequency", "lowest"])),
-    "check: missing profile": ("check parity", {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}/nope.csv"})}, CHECK, ("error", ["irregularity.file", "does not exist"])),
-    "check: unstable step": ("check parity", {"m.yaml": small(wheel__contact="linear", wheel__contact_stiffness=1.0e10, solver__time_step=1.0e-3, solver__n_modes=80)}, CHECK, ("error", ["solver.time_step", "stability limit"])),
+    "check: more modes than DOFs": (
+        "check parity",
+        {
+            "m.yaml": small(
+                track__n_bays=3,
+                wheel__entry_bay=0.5,
+                wheel__exit_bay=3,
+                evaluation={"first_sleeper": 2, "last_sleeper": 3},
+                solver__n_modes=5000,
+            )
+        },
+        CHECK,
+        ("error", ["solver.n_modes", "5000"]),
+    ),
+    "check: max_frequency below first mode": (
+        "check parity",
+        {"m.yaml": small(solver__max_frequency=1.0)},
+        CHECK,
+        ("error", ["solver.max_frequency", "lowest"]),
+    ),
+    "check: missing profile": (
+        "check parity",
+        {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}/nope.csv"})},
+        CHECK,
+        ("error", ["irregularity.file", "does not exist"]),
+    ),
+    "check: unstable step": (
+        "check parity",
+        {
+            "m.yaml": small(
+                wheel__contact="linear", wheel__contact_stiffness=1.0e10, solver__time_step=1.0e-3, solver__n_modes=80
+            )
+        },
+        CHECK,
+        ("error", ["solver.time_step", "stability limit"]),
+    ),
     # ---- numbers
-    "1e8 in a model file": ("numbers 1e8", {"m.yaml": "track:\n  pad:\n    stiffness: 1e8\n  ballast:\n    stiffness_end: 6.0e7\n"}, CHECK, ("ok", [])),
+    "1e8 in a model file": (
+        "numbers 1e8",
+        {"m.yaml": "track:\n  pad:\n    stiffness: 1e8\n  ballast:\n    stiffness_end: 6.0e7\n"},
+        CHECK,
+        ("ok", []),
+    ),
     # ---- outputs
-    "-o onto the model": ("outputs", {"m.yaml": small()}, ["simulate", "{d}/m.yaml", "-o", "{d}/m.yaml"], ("error", ["input file", "m.yaml"])),
-    "-o onto the profile": ("outputs", {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}/p.csv"}), "p.csv": "0,0\n1,0.001\n20,0\n"}, ["simulate", "{d}/m.yaml", "-o", "{d}/p.csv"], ("error", ["input file", "p.csv"])),
-    "-o onto a device": ("outputs", {"m.yaml": small()}, ["simulate", "{d}/m.yaml", "-o", "/dev/null"], ("error", ["/dev/null", "regular file"])),
-    "-o onto a directory": ("outputs", {"m.yaml": small()}, ["simulate", "{d}/m.yaml", "-o", "{d}"], ("error", ["directory"])),
-    "-o parent is a file": ("outputs", {"m.yaml": small()}, ["simulate", "{d}/m.yaml", "-o", "{d}/m.yaml/out.nc"], ("error", ["is a file, not a directory"])),
-    "-o unwritable location": ("outputs", {"m.yaml": small()}, ["simulate", "{d}/m.yaml", "-o", "/proc/railtrack-out.nc"], ("error", ["cannot be written", "/proc"])),
+    "-o onto the model": (
+        "outputs",
+        {"m.yaml": small()},
+        ["simulate", "{d}/m.yaml", "-o", "{d}/m.yaml"],
+        ("error", ["input file", "m.yaml"]),
+    ),
+    "-o onto the profile": (
+        "outputs",
+        {"m.yaml": small(irregularity={"kind": "profile", "file": "{d}/p.csv"}), "p.csv": "0,0\n1,0.001\n20,0\n"},
+        ["simulate", "{d}/m.yaml", "-o", "{d}/p.csv"],
+        ("error", ["input file", "p.csv"]),
+    ),
+    "-o onto a device": (
+        "outputs",
+        {"m.yaml": small()},
+        ["simulate", "{d}/m.yaml", "-o", "/dev/null"],
+        ("error", ["/dev/null", "regular file"]),
+    ),
+    "-o onto a directory": (
+        "outputs",
+        {"m.yaml": small()},
+        ["simulate", "{d}/m.yaml", "-o", "{d}"],
+        ("error", ["directory"]),
+    ),
+    "-o parent is a file": (
+        "outputs",
+        {"m.yaml": small()},
+        ["simulate", "{d}/m.yaml", "-o", "{d}/m.yaml/out.nc"],
+        ("error", ["is a file, not a directory"]),
+    ),
+    "-o unwritable location": (
+        "outputs",
+        {"m.yaml": small()},
+        ["simulate", "{d}/m.yaml", "-o", "/proc/railtrack-out.nc"],
+        ("error", ["cannot be written", "/proc"]),
+    ),
     # ---- solver regimes the numerical guards refuse
-    "linear contact 1e10 at 1e-3 s": ("numerical guards", {"m.yaml": small(wheel__contact="linear", wheel__contact_stiffness=1.0e10, solver__time_step=1.0e-3, solver__n_modes=80)}, SIM, ("error", ["solver.time_step", "stability limit"])),
-    "Hertz 1e12 at 1e-3 s": ("numerical guards", {"m.yaml": small(wheel__hertz_constant=1.0e12, solver__time_step=1.0e-3, solver__n_modes=80)}, SIM, ("error", ["solver.time_step", "stability limit"])),
+    "linear contact 1e10 at 1e-3 s": (
+        "numerical guards",
+        {
+            "m.yaml": small(
+                wheel__contact="linear", wheel__contact_stiffness=1.0e10, solver__time_step=1.0e-3, solver__n_modes=80
+            )
+        },
+        SIM,
+        ("error", ["solver.time_step", "stability limit"]),
+    ),
+    "Hertz 1e12 at 1e-3 s": (
+        "numerical guards",
+        {"m.yaml": small(wheel__hertz_constant=1.0e12, solver__time_step=1.0e-3, solver__n_modes=80)},
+        SIM,
+        ("error", ["solver.time_step", "stability limit"]),
+    ),
     "1 kg wheel": ("numerical guards", {"m.yaml": small(wheel__mass=1.0)}, SIM, ("error", ["wheel.mass", "unstable"])),
-    "stiff contact beyond the kept modes": ("numerical guards", {"m.yaml": small(wheel__contact="linear", wheel__contact_stiffness=1.0e10, solver__time_step=1.0e-5)}, SIM, ("error", ["unstable", "solver.n_modes = 30"])),
-    "LSODA rtol 10": ("numerical guards", {"m.yaml": small(solver__integrator="lsoda", solver__rtol=10.0)}, SIM, ("error", ["solver.rtol", "0.001", "10"])),
-    "sleeper spacing 100 m": ("numerical guards", {"m.yaml": small(track__sleeper_spacing=100.0, solver__time_step=2.0e-2)}, SIM, ("error", ["static wheel displacement", "rail height"])),
+    "stiff contact beyond the kept modes": (
+        "numerical guards",
+        {"m.yaml": small(wheel__contact="linear", wheel__contact_stiffness=1.0e10, solver__time_step=1.0e-5)},
+        SIM,
+        ("error", ["unstable", "solver.n_modes = 30"]),
+    ),
+    "LSODA rtol 10": (
+        "numerical guards",
+        {"m.yaml": small(solver__integrator="lsoda", solver__rtol=10.0)},
+        SIM,
+        ("error", ["solver.rtol", "0.001", "10"]),
+    ),
+    "sleeper spacing 100 m": (
+        "numerical guards",
+        {"m.yaml": small(track__sleeper_spacing=100.0, solver__time_step=2.0e-2)},
+        SIM,
+        ("error", ["static wheel displacement", "rail height"]),
+    ),
 }
 
 

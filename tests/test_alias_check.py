@@ -30,8 +30,18 @@ def _model_response(full, terms, noise=0.0, seed=0):
     return pd.Series(y, index=full.factorial_runs)
 
 
-TERMS = {"A": 8.0, "C": -5.0, "F": 3.0, "AB": 2.0, "CF": -0.5, "DG": 1.25, "AE": 0.75,
-         "BCF": 0.4, "ABCD": -0.3, "ACEGH": 0.2}
+TERMS = {
+    "A": 8.0,
+    "C": -5.0,
+    "F": 3.0,
+    "AB": 2.0,
+    "CF": -0.5,
+    "DG": 1.25,
+    "AE": 0.75,
+    "BCF": 0.4,
+    "ABCD": -0.3,
+    "ACEGH": 0.2,
+}
 
 
 @pytest.fixture(scope="module")
@@ -41,8 +51,9 @@ def full():
 
 @pytest.fixture(scope="module")
 def data(full):
-    return pd.DataFrame({"y": _model_response(full, TERMS),
-                         "z": _model_response(full, {"B": 1.0, "AC": 0.5}, noise=0.1, seed=3)})
+    return pd.DataFrame(
+        {"y": _model_response(full, TERMS), "z": _model_response(full, {"B": 1.0, "AC": 0.5}, noise=0.1, seed=3)}
+    )
 
 
 def test_full_effects_recover_the_model(full, data):

@@ -4,8 +4,8 @@
 from __future__ import annotations
 
 import pytest
-
 from bad_inputs import CASES, materialise, words_ok
+
 from railtrack import cli
 from railtrack.errors import ModelError
 

@@ -57,10 +57,30 @@ def test_euler_limit_is_hermite_element():
     L = 0.2
     assert shear_parameter(EI, np.inf, L) == 0.0
     K, M, Kf, _ = element_matrices(L, EI, np.inf, RHOA, 0.0, k_found=3.0e7)
-    Kh = EI / L**3 * np.array([[12, 6 * L, -12, 6 * L], [6 * L, 4 * L**2, -6 * L, 2 * L**2],
-                               [-12, -6 * L, 12, -6 * L], [6 * L, 2 * L**2, -6 * L, 4 * L**2]])
-    Mh = np.array([[156, 22 * L, 54, -13 * L], [22 * L, 4 * L**2, 13 * L, -3 * L**2],
-                   [54, 13 * L, 156, -22 * L], [-13 * L, -3 * L**2, -22 * L, 4 * L**2]]) * L / 420
+    Kh = (
+        EI
+        / L**3
+        * np.array(
+            [
+                [12, 6 * L, -12, 6 * L],
+                [6 * L, 4 * L**2, -6 * L, 2 * L**2],
+                [-12, -6 * L, 12, -6 * L],
+                [6 * L, 2 * L**2, -6 * L, 4 * L**2],
+            ]
+        )
+    )
+    Mh = (
+        np.array(
+            [
+                [156, 22 * L, 54, -13 * L],
+                [22 * L, 4 * L**2, 13 * L, -3 * L**2],
+                [54, 13 * L, 156, -22 * L],
+                [-13 * L, -3 * L**2, -22 * L, 4 * L**2],
+            ]
+        )
+        * L
+        / 420
+    )
     np.testing.assert_allclose(K, Kh, rtol=ROUNDOFF, atol=ROUNDOFF * np.abs(Kh).max())
     np.testing.assert_allclose(M, RHOA * Mh, rtol=ROUNDOFF, atol=ROUNDOFF * RHOA * np.abs(Mh).max())
     np.testing.assert_allclose(Kf, 3.0e7 * Mh, rtol=ROUNDOFF, atol=ROUNDOFF * 3.0e7 * np.abs(Mh).max())
@@ -147,7 +167,7 @@ def test_multi_element_cantilever_deflection_with_shear():
     xi = np.linspace(0, 1, 7)
     Nw, _, _, Npsi, _ = shape_functions(xi, le, shear_parameter(EI, KGA, le))
     for e in range(n_el):
-        d = u[2 * e:2 * e + 4]
+        d = u[2 * e : 2 * e + 4]
         xe = (e + xi) * le
         np.testing.assert_allclose(Nw @ d, exact_w(xe), rtol=1e-11, atol=1e-14)
         np.testing.assert_allclose(Npsi @ d, exact_psi(xe), rtol=1e-11, atol=1e-14)

@@ -52,8 +52,9 @@ def test_describe_formats_list_every_key(capsys):
 
 
 def test_describe_into_a_closed_pipe_has_no_traceback():
-    p = subprocess.Popen([sys.executable, "-m", "railtrack", "describe"], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE)
+    p = subprocess.Popen(
+        [sys.executable, "-m", "railtrack", "describe"], stdout=subprocess.PIPE, stderr=subprocess.PIPE
+    )
     p.stdout.close()  # like `| head` that has gone before the first write
     err = p.stderr.read().decode()
     p.wait(timeout=60)
@@ -136,7 +137,11 @@ sys.exit(cli.main(sys.argv[1:]))
 def test_library_and_cli_work_without_snakemake(tmp_path):
     model = tmp_path / "tiny.yaml"
     model.write_text(yaml.safe_dump(TINY))
-    res = subprocess.run([sys.executable, "-c", NO_SNAKEMAKE, "simulate", str(model), "-o", str(tmp_path / "r.nc")],
-                         capture_output=True, text=True, timeout=300)
+    res = subprocess.run(
+        [sys.executable, "-c", NO_SNAKEMAKE, "simulate", str(model), "-o", str(tmp_path / "r.nc")],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert res.returncode == 0, res.stderr[-2000:]
     assert (tmp_path / "r.nc").is_file() and "sigma_rail_seat" in res.stdout

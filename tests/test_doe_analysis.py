@@ -25,9 +25,21 @@ from railtrack.doe import (
 FILTRATION = [45, 71, 48, 65, 68, 60, 80, 65, 43, 100, 45, 104, 75, 86, 70, 96]
 # Montgomery Table 6.11: effect estimates of that example
 FILTRATION_EFFECTS = {
-    "A": 21.625, "B": 3.125, "C": 9.875, "D": 14.625, "AB": 0.125, "AC": -18.125,
-    "AD": 16.625, "BC": 2.375, "BD": -0.375, "CD": -1.125, "ABC": 1.875, "ABD": 4.125,
-    "ACD": -1.625, "BCD": -2.625, "ABCD": 1.375,
+    "A": 21.625,
+    "B": 3.125,
+    "C": 9.875,
+    "D": 14.625,
+    "AB": 0.125,
+    "AC": -18.125,
+    "AD": 16.625,
+    "BC": 2.375,
+    "BD": -0.375,
+    "CD": -1.125,
+    "ABC": 1.875,
+    "ABD": 4.125,
+    "ACD": -1.625,
+    "BCD": -2.625,
+    "ABCD": 1.375,
 }
 
 
@@ -46,8 +58,7 @@ def synthetic(design):
     """
     X = design.coded
     A, B, C, D, E, F, G, H = (X[c] for c in "ABCDEFGH")
-    y1 = 10 + 3 * A - 2 * B + 1.5 * E + 0.5 * H + 0.8 * A * B + 0.4 * C * F + 0.7 * E * H \
-        + 0.9 * A ** 2
+    y1 = 10 + 3 * A - 2 * B + 1.5 * E + 0.5 * H + 0.8 * A * B + 0.4 * C * F + 0.7 * E * H + 0.9 * A**2
     y2 = 5 - 1 * D + 2 * G + 0.6 * A * D
     return pd.DataFrame({"y1": y1, "y2": y2})
 
@@ -102,8 +113,7 @@ def test_montgomery_half_fraction_effects():
     idx = ((X.A > 0) * 1 + (X.B > 0) * 2 + (X.C > 0) * 4 + (X.D > 0) * 8).to_numpy()
     r = pd.DataFrame({"rate": np.array(FILTRATION)[idx]}, index=X.index)
     t = analyse(d, r).effect_table("rate")
-    expected = {"A": 19.0, "B": 1.5, "C": 14.0, "D": 16.5, "AB=CD": -1.0, "AC=BD": -18.5,
-                "AD=BC": 19.0}
+    expected = {"A": 19.0, "B": 1.5, "C": 14.0, "D": 16.5, "AB=CD": -1.0, "AC=BD": -18.5, "AD=BC": 19.0}
     assert set(t.index) == set(expected) | {"mean"}
     for term, e in expected.items():
         assert t.loc[term, "effect"] == pytest.approx(e)
@@ -149,8 +159,7 @@ def test_lenth_in_analysis_of_full_2_4():
     for term, e in FILTRATION_EFFECTS.items():
         assert t.loc[term, "effect"] == pytest.approx(e)
     assert t["lenth_pse"].iloc[0] == pytest.approx(2.625)
-    assert set(a.significant_terms("rate", kinds=("main", "2fi chain", "higher-order"))) == \
-        {"A", "C", "D", "AC", "AD"}
+    assert set(a.significant_terms("rate", kinds=("main", "2fi chain", "higher-order"))) == {"A", "C", "D", "AC", "AD"}
     assert set(a.significant_terms("rate", rule="sme")) == {"A", "D", "AC", "AD"}
     # half-normal plot data: rank 1 = largest |effect|; quantiles increasing with |effect|
     hn = a.half_normal("rate")
@@ -240,8 +249,7 @@ def test_empirical_function_and_extrapolation(d83c):
 def test_predicted_vs_simulated(d83c):
     a = analyse(d83c, synthetic(d83c))
     pvs = a.predicted_vs_simulated
-    assert list(pvs.columns[:6]) == ["run", "point", "response", "simulated", "predicted",
-                                     "residual"]
+    assert list(pvs.columns[:6]) == ["run", "point", "response", "simulated", "predicted", "residual"]
     assert len(pvs) == 2 * 33
     fac = pvs[pvs.point == "factorial"]
     # main + all chains reproduce the factorial runs exactly (no higher-order terms in data)
@@ -296,10 +304,8 @@ def test_best_levels_each_and_combined(d83c):
 def test_best_levels_box_can_be_interior():
     f1 = EmpiricalFunction("u", 1.0, {"A": 1.0}, {}, ("A", "B"))
     f2 = EmpiricalFunction("v", 1.0, {"A": -1.0, "B": 0.5}, {}, ("A", "B"))
-    vert = best_levels({"u": f1, "v": f2}, criterion="max_normalised",
-                       normalise_by={"u": 1.0, "v": 1.0})
-    box = best_levels({"u": f1, "v": f2}, criterion="max_normalised",
-                      normalise_by={"u": 1.0, "v": 1.0}, region="box")
+    vert = best_levels({"u": f1, "v": f2}, criterion="max_normalised", normalise_by={"u": 1.0, "v": 1.0})
+    box = best_levels({"u": f1, "v": f2}, criterion="max_normalised", normalise_by={"u": 1.0, "v": 1.0}, region="box")
     # vertices: best is A=-1,B=-1 -> max(0, 1.5) = 1.5 or A=+1 -> max(2, ...) ; box: LP optimum
     assert vert.loc["max_normalised", "objective"] == pytest.approx(1.5)
     # box: min_x max(1 + A, 1 - A + 0.5 B) -> B = -1, A = -0.25, value 0.75
@@ -314,8 +320,7 @@ def test_best_levels_box_can_be_interior():
     f3 = EmpiricalFunction("w", 1.0, {"A": -1.0, "AB": 0.3}, {"AB": "AB"}, ("A", "B"))
     fns = {"u": f1, "w": f3}
     v3 = best_levels(fns, criterion="max_normalised", normalise_by={"u": 1, "w": 1})
-    b3 = best_levels(fns, criterion="max_normalised", normalise_by={"u": 1, "w": 1},
-                     region="box")
+    b3 = best_levels(fns, criterion="max_normalised", normalise_by={"u": 1, "w": 1}, region="box")
     assert "SLSQP" in b3.loc["max_normalised", "method"]
     assert b3.loc["max_normalised", "objective"] < v3.loc["max_normalised", "objective"]
     x = b3.loc["max_normalised", ["A", "B"]].to_dict()

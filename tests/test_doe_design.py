@@ -101,7 +101,7 @@ def test_default_defining_relation_matches_brute_force_and_textbook(d83):
     assert set(brute) == TEXTBOOK_83
     assert all(s == 1 for s in brute.values())
     assert set(d83.defining_relation()) == TEXTBOOK_83
-    assert len(d83.defining_relation()) == 2 ** 3 - 1
+    assert len(d83.defining_relation()) == 2**3 - 1
 
 
 def test_default_word_length_pattern_and_resolution(d83):
@@ -138,8 +138,9 @@ def test_default_two_factor_chains_match_brute_force(d83):
     flat = [w for c in got for w in c]
     assert sorted(flat) == sorted("".join(p) for p in combinations(LETTERS, 2))
     aliased = {frozenset(c) for c in d83.aliased_two_factor_chains()}
-    assert aliased == {frozenset(s.split("=")) for s in
-                       ["AB=CF=DG", "AC=BF", "AD=BG", "AF=BC", "AG=BD", "CD=FG", "CG=DF"]}
+    assert aliased == {
+        frozenset(s.split("=")) for s in ["AB=CF=DG", "AC=BF", "AD=BG", "AF=BC", "AG=BD", "CD=FG", "CG=DF"]
+    }
     assert ["AB", "CF", "DG"] in got and ["CD", "FG"] in got
     clear = d83.clear_two_factor_interactions()
     brute_clear = sorted(g[0] for g in groups if len(g) == 1 and len(g[0]) == 2)
@@ -220,11 +221,13 @@ def test_full_fold_over_of_default(d83):
     assert set(f.defining_relation()) == set(brute)
     assert f.resolution == 4
     # the 2fi chains of a resolution IV design are NOT broken by a full fold-over
-    assert {frozenset(c) for c in f.aliased_two_factor_chains()} == \
-        {frozenset(c) for c in d83.aliased_two_factor_chains()}
+    assert {frozenset(c) for c in f.aliased_two_factor_chains()} == {
+        frozenset(c) for c in d83.aliased_two_factor_chains()
+    }
     # but the 5-letter words are gone: E and H main effects/3fis de-aliased
-    assert {frozenset(g) for g in brute_alias_groups(f, 2) if len(g) > 1} == \
-        {frozenset(c) for c in f.aliased_two_factor_chains()}
+    assert {frozenset(g) for g in brute_alias_groups(f, 2) if len(g) > 1} == {
+        frozenset(c) for c in f.aliased_two_factor_chains()
+    }
 
 
 def test_single_factor_fold_over_clears_its_2fis(d83):
@@ -236,10 +239,14 @@ def test_single_factor_fold_over_clears_its_2fis(d83):
     clear = set(f.clear_two_factor_interactions())
     assert {w for w in clear if "A" in w} == {"A" + x for x in "BCDEFGH"}
     groups = brute_alias_groups(f, 2)
-    assert {frozenset(g) for g in groups if len(g) > 1 and all(len(w) == 2 for w in g)} == \
-        {frozenset(c) for c in f.aliased_two_factor_chains()}
-    assert {frozenset(c) for c in f.aliased_two_factor_chains()} == \
-        {frozenset(("CD", "FG")), frozenset(("CF", "DG")), frozenset(("CG", "DF"))}
+    assert {frozenset(g) for g in groups if len(g) > 1 and all(len(w) == 2 for w in g)} == {
+        frozenset(c) for c in f.aliased_two_factor_chains()
+    }
+    assert {frozenset(c) for c in f.aliased_two_factor_chains()} == {
+        frozenset(("CD", "FG")),
+        frozenset(("CF", "DG")),
+        frozenset(("CG", "DF")),
+    }
 
 
 def test_fold_over_of_resolution_iii_gives_iv():
@@ -259,8 +266,7 @@ def test_full_factorial_cannot_be_folded():
 # --------------------------------------------------------------------------- errors
 def test_impossible_resolution_v_in_32_runs():
     with pytest.raises(DesignError) as exc:
-        FactorialDesign.from_generators(LETTERS, {"F": "ABC", "G": "ABD", "H": "BCDE"},
-                                        resolution=5)
+        FactorialDesign.from_generators(LETTERS, {"F": "ABC", "G": "ABD", "H": "BCDE"}, resolution=5)
     msg = str(exc.value)
     assert "requested resolution V" in msg and "resolution IV" in msg
     assert "32-run 2^(8-3)" in msg and "does not exist" in msg
@@ -273,24 +279,27 @@ def test_resolution_achievable_with_other_generators():
         FactorialDesign.from_generators(LETTERS, ["F=AB", "G=ACD", "H=BCDE"], resolution=4)
 
 
-@pytest.mark.parametrize("gens, pattern", [
-    (["F=ABB", "G=ABD", "H=BCDE"], r"'F=ABB' repeats letter"),
-    (["F=A", "G=ABD", "H=BCDE"], r"'F=A' would alias main effect F with main effect A"),
-    (["F=ABC", "F=ABD", "H=BCDE"], r"'F=ABD' repeats factor F"),
-    (["F=ABC", "G=ABC", "H=BCDE"], r"inconsistent generators 'F=ABC', 'G=ABC'.*FG"),
-    (["F=ABZ"], r"'F=ABZ' uses unknown letter\(s\) Z"),
-    (["f=abc"], r"upper-case"),
-    (["F=AB1"], r"contains '1'"),
-    ([""], r"empty generator"),
-    (["F="], r"incomplete"),
-    (["FABC"], r"must have the form 'F=ABC'"),
-    (["F==ABC"], r"must have the form"),
-    (["G=ABF", "F=ABC"], r"'G=ABF' uses generated factor\(s\) F"),
-    ({"A": "BC", "F": "ABC"}, r"uses generated factor\(s\) A.*base factors"),
-    (["F=ABCF"], r"in terms of itself"),
-    (["FG=ABC"], r"one generated factor letter"),
-    (42, r"generators must be"),
-])
+@pytest.mark.parametrize(
+    "gens, pattern",
+    [
+        (["F=ABB", "G=ABD", "H=BCDE"], r"'F=ABB' repeats letter"),
+        (["F=A", "G=ABD", "H=BCDE"], r"'F=A' would alias main effect F with main effect A"),
+        (["F=ABC", "F=ABD", "H=BCDE"], r"'F=ABD' repeats factor F"),
+        (["F=ABC", "G=ABC", "H=BCDE"], r"inconsistent generators 'F=ABC', 'G=ABC'.*FG"),
+        (["F=ABZ"], r"'F=ABZ' uses unknown letter\(s\) Z"),
+        (["f=abc"], r"upper-case"),
+        (["F=AB1"], r"contains '1'"),
+        ([""], r"empty generator"),
+        (["F="], r"incomplete"),
+        (["FABC"], r"must have the form 'F=ABC'"),
+        (["F==ABC"], r"must have the form"),
+        (["G=ABF", "F=ABC"], r"'G=ABF' uses generated factor\(s\) F"),
+        ({"A": "BC", "F": "ABC"}, r"uses generated factor\(s\) A.*base factors"),
+        (["F=ABCF"], r"in terms of itself"),
+        (["FG=ABC"], r"one generated factor letter"),
+        (42, r"generators must be"),
+    ],
+)
 def test_bad_generators(gens, pattern):
     with pytest.raises(DesignError, match=pattern):
         FactorialDesign.from_generators(LETTERS, gens)

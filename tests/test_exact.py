@@ -67,8 +67,11 @@ def test_member_symmetric_and_low_frequency_mass():
 @pytest.mark.parametrize("kind", ["rail", "sleeper_on_ballast", "euler"])
 def test_member_exact_under_subdivision_and_stable_at_high_frequency(L, f, kind):
     """Two exact half members condensed = the exact member (no mesh error), also for long stiff members at 3 kHz."""
-    props = {"rail": (EI, KGA, RHOA, RHOI, 0.0, 0.0), "sleeper_on_ballast": (EIS, KGAS, RHOAS, RHOIS, 6e7, 6.25e4),
-             "euler": (EI, np.inf, RHOA, 0.0, 6e7, 6.25e4)}[kind]
+    props = {
+        "rail": (EI, KGA, RHOA, RHOI, 0.0, 0.0),
+        "sleeper_on_ballast": (EIS, KGAS, RHOAS, RHOIS, 6e7, 6.25e4),
+        "euler": (EI, np.inf, RHOA, 0.0, 6e7, 6.25e4),
+    }[kind]
     s = 2j * np.pi * f
     K = member_stiffness(s, L, *props)
     assert np.all(np.isfinite(K))
@@ -80,7 +83,12 @@ def test_member_exact_under_subdivision_and_stable_at_high_frequency(L, f, kind)
 
 def test_member_formulations_agree_at_the_switch(monkeypatch):
     """The decaying-exponential basis and the transfer-matrix form give the same matrix."""
-    for f, L, kf, cf in [(50.0, 0.3, 0.0, 0.0), (500.0, 0.3, 6e7, 6e4), (3000.0, 1.0, 0.0, 0.0), (200.0, 3.0, 6e7, 0.0)]:
+    for f, L, kf, cf in [
+        (50.0, 0.3, 0.0, 0.0),
+        (500.0, 0.3, 6e7, 6e4),
+        (3000.0, 1.0, 0.0, 0.0),
+        (200.0, 3.0, 6e7, 0.0),
+    ]:
         monkeypatch.setattr(exact_mod, "EXPM_THRESHOLD", 1e9)
         Ka = member_stiffness(2j * np.pi * f, L, EI, KGA, RHOA, RHOI, kf, cf)
         monkeypatch.setattr(exact_mod, "EXPM_THRESHOLD", 0.0)
@@ -93,7 +101,11 @@ def test_wavenumbers_solve_the_dispersion_relation():
     rho, I, A = RHOA / 7.6e-3, EI / 2.1e11, 7.6e-3
     E, kG = 2.1e11, KGA / A
     for lam in wavenumbers(w, E * I, kG * A, rho * A, rho * I):
-        res = lam**4 + w**2 * rho * (1 / E + 1 / kG) * lam**2 - (rho * A * w**2 / (E * I)) * (1 - rho * I * w**2 / (kG * A))
+        res = (
+            lam**4
+            + w**2 * rho * (1 / E + 1 / kG) * lam**2
+            - (rho * A * w**2 / (E * I)) * (1 - rho * I * w**2 / (kG * A))
+        )
         assert np.all(np.abs(res) < 1e-10 * np.abs(lam) ** 4)
         assert np.all(lam.real >= 0)
 
@@ -202,7 +214,10 @@ def receptance_errors(small):
     out = {}
     for x in (2 * S, 2.5 * S):
         He = small.receptance(w, x)
-        out[x] = [np.abs(fe_receptance(small.model, w, x, elements_per_bay=m[0], elements_per_segment=m[1]) - He) / np.abs(He) for m in MESHES[:3]]
+        out[x] = [
+            np.abs(fe_receptance(small.model, w, x, elements_per_bay=m[0], elements_per_segment=m[1]) - He) / np.abs(He)
+            for m in MESHES[:3]
+        ]
     return out
 
 
@@ -224,18 +239,24 @@ def test_receptance_high_frequency_and_static(small):
     assert fe.real == pytest.approx(H[0].real, rel=1e-4)
 
 
-@pytest.mark.parametrize("change", [
-    {"rail": {"left_end": "pinned", "right_end": "clamped"}},
-    {"rail": {"theory": "euler-bernoulli"}},
-    {"sleeper": {"model": "rigid"}},
-])
+@pytest.mark.parametrize(
+    "change",
+    [
+        {"rail": {"left_end": "pinned", "right_end": "clamped"}},
+        {"rail": {"theory": "euler-bernoulli"}},
+        {"sleeper": {"model": "rigid"}},
+    ],
+)
 def test_receptance_variants_match_fe(change):
     model = {"track": {"n_bays": 4, **change}}
     ex = ExactTrack(model)
     w = 2 * np.pi * np.array([100.0, 400.0])
     x = 1.5 * ex.spacing
     He = ex.receptance(w, x)
-    errs = [np.max(np.abs(fe_receptance(model, w, x, elements_per_bay=m[0], elements_per_segment=m[1]) - He) / np.abs(He)) for m in ((2, 1), (8, 4))]
+    errs = [
+        np.max(np.abs(fe_receptance(model, w, x, elements_per_bay=m[0], elements_per_segment=m[1]) - He) / np.abs(He))
+        for m in ((2, 1), (8, 4))
+    ]
     assert errs[1] < 0.25 * errs[0] and errs[1] < 0.01
 
 
@@ -288,7 +309,9 @@ def test_exact_modes_default_start():
 
 
 def test_plot_receptance_comparison(tmp_path):
-    out = plot_receptance_comparison({"track": {"n_bays": 6}}, tmp_path / "rec.png", f_max=3000, n_freq=60, meshes=((2, 1), (4, 2)))
+    out = plot_receptance_comparison(
+        {"track": {"n_bays": 6}}, tmp_path / "rec.png", f_max=3000, n_freq=60, meshes=((2, 1), (4, 2))
+    )
     assert (tmp_path / "rec.png").stat().st_size > 10_000
     assert out["exact"].shape == (60, 2) and len(out["fe"]) == 2
     assert 500 < out["f_pp"] < 1500

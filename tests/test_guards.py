@@ -11,13 +11,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from bad_inputs import SMALL
+
 from railtrack import cli, guards
 from railtrack.errors import ModelError
 from railtrack.interaction import simulate
 from railtrack.parameters import set_value
-
 
 
 def _with(model, **kv):
@@ -77,7 +76,9 @@ def test_stability_limit_sweep(factor, stiff_centre, stiff_limit, monkeypatch):
         assert not (F.max() < 1e6 * F0), F.max()  # diverged (or NaN)
 
 
-@pytest.mark.parametrize("changes, words", [({"solver__residual": False}, "unstable at 100 %"), ({"wheel__mass": 1.0}, "unstable at 100 %")])
+@pytest.mark.parametrize(
+    "changes, words", [({"solver__residual": False}, "unstable at 100 %"), ({"wheel__mass": 1.0}, "unstable at 100 %")]
+)
 def test_unstable_coupled_model_is_refused(changes, words, monkeypatch):
     """The truncated modal track without residual terms, or under a 1 kg wheel, makes the coupled model unstable
     (unguarded: contact force 4.7 F0 and 43 F0 where the direct solver gives 1.04 F0 and 1.00 F0)."""
@@ -108,9 +109,16 @@ def test_default_run_records_its_guard_figures():
         warnings.simplefilter("error", guards.RailtrackAccuracyWarning)  # the small model is inside every bound
         warnings.filterwarnings("ignore", "zone maxima not steady")  # but too short for a steady zone
         info = simulate(SMALL).info
-    for key in ("guard_contact_stiffness", "guard_step_amplification", "guard_coupled_resonance",
-                "guard_steps_per_contact_period", "guard_travel_per_rail_element", "guard_mode_band_ratio",
-                "guard_static_error", "guard_static_deflection"):
+    for key in (
+        "guard_contact_stiffness",
+        "guard_step_amplification",
+        "guard_coupled_resonance",
+        "guard_steps_per_contact_period",
+        "guard_travel_per_rail_element",
+        "guard_mode_band_ratio",
+        "guard_static_error",
+        "guard_static_deflection",
+    ):
         assert np.isfinite(info[key]), key
     assert info["guard_contact_stiffness"] == pytest.approx(1.5 * 9e10 ** (2 / 3) * 99e3 ** (1 / 3))
     assert 5e-4 < info["guard_static_deflection"] < 2e-3  # about 1 mm under 99 kN
@@ -122,7 +130,13 @@ def test_default_run_records_its_guard_figures():
         ({"solver__n_modes": 4}, "kept modes reach"),  # mode band vs wheel-on-track resonance and v/S
         ({"solver__time_step": 1.5e-3}, "steps per period of the wheel-on-contact"),
         ({"solver__time_step": 1.5e-3, "solver__method": "direct"}, "rail elements per step"),
-        ({"irregularity": {"kind": "sinusoidal", "amplitude": 1e-4, "wavelength": 0.05, "start": 3.0}, "solver__time_step": 2.5e-4}, "irregularity wavelength"),
+        (
+            {
+                "irregularity": {"kind": "sinusoidal", "amplitude": 1e-4, "wavelength": 0.05, "start": 3.0},
+                "solver__time_step": 2.5e-4,
+            },
+            "irregularity wavelength",
+        ),
     ],
 )
 def test_accuracy_warnings(changes, words):
@@ -147,6 +161,7 @@ def test_output_files_honour_the_umask(umask, tmp_path):
 
 def test_disk_full_is_a_message(tmp_path, monkeypatch, capsys):
     from bad_inputs import small
+
     from railtrack import netcdf
 
     model = tmp_path / "m.yaml"

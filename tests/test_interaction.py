@@ -22,7 +22,7 @@ import pytest
 
 from railtrack.interaction import element_flexibility, simulate
 from railtrack.modelfile import load_model
-from railtrack.stresses import section_maxima, maxima, zone
+from railtrack.stresses import maxima, section_maxima, zone
 from railtrack.track import TrackModel
 
 CENTRE_POINT = Path(__file__).resolve().parents[1] / "config" / "models" / "centre_point.yaml"
@@ -216,7 +216,9 @@ def test_element_flexibility_closed_forms():
             # elsewhere the shear deflection a b / (kGA L) dominates (bending is ~1 % of it)
             assert np.all(g > a * b / (kGA * L)) and np.all(g < 1.05 * a * b / (kGA * L))
         # symmetric in the element
-        assert element_flexibility(t, 5 * L + 0.3 * L)[0] == pytest.approx(element_flexibility(t, 5 * L + 0.7 * L)[0], rel=1e-10)
+        assert element_flexibility(t, 5 * L + 0.3 * L)[0] == pytest.approx(
+            element_flexibility(t, 5 * L + 0.7 * L)[0], rel=1e-10
+        )
 
 
 def test_mesh_convergence_of_maxima_timoshenko():
@@ -227,8 +229,11 @@ def test_mesh_convergence_of_maxima_timoshenko():
     """
     out = {}
     for epb in (4, 8):
-        r = simulate(model(n_bays=12, entry=2, exit=10, first=4, last=9, solver__method="direct",
-                           track__rail__elements_per_bay=epb))
+        r = simulate(
+            model(
+                n_bays=12, entry=2, exit=10, first=4, last=9, solver__method="direct", track__rail__elements_per_bay=epb
+            )
+        )
         out[epb] = maxima(r)
     for key in MAXIMA_KEYS:
         assert rel_dev(out[4][key]["value"], out[8][key]["value"]) < 0.002, key
@@ -240,9 +245,20 @@ def sleeper_passing(theory, spacing, speed, method="modal"):
 
     60 mode pairs of the 225-DOF rail-on-rigid-sleepers model, with the residual terms.
     """
-    m = model(n_bays=25, entry=2, exit=22, first=8, last=18, wheel__speed=speed, wheel__contact="linear",
-              track__sleeper_spacing=spacing, track__sleeper__model="rigid", track__rail__theory=theory,
-              solver__method=method, solver__n_modes=60)
+    m = model(
+        n_bays=25,
+        entry=2,
+        exit=22,
+        first=8,
+        last=18,
+        wheel__speed=speed,
+        wheel__contact="linear",
+        track__sleeper_spacing=spacing,
+        track__sleeper__model="rigid",
+        track__rail__theory=theory,
+        solver__method=method,
+        solver__n_modes=60,
+    )
     r = simulate(m)
     _, _, in_zone = zone(r)
     F = r.contact_force[in_zone]
@@ -293,9 +309,19 @@ def test_comparison_mode_shear_and_direct_solver():
 # --------------------------------------------------------------------- loss of contact
 # Wide (1.5 m), stiff supports at 200 km/h: the sleeper-passing excitation throws the wheel
 # off the rail five times per run (no irregularity needed).
-BOUNCY = dict(n_bays=10, entry=2, exit=8, first=4, last=7, wheel__speed=200 / 3.6,
-              track__sleeper_spacing=1.5, track__pad__stiffness=1e9,
-              track__ballast__stiffness_end=4e8, track__ballast__stiffness_centre=4e8, solver__n_modes=60)
+BOUNCY = dict(
+    n_bays=10,
+    entry=2,
+    exit=8,
+    first=4,
+    last=7,
+    wheel__speed=200 / 3.6,
+    track__sleeper_spacing=1.5,
+    track__pad__stiffness=1e9,
+    track__ballast__stiffness_end=4e8,
+    track__ballast__stiffness_centre=4e8,
+    solver__n_modes=60,
+)
 
 
 def loss_intervals(result):

@@ -95,9 +95,15 @@ def test_wheel_flat_loses_and_recovers_contact_once_per_revolution():
 @pytest.mark.parametrize(
     "model, message",
     [
-        ({"track": {"rail": {"theory": "euler-bernoulli"}}, "wheel": {"contact": "rigid", "flat_length": 0.05}}, "wheel.contact = hertz or linear"),
+        (
+            {"track": {"rail": {"theory": "euler-bernoulli"}}, "wheel": {"contact": "rigid", "flat_length": 0.05}},
+            "wheel.contact = hertz or linear",
+        ),
         ({"irregularity": {"kind": "profile"}}, "irregularity.file"),
-        ({"irregularity": {"kind": "random", "min_wavelength": 5.0, "max_wavelength": 1.0}}, "irregularity.min_wavelength"),
+        (
+            {"irregularity": {"kind": "random", "min_wavelength": 5.0, "max_wavelength": 1.0}},
+            "irregularity.min_wavelength",
+        ),
         ({"irregularity": {"kind": "bumpy"}}, "irregularity.kind must be one of"),
         ({"wheel": {"flat_length": -0.01}}, "wheel.flat_length must be >= 0"),
     ],

@@ -170,7 +170,8 @@ def timoshenko_pinned_pinned(E, G, kappa, rho, A, I, S):
 def _stiff_support_track(theory, left_end="clamped", n_bays=25):
     model = {
         "track": {
-            "n_bays": n_bays, "sleeper_spacing": 0.6,
+            "n_bays": n_bays,
+            "sleeper_spacing": 0.6,
             "rail": {"section": "UIC60", "theory": theory, "left_end": left_end, "shear_coefficient": 0.4},
             "pad": {"stiffness": 1.0e11, "damping": 0.0},
             "sleeper": {"model": "rigid", "rigid_mass": 1e-2},
@@ -242,9 +243,17 @@ def test_mesh_convergence_of_lowest_25_frequencies():
     """Centre-point default track: doubling elements per bay (4 -> 8) and per sleeper interval
     (2 -> 4) changes the 25 lowest |lambda|/2pi by < 0.5 % (issue; measured 3.3e-5 max).
     The damping ratios of the same modes move by < 0.005 (measured ~1e-5)."""
+
     def lowest(epb, eps):
-        tr = TrackModel({"track": {**CENTRE_POINT, "rail": {**CENTRE_POINT["rail"], "elements_per_bay": epb},
-                                   "sleeper": {"elements_per_segment": eps}}})
+        tr = TrackModel(
+            {
+                "track": {
+                    **CENTRE_POINT,
+                    "rail": {**CENTRE_POINT["rail"], "elements_per_bay": epb},
+                    "sleeper": {"elements_per_segment": eps},
+                }
+            }
+        )
         b = modal_analysis(tr, n_modes=25)
         order = np.argsort(b.frequencies)
         return tr.n_dof, b.frequencies[order], b.damping_ratios[order]

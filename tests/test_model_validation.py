@@ -161,8 +161,14 @@ def test_bad_rail_names_the_key_the_value_and_the_rails(section, value):
     "segments, where",
     [
         ([{"length": 1.35, "width": 0.23, "height": 0.18}], "five segments"),
-        ([{"length": 0.27, "width": 0.23, "height": 0.18}] * 4 + [{"length": 0.27, "width": 0.23}], "track.sleeper.segments[4]"),
-        ([{"length": 0.27, "width": 0.23, "height": 0.18}] * 4 + [{"length": 0.27, "width": 0.23, "height": -0.1}], "track.sleeper.segments[4].height"),
+        (
+            [{"length": 0.27, "width": 0.23, "height": 0.18}] * 4 + [{"length": 0.27, "width": 0.23}],
+            "track.sleeper.segments[4]",
+        ),
+        (
+            [{"length": 0.27, "width": 0.23, "height": 0.18}] * 4 + [{"length": 0.27, "width": 0.23, "height": -0.1}],
+            "track.sleeper.segments[4].height",
+        ),
     ],
 )
 def test_bad_sleeper_segments(segments, where):
@@ -196,7 +202,9 @@ def test_trackmodel_validates_its_input():
 
 
 def test_nullable_keys_accept_none_and_valid_numbers():
-    m = validate_model({"track": {"sleeper": {"rigid_mass": None, "model": "rigid"}, "ballast": {"rigid_stiffness": 1.0e8}}})
+    m = validate_model(
+        {"track": {"sleeper": {"rigid_mass": None, "model": "rigid"}, "ballast": {"rigid_stiffness": 1.0e8}}}
+    )
     assert m["track"]["sleeper"]["rigid_mass"] is None
     assert m["track"]["ballast"]["rigid_stiffness"] == 1.0e8
     assert "track.ballast.rigid_stiffness" in _error({"track": {"ballast": {"rigid_stiffness": -1.0}}})

@@ -127,10 +127,18 @@ def test_dataset_attributes_hold_model_and_version(small_run):
 def test_model_of_reads_files_with_dotted_model_attributes(small_run):
     _, ds = small_run
     old = ds.copy()
-    old.attrs = {"track.sleeper_spacing": 0.5, "track.sleeper_spacing.units": "m", "wheel.static_load": 9.9e4,
-                 "info.n_steps": 10, "solver.method": "modal"}  # the attributes of earlier versions
-    assert model_of(old) == {"track": {"sleeper_spacing": 0.5}, "wheel": {"static_load": 9.9e4},
-                             "solver": {"method": "modal"}}
+    old.attrs = {
+        "track.sleeper_spacing": 0.5,
+        "track.sleeper_spacing.units": "m",
+        "wheel.static_load": 9.9e4,
+        "info.n_steps": 10,
+        "solver.method": "modal",
+    }  # the attributes of earlier versions
+    assert model_of(old) == {
+        "track": {"sleeper_spacing": 0.5},
+        "wheel": {"static_load": 9.9e4},
+        "solver": {"method": "modal"},
+    }
     old.attrs = {"title": "x"}
     with pytest.raises(ModelError, match="railtrack_model"):
         model_of(old)
@@ -229,7 +237,10 @@ BAD_MODELS = {
     "string for number": ({"wheel": {"speed": "fast"}}, "wheel.speed"),
     "quoted number": (None, "track.ballast.stiffness_end"),  # a quoted "6.0e7" stays a string
     "unknown rail": ({"track": {"rail": {"section": "R99"}}}, "track.rail.section"),
-    "bad rail mix": ({"track": {"rail": {"section": {"between": ["R65", "R99"], "fraction": 0.5}}}}, "track.rail.section"),
+    "bad rail mix": (
+        {"track": {"rail": {"section": {"between": ["R65", "R99"], "fraction": 0.5}}}},
+        "track.rail.section",
+    ),
     "bad choice": ({"solver": {"method": "euler"}}, "solver.method"),
 }
 
@@ -289,15 +300,34 @@ def test_cli_set_without_equals(tmp_path, capsys):
 CF_TABLES = Path(__file__).parent / "data" / "cf"  # local copies of the CF tables: no network
 
 
-@pytest.mark.skipif(importlib.util.find_spec("cfchecker") is None or ctypes.util.find_library("udunits2") is None,
-                    reason="cfchecker or the udunits2 library not installed (pip install cfchecker; libudunits2-0)")
+@pytest.mark.skipif(
+    importlib.util.find_spec("cfchecker") is None or ctypes.util.find_library("udunits2") is None,
+    reason="cfchecker or the udunits2 library not installed (pip install cfchecker; libudunits2-0)",
+)
 def test_netcdf_passes_the_cf_checker(small_run, tmp_path):
     _, ds = small_run
     path = write_atomic(ds, tmp_path / "run.nc")
-    res = subprocess.run([sys.executable, "-m", "cfchecker.cfchecks", "-v", "1.8", "-s", str(CF_TABLES / "standard-name-table.xml"),
-                          "-a", str(CF_TABLES / "area-type-table.xml"), "-r", str(CF_TABLES / "region-names.xml"),
-                          str(path)], capture_output=True, text=True, timeout=120)
+    res = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "cfchecker.cfchecks",
+            "-v",
+            "1.8",
+            "-s",
+            str(CF_TABLES / "standard-name-table.xml"),
+            "-a",
+            str(CF_TABLES / "area-type-table.xml"),
+            "-r",
+            str(CF_TABLES / "region-names.xml"),
+            str(path),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     out = res.stdout + res.stderr
     counts = dict(re.findall(r"^(ERRORS|WARNINGS) (?:detected|given): (\d+)", out, re.M))
     assert counts == {"ERRORS": "0", "WARNINGS": "0"}, "\n".join(
-        line for line in out.splitlines() if line.startswith(("ERROR", "WARN")))
+        line for line in out.splitlines() if line.startswith(("ERROR", "WARN"))
+    )

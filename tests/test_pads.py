@@ -9,13 +9,12 @@ the width goes to 0 the distributed pad must become the point pad, statically an
 import numpy as np
 import pytest
 import scipy.sparse.linalg as sla
+from test_track_statics import P, hetenyi, timoshenko_winkler
 
 from railtrack.errors import ModelError
 from railtrack.exact import ExactTrack
 from railtrack.parameters import validate_model
 from railtrack.track import TrackModel, distributed_pad_blocks
-
-from test_track_statics import P, hetenyi, timoshenko_winkler
 
 K_PAD, S = 2.0e8, 0.5
 
@@ -58,13 +57,25 @@ def test_pads_tiling_the_rail_are_a_continuous_winkler_bed(short_model, theory, 
     the rail elements included), against the closed forms. FE error with 4 elements per bay:
     measured 1.2e-5 (Euler) and 1.35e-3 (Timoshenko, 3.3e-4 with 8 elements per bay). Point pads
     on the same track miss the continuous solution at midspan by 1.6 % (Euler) or more."""
+
     def track(pad):
-        return TrackModel(short_model(60, {
-            "rail": {"section": "R65", "theory": theory}, "pad": {"stiffness": K_PAD, **pad},
-            "sleeper": {"model": "rigid", "rigid_mass": 1e-3}, "ballast": {"rigid_stiffness": 1.0e14}}))
+        return TrackModel(
+            short_model(
+                60,
+                {
+                    "rail": {"section": "R65", "theory": theory},
+                    "pad": {"stiffness": K_PAD, **pad},
+                    "sleeper": {"model": "rigid", "rigid_mass": 1e-3},
+                    "ballast": {"rigid_stiffness": 1.0e14},
+                },
+            )
+        )
+
     tr = track({"model": "distributed", "width": S})
     k = K_PAD / S
-    w_ref, m_ref = hetenyi(tr.rail_EI, k) if theory == "euler-bernoulli" else timoshenko_winkler(tr.rail_EI, tr.rail_kGA, k)
+    w_ref, m_ref = (
+        hetenyi(tr.rail_EI, k) if theory == "euler-bernoulli" else timoshenko_winkler(tr.rail_EI, tr.rail_kGA, k)
+    )
     for x in (15.0, 15.25):
         u, w0 = _static(tr, x)
         assert w0 == pytest.approx(w_ref, rel=tol)
@@ -81,9 +92,16 @@ WIDTHS = (0.01, 0.005)
 @pytest.fixture(scope="module")
 def vanishing_pads():
     """8-bay default track (Timoshenko rail, beam sleepers): point pads and pads 1 cm and 5 mm wide."""
+
     def track(pad):
-        return TrackModel({"track": {"n_bays": 8, "pad": pad}, "wheel": {"entry_bay": 0, "exit_bay": 8},
-                           "evaluation": {"first_sleeper": 1, "last_sleeper": 8}})
+        return TrackModel(
+            {
+                "track": {"n_bays": 8, "pad": pad},
+                "wheel": {"entry_bay": 0, "exit_bay": 8},
+                "evaluation": {"first_sleeper": 1, "last_sleeper": 8},
+            }
+        )
+
     return track({"model": "point"}), [track({"model": "distributed", "width": w}) for w in WIDTHS]
 
 
@@ -108,10 +126,16 @@ def test_distributed_pads_tend_to_point_pads_statically(vanishing_pads):
         res = [_static(tr, x) for tr in pads]
         per_m = _first_order([w / wp - 1 for _, w in res], WIDTHS)
         assert per_m.max() < 0.1  # relative difference per metre of width = % per cm
-        sa = _first_order([tr.sigma_rail_seat(u)[j_seat] / point.sigma_rail_seat(up)[j_seat] - 1 for tr, (u, _) in zip(pads, res)], WIDTHS)
+        sa = _first_order(
+            [tr.sigma_rail_seat(u)[j_seat] / point.sigma_rail_seat(up)[j_seat] - 1 for tr, (u, _) in zip(pads, res)],
+            WIDTHS,
+        )
         assert sa.max() < 0.1
         if j_rail is not None:
-            sc = _first_order([tr.rail_sigma(u, x)[j_rail] / point.rail_sigma(up, x)[j_rail] - 1 for tr, (u, _) in zip(pads, res)], WIDTHS)
+            sc = _first_order(
+                [tr.rail_sigma(u, x)[j_rail] / point.rail_sigma(up, x)[j_rail] - 1 for tr, (u, _) in zip(pads, res)],
+                WIDTHS,
+            )
             assert sc.max() < 0.1
 
 

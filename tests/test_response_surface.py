@@ -26,7 +26,7 @@ def test_ccd_run_count_and_levels(k, runs):
     d = central_composite("ABCD"[:k])
     assert len(d) == runs
     assert list(d.columns) == ["kind"] + list("ABCD"[:k])
-    assert d["kind"].value_counts().to_dict() == {"factorial": 2 ** k, "axial": 2 * k, "centre": 1}
+    assert d["kind"].value_counts().to_dict() == {"factorial": 2**k, "axial": 2 * k, "centre": 1}
     # face-centred: three levels, all inside [-1, 1]
     for f in "ABCD"[:k]:
         assert sorted(set(d[f])) == [-1.0, 0.0, 1.0]
@@ -48,9 +48,9 @@ def test_ccd_alpha_and_centre_points():
 @pytest.mark.parametrize("k", [1, 2, 3, 4])
 def test_three_level_run_count(k):
     d = three_level("ABCD"[:k])
-    assert len(d) == 3 ** k
-    assert len(d.drop(columns="kind").drop_duplicates()) == 3 ** k
-    assert (d.kind == "centre").sum() == 1 and (d.kind == "factorial").sum() == 2 ** k
+    assert len(d) == 3**k
+    assert len(d.drop(columns="kind").drop_duplicates()) == 3**k
+    assert (d.kind == "centre").sum() == 1 and (d.kind == "factorial").sum() == 2**k
     # first factor fastest
     assert list(d["A"].iloc[:3]) == [-1.0, 0.0, 1.0]
 
@@ -62,8 +62,18 @@ def test_quadratic_terms():
     assert X.tolist() == [[1, 2, 3, 5, 6, 10, 15, 4, 9, 25]]
 
 
-TRUE = {"mean": 10.0, "A": 1.5, "B": -2.0, "C": 0.25, "AB": 0.75, "AC": -0.5, "BC": 0.125,
-        "A^2": 3.0, "B^2": -1.25, "C^2": 0.5}
+TRUE = {
+    "mean": 10.0,
+    "A": 1.5,
+    "B": -2.0,
+    "C": 0.25,
+    "AB": 0.75,
+    "AC": -0.5,
+    "BC": 0.125,
+    "A^2": 3.0,
+    "B^2": -1.25,
+    "C^2": 0.5,
+}
 
 
 def _truth(df):
@@ -131,7 +141,7 @@ def test_optimum_of_a_known_bowl_inside_and_on_the_boundary():
     row = optimise({"y": outside}, "AB", criterion="each", grid=11).loc["y"]
     assert row["A"] == pytest.approx(1.0) and row["B"] == pytest.approx(0.2, abs=1e-5)
     assert row["on_boundary"] == "A"
-    assert row["objective"] == pytest.approx(5.0 + 0.8 ** 2, abs=1e-9)
+    assert row["objective"] == pytest.approx(5.0 + 0.8**2, abs=1e-9)
 
 
 def test_canonical_analysis_of_a_bowl_and_a_saddle():
@@ -147,13 +157,12 @@ def test_combined_criterion_balances_two_responses():
     # y1 grows with A, y2 falls with A; both 1 at A = 0: the min of max(y1, y2) is at their crossing
     y1 = EmpiricalFunction("y1", 1.0, {"A": 0.5}, {"A": "A"}, ("A", "B"))
     y2 = EmpiricalFunction("y2", 1.0, {"A": -0.25, "A^2": 0.25}, {"A": "A", "A^2": "AA"}, ("A", "B"))
-    out = optimise({"y1": y1, "y2": y2}, "A", normalise_by={"y1": 1.0, "y2": 1.0}, grid=21,
-                   fixed={"B": 1.0})
+    out = optimise({"y1": y1, "y2": y2}, "A", normalise_by={"y1": 1.0, "y2": 1.0}, grid=21, fixed={"B": 1.0})
     row = out.loc["max_normalised"]
     # crossing: 0.5 a = -0.25 a + 0.25 a^2 -> a = 0 or a = 3 (outside); the min over [-1, 1] of max(...)
     a = row["A"]
     assert row["objective"] == pytest.approx(max(1 + 0.5 * a, 1 - 0.25 * a + 0.25 * a * a))
     grid = np.linspace(-1, 1, 20001)
-    best = np.maximum(1 + 0.5 * grid, 1 - 0.25 * grid + 0.25 * grid ** 2)
+    best = np.maximum(1 + 0.5 * grid, 1 - 0.25 * grid + 0.25 * grid**2)
     assert row["objective"] == pytest.approx(best.min(), abs=1e-6)
     assert row["B"] == 1.0 and set(out.index) == {"y1", "y2", "max_normalised"}

@@ -30,8 +30,12 @@ def test_catalogue_names_and_values_match_track_data():
     3 significant figures: 0.5 %; R75's W_head 432 cm^3 is quoted as unverified -> 1 %)."""
     assert rail_names() == ["R65", "R75", "UIC60"]
     r65, r75 = rail_section("R65"), rail_section("R75")
-    assert (r65.mass_per_length, r65.area, r65.second_moment, r65.height) == pytest.approx((64.72, 82.65e-4, 3540e-8, 0.180))
-    assert (r75.mass_per_length, r75.area, r75.second_moment, r75.height) == pytest.approx((74.41, 95.04e-4, 4490e-8, 0.192))
+    assert (r65.mass_per_length, r65.area, r65.second_moment, r65.height) == pytest.approx(
+        (64.72, 82.65e-4, 3540e-8, 0.180)
+    )
+    assert (r75.mass_per_length, r75.area, r75.second_moment, r75.height) == pytest.approx(
+        (74.41, 95.04e-4, 4490e-8, 0.192)
+    )
     assert r65.section_modulus_foot == pytest.approx(435e-6, rel=5e-3)
     assert r65.section_modulus_head == pytest.approx(358e-6, rel=5e-3)
     assert r75.section_modulus_foot == pytest.approx(509e-6, rel=5e-3)
@@ -69,13 +73,19 @@ def test_centre_level_rail_is_linear_interpolation_of_every_property():
     for k in PRIMARY:
         assert getattr(mid, k) == pytest.approx(0.5 * (getattr(r65, k) + getattr(r75, k)), rel=1e-14), k
     assert mid.section_modulus_foot == pytest.approx(mid.second_moment / mid.neutral_axis_to_foot, rel=1e-14)
-    assert min(r65.section_modulus_foot, r75.section_modulus_foot) < mid.section_modulus_foot < max(r65.section_modulus_foot, r75.section_modulus_foot)
+    assert (
+        min(r65.section_modulus_foot, r75.section_modulus_foot)
+        < mid.section_modulus_foot
+        < max(r65.section_modulus_foot, r75.section_modulus_foot)
+    )
     assert "R65" in mid.name and "R75" in mid.name
     # the ends of the interpolation are the catalogue rails; a general fraction is linear
     for k in PRIMARY:
         assert getattr(interpolate_rails(r65, r75, 0.0), k) == getattr(r65, k)
         assert getattr(interpolate_rails(r65, r75, 1.0), k) == pytest.approx(getattr(r75, k), rel=1e-15)
-        assert getattr(interpolate_rails(r65, r75, 0.25), k) == pytest.approx(0.75 * getattr(r65, k) + 0.25 * getattr(r75, k), rel=1e-14)
+        assert getattr(interpolate_rails(r65, r75, 0.25), k) == pytest.approx(
+            0.75 * getattr(r65, k) + 0.25 * getattr(r75, k), rel=1e-14
+        )
 
 
 def test_track_model_uses_interpolated_rail():
@@ -86,7 +96,14 @@ def test_track_model_uses_interpolated_rail():
 
 
 def test_explicit_rail_properties_and_missing_ones():
-    spec = {"name": "test", "mass_per_length": 60.0, "area": 7.6e-3, "second_moment": 3.0e-5, "height": 0.17, "neutral_axis_to_foot": 0.08}
+    spec = {
+        "name": "test",
+        "mass_per_length": 60.0,
+        "area": 7.6e-3,
+        "second_moment": 3.0e-5,
+        "height": 0.17,
+        "neutral_axis_to_foot": 0.08,
+    }
     r = rail_from_spec(spec)
     assert r.second_moment == 3.0e-5 and r.name == "test"
     with pytest.raises(ModelError, match="missing second_moment"):
@@ -138,9 +155,17 @@ def test_trapezoid_section_against_hand_calculation():
 
 def test_trapezoid_with_equal_widths_is_the_rectangle():
     b, h = 0.25, 0.2
-    for g in (SleeperSegment(0.4, b, b, h), rectangle(0.4, b, h), SleeperSegment.from_spec({"length": 0.4, "width": b, "height": h})):
-        assert (g.area, g.second_moment, g.centroid_to_bottom) == pytest.approx((b * h, b * h**3 / 12, h / 2), rel=1e-14)
-        assert (g.section_modulus_top, g.section_modulus_bottom) == pytest.approx((b * h**2 / 6, b * h**2 / 6), rel=1e-14)
+    for g in (
+        SleeperSegment(0.4, b, b, h),
+        rectangle(0.4, b, h),
+        SleeperSegment.from_spec({"length": 0.4, "width": b, "height": h}),
+    ):
+        assert (g.area, g.second_moment, g.centroid_to_bottom) == pytest.approx(
+            (b * h, b * h**3 / 12, h / 2), rel=1e-14
+        )
+        assert (g.section_modulus_top, g.section_modulus_bottom) == pytest.approx(
+            (b * h**2 / 6, b * h**2 / 6), rel=1e-14
+        )
     g = SleeperSegment.from_spec({"length": 0.4, "top_width": 0.2, "bottom_width": 0.3, "height": h})
     assert (g.top_width, g.bottom_width) == (0.2, 0.3)
 
@@ -194,8 +219,10 @@ def test_ballast_bed_follows_the_sleeper_width(short_model, rule, ratio, follows
     area = 2 * mean_area(DEFAULT_SLEEPER_SEGMENTS)
     k_c, k_e, c_b = 2.5e7, 6.0e7, 6.25e4
     f = ratio if follows else 1.0
-    extra = {"sleeper": {"mean_area": area, "area_scaling": rule, "model": "rigid"},
-             "ballast": {"follows_sleeper_width": follows}}
+    extra = {
+        "sleeper": {"mean_area": area, "area_scaling": rule, "model": "rigid"},
+        "ballast": {"follows_sleeper_width": follows},
+    }
     tr = TrackModel(short_model(2, extra))
     d = tr.seat_dofs[0]
     assert tr.K[d, d] - 2e8 == pytest.approx(f * (k_c * 0.35 + k_e * 1.0), rel=1e-12)
@@ -220,9 +247,25 @@ def test_sigma_a_and_sigma_b_use_the_bottom_and_top_fibre(short_model):
     for g in trap:
         h = (12 * g.second_moment / g.area) ** 0.5
         rect.append(rectangle(g.length, g.area / h, h))
-    spec = lambda segs: [{"length": g.length, "top_width": g.top_width, "bottom_width": g.bottom_width, "height": g.height} for g in segs]
-    models = [TrackModel(short_model(4, {"sleeper": {"segments": spec(s), "mean_area": mean_area(s)},
-                                         "ballast": {"follows_sleeper_width": False}})) for s in (trap, rect)]
+
+    def spec(segs):
+        return [
+            {"length": g.length, "top_width": g.top_width, "bottom_width": g.bottom_width, "height": g.height}
+            for g in segs
+        ]
+
+    models = [
+        TrackModel(
+            short_model(
+                4,
+                {
+                    "sleeper": {"segments": spec(s), "mean_area": mean_area(s)},
+                    "ballast": {"follows_sleeper_width": False},
+                },
+            )
+        )
+        for s in (trap, rect)
+    ]
     a, b = models
     assert abs(a.K - b.K).max() < 1e-9 * abs(a.K).max() and abs(a.M - b.M).max() < 1e-9 * abs(a.M).max()
     f = sum(a.load_vector(x, 1e5) for x in a.sleeper_positions)
@@ -234,15 +277,21 @@ def test_sigma_a_and_sigma_b_use_the_bottom_and_top_fibre(short_model):
     np.testing.assert_allclose(sa / sb, rect[2].section_modulus_bottom / seat.section_modulus_bottom, rtol=1e-9)
     np.testing.assert_allclose(ca / cb, rect[0].section_modulus_top / centre.section_modulus_top, rtol=1e-9)
     assert seat.section_modulus_bottom / rect[2].section_modulus_bottom > 1.05  # the wide base lowers sigma_A
-    assert centre.section_modulus_top / rect[0].section_modulus_top < 0.95     # the narrow top raises sigma_B
+    assert centre.section_modulus_top / rect[0].section_modulus_top < 0.95  # the narrow top raises sigma_B
 
 
 @pytest.mark.parametrize(
     "bad, where",
     [
-        ({"length": 0.27, "width": 0.23, "top_width": 0.2, "height": 0.18}, "length, top_width, bottom_width, height (trapezoid) or length, width, height"),
+        (
+            {"length": 0.27, "width": 0.23, "top_width": 0.2, "height": 0.18},
+            "length, top_width, bottom_width, height (trapezoid) or length, width, height",
+        ),
         ({"length": 0.27, "top_width": 0.2, "height": 0.18}, "track.sleeper.segments[4] must have exactly the keys"),
-        ({"length": 0.27, "top_width": 0.2, "bottom_width": -0.3, "height": 0.18}, "track.sleeper.segments[4].bottom_width must be > 0"),
+        (
+            {"length": 0.27, "top_width": 0.2, "bottom_width": -0.3, "height": 0.18},
+            "track.sleeper.segments[4].bottom_width must be > 0",
+        ),
     ],
 )
 def test_bad_trapezoidal_segments_name_the_key(bad, where):
@@ -254,7 +303,9 @@ def test_bad_trapezoidal_segments_name_the_key(bad, where):
         TrackModel({"track": {"sleeper": {"area_scaling": "depth"}}})
 
 
-@pytest.mark.parametrize("sleeper", [{"area_scaling": "width", "mean_area": 0.046}, {"area_scaling": "both", "mean_area": 0.035}])
+@pytest.mark.parametrize(
+    "sleeper", [{"area_scaling": "width", "mean_area": 0.046}, {"area_scaling": "both", "mean_area": 0.035}]
+)
 def test_exact_track_follows_the_scaling_rule_and_the_bed(sleeper):
     """The exact dynamic-stiffness track builds its sleepers and beds from the same rule: its
     receptance at 100 and 400 Hz matches the FE model of the same scaled track (8 elements per

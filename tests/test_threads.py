@@ -42,6 +42,8 @@ def test_limit_applies_to_the_loaded_blas_and_is_undone(monkeypatch):
 
 def test_cli_reports_a_bad_thread_setting(tmp_path):
     env = {"RAILTRACK_THREADS": "lots", "PATH": ""}
-    p = subprocess.run([sys.executable, "-m", "railtrack.cli", "describe"], capture_output=True, text=True, check=False, env=env)
+    p = subprocess.run(
+        [sys.executable, "-m", "railtrack.cli", "describe"], capture_output=True, text=True, check=False, env=env
+    )
     assert p.returncode == 2
     assert "RAILTRACK_THREADS = 'lots'" in p.stderr and "Traceback" not in p.stderr

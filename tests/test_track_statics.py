@@ -78,7 +78,7 @@ def _winkler_beam(length, n_el, EI, kGA, k):
     f = np.zeros(K.shape[0])
     f[2 * mid] = P
     u = sla.spsolve(K, f)
-    m0 = (Kb + Kf)[1] @ u[2 * mid:2 * mid + 4]  # sagging moment at the load: start moment of the right element
+    m0 = (Kb + Kf)[1] @ u[2 * mid : 2 * mid + 4]  # sagging moment at the load: start moment of the right element
     return u[2 * mid], m0
 
 
@@ -119,11 +119,19 @@ def test_trackmodel_long_sleeper_vs_timoshenko_winkler(short_model):
     infinite Timoshenko beam on Winkler for P_pad (element 0.3 m; measured 1.4e-4 and 5e-5;
     tolerance 1e-3)."""
     w, h = 0.235, 0.195
-    model = short_model(2, {
-        "sleeper": {"segments": [{"length": 6.0, "width": w, "height": h}] * 5, "mean_area": w * h,
-                    "rail_seat": 15.0, "centre_portion": 0.0, "elements_per_segment": 20},
-        "ballast": {"stiffness_centre": K_BED, "stiffness_end": K_BED},
-    })
+    model = short_model(
+        2,
+        {
+            "sleeper": {
+                "segments": [{"length": 6.0, "width": w, "height": h}] * 5,
+                "mean_area": w * h,
+                "rail_seat": 15.0,
+                "centre_portion": 0.0,
+                "elements_per_segment": 20,
+            },
+            "ballast": {"stiffness_centre": K_BED, "stiffness_end": K_BED},
+        },
+    )
     tr = TrackModel(model)
     u = sla.spsolve(tr.K.tocsc(), tr.load_vector(tr.sleeper_positions[0], P))
     w_seat = u[tr.seat_dofs[0]]
@@ -146,13 +154,18 @@ S_CLOSE, K_PAD_CLOSE = 0.1, 4.0e7  # k = k_pad / S = 4e8 N/m^2, beta S = 0.19 fo
 def _zimmermann_track(short_model, theory, spacing=S_CLOSE, k_pad=K_PAD_CLOSE, n_bays=60):
     """R65 on rigid sleepers of negligible mass resting on nearly rigid ballast: the rail sees
     discrete pads only. 60 bays of 0.1 m: the load at the middle is 3 m = 5.7/beta from the ends."""
-    return TrackModel(short_model(n_bays, {
-        "sleeper_spacing": spacing,
-        "rail": {"section": "R65", "theory": theory},
-        "pad": {"stiffness": k_pad},
-        "sleeper": {"model": "rigid", "rigid_mass": 1e-3},
-        "ballast": {"rigid_stiffness": 1.0e14},  # pad in series: relative softening 4e-7
-    }))
+    return TrackModel(
+        short_model(
+            n_bays,
+            {
+                "sleeper_spacing": spacing,
+                "rail": {"section": "R65", "theory": theory},
+                "pad": {"stiffness": k_pad},
+                "sleeper": {"model": "rigid", "rigid_mass": 1e-3},
+                "ballast": {"rigid_stiffness": 1.0e14},  # pad in series: relative softening 4e-7
+            },
+        )
+    )
 
 
 def _static(tr, x):
@@ -210,10 +223,15 @@ def test_rail_shear_is_visible_on_stiff_support(short_model):
 def test_vertical_equilibrium_of_track(short_model):
     """Free rail ends, rigid sleepers: the ballast springs (end sleeper with its stiffness factor)
     carry the whole load, to round-off."""
-    tr = TrackModel(short_model(10, {
-        "rail": {"left_end": "free", "right_end": "free"},
-        "sleeper": {"model": "rigid"},
-    }))
+    tr = TrackModel(
+        short_model(
+            10,
+            {
+                "rail": {"left_end": "free", "right_end": "free"},
+                "sleeper": {"model": "rigid"},
+            },
+        )
+    )
     b = tr.params["ballast"]
     half = sum(s.length for s in tr.segments)
     cp = tr.params["sleeper"]["centre_portion"]

@@ -45,10 +45,15 @@ def doubled_run_in(model):
     run_in = e["first_sleeper"] - w["entry_bay"]
     shift = int(run_in)
     n = model["track"]["n_bays"] + shift
-    return _with(model, solver__ramp_length=2 * s["ramp_length"], track__n_bays=n,
-                 wheel__exit_bay=w["exit_bay"] + shift, evaluation__first_sleeper=e["first_sleeper"] + shift,
-                 evaluation__last_sleeper=e["last_sleeper"] + shift,
-                 solver__n_modes=int(round(s["n_modes"] * n / model["track"]["n_bays"])))  # same frequency coverage
+    return _with(
+        model,
+        solver__ramp_length=2 * s["ramp_length"],
+        track__n_bays=n,
+        wheel__exit_bay=w["exit_bay"] + shift,
+        evaluation__first_sleeper=e["first_sleeper"] + shift,
+        evaluation__last_sleeper=e["last_sleeper"] + shift,
+        solver__n_modes=int(round(s["n_modes"] * n / model["track"]["n_bays"])),
+    )  # same frequency coverage
 
 
 def test_load_ramp_is_smooth_and_complete():
@@ -75,8 +80,13 @@ def test_maxima_independent_of_the_run_in(point):
 
 def test_papers_start_is_flagged_as_transient():
     """Static start, wheel at rest, zone sleepers 8-18: the wheel-on-track mode has not decayed."""
-    m = _with(study.model_at(CONFIG, LOW_DAMPING), solver__start="rest", wheel__exit_bay=22.0,
-              evaluation__first_sleeper=8, evaluation__last_sleeper=18)
+    m = _with(
+        study.model_at(CONFIG, LOW_DAMPING),
+        solver__start="rest",
+        wheel__exit_bay=22.0,
+        evaluation__first_sleeper=8,
+        evaluation__last_sleeper=18,
+    )
     with pytest.warns(RailtrackAccuracyWarning, match="not steady"):
         r = simulate(m)
     assert not r.info["steady"] and "contact_force:transient" in r.info["steady_flags"]
@@ -94,8 +104,13 @@ def test_zone_at_the_free_end_is_flagged_as_edge():
 
 # the mode counts of the paper's method (25 pairs) and above it on a 25-bay track (the paper's length),
 # with the load ramp of 8 bays and the zone at sleepers 12-19
-SHORT_RAMP = dict(track__n_bays=25, solver__ramp_length=8.0, wheel__exit_bay=21.0, evaluation__first_sleeper=12,
-                  evaluation__last_sleeper=19)
+SHORT_RAMP = dict(
+    track__n_bays=25,
+    solver__ramp_length=8.0,
+    wheel__exit_bay=21.0,
+    evaluation__first_sleeper=12,
+    evaluation__last_sleeper=19,
+)
 
 
 @pytest.fixture(scope="module")
@@ -135,8 +150,16 @@ def test_rigid_against_hertz(rigid_runs):
 
 
 def test_rigid_lsoda_matches_exponential():
-    m = _with(study.model_at(CONFIG, {}), wheel__contact="rigid", solver__n_modes=25, solver__ramp_length=8.0,
-              track__n_bays=16, wheel__exit_bay=13.0, evaluation__first_sleeper=11, evaluation__last_sleeper=12)
+    m = _with(
+        study.model_at(CONFIG, {}),
+        wheel__contact="rigid",
+        solver__n_modes=25,
+        solver__ramp_length=8.0,
+        track__n_bays=16,
+        wheel__exit_bay=13.0,
+        evaluation__first_sleeper=11,
+        evaluation__last_sleeper=12,
+    )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RailtrackAccuracyWarning)  # a two-sleeper zone: the edge flag is expected
         a = maxima(simulate(m))
@@ -154,8 +177,13 @@ def test_rigid_timoshenko_without_residual_or_direct_is_refused():
     with pytest.raises(ModelError, match="solver.method = modal"):
         validate_model({"wheel": {"contact": "rigid"}, "solver": {"method": "direct"}})
     # Euler-Bernoulli: the paper's eq. 6 in both solvers
-    validate_model({"wheel": {"contact": "rigid"}, "solver": {"method": "direct"},
-                    "track": {"rail": {"theory": "euler-bernoulli"}}})
+    validate_model(
+        {
+            "wheel": {"contact": "rigid"},
+            "solver": {"method": "direct"},
+            "track": {"rail": {"theory": "euler-bernoulli"}},
+        }
+    )
 
 
 def _with_config(wheel_contact, residual):
@@ -181,8 +209,12 @@ def test_no_residual_warns_with_the_bias():
 @pytest.mark.parametrize("start", ["moving", "ramp"])
 def test_start_options_agree_between_modal_and_direct(start):
     """The quasi-steady and the ramp start, implemented separately in both solvers, give the same run."""
-    m = {"track": {"n_bays": 12}, "wheel": {"entry_bay": 2.0, "exit_bay": 9.0},
-         "solver": {"start": start, "ramp_length": 3.0, "n_modes": 60}, "evaluation": {"first_sleeper": 6, "last_sleeper": 8}}
+    m = {
+        "track": {"n_bays": 12},
+        "wheel": {"entry_bay": 2.0, "exit_bay": 9.0},
+        "solver": {"start": start, "ramp_length": 3.0, "n_modes": 60},
+        "evaluation": {"first_sleeper": 6, "last_sleeper": 8},
+    }
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RailtrackAccuracyWarning)  # a short zone: steadiness flags expected
         modal, direct = simulate(m), simulate(_with(m, solver__method="direct"))

@@ -24,8 +24,17 @@ pytestmark = pytest.mark.skipif(shutil.which("snakemake") is None, reason="snake
 
 
 def snakemake(workdir, *args, configfile=SMOKE):
-    cmd = ["snakemake", "-s", str(REPO / "Snakefile"), "-c2", "--directory", str(workdir),
-           "--configfile", str(configfile), *args]
+    cmd = [
+        "snakemake",
+        "-s",
+        str(REPO / "Snakefile"),
+        "-c2",
+        "--directory",
+        str(workdir),
+        "--configfile",
+        str(configfile),
+        *args,
+    ]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=600)
 
 
@@ -77,7 +86,14 @@ def test_smoke_outputs_exist_and_make_sense(smoke_study):
     row = optimum.set_index("criterion").loc["max_normalised"]
     # the confirmation run of the best levels went through the solver
     assert np.isfinite(row["simulated_sigma_rail"]) and row["simulated_sigma_rail"] > 0
-    for f in ("stress_histories", "wheel_histories", "main_effects", "half_normal", "interaction", "predicted_vs_simulated"):
+    for f in (
+        "stress_histories",
+        "wheel_histories",
+        "main_effects",
+        "half_normal",
+        "interaction",
+        "predicted_vs_simulated",
+    ):
         png = r / "figures" / f"{f}.png"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     # the findings page comes from these tables: the centre run's sigma_C as written in responses.csv
@@ -192,9 +208,23 @@ def test_report_opens_in_a_headless_browser_with_every_figure(smoke_study, tmp_p
     cut = html.rindex("</body>")
     probe = tmp_path / "report.html"
     probe.write_text(html[:cut] + FIGURE_PROBE + html[cut:])
-    res = subprocess.run([BROWSER, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                          "--disable-dev-shm-usage", "--no-first-run", "--virtual-time-budget=20000", "--dump-dom",
-                          probe.as_uri()], capture_output=True, text=True, timeout=300)
+    res = subprocess.run(
+        [
+            BROWSER,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--disable-dev-shm-usage",
+            "--no-first-run",
+            "--virtual-time-budget=20000",
+            "--dump-dom",
+            probe.as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     dom = res.stdout
     m = re.search(r'<pre id="figure-probe">(.*?)</pre>', dom, re.S)
     assert m, f"the report did not load in {BROWSER}: {res.stderr[-2000:]}"
@@ -209,4 +239,3 @@ def test_report_opens_in_a_headless_browser_with_every_figure(smoke_study, tmp_p
     text = re.sub(r"<[^>]+>", " ", re.sub(r"<script.*?</script>", "", dom, flags=re.S))
     for category in ("Figures", "Analysis", "Verification"):
         assert category in text, category
-

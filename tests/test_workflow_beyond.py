@@ -29,8 +29,20 @@ def run(workdir, extra, *targets, options=()):
     """``snakemake`` on the smoke config with ``extra`` merged on top (a second --configfile)."""
     extra_file = workdir.parent / "extra.yaml"
     extra_file.write_text(yaml.safe_dump(extra or {}))
-    cmd = ["snakemake", "-s", str(REPO / "Snakefile"), "-c2", "--directory", str(workdir), *options,
-           "--configfile", str(SMOKE), str(extra_file), "--", *targets]
+    cmd = [
+        "snakemake",
+        "-s",
+        str(REPO / "Snakefile"),
+        "-c2",
+        "--directory",
+        str(workdir),
+        *options,
+        "--configfile",
+        str(SMOKE),
+        str(extra_file),
+        "--",
+        *targets,
+    ]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=600)
 
 
@@ -108,8 +120,11 @@ def test_alias_check_dry_run_runs_the_full_factorial_reusing_the_design(tmp_path
 def test_fold_over_option_doubles_the_design(tmp_path):
     (tmp_path / "work").mkdir()
     for fold in ("full", "E"):
-        res = run(tmp_path / "work", {"design": {"generators": ["E=BCD", "F=ACD", "G=ABC", "H=ABD"],
-                                                 "fold_over": fold}}, options=["-n"])
+        res = run(
+            tmp_path / "work",
+            {"design": {"generators": ["E=BCD", "F=ACD", "G=ABC", "H=ABD"], "fold_over": fold}},
+            options=["-n"],
+        )
         assert res.returncode == 0, res.stderr[-2000:]
         counts = job_counts(res.stdout + res.stderr)
         assert counts.get("simulate") == 32 + 1, (fold, counts)  # 16 runs + their mirror images + centre
@@ -119,8 +134,12 @@ def test_fold_over_option_doubles_the_design(tmp_path):
 
 def test_speed_sweep_best_and_worst_points_run_the_study_first(tmp_path):
     (tmp_path / "work").mkdir()
-    res = run(tmp_path / "work", {"speed_sweep": {"speeds_kmh": [50], "points": ["centre", "best", "worst"]}},
-              "speed_sweep", options=["-n"])
+    res = run(
+        tmp_path / "work",
+        {"speed_sweep": {"speeds_kmh": [50], "points": ["centre", "best", "worst"]}},
+        "speed_sweep",
+        options=["-n"],
+    )
     assert res.returncode == 0, res.stderr[-2000:]
     counts = job_counts(res.stdout + res.stderr)
     # the study (16 + 1 runs and its optimum with the confirmation run), then the checkpoint of both points

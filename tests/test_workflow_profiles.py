@@ -49,8 +49,13 @@ def _finished(workdir):
 def _interrupt_midway(workdir, sig):
     """Run RUN_TARGETS, send `sig` to the whole process group once one more run has finished."""
     before = len(_finished(workdir))
-    proc = subprocess.Popen([SNAKEMAKE, "-s", str(REPO / "Snakefile"), *RUN_TARGETS, "--configfile", str(SMOKE)],
-                            cwd=workdir, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    proc = subprocess.Popen(
+        [SNAKEMAKE, "-s", str(REPO / "Snakefile"), *RUN_TARGETS, "--configfile", str(SMOKE)],
+        cwd=workdir,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
     try:
         deadline = time.monotonic() + 300
         while len(_finished(workdir)) <= before:
@@ -94,13 +99,25 @@ def _slurm_answers() -> bool:
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(importlib.util.find_spec("snakemake_executor_plugin_slurm") is None,
-                    reason="snakemake-executor-plugin-slurm not installed (pip install -e '.[slurm]')")
+@pytest.mark.skipif(
+    importlib.util.find_spec("snakemake_executor_plugin_slurm") is None,
+    reason="snakemake-executor-plugin-slurm not installed (pip install -e '.[slurm]')",
+)
 @pytest.mark.skipif(not _slurm_answers(), reason="no SLURM cluster answers (sbatch/sinfo)")
 def test_smoke_study_through_slurm(tmp_path):
-    args = ["--profile", str(REPO / "profiles" / "slurm"), "--directory", str(tmp_path),
-            "--slurm-init-seconds-before-status-checks", "5"]
-    sacct = subprocess.run(["sacct", "-n", "-X", "-o", "JobID"], capture_output=True, text=True) if shutil.which("sacct") else None
+    args = [
+        "--profile",
+        str(REPO / "profiles" / "slurm"),
+        "--directory",
+        str(tmp_path),
+        "--slurm-init-seconds-before-status-checks",
+        "5",
+    ]
+    sacct = (
+        subprocess.run(["sacct", "-n", "-X", "-o", "JobID"], capture_output=True, text=True)
+        if shutil.which("sacct")
+        else None
+    )
     if sacct is None or sacct.returncode != 0:  # no accounting database: ask squeue instead (docs/cluster.md)
         args += ["--slurm-status-command", "squeue"]
     res = plain(REPO, *args, timeout=1800)

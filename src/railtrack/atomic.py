@@ -61,7 +61,9 @@ def check_output_path(path, inputs=(), what="output") -> Path:
     label = f"{what} {path}"
     for inp in inputs:
         if inp is not None and path.exists() and Path(inp).exists() and os.path.samefile(path, inp):
-            raise ModelError(f"{label} is the input file {inp}: writing it would destroy the input; choose another path")
+            raise ModelError(
+                f"{label} is the input file {inp}: writing it would destroy the input; choose another path"
+            )
     if path.exists() or path.is_symlink():
         try:
             mode = path.stat().st_mode

@@ -23,8 +23,15 @@ def describe_rows(spec=None, prefix=""):
         key = f"{prefix}.{name}" if prefix else name
         if isinstance(sub, Param):
             default = sub.default if sub.kind != "segments" else "(five segments)"
-            rows.append({"key": key, "unit": sub.unit or "", "choices": list(sub.choices or []),
-                         "default": default, "doc": sub.doc})
+            rows.append(
+                {
+                    "key": key,
+                    "unit": sub.unit or "",
+                    "choices": list(sub.choices or []),
+                    "default": default,
+                    "doc": sub.doc,
+                }
+            )
         else:
             rows.extend(describe_rows(sub, key))
     return rows
@@ -39,8 +46,10 @@ def _describe(fmt: str) -> str:
     if fmt == "markdown":
         cell = lambda text: str(text).replace("|", "\\|")  # noqa: E731
         lines = ["| key | unit | default | allowed | meaning |", "|---|---|---|---|---|"]
-        lines += [f"| `{r['key']}` | {cell(r['unit'])} | `{r['default']!r}` | {cell(', '.join(r['choices']))} | {cell(r['doc'])} |"
-                  for r in rows]
+        lines += [
+            f"| `{r['key']}` | {cell(r['unit'])} | `{r['default']!r}` | {cell(', '.join(r['choices']))} | {cell(r['doc'])} |"
+            for r in rows
+        ]
         return "\n".join(lines) + "\n"
     out = []
     for r in rows:
@@ -97,14 +106,28 @@ def main(argv=None) -> int:
     p = sub.add_parser("simulate", help="run one wheel passage over one track model and write a NetCDF file")
     p.add_argument("model", help="YAML model file")
     p.add_argument("-o", "--output", required=True, help="NetCDF file to write (written atomically)")
-    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a model key, e.g. --set solver.method=direct (repeatable)")
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="override a model key, e.g. --set solver.method=direct (repeatable)",
+    )
     p.add_argument("-q", "--quiet", action="store_true", help="do not print the maxima")
-    c = sub.add_parser("check", help="validate a model file as simulate does (modes, profile, numerical guards, one time step) and print it with defaults filled in")
+    c = sub.add_parser(
+        "check",
+        help="validate a model file as simulate does (modes, profile, numerical guards, one time step) and print it with defaults filled in",
+    )
     c.add_argument("model")
-    c.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a model key (repeatable), as for simulate")
+    c.add_argument(
+        "--set", action="append", metavar="KEY=VALUE", help="override a model key (repeatable), as for simulate"
+    )
     d = sub.add_parser("describe", help="list every model key with unit, default and meaning")
-    d.add_argument("--format", choices=("text", "markdown", "json"), default="text",
-                   help="text (default), a markdown table for docs, or JSON for tools")
+    d.add_argument(
+        "--format",
+        choices=("text", "markdown", "json"),
+        default="text",
+        help="text (default), a markdown table for docs, or JSON for tools",
+    )
     g = sub.add_parser("plot", help="figure of a run: contact force and irregularity (or the paper's Fig. 2 stresses)")
     g.add_argument("run", help="NetCDF file written by `railtrack simulate`")
     g.add_argument("-o", "--output", required=True, help="PNG file")
@@ -127,7 +150,11 @@ def main(argv=None) -> int:
             except (FileNotFoundError, OSError, ValueError) as exc:
                 raise ModelError(f"cannot read run file {args.run}: {exc}") from None
             _make_parent(args.output)
-            {"contact": plots.contact_force_history, "stresses": plots.stress_histories, "wheel": plots.wheel_histories}[args.kind](ds, args.output)
+            {
+                "contact": plots.contact_force_history,
+                "stresses": plots.stress_histories,
+                "wheel": plots.wheel_histories,
+            }[args.kind](ds, args.output)
             return 0
         import warnings
 
@@ -139,8 +166,10 @@ def main(argv=None) -> int:
         if args.command == "check":
             result = simulate(model, steps=1)  # the same checks as simulate, and one time step
             print(yaml.safe_dump(model, sort_keys=False), end="")
-            print(f"# checked: {result.info['n_dof']} DOFs, {result.info.get('n_mode_pairs', 'no')} mode pairs, "
-                  f"{result.info['n_steps']} time steps of {result.info['time_step']:.3g} s, one of them run")
+            print(
+                f"# checked: {result.info['n_dof']} DOFs, {result.info.get('n_mode_pairs', 'no')} mode pairs, "
+                f"{result.info['n_steps']} time steps of {result.info['time_step']:.3g} s, one of them run"
+            )
             return 0
         inputs = [args.model, model["irregularity"]["file"] if model["irregularity"]["kind"] == "profile" else None]
         check_output_path(args.output, inputs)  # before the solve, not after it
@@ -158,8 +187,13 @@ def main(argv=None) -> int:
                 print(f"{name}: {m['value']:.6g}{extra}")
             lost = result.info["contact_loss_intervals"]
             if lost:
-                print(f"loss of contact: {len(lost)} interval(s), wheel at x = " + ", ".join(f"{a:.3f}..{b:.3f} m" for a, b in lost))
-            print(f"solve time {result.info['solve_time']:.3f} s, total {result.info['total_time']:.3f} s -> {args.output}")
+                print(
+                    f"loss of contact: {len(lost)} interval(s), wheel at x = "
+                    + ", ".join(f"{a:.3f}..{b:.3f} m" for a, b in lost)
+                )
+            print(
+                f"solve time {result.info['solve_time']:.3f} s, total {result.info['total_time']:.3f} s -> {args.output}"
+            )
         return 0
     except ModelError as exc:
         print(f"railtrack: error: {exc}", file=sys.stderr)

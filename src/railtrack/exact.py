@@ -163,7 +163,7 @@ def _expm(A, theta=0.25, order=16):
     norm = np.abs(A).sum(axis=-1).max(axis=-1)
     with np.errstate(divide="ignore"):
         k = np.maximum(0, np.ceil(np.log2(np.maximum(norm, 1e-300) / theta))).astype(int)
-    X = A / (2.0 ** k)[..., None, None]
+    X = A / (2.0**k)[..., None, None]
     eye = np.broadcast_to(np.eye(A.shape[-1]), A.shape)
     T = eye + X / order
     for i in range(order - 1, 0, -1):
@@ -243,7 +243,9 @@ def member_stiffness(s, length, EI, kGA, rhoA, rhoI, k_f=0.0, c_f=0.0):
     beta = m * L2 * L2 / EI
     # exponential basis unless all waves are long (|lambda| L small: basis degenerates) or
     # the two root pairs nearly coincide (double root of the Timoshenko dispersion relation)
-    big = (np.abs(Lam).max(axis=-1) > EXPM_THRESHOLD) & (np.abs(nu[..., 0] - nu[..., 1]) > DOUBLE_ROOT_TOL * np.abs(nu).max(axis=-1))
+    big = (np.abs(Lam).max(axis=-1) > EXPM_THRESHOLD) & (
+        np.abs(nu[..., 0] - nu[..., 1]) > DOUBLE_ROOT_TOL * np.abs(nu).max(axis=-1)
+    )
     Kh = np.empty(s.shape + (4, 4), complex)
     if big.any():
         e_, g_, nu_, La = eps[big][..., None], gamma[big][..., None], nu[big], Lam[big]
@@ -307,7 +309,12 @@ class ExactStructure:
         """Add an exact member on full DOFs ``[w_i, psi_i, w_j, psi_j]``."""
         if not length > 0:
             raise ModelError(f"exact member length must be > 0, got {length!r}")
-        self._members.append((np.asarray(dofs, int), (float(length), float(EI), float(kGA), float(rhoA), float(rhoI), float(k_f), float(c_f))))
+        self._members.append(
+            (
+                np.asarray(dofs, int),
+                (float(length), float(EI), float(kGA), float(rhoA), float(rhoI), float(k_f), float(c_f)),
+            )
+        )
 
     def add_discrete(self, dofs, pattern, k=0.0, c=0.0, m=0.0):
         """Add ``(k + s c + s^2 m) * pattern`` on full DOFs ``dofs`` (a pad: pattern [[1,-1],[-1,1]])."""
@@ -374,11 +381,16 @@ class ExactStructure:
     def _values(self, s):
         """Non-zero values of E(s) in the CSC pattern, shape (len(s), nnz) for a 1-d s."""
         t = self._types
-        Km = member_stiffness(s[:, None], t[:, 0], t[:, 1], t[:, 2], t[:, 3], t[:, 4], t[:, 5], t[:, 6]).reshape(len(s), -1)
+        Km = member_stiffness(s[:, None], t[:, 0], t[:, 1], t[:, 2], t[:, 3], t[:, 4], t[:, 5], t[:, 6]).reshape(
+            len(s), -1
+        )
         ns, nnz = len(s), self.nnz
         idx = (self._m_pos[None, :] + nnz * np.arange(ns)[:, None]).ravel()
         w = Km[:, self._m_src].ravel()
-        v = (np.bincount(idx, weights=w.real, minlength=ns * nnz) + 1j * np.bincount(idx, weights=w.imag, minlength=ns * nnz)).reshape(ns, nnz)
+        v = (
+            np.bincount(idx, weights=w.real, minlength=ns * nnz)
+            + 1j * np.bincount(idx, weights=w.imag, minlength=ns * nnz)
+        ).reshape(ns, nnz)
         if len(self._d_pos):
             k, c, m = self._d_kcm.T
             d = k[None, :] + s[:, None] * c[None, :] + s[:, None] ** 2 * m[None, :]
@@ -556,7 +568,16 @@ class ExactTrack(ExactStructure):
                 factor = b["end_sleeper_stiffness_factor"] if j == n - 1 else 1.0
                 self.fix(base + 1)
                 for e, (L, EIs, kGAs, rA, rI, kf, cf, _W) in enumerate(props):
-                    self.add_member([base + 2 * e, base + 2 * e + 1, base + 2 * e + 2, base + 2 * e + 3], L, EIs, kGAs, rA, rI, kf * factor, cf)
+                    self.add_member(
+                        [base + 2 * e, base + 2 * e + 1, base + 2 * e + 2, base + 2 * e + 3],
+                        L,
+                        EIs,
+                        kGAs,
+                        rA,
+                        rI,
+                        kf * factor,
+                        cf,
+                    )
                 seat_full.append(base + 2 * self.seat_node)
         else:
             m_s, k_s, c_s = rigid_sleeper_properties(t, self.segments)
@@ -567,7 +588,12 @@ class ExactTrack(ExactStructure):
                 seat_full.append(d)
         pad = t["pad"]
         for j in range(n):
-            self.add_discrete([2 * self.rail_seat_nodes[j], seat_full[j]], [[1.0, -1.0], [-1.0, 1.0]], k=pad["stiffness"], c=pad["damping"])
+            self.add_discrete(
+                [2 * self.rail_seat_nodes[j], seat_full[j]],
+                [[1.0, -1.0], [-1.0, 1.0]],
+                k=pad["stiffness"],
+                c=pad["damping"],
+            )
         self.finalise()
         self._seat_full = np.array(seat_full)
         self.seat_dofs = self.free_index[self._seat_full]
@@ -704,7 +730,6 @@ class ExactModes(EigenvalueProperties):
     timings: dict = field(default_factory=dict)
 
 
-
 def solve_eigen(structure, s0, x0=None, tol=1e-12, maxit=30, n_start=8, max_step=0.1):
     """One complex eigenpair of the non-linear eigenvalue problem E(s) x = 0 (paper eq. 3).
 
@@ -832,17 +857,29 @@ def exact_modes(model, n_modes=20, start=None, fe_mesh=(8, 4), tol=1e-12, maxit=
     for i in range(len(lam)):
         close = np.abs(lam - lam[i]) <= 1e-8 * np.abs(lam[i])
         if close.sum() > 1:
-            raise ModelError(f"FE modes {np.flatnonzero(close).tolist()} converged to the same exact eigenvalue {lam[i]:.8g}")
+            raise ModelError(
+                f"FE modes {np.flatnonzero(close).tolist()} converged to the same exact eigenvalue {lam[i]:.8g}"
+            )
     t2 = time.perf_counter()
-    return ExactModes(lam=lam, phi=np.array(vec).T, a=np.array(a), weight=np.asarray(basis.weight), start=np.asarray(basis.lam),
-                      iterations=np.array(its), residual=np.array(res), timings={"fe_start": t1 - t0, "newton": t2 - t1})
+    return ExactModes(
+        lam=lam,
+        phi=np.array(vec).T,
+        a=np.array(a),
+        weight=np.asarray(basis.weight),
+        start=np.asarray(basis.lam),
+        iterations=np.array(its),
+        residual=np.array(res),
+        timings={"fe_start": t1 - t0, "newton": t2 - t1},
+    )
 
 
 # ---------------------------------------------------------------------------------- FE comparison
 def _fe_rail_row(fe, p):
     k = int(np.argmin(abs(fe.rail_x - p)))
     if abs(fe.rail_x[k] - p) > 1e-9:
-        raise ModelError(f"x = {p} m is not a rail node of the FE mesh ({fe.params['rail']['elements_per_bay']} elements per bay)")
+        raise ModelError(
+            f"x = {p} m is not a rail node of the FE mesh ({fe.params['rail']['elements_per_bay']} elements per bay)"
+        )
     return fe.rail_w_dofs[k]
 
 
@@ -897,7 +934,9 @@ def _exact_point_receptances(ex, omega, points):
     return np.array([ex.solve(1j * w, F)[dofs, np.arange(len(points))] for w in omega])
 
 
-def plot_receptance_comparison(track_model_dict, path, f_max=3000.0, n_freq=600, meshes=((4, 2), (16, 8)), sleeper=None, f_min=5.0):
+def plot_receptance_comparison(
+    track_model_dict, path, f_max=3000.0, n_freq=600, meshes=((4, 2), (16, 8)), sleeper=None, f_min=5.0
+):
     """Figure: |rail receptance| exact (eq. 2) vs FE for two mesh densities, 0 to f_max.
 
     Two points near the middle of the track: over sleeper ``sleeper`` (1-based; default
@@ -942,7 +981,9 @@ def plot_receptance_comparison(track_model_dict, path, f_max=3000.0, n_freq=600,
     f_pp = ex.pinned_pinned_frequency
     fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True, gridspec_kw={"height_ratios": [3, 1.4]})
     styles = ["--", ":", "-."]
-    for c, (p, label) in enumerate(zip(points, (f"over sleeper {j} (x = {points[0]:.3g} m)", f"midspan (x = {points[1]:.3g} m)"))):
+    for c, (p, label) in enumerate(
+        zip(points, (f"over sleeper {j} (x = {points[0]:.3g} m)", f"midspan (x = {points[1]:.3g} m)"))
+    ):
         ax, axd = axes[0, c], axes[1, c]
         ax.semilogy(f, abs(H_ex[:, c]), "k-", lw=1.6, label="exact dynamic stiffness")
         for i, (m, H) in enumerate(H_fe.items()):
@@ -959,7 +1000,10 @@ def plot_receptance_comparison(track_model_dict, path, f_max=3000.0, n_freq=600,
         axd.grid(True, which="both", alpha=0.3)
     axes[0, 0].legend(fontsize=8, loc="lower left")
     r = ex.params["rail"]
-    fig.suptitle(f"Rail receptance, {n} bays, S = {S:g} m, {ex.rail.name} ({r['theory']}), pad {ex.params['pad']['stiffness']:.3g} N/m", fontsize=11)
+    fig.suptitle(
+        f"Rail receptance, {n} bays, S = {S:g} m, {ex.rail.name} ({r['theory']}), pad {ex.params['pad']['stiffness']:.3g} N/m",
+        fontsize=11,
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)

@@ -64,8 +64,13 @@ def centre_maxima(study: dict) -> pd.DataFrame:
         if r not in resp or not runs:
             continue
         sec = next((f"{r}_{k}" for k in ("sleeper", "bay") if f"{r}_{k}" in resp), None)
-        rows.append({"response": r, "value": float(resp.loc[runs, r].mean()),
-                     "section": (f"{sec.rsplit('_', 1)[1]} {int(resp.loc[runs[0], sec])}" if sec else "")})
+        rows.append(
+            {
+                "response": r,
+                "value": float(resp.loc[runs, r].mean()),
+                "section": (f"{sec.rsplit('_', 1)[1]} {int(resp.loc[runs[0], sec])}" if sec else ""),
+            }
+        )
     return pd.DataFrame(rows)
 
 
@@ -81,8 +86,7 @@ def largest_effects(study: dict, n: int = 5) -> pd.DataFrame:
     e = study["effects"]
     e = e[e["kind"] != "mean"].copy()
     e["abs"] = e["effect"].abs()
-    return (e.sort_values("abs", ascending=False).groupby("response", sort=False).head(n)
-            .drop(columns="abs"))
+    return e.sort_values("abs", ascending=False).groupby("response", sort=False).head(n).drop(columns="abs")
 
 
 def _md_table(header, rows):
@@ -105,12 +109,22 @@ def study_findings(directory, paper_directory=None, title="What the default stud
 
     lines += ["## Centre run", ""]
     cm = centre_maxima(st)
-    lines.append(_md_table(["response", "maximum", "unit", "section"],
-                           [[RESPONSE_LABELS[r][0], _fmt(v, r), RESPONSE_LABELS[r][2], s]
-                            for r, v, s in cm[["response", "value", "section"]].itertuples(index=False)]))
+    lines.append(
+        _md_table(
+            ["response", "maximum", "unit", "section"],
+            [
+                [RESPONSE_LABELS[r][0], _fmt(v, r), RESPONSE_LABELS[r][2], s]
+                for r, v, s in cm[["response", "value", "section"]].itertuples(index=False)
+            ],
+        )
+    )
     factorial = [r for r in resp.index if r not in centre_runs(st["design"]) and r in st["design"].index]
-    spans = [f"{RESPONSE_LABELS[r][0]} {_fmt(resp.loc[factorial, r].min(), r)}–{_fmt(resp.loc[factorial, r].max(), r)} "
-             f"{RESPONSE_LABELS[r][2]}" for r in MAIN_RESPONSES if r in resp]
+    spans = [
+        f"{RESPONSE_LABELS[r][0]} {_fmt(resp.loc[factorial, r].min(), r)}–{_fmt(resp.loc[factorial, r].max(), r)} "
+        f"{RESPONSE_LABELS[r][2]}"
+        for r in MAIN_RESPONSES
+        if r in resp
+    ]
     lines += ["", f"Across the {len(factorial)} factorial runs: " + ", ".join(spans) + ".", ""]
 
     lines += ["## Largest effects (low → high level)", ""]
@@ -120,17 +134,33 @@ def study_findings(directory, paper_directory=None, title="What the default stud
             continue
         lab, scale, unit = RESPONSE_LABELS[r]
         for t in g.itertuples(index=False):
-            rows.append([lab, t.aliases, f"{t.effect * scale:+.4g} {unit}", f"{t.lenth_pse * scale:.3g}",
-                         f"{t.lenth_me * scale:.3g}", "yes" if t.significant_me else "no"])
+            rows.append(
+                [
+                    lab,
+                    t.aliases,
+                    f"{t.effect * scale:+.4g} {unit}",
+                    f"{t.lenth_pse * scale:.3g}",
+                    f"{t.lenth_me * scale:.3g}",
+                    "yes" if t.significant_me else "no",
+                ]
+            )
     lines += [_md_table(["response", "term (alias chain)", "effect", "Lenth PSE", "ME", "significant"], rows), ""]
 
     lines += ["## Curvature check (factorial mean against the centre run)", ""]
     cu = st["curvature"]
     cols = ["factorial_mean", "centre_mean", "relative_difference", "ratio_to_pse", "curvature_significant"]
     cols = [c for c in cols if c in cu.columns]
-    lines += [_md_table(["response"] + cols, [[RESPONSE_LABELS.get(row["response"], (row["response"],))[0]]
-                                              + [f"{row[c]:.4g}" if isinstance(row[c], float) else row[c] for c in cols]
-                                              for _, row in cu.iterrows()]), ""]
+    lines += [
+        _md_table(
+            ["response"] + cols,
+            [
+                [RESPONSE_LABELS.get(row["response"], (row["response"],))[0]]
+                + [f"{row[c]:.4g}" if isinstance(row[c], float) else row[c] for c in cols]
+                for _, row in cu.iterrows()
+            ],
+        ),
+        "",
+    ]
 
     if "optimum" in st:
         lines += ["## Best levels", ""]
@@ -148,8 +178,10 @@ def study_findings(directory, paper_directory=None, title="What the default stud
     lines += ["## Steadiness of the zone maxima (start-up transient, end effects)", ""]
     if "steady" in resp:
         bad = resp[~resp["steady"].astype(bool)]
-        lines.append(f"{len(bad)} of {len(resp)} runs flagged (criterion: `evaluation.steady_tolerance`)."
-                     + ("" if bad.empty else " " + "; ".join(f"{i}: {f}" for i, f in bad["steady_flags"].items())))
+        lines.append(
+            f"{len(bad)} of {len(resp)} runs flagged (criterion: `evaluation.steady_tolerance`)."
+            + ("" if bad.empty else " " + "; ".join(f"{i}: {f}" for i, f in bad["steady_flags"].items()))
+        )
     else:
         lines.append("The runs carry no steadiness check.")
     lines.append("")
@@ -163,9 +195,16 @@ def paper_comparison(default: dict, paper: dict, letters) -> list[str]:
     """Markdown lines: the paper's method against the default, maxima, main effects, best levels."""
     lines = ["## The paper's method against the default", ""]
     cd, cp = centre_maxima(default).set_index("response"), centre_maxima(paper).set_index("response")
-    rows = [[RESPONSE_LABELS[r][0] + f" [{RESPONSE_LABELS[r][2]}]", _fmt(cd.loc[r, "value"], r), _fmt(cp.loc[r, "value"], r),
-             f"{100 * (cp.loc[r, 'value'] / cd.loc[r, 'value'] - 1):+.2f} %"]
-            for r in MAIN_RESPONSES if r in cd.index and r in cp.index]
+    rows = [
+        [
+            RESPONSE_LABELS[r][0] + f" [{RESPONSE_LABELS[r][2]}]",
+            _fmt(cd.loc[r, "value"], r),
+            _fmt(cp.loc[r, "value"], r),
+            f"{100 * (cp.loc[r, 'value'] / cd.loc[r, 'value'] - 1):+.2f} %",
+        ]
+        for r in MAIN_RESPONSES
+        if r in cd.index and r in cp.index
+    ]
     lines += ["Centre run maxima:", "", _md_table(["response", "default", "paper's method", "difference"], rows), ""]
     ed, ep = main_effects(default), main_effects(paper)
     rows = []
@@ -175,10 +214,18 @@ def paper_comparison(default: dict, paper: dict, letters) -> list[str]:
         lab, scale, unit = RESPONSE_LABELS[r]
         for k in ed.index:
             rows.append([lab, k, f"{ed.loc[k, r] * scale:+.4g}", f"{ep.loc[k, r] * scale:+.4g}", unit])
-    lines += ["Main effects (low → high level):", "", _md_table(["response", "factor", "default", "paper's method", "unit"], rows), ""]
+    lines += [
+        "Main effects (low → high level):",
+        "",
+        _md_table(["response", "factor", "default", "paper's method", "unit"], rows),
+        "",
+    ]
     if "optimum" in default and "optimum" in paper:
-        lines += [f"Best levels (largest stress / centre value): default {_best_levels(default['optimum'], letters)}; "
-                  f"paper's method {_best_levels(paper['optimum'], letters)}.", ""]
+        lines += [
+            f"Best levels (largest stress / centre value): default {_best_levels(default['optimum'], letters)}; "
+            f"paper's method {_best_levels(paper['optimum'], letters)}.",
+            "",
+        ]
     return lines
 
 

@@ -202,7 +202,9 @@ def check_modal_step(solver) -> dict:
     g, c = ({j: v[i][0] for j, v in vec.items()} for i in (0, 1))
     flex = max(float((c[j] @ (-g[j] / mb.lam)).real + solver.g_res[j]) for j in steps)
     check_static_flexibility(solver, steps, g, c, info)
-    check_deflection(model, (flex + (0.0 if math.isinf(k) else 1.0 / k)) * w["static_load"], solver.track.rail.height, info)
+    check_deflection(
+        model, (flex + (0.0 if math.isinf(k) else 1.0 / k)) * w["static_load"], solver.track.rail.height, info
+    )
     growth, f_res, unstable = [], 0.0, 0
     for j in samples:
         mu = coupled_eigenvalues(mb.lam, g[j], c[j], solver.g_res[j], w["mass"], k)
@@ -216,16 +218,20 @@ def check_modal_step(solver) -> dict:
     info["guard_coupled_unstable_fraction"] = fraction = unstable / len(samples)
     f_wc = wheel_contact_resonance(model, k)
     where = f"at {100 * fraction:.0f} % of the wheel positions sampled"
-    reason = (f"the wheel on the modal track is unstable {where} "
-              f"(an eigenvalue of the coupled model grows at up to {max(growth):.3g} 1/s): the resonance of wheel.mass = "
-              f"{w['mass']:g} kg on the contact ({k:.3g} N/m at F0, {f_wc:.4g} Hz) is too close to or beyond the kept "
-              f"modes (up to {f_top:.4g} Hz, solver.n_modes = {s['n_modes']}), where the track is only its static "
-              f"residual flexibility")
+    reason = (
+        f"the wheel on the modal track is unstable {where} "
+        f"(an eigenvalue of the coupled model grows at up to {max(growth):.3g} 1/s): the resonance of wheel.mass = "
+        f"{w['mass']:g} kg on the contact ({k:.3g} N/m at F0, {f_wc:.4g} Hz) is too close to or beyond the kept "
+        f"modes (up to {f_top:.4g} Hz, solver.n_modes = {s['n_modes']}), where the track is only its static "
+        f"residual flexibility"
+    )
     advice = "raise solver.n_modes (or solver.max_frequency) or use solver.method = direct"
     if fraction > MAX_UNSTABLE_FRACTION[0]:
         raise NumericalGuardError(f"{reason}; {advice}")
     if fraction > MAX_UNSTABLE_FRACTION[1]:
-        _warn(f"{reason}; the growth is local, the results may still hold: compare with solver.method = direct or {advice}")
+        _warn(
+            f"{reason}; the growth is local, the results may still hold: compare with solver.method = direct or {advice}"
+        )
     if s["integrator"] == "exponential":
         accel = solver.accel_form
 
@@ -239,13 +245,16 @@ def check_modal_step(solver) -> dict:
         if rho > 1.0 + STABILITY_TOLERANCE:
             limit = min(stability_limit(lambda hh, j=j: radius(hh, j), h) for j in steps)
             if limit == 0.0:
-                raise NumericalGuardError(f"{reason.replace(where, 'in the middle of its path')} and the modal "
-                                          f"exponential step amplifies by 1 + {rho - 1:.2g} at any step; {advice}")
+                raise NumericalGuardError(
+                    f"{reason.replace(where, 'in the middle of its path')} and the modal "
+                    f"exponential step amplifies by 1 + {rho - 1:.2g} at any step; {advice}"
+                )
             raise NumericalGuardError(
                 f"solver.time_step = {s['time_step']:g} s is beyond the stability limit {limit:.3g} s of the modal "
                 f"exponential integrator for this contact (stiffness {k:.3g} N/m linearised at F0), wheel mass "
                 f"{w['mass']:g} kg and {mb.n_pairs:g} mode pairs: one step amplifies by 1 + {rho - 1:.2g}; use "
-                f"solver.time_step <= {0.9 * limit:.3g} s (or solver.method = direct)")
+                f"solver.time_step <= {0.9 * limit:.3g} s (or solver.method = direct)"
+            )
     check_mode_band(model, path, info, f_top, flex + (0.0 if math.isinf(k) else 1.0 / k), k)
     return info
 
@@ -275,7 +284,8 @@ def check_load_ramp(model):
             f"solver.ramp_length = {sv['ramp_length']:g} bays: the wheel load ramp from wheel.entry_bay = {w['entry_bay']:g} "
             f"must end before the evaluated zone (evaluation.first_sleeper = {e['first_sleeper']}, i.e. by bay "
             f"{e['first_sleeper'] - 1}), or the zone sees a partly applied load; shorten the ramp, move the zone, "
-            f"lengthen the track (track.n_bays) or use solver.start = moving or rest")
+            f"lengthen the track (track.n_bays) or use solver.start = moving or rest"
+        )
 
 
 def wheel_contact_resonance(model, k) -> float:
@@ -295,16 +305,20 @@ def check_step_accuracy(model, path, k, info):
         info["guard_steps_per_contact_period"] = n_per
         advice = f"use solver.time_step <= {1.0 / (MIN_STEPS_PER_PERIOD * f_wc):.3g} s"
         if not lsoda and n_per < MIN_STEPS_PER_PERIOD:
-            _warn(f"solver.time_step = {s['time_step']:g} s gives {n_per:.3g} steps per period of the wheel-on-contact "
-                  f"resonance ({f_wc:.4g} Hz); below {MIN_STEPS_PER_PERIOD:g} its period is off by more than 5 % and "
-                  f"the contact force by up to several per cent: {advice}")
+            _warn(
+                f"solver.time_step = {s['time_step']:g} s gives {n_per:.3g} steps per period of the wheel-on-contact "
+                f"resonance ({f_wc:.4g} Hz); below {MIN_STEPS_PER_PERIOD:g} its period is off by more than 5 % and "
+                f"the contact force by up to several per cent: {advice}"
+            )
     wl = shortest_irregularity_wavelength(model)
     if wl is not None and not lsoda:
         n_wl = wl / (v * h)
         info["guard_steps_per_irregularity_wavelength"] = n_wl
         if n_wl < MIN_STEPS_PER_WAVELENGTH:
-            _warn(f"solver.time_step = {s['time_step']:g} s: the shortest irregularity wavelength {wl:g} m passes in "
-                  f"{n_wl:.3g} steps at wheel.speed = {v:g} m/s (at least {MIN_STEPS_PER_WAVELENGTH:g} needed)")
+            _warn(
+                f"solver.time_step = {s['time_step']:g} s: the shortest irregularity wavelength {wl:g} m passes in "
+                f"{n_wl:.3g} steps at wheel.speed = {v:g} m/s (at least {MIN_STEPS_PER_WAVELENGTH:g} needed)"
+            )
     S = model["track"]["sleeper_spacing"]
     le = S / model["track"]["rail"]["elements_per_bay"]
     travel = v * h / le
@@ -314,10 +328,13 @@ def check_step_accuracy(model, path, k, info):
         raise NumericalGuardError(
             f"solver.time_step = {s['time_step']:g} s at wheel.speed = {v:g} m/s moves the wheel {v * h:.3g} m per "
             f"step, {travel:.3g} rail elements ({le:.3g} m each, sleeper spacing {S:g} m); at most "
-            f"{MAX_TRAVEL_PER_ELEMENT[0]:g} resolves the pad passages: {advice}")
+            f"{MAX_TRAVEL_PER_ELEMENT[0]:g} resolves the pad passages: {advice}"
+        )
     if travel > MAX_TRAVEL_PER_ELEMENT[1]:
-        _warn(f"solver.time_step = {s['time_step']:g} s at wheel.speed = {v:g} m/s moves the wheel {travel:.2g} rail "
-              f"elements per step (at most {MAX_TRAVEL_PER_ELEMENT[1]:g} keeps sigma_C within 1 %): {advice}")
+        _warn(
+            f"solver.time_step = {s['time_step']:g} s at wheel.speed = {v:g} m/s moves the wheel {travel:.2g} rail "
+            f"elements per step (at most {MAX_TRAVEL_PER_ELEMENT[1]:g} keeps sigma_C within 1 %): {advice}"
+        )
 
 
 def shortest_irregularity_wavelength(model):
@@ -345,19 +362,30 @@ def check_mode_band(model, path, info, f_top, x_static, k):
     info["guard_sleeper_passing_frequency"] = f_pass
     info["guard_mode_band_ratio"] = ratio = f_top / max(f_wheel_track, f_pass)
     if ratio < MIN_MODE_BAND_RATIO:
-        _warn(f"the kept modes reach {f_top:.4g} Hz, only {ratio:.2g} times the larger of the wheel-on-track resonance "
-              f"({f_wheel_track:.4g} Hz) and the sleeper-passing frequency v/S ({f_pass:.4g} Hz); at least "
-              f"{MIN_MODE_BAND_RATIO:g} times is needed for the maxima to be within a few per cent: raise solver.n_modes "
-              f"(now {model['solver']['n_modes']}) or set solver.max_frequency >= {MIN_MODE_BAND_RATIO * max(f_wheel_track, f_pass):.4g}")
+        _warn(
+            f"the kept modes reach {f_top:.4g} Hz, only {ratio:.2g} times the larger of the wheel-on-track resonance "
+            f"({f_wheel_track:.4g} Hz) and the sleeper-passing frequency v/S ({f_pass:.4g} Hz); at least "
+            f"{MIN_MODE_BAND_RATIO:g} times is needed for the maxima to be within a few per cent: raise solver.n_modes "
+            f"(now {model['solver']['n_modes']}) or set solver.max_frequency >= {MIN_MODE_BAND_RATIO * max(f_wheel_track, f_pass):.4g}"
+        )
     f_wc = wheel_contact_resonance(model, k)
     if f_wc > f_top:
-        _warn(f"the resonance of wheel.mass = {w['mass']:g} kg on the contact ({f_wc:.4g} Hz) lies above the kept modes "
-              f"(up to {f_top:.4g} Hz), where the track is only its static residual flexibility: raise solver.n_modes "
-              f"or solver.max_frequency above {f_wc:.4g} Hz")
+        _warn(
+            f"the resonance of wheel.mass = {w['mass']:g} kg on the contact ({f_wc:.4g} Hz) lies above the kept modes "
+            f"(up to {f_top:.4g} Hz), where the track is only its static residual flexibility: raise solver.n_modes "
+            f"or solver.max_frequency above {f_wc:.4g} Hz"
+        )
 
 
 # ----------------------------------------------------------------------------------- after the run
-HISTORIES = ("wheel_displacement", "rail_displacement", "contact_force", "sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail")
+HISTORIES = (
+    "wheel_displacement",
+    "rail_displacement",
+    "contact_force",
+    "sigma_rail_seat",
+    "sigma_sleeper_centre",
+    "sigma_rail",
+)
 
 
 def check_finite(result):
@@ -374,7 +402,8 @@ def check_finite(result):
                 f"{where}{name} is not finite (NaN or inf) from step {k} (t = {result.time[k]:.6g} s, wheel at "
                 f"x = {result.wheel_position[k]:.4g} m): the time integration diverged or an input overflowed "
                 f"(solver.time_step = {result.model['solver']['time_step']:g} s, solver.method = "
-                f"{result.model['solver']['method']})")
+                f"{result.model['solver']['method']})"
+            )
 
 
 def check_deflection(model, x_max, height, info):
@@ -385,7 +414,8 @@ def check_deflection(model, x_max, height, info):
             f"the static wheel displacement reaches {x_max:.3g} m, more than {MAX_DEFLECTION_PER_RAIL_HEIGHT:g} x the "
             f"rail height ({height:g} m): the linear small-deflection track model does not hold there; check "
             f"track.sleeper_spacing = {model['track']['sleeper_spacing']:g} m, the pad and ballast stiffnesses and "
-            f"wheel.static_load = {model['wheel']['static_load']:g} N")
+            f"wheel.static_load = {model['wheel']['static_load']:g} N"
+        )
 
 
 def check_static_flexibility(solver, steps, g, c, info):
@@ -402,9 +432,11 @@ def check_static_flexibility(solver, steps, g, c, info):
     err = max(abs(float((c[j] @ (-g[j] / mb.lam)).real + solver.g_res[j]) - exact[j]) / abs(exact[j]) for j in steps)
     info["guard_static_error"] = err
     if err > MAX_STATIC_ERROR:
-        _warn(f"the static wheel displacement with the kept modes is {100 * err:.2g} % off the one from the full "
-              f"stiffness matrix (more than {100 * MAX_STATIC_ERROR:g} %): keep solver.residual = true or raise "
-              f"solver.n_modes")
+        _warn(
+            f"the static wheel displacement with the kept modes is {100 * err:.2g} % off the one from the full "
+            f"stiffness matrix (more than {100 * MAX_STATIC_ERROR:g} %): keep solver.residual = true or raise "
+            f"solver.n_modes"
+        )
 
 
 def check_result(result):

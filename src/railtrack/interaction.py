@@ -233,8 +233,10 @@ class PathFlexibility:
         d = basis.weight / (basis.lam * basis.a)
         P = basis.phi[self.elem_dofs]  # (n_el, 4, r)
         blocks = self.Kinv_blocks + np.einsum("eir,r,ejr->eij", P, d, P).real
-        GDT = {name: KD + ((basis.phi * d) @ (basis.phi.T @ self.ops[name].D.T.toarray())).real
-               for name, KD in self.Kinv_DT.items()}
+        GDT = {
+            name: KD + ((basis.phi * d) @ (basis.phi.T @ self.ops[name].D.T.toarray())).real
+            for name, KD in self.Kinv_DT.items()
+        }
         return blocks, GDT
 
     def residual_block_at(self, dofs, blocks, basis):
@@ -284,8 +286,12 @@ def simulate(model: dict, steps: int | None = None) -> InteractionResult:
     path = WheelPath(track, model)
     w = model["wheel"]
     contact = ContactLaw(w["contact"], w["contact_stiffness"], w["hertz_constant"])
-    info = {"assembly_time": _time.perf_counter() - t0, "n_dof": track.n_dof, "n_steps": len(path) - 1,
-            "time_step": path.dt}
+    info = {
+        "assembly_time": _time.perf_counter() - t0,
+        "n_dof": track.n_dof,
+        "n_steps": len(path) - 1,
+        "time_step": path.dt,
+    }
     t1 = _time.perf_counter()
     ops, sections = zone_operators(track, model)
     flex = PathFlexibility(track, path, ops, sections)
@@ -319,7 +325,9 @@ def simulate(model: dict, steps: int | None = None) -> InteractionResult:
                 f"zone maxima not steady ({info['steady_flags']}): a start-up transient or end effect exceeds "
                 f"evaluation.steady_tolerance = {model['evaluation']['steady_tolerance']:g} of the maximum; lengthen "
                 "solver.ramp_length / the run-in or move the evaluated zone away from the ends",
-                guards.RailtrackAccuracyWarning, stacklevel=2)
+                guards.RailtrackAccuracyWarning,
+                stacklevel=2,
+            )
     return res
 
 
@@ -342,7 +350,9 @@ def _warn_truncation_bias(res, truncated):
     warnings.warn(
         f"solver.residual = false: the {res.info['n_mode_pairs']:g} kept mode pairs give this multiple of the "
         f"static stresses ({listing}); the stresses are off by these factors. Use solver.residual = true for stresses",
-        guards.RailtrackAccuracyWarning, stacklevel=3)
+        guards.RailtrackAccuracyWarning,
+        stacklevel=3,
+    )
 
 
 class _Wheel:
@@ -364,10 +374,20 @@ class _Wheel:
 def _result(track, path, model, x_a, w_rail, F, sig, info, side):
     sigma_rail = combine_rail_sides(sig["rail_left"], sig["rail_right"], side)
     return InteractionResult(
-        model=model, track=track, time=path.time, wheel_position=path.x, wheel_displacement=x_a,
-        rail_displacement=w_rail, contact_force=F, sigma_rail_seat=sig.get("rail_seat"),
-        sigma_sleeper_centre=sig.get("sleeper_centre"), sigma_rail=sigma_rail, static={}, info=info,
-        irregularity=path.r, load_factor=path.load_factor,
+        model=model,
+        track=track,
+        time=path.time,
+        wheel_position=path.x,
+        wheel_displacement=x_a,
+        rail_displacement=w_rail,
+        contact_force=F,
+        sigma_rail_seat=sig.get("rail_seat"),
+        sigma_sleeper_centre=sig.get("sleeper_centre"),
+        sigma_rail=sigma_rail,
+        static={},
+        info=info,
+        irregularity=path.r,
+        load_factor=path.load_factor,
     )
 
 
@@ -458,8 +478,9 @@ class _ModalSolver:
             self._lsoda()
         self.info["solve_time"] = _time.perf_counter() - t - self.info["stress_time"]
         self.info["integrator"] = s["integrator"]
-        return _result(self.track, self.path, self.model, self.x_a, self.w_rail, self.F, self.sig, self.info,
-                       self.flex.side)
+        return _result(
+            self.track, self.path, self.model, self.x_a, self.w_rail, self.F, self.sig, self.info, self.flex.side
+        )
 
     def _outputs(self, k0, k1, Z, c, g):
         """Rail deflection and zone stresses of steps k0..k1-1 from their modal coordinates Z."""
@@ -589,8 +610,9 @@ class _ModalSolver:
         atol[1] = s["atol"] * 100.0  # velocity
         from scipy.integrate import solve_ivp  # lazy: 0.2 s of every job's start-up otherwise
 
-        sol = solve_ivp(rhs, (path.time[0], path.time[-1]), y0, method="LSODA", t_eval=path.time,
-                        rtol=s["rtol"], atol=atol)
+        sol = solve_ivp(
+            rhs, (path.time[0], path.time[-1]), y0, method="LSODA", t_eval=path.time, rtol=s["rtol"], atol=atol
+        )
         tick.close()
         if not sol.success:
             raise RuntimeError(f"LSODA failed: {sol.message}")
@@ -601,7 +623,9 @@ class _ModalSolver:
         for c0, c1 in _chunks(len(path), self.chunk):
             g, c, _ = self.vectors(c0, c1)
             if accel_form:
-                self.x_a[c0:c1] = np.einsum("kr,kr->k", Z_all[c0:c1], c).real  # the constraint holds; LSODA's x_a drifts
+                self.x_a[c0:c1] = np.einsum(
+                    "kr,kr->k", Z_all[c0:c1], c
+                ).real  # the constraint holds; LSODA's x_a drifts
             self._outputs(c0, c1, Z_all[c0:c1], c, g)
 
     def truncated_static_stresses(self, F0):
@@ -712,7 +736,9 @@ class _DirectSolver:
                 f_new = (load[k + 1] - w["mass"] * L_star) / (1.0 + w["mass"] * L_F)
             else:
                 x_pred = wheel.predict(k, x, xv, f)
-                f_new = self.contact.solve(x_pred - N @ u_star[d] - path.r[k + 1], wheel.beta + N @ q[d], g_elem[k + 1], f)
+                f_new = self.contact.solve(
+                    x_pred - N @ u_star[d] - path.r[k + 1], wheel.beta + N @ q[d], g_elem[k + 1], f
+                )
             u_new = u_star + q * f_new
             acc_new = a0 * (u_new - u) - 4.0 / h * v - acc
             v = v + 0.5 * h * (acc + acc_new)

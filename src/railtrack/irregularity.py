@@ -102,7 +102,9 @@ def load_profile(path):
         try:
             values = [float(c) for c in cells]
         except ValueError:
-            raise ModelError(f"{label} line {number}: expected two numbers x [m], dip [m] separated by a comma") from None
+            raise ModelError(
+                f"{label} line {number}: expected two numbers x [m], dip [m] separated by a comma"
+            ) from None
         if len(values) != 2:
             raise ModelError(f"{label} line {number}: expected two columns x [m], dip [m], got {len(values)}")
         if not all(np.isfinite(values)):

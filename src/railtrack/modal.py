@@ -97,7 +97,6 @@ class ModalBasis(EigenvalueProperties):
         """Modal stiffness constants b_n = -lambda_n a_n."""
         return -self.lam * self.a
 
-
     @property
     def n_pairs(self) -> float:
         """Number of mode pairs kept."""
@@ -165,8 +164,9 @@ def undamped_mode_count(track, frequency: float) -> int:
 
 
 @with_limited_blas
-def modal_analysis(track, n_modes: int | None = 150, max_frequency: float | None = None, tol: float = 0.0,
-                   method: str = "arpack") -> ModalBasis:
+def modal_analysis(
+    track, n_modes: int | None = 150, max_frequency: float | None = None, tol: float = 0.0, method: str = "arpack"
+) -> ModalBasis:
     """Lowest complex modes of a :class:`~railtrack.track.TrackModel` (paper eq. 3).
 
     Parameters
@@ -188,7 +188,7 @@ def modal_analysis(track, n_modes: int | None = 150, max_frequency: float | None
     -------
     ModalBasis
     """
-    M, C, K = track.M, track.C, track.K
+    M, C, _K = track.M, track.C, track.K
     n = M.shape[0]
     K_factor = track.K_factor
 
@@ -235,7 +235,9 @@ def modal_analysis(track, n_modes: int | None = 150, max_frequency: float | None
     if max_frequency is not None:
         keep = np.abs(lam) / (2 * np.pi) <= max_frequency
         if not keep.any():
-            raise ModelError(f"solver.max_frequency = {max_frequency} Hz is below the lowest track mode ({np.abs(lam[0]) / 2 / np.pi:.1f} Hz)")
+            raise ModelError(
+                f"solver.max_frequency = {max_frequency} Hz is below the lowest track mode ({np.abs(lam[0]) / 2 / np.pi:.1f} Hz)"
+            )
     elif n_modes is None:
         keep = np.ones(len(lam), bool)
     else:

@@ -52,8 +52,10 @@ class StrictLoader(yaml.SafeLoader):
     def construct_document(self, node):
         size = _expanded_size(node, {})
         if size > MAX_NODES:
-            raise yaml.YAMLError(f"the document expands to {size:.3g} values through its aliases (at most {MAX_NODES} "
-                                 "allowed): refused, an alias bomb")
+            raise yaml.YAMLError(
+                f"the document expands to {size:.3g} values through its aliases (at most {MAX_NODES} "
+                "allowed): refused, an alias bomb"
+            )
         return super().construct_document(node)
 
     def construct_mapping(self, node, deep=False):
@@ -65,8 +67,10 @@ class StrictLoader(yaml.SafeLoader):
             except TypeError:
                 continue  # SafeLoader reports unhashable keys itself
             if key in seen:
-                raise yaml.YAMLError(f"key {key!r} is repeated (lines {seen[key] + 1} and {key_node.start_mark.line + 1}); "
-                                     "YAML would silently keep the last one")
+                raise yaml.YAMLError(
+                    f"key {key!r} is repeated (lines {seen[key] + 1} and {key_node.start_mark.line + 1}); "
+                    "YAML would silently keep the last one"
+                )
             seen[key] = key_node.start_mark.line
         return super().construct_mapping(node, deep=deep)
 

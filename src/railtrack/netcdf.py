@@ -82,7 +82,9 @@ def to_dataset(result):
     import xarray as xr
 
     coords, data, attrs = run_variables(result)
-    ds = xr.Dataset({k: xr.Variable(*v) for k, v in data.items()}, coords={k: xr.Variable(*v) for k, v in coords.items()})
+    ds = xr.Dataset(
+        {k: xr.Variable(*v) for k, v in data.items()}, coords={k: xr.Variable(*v) for k, v in coords.items()}
+    )
     ds.attrs = attrs
     return ds
 
@@ -99,36 +101,110 @@ def run_variables(result):
     F0 = model["wheel"]["static_load"]
     coords = {
         "time": ("time", result.time[sl], {"units": "s", "long_name": "time since the wheel left its entry position"}),
-        "sleeper": ("sleeper", sleepers, {"units": "1", "long_name": "sleeper number counted from the clamped rail end (sleeper j at x = j S)"}),
+        "sleeper": (
+            "sleeper",
+            sleepers,
+            {"units": "1", "long_name": "sleeper number counted from the clamped rail end (sleeper j at x = j S)"},
+        ),
         "bay": ("bay", bays, {"units": "1", "long_name": "bay number (bay j between sleepers j-1 and j)"}),
     }
     data = {
-        "wheel_position": (("time",), result.wheel_position[sl], {"units": "m", "long_name": "wheel position along the rail from the clamped end"}),
-        "wheel_displacement": (("time",), result.wheel_displacement[sl], {"units": "m", "long_name": "vertical wheel displacement, downwards positive"}),
-        "rail_displacement": (("time",), result.rail_displacement[sl], {"units": "m", "long_name": "rail deflection under the wheel, downwards positive"}),
-        "contact_force": (("time",), result.contact_force[sl], {"units": "N", "long_name": "wheel-rail contact force, compression positive"}),
-        "static_wheel_displacement": (("time",), result.static["wheel_displacement"][sl], {"units": "m", "long_name": "static displacement of the wheel under F0 at the same position"}),
-        "wheel_displacement_normalised": (("time",), (result.wheel_displacement / result.static["wheel_displacement"])[sl], {"units": "1", "long_name": "wheel displacement / static displacement"}),
-        "contact_force_normalised": (("time",), result.contact_force[sl] / F0, {"units": "1", "long_name": "contact force / static wheel load F0"}),
-        "irregularity": (("time",), result.irregularity[sl], {"units": "m", "long_name": "rail dip plus wheel radius loss at the contact, downwards positive"}),
-        "in_contact": (("time",), (result.contact_force[sl] > 0).astype("i1"), {"units": "1", "long_name": "wheel-rail contact state",
-                                                                                "flag_values": np.array([0, 1], dtype="i1"), "flag_meanings": "contact_lost in_contact"}),
+        "wheel_position": (
+            ("time",),
+            result.wheel_position[sl],
+            {"units": "m", "long_name": "wheel position along the rail from the clamped end"},
+        ),
+        "wheel_displacement": (
+            ("time",),
+            result.wheel_displacement[sl],
+            {"units": "m", "long_name": "vertical wheel displacement, downwards positive"},
+        ),
+        "rail_displacement": (
+            ("time",),
+            result.rail_displacement[sl],
+            {"units": "m", "long_name": "rail deflection under the wheel, downwards positive"},
+        ),
+        "contact_force": (
+            ("time",),
+            result.contact_force[sl],
+            {"units": "N", "long_name": "wheel-rail contact force, compression positive"},
+        ),
+        "static_wheel_displacement": (
+            ("time",),
+            result.static["wheel_displacement"][sl],
+            {"units": "m", "long_name": "static displacement of the wheel under F0 at the same position"},
+        ),
+        "wheel_displacement_normalised": (
+            ("time",),
+            (result.wheel_displacement / result.static["wheel_displacement"])[sl],
+            {"units": "1", "long_name": "wheel displacement / static displacement"},
+        ),
+        "contact_force_normalised": (
+            ("time",),
+            result.contact_force[sl] / F0,
+            {"units": "1", "long_name": "contact force / static wheel load F0"},
+        ),
+        "irregularity": (
+            ("time",),
+            result.irregularity[sl],
+            {"units": "m", "long_name": "rail dip plus wheel radius loss at the contact, downwards positive"},
+        ),
+        "in_contact": (
+            ("time",),
+            (result.contact_force[sl] > 0).astype("i1"),
+            {
+                "units": "1",
+                "long_name": "wheel-rail contact state",
+                "flag_values": np.array([0, 1], dtype="i1"),
+                "flag_meanings": "contact_lost in_contact",
+            },
+        ),
     }
     for name, (idx, arr) in zone_histories(result).items():
         dim, long_name = STRESSES[name]
         static = result.static[name][:, section_columns(result, dim, idx)].max(axis=0)
         data[name] = (("time", dim), arr[sl], {"units": "Pa", "long_name": long_name + ", tension positive"})
-        data[f"static_{name}"] = ((dim,), static, {"units": "Pa", "long_name": f"largest static {name} under F0 anywhere on the wheel path"})
-        data[f"{name}_normalised"] = (("time", dim), arr[sl] / static, {"units": "1", "long_name": f"{name} / static_{name}"})
+        data[f"static_{name}"] = (
+            (dim,),
+            static,
+            {"units": "Pa", "long_name": f"largest static {name} under F0 anywhere on the wheel path"},
+        )
+        data[f"{name}_normalised"] = (
+            ("time", dim),
+            arr[sl] / static,
+            {"units": "1", "long_name": f"{name} / static_{name}"},
+        )
         m = mx[name]
-        data[f"max_{name}"] = ((), m["value"], {"units": "Pa", "long_name": f"maximum of {name} over time and the evaluated zone",
-                                               dim: m["section"], "time": m["time"], "wheel_position": m["position"],
-                                               "normalised": m["normalised"]})
+        data[f"max_{name}"] = (
+            (),
+            m["value"],
+            {
+                "units": "Pa",
+                "long_name": f"maximum of {name} over time and the evaluated zone",
+                dim: m["section"],
+                "time": m["time"],
+                "wheel_position": m["position"],
+                "normalised": m["normalised"],
+            },
+        )
     for name, unit in (("contact_force", "N"), ("wheel_displacement", "m")):
         m = mx[name]
-        data[f"max_{name}"] = ((), m["value"], {"units": unit, "long_name": f"maximum {name} with the wheel in the evaluated zone",
-                                               "time": m["time"], "wheel_position": m["position"], "normalised": m["normalised"]})
-    data["min_contact_force"] = ((), mx["min_contact_force"]["value"], {"units": "N", "long_name": "minimum contact force with the wheel in the evaluated zone (0: loss of contact)"})
+        data[f"max_{name}"] = (
+            (),
+            m["value"],
+            {
+                "units": unit,
+                "long_name": f"maximum {name} with the wheel in the evaluated zone",
+                "time": m["time"],
+                "wheel_position": m["position"],
+                "normalised": m["normalised"],
+            },
+        )
+    data["min_contact_force"] = (
+        (),
+        mx["min_contact_force"]["value"],
+        {"units": "N", "long_name": "minimum contact force with the wheel in the evaluated zone (0: loss of contact)"},
+    )
     attrs = {
         "title": "railtrack: moving wheel-set mass on a flexible half track",
         "Conventions": "CF-1.8",

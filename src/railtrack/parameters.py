@@ -52,87 +52,376 @@ MODEL_SPEC: dict = {
         "n_bays": P("integer", 36, "1", "number of sleeper bays (and sleepers) in the half-track model", minimum=2),
         "sleeper_spacing": P("number", 0.50, "m", "sleeper distance S (factor B)", minimum=0, exclusive_minimum=True),
         "rail": {
-            "section": P("rail", "R65", "", "catalogue rail (R65, R75, UIC60), {between: [R65, R75], fraction: f}, or explicit properties (factor C)"),
-            "youngs_modulus": P("number", 2.1e11, "Pa", "Young's modulus of rail steel", minimum=0, exclusive_minimum=True),
-            "shear_modulus": P("number", 8.1e10, "Pa", "shear modulus of rail steel", minimum=0, exclusive_minimum=True),
-            "shear_coefficient": P("number", 0.4, "1", "Timoshenko shear coefficient kappa of the rail section", minimum=0, exclusive_minimum=True, maximum=1),
+            "section": P(
+                "rail",
+                "R65",
+                "",
+                "catalogue rail (R65, R75, UIC60), {between: [R65, R75], fraction: f}, or explicit properties (factor C)",
+            ),
+            "youngs_modulus": P(
+                "number", 2.1e11, "Pa", "Young's modulus of rail steel", minimum=0, exclusive_minimum=True
+            ),
+            "shear_modulus": P(
+                "number", 8.1e10, "Pa", "shear modulus of rail steel", minimum=0, exclusive_minimum=True
+            ),
+            "shear_coefficient": P(
+                "number",
+                0.4,
+                "1",
+                "Timoshenko shear coefficient kappa of the rail section",
+                minimum=0,
+                exclusive_minimum=True,
+                maximum=1,
+            ),
             "theory": P("choice", "timoshenko", "", "rail beam theory", choices=("timoshenko", "euler-bernoulli")),
-            "left_end": P("choice", "clamped", "", "rail condition at x = 0 (paper: fixed)", choices=("clamped", "pinned", "free")),
-            "right_end": P("choice", "free", "", "rail condition at x = n_bays*S (paper: free over the last sleeper)", choices=("clamped", "pinned", "free")),
-            "elements_per_bay": P("integer", 4, "1", "rail elements per sleeper bay (even, so a node lies midway between sleepers)", minimum=2),
+            "left_end": P(
+                "choice", "clamped", "", "rail condition at x = 0 (paper: fixed)", choices=("clamped", "pinned", "free")
+            ),
+            "right_end": P(
+                "choice",
+                "free",
+                "",
+                "rail condition at x = n_bays*S (paper: free over the last sleeper)",
+                choices=("clamped", "pinned", "free"),
+            ),
+            "elements_per_bay": P(
+                "integer",
+                4,
+                "1",
+                "rail elements per sleeper bay (even, so a node lies midway between sleepers)",
+                minimum=2,
+            ),
         },
         "pad": {
-            "stiffness": P("number", 2.0e8, "N/m", "rail pad stiffness k_pad (factor D)", minimum=0, exclusive_minimum=True),
+            "stiffness": P(
+                "number", 2.0e8, "N/m", "rail pad stiffness k_pad (factor D)", minimum=0, exclusive_minimum=True
+            ),
             "damping": P("number", 4.0e4, "N s/m", "rail pad viscous damping c_pad (factor E)", minimum=0),
-            "model": P("choice", "point", "", "pad as a discrete spring-damper at the sleeper position (paper), or spread uniformly over track.pad.width along the rail (Winkler layer between the rail and the rail seat; same total stiffness and damping)", choices=("point", "distributed")),
-            "width": P("number", 0.15, "m", "length along the rail over which a distributed pad acts (pad.model: distributed); at most the sleeper spacing; 4 rail elements per 0.5 m bay give maxima within 1 %, 8 within 0.2 %", minimum=0, exclusive_minimum=True),
+            "model": P(
+                "choice",
+                "point",
+                "",
+                "pad as a discrete spring-damper at the sleeper position (paper), or spread uniformly over track.pad.width along the rail (Winkler layer between the rail and the rail seat; same total stiffness and damping)",
+                choices=("point", "distributed"),
+            ),
+            "width": P(
+                "number",
+                0.15,
+                "m",
+                "length along the rail over which a distributed pad acts (pad.model: distributed); at most the sleeper spacing; 4 rail elements per 0.5 m bay give maxima within 1 %, 8 within 0.2 %",
+                minimum=0,
+                exclusive_minimum=True,
+            ),
         },
         "sleeper": {
-            "model": P("choice", "beam", "", "half sleeper as a Timoshenko beam on Winkler ballast, or as a rigid mass on a discrete spring-damper", choices=("beam", "rigid")),
-            "mean_area": P("number", 0.0405, "m^2", "mean cross-sectional area of the half sleeper A_sleeper (factor A); the segments are scaled to it by area_scaling", minimum=0, exclusive_minimum=True),
-            "area_scaling": P("choice", "height", "", "how the segments are scaled to mean_area: heights (W ~ A^2, I ~ A^3), widths (W, I ~ A; the ballast bed follows the width) or both by the square root (W ~ A^1.5, I ~ A^2)", choices=("height", "width", "both")),
-            "segments": P("segments", _SEGMENTS_DEFAULT, "m", "five uniform segments from the sleeper centre outwards, each {length, top_width, bottom_width, height} (trapezoid) or {length, width, height} (rectangle); default the Sh1 sleeper, scaled to mean_area"),
-            "rail_seat": P("number", 0.80, "m", "distance from the sleeper centre to the rail seat (1520 mm gauge)", minimum=0, exclusive_minimum=True),
-            "centre_portion": P("number", 0.35, "m", "half length of the centre portion under which k_centre acts (0.7 m full)", minimum=0),
-            "youngs_modulus": P("number", 3.8e10, "Pa", "Young's modulus of the sleeper concrete", minimum=0, exclusive_minimum=True),
-            "poisson_ratio": P("number", 0.2, "1", "Poisson's ratio of the concrete (G = E / (2 (1 + nu)))", minimum=0, maximum=0.5),
-            "density": P("number", 2450.0, "kg/m^3", "density of the sleeper concrete", minimum=0, exclusive_minimum=True),
-            "shear_coefficient": P("number", 5.0 / 6.0, "1", "Timoshenko shear coefficient of the rectangular sleeper section", minimum=0, exclusive_minimum=True, maximum=1),
-            "elements_per_segment": P("integer", 2, "1", "beam elements per interval between segment boundaries, centre-portion edge and rail seat", minimum=1),
-            "rigid_mass": P("number", None, "kg", "mass of the rigid half sleeper (rigid model); default: the beam sleeper's mass", minimum=0, exclusive_minimum=True, nullable=True),
+            "model": P(
+                "choice",
+                "beam",
+                "",
+                "half sleeper as a Timoshenko beam on Winkler ballast, or as a rigid mass on a discrete spring-damper",
+                choices=("beam", "rigid"),
+            ),
+            "mean_area": P(
+                "number",
+                0.0405,
+                "m^2",
+                "mean cross-sectional area of the half sleeper A_sleeper (factor A); the segments are scaled to it by area_scaling",
+                minimum=0,
+                exclusive_minimum=True,
+            ),
+            "area_scaling": P(
+                "choice",
+                "height",
+                "",
+                "how the segments are scaled to mean_area: heights (W ~ A^2, I ~ A^3), widths (W, I ~ A; the ballast bed follows the width) or both by the square root (W ~ A^1.5, I ~ A^2)",
+                choices=("height", "width", "both"),
+            ),
+            "segments": P(
+                "segments",
+                _SEGMENTS_DEFAULT,
+                "m",
+                "five uniform segments from the sleeper centre outwards, each {length, top_width, bottom_width, height} (trapezoid) or {length, width, height} (rectangle); default the Sh1 sleeper, scaled to mean_area",
+            ),
+            "rail_seat": P(
+                "number",
+                0.80,
+                "m",
+                "distance from the sleeper centre to the rail seat (1520 mm gauge)",
+                minimum=0,
+                exclusive_minimum=True,
+            ),
+            "centre_portion": P(
+                "number",
+                0.35,
+                "m",
+                "half length of the centre portion under which k_centre acts (0.7 m full)",
+                minimum=0,
+            ),
+            "youngs_modulus": P(
+                "number", 3.8e10, "Pa", "Young's modulus of the sleeper concrete", minimum=0, exclusive_minimum=True
+            ),
+            "poisson_ratio": P(
+                "number", 0.2, "1", "Poisson's ratio of the concrete (G = E / (2 (1 + nu)))", minimum=0, maximum=0.5
+            ),
+            "density": P(
+                "number", 2450.0, "kg/m^3", "density of the sleeper concrete", minimum=0, exclusive_minimum=True
+            ),
+            "shear_coefficient": P(
+                "number",
+                5.0 / 6.0,
+                "1",
+                "Timoshenko shear coefficient of the rectangular sleeper section",
+                minimum=0,
+                exclusive_minimum=True,
+                maximum=1,
+            ),
+            "elements_per_segment": P(
+                "integer",
+                2,
+                "1",
+                "beam elements per interval between segment boundaries, centre-portion edge and rail seat",
+                minimum=1,
+            ),
+            "rigid_mass": P(
+                "number",
+                None,
+                "kg",
+                "mass of the rigid half sleeper (rigid model); default: the beam sleeper's mass",
+                minimum=0,
+                exclusive_minimum=True,
+                nullable=True,
+            ),
         },
         "ballast": {
-            "stiffness_centre": P("number", 2.5e7, "N/m per m", "ballast bed stiffness under the sleeper centre portion k_centre (factor F)", minimum=0),
-            "stiffness_end": P("number", 6.0e7, "N/m per m", "ballast bed stiffness under the rail-carrying portion k_end (factor G)", minimum=0, exclusive_minimum=True),
-            "damping": P("number", 6.25e4, "N s/m per m", "ballast viscous damping c_ball over the whole sleeper length (factor H)", minimum=0),
-            "follows_sleeper_width": P("bool", True, "", "the per-metre bed stiffness and damping are those of the reference segments; when area_scaling changes the sleeper width they scale with it (bed modulus x bearing width)"),
-            "end_sleeper_stiffness_factor": P("number", 2.0, "1", "stiffness multiplier for the foundation of the rightmost (free) sleeper", minimum=0, exclusive_minimum=True),
-            "rigid_stiffness": P("number", None, "N/m", "discrete ballast stiffness per rigid sleeper; default: integral of the bed stiffness", minimum=0, exclusive_minimum=True, nullable=True),
-            "rigid_damping": P("number", None, "N s/m", "discrete ballast damping per rigid sleeper; default: integral of the bed damping", minimum=0, nullable=True),
+            "stiffness_centre": P(
+                "number",
+                2.5e7,
+                "N/m per m",
+                "ballast bed stiffness under the sleeper centre portion k_centre (factor F)",
+                minimum=0,
+            ),
+            "stiffness_end": P(
+                "number",
+                6.0e7,
+                "N/m per m",
+                "ballast bed stiffness under the rail-carrying portion k_end (factor G)",
+                minimum=0,
+                exclusive_minimum=True,
+            ),
+            "damping": P(
+                "number",
+                6.25e4,
+                "N s/m per m",
+                "ballast viscous damping c_ball over the whole sleeper length (factor H)",
+                minimum=0,
+            ),
+            "follows_sleeper_width": P(
+                "bool",
+                True,
+                "",
+                "the per-metre bed stiffness and damping are those of the reference segments; when area_scaling changes the sleeper width they scale with it (bed modulus x bearing width)",
+            ),
+            "end_sleeper_stiffness_factor": P(
+                "number",
+                2.0,
+                "1",
+                "stiffness multiplier for the foundation of the rightmost (free) sleeper",
+                minimum=0,
+                exclusive_minimum=True,
+            ),
+            "rigid_stiffness": P(
+                "number",
+                None,
+                "N/m",
+                "discrete ballast stiffness per rigid sleeper; default: integral of the bed stiffness",
+                minimum=0,
+                exclusive_minimum=True,
+                nullable=True,
+            ),
+            "rigid_damping": P(
+                "number",
+                None,
+                "N s/m",
+                "discrete ballast damping per rigid sleeper; default: integral of the bed damping",
+                minimum=0,
+                nullable=True,
+            ),
         },
     },
     "wheel": {
-        "mass": P("number", 1925.0, "kg", "unsprung wheel mass M_a (half wheel-set)", minimum=0, exclusive_minimum=True),
-        "static_load": P("number", 99.0e3, "N", "static wheel load F_0 (half the axle load)", minimum=0, exclusive_minimum=True),
-        "speed": P("number", 100.0 / 3.6, "m/s", "constant wheel speed v (at most 200 m/s, beyond any railway: the model has no wave radiation)", minimum=0, exclusive_minimum=True, maximum=200.0),
-        "contact": P("choice", "hertz", "", "wheel-rail contact: Hertz spring with loss of contact, linear spring, or the paper's rigid constraint (eqs 5-6)", choices=("rigid", "linear", "hertz")),
-        "contact_stiffness": P("number", 1.2e9, "N/m", "linear contact spring stiffness (contact: linear)", minimum=0, exclusive_minimum=True),
-        "hertz_constant": P("number", 9.0e10, "N/m^1.5", "Hertz constant C_H in F = C_H d^1.5 (contact: hertz)", minimum=0, exclusive_minimum=True),
-        "radius": P("number", 0.525, "m", "wheel rolling radius (2M62: 1050 mm new wheel)", minimum=0, exclusive_minimum=True),
-        "flat_length": P("number", 0.0, "m", "length of a rounded wheel flat (0: round wheel); depth l^2/(16 R)", minimum=0),
-        "flat_start": P("number", 0.0, "m", "rolled distance from the entry position at which the flat first reaches the rail", minimum=0),
+        "mass": P(
+            "number", 1925.0, "kg", "unsprung wheel mass M_a (half wheel-set)", minimum=0, exclusive_minimum=True
+        ),
+        "static_load": P(
+            "number", 99.0e3, "N", "static wheel load F_0 (half the axle load)", minimum=0, exclusive_minimum=True
+        ),
+        "speed": P(
+            "number",
+            100.0 / 3.6,
+            "m/s",
+            "constant wheel speed v (at most 200 m/s, beyond any railway: the model has no wave radiation)",
+            minimum=0,
+            exclusive_minimum=True,
+            maximum=200.0,
+        ),
+        "contact": P(
+            "choice",
+            "hertz",
+            "",
+            "wheel-rail contact: Hertz spring with loss of contact, linear spring, or the paper's rigid constraint (eqs 5-6)",
+            choices=("rigid", "linear", "hertz"),
+        ),
+        "contact_stiffness": P(
+            "number",
+            1.2e9,
+            "N/m",
+            "linear contact spring stiffness (contact: linear)",
+            minimum=0,
+            exclusive_minimum=True,
+        ),
+        "hertz_constant": P(
+            "number",
+            9.0e10,
+            "N/m^1.5",
+            "Hertz constant C_H in F = C_H d^1.5 (contact: hertz)",
+            minimum=0,
+            exclusive_minimum=True,
+        ),
+        "radius": P(
+            "number", 0.525, "m", "wheel rolling radius (2M62: 1050 mm new wheel)", minimum=0, exclusive_minimum=True
+        ),
+        "flat_length": P(
+            "number", 0.0, "m", "length of a rounded wheel flat (0: round wheel); depth l^2/(16 R)", minimum=0
+        ),
+        "flat_start": P(
+            "number",
+            0.0,
+            "m",
+            "rolled distance from the entry position at which the flat first reaches the rail",
+            minimum=0,
+        ),
         "entry_bay": P("number", 2.0, "bays", "wheel start position, in sleeper spacings from the left end", minimum=0),
         "exit_bay": P("number", 29.0, "bays", "wheel end position, in sleeper spacings from the left end", minimum=0),
     },
     "irregularity": {
-        "kind": P("choice", "none", "", "vertical rail-top irregularity: none, a (1 - cos) dip, a random profile from a spectrum, or a measured profile file", choices=("none", "sinusoidal", "random", "profile")),
+        "kind": P(
+            "choice",
+            "none",
+            "",
+            "vertical rail-top irregularity: none, a (1 - cos) dip, a random profile from a spectrum, or a measured profile file",
+            choices=("none", "sinusoidal", "random", "profile"),
+        ),
         "amplitude": P("number", 0.0, "m", "depth of the (1 - cos) dip (kind: sinusoidal)", minimum=0),
-        "wavelength": P("number", 1.0, "m", "wavelength of the dip (kind: sinusoidal)", minimum=0, exclusive_minimum=True),
+        "wavelength": P(
+            "number", 1.0, "m", "wavelength of the dip (kind: sinusoidal)", minimum=0, exclusive_minimum=True
+        ),
         "n_wavelengths": P("integer", 1, "1", "number of whole wavelengths of the dip (kind: sinusoidal)", minimum=1),
         "start": P("number", 5.0, "m", "rail position where the dip begins (kind: sinusoidal)", minimum=0),
-        "spectrum": P("choice", "german_low", "", "one-sided vertical profile spectrum (kind: random)", choices=("german_low", "german_high")),
-        "min_wavelength": P("number", 0.1, "m", "shortest wavelength of the random profile", minimum=0, exclusive_minimum=True),
-        "max_wavelength": P("number", 10.0, "m", "longest wavelength of the random profile", minimum=0, exclusive_minimum=True),
+        "spectrum": P(
+            "choice",
+            "german_low",
+            "",
+            "one-sided vertical profile spectrum (kind: random)",
+            choices=("german_low", "german_high"),
+        ),
+        "min_wavelength": P(
+            "number", 0.1, "m", "shortest wavelength of the random profile", minimum=0, exclusive_minimum=True
+        ),
+        "max_wavelength": P(
+            "number", 10.0, "m", "longest wavelength of the random profile", minimum=0, exclusive_minimum=True
+        ),
         "seed": P("integer", 1, "1", "random seed of the random profile (same seed, same profile)", minimum=0),
         "file": P("path", None, "", "CSV profile x [m], dip [m] downwards positive (kind: profile)", nullable=True),
     },
     "solver": {
-        "method": P("choice", "modal", "", "complex modal superposition (paper) or direct Newmark integration of the full FE model", choices=("modal", "direct")),
+        "method": P(
+            "choice",
+            "modal",
+            "",
+            "complex modal superposition (paper) or direct Newmark integration of the full FE model",
+            choices=("modal", "direct"),
+        ),
         "n_modes": P("integer", 80, "1", "number of complex mode pairs kept (modal method)", minimum=1),
-        "max_frequency": P("number", None, "Hz", "keep instead every mode up to this undamped frequency (overrides n_modes)", minimum=0, exclusive_minimum=True, nullable=True),
+        "max_frequency": P(
+            "number",
+            None,
+            "Hz",
+            "keep instead every mode up to this undamped frequency (overrides n_modes)",
+            minimum=0,
+            exclusive_minimum=True,
+            nullable=True,
+        ),
         "residual": P("bool", True, "", "add the static residual flexibility of the truncated modes (modal method)"),
-        "integrator": P("choice", "exponential", "", "modal time stepping: exact exponential propagation of the modes (fast) or LSODA variable-step Adams/BDF (the paper's)", choices=("exponential", "lsoda")),
-        "start": P("choice", "ramp", "", "start of the run: ramp (unloaded track at rest, the wheel load rising smoothly over ramp_length: the steady moving-load response builds up with almost no free vibration), moving (quasi-steady: modes and wheel as under F0 already moving at v along the static deflection line) or rest (static deflection under F0, wheel at rest: the paper's, with a start-up transient)", choices=("ramp", "moving", "rest")),
-        "ramp_length": P("number", 16.0, "bays", "distance over which the wheel load rises from 0 to F0 (solver.start: ramp), in sleeper spacings", minimum=0, exclusive_minimum=True),
-        "time_step": P("number", 5.0e-5, "s", "time step of the exponential and direct integrators", minimum=0, exclusive_minimum=True),
-        "rtol": P("number", 1.0e-6, "1", "relative tolerance of LSODA (at most 1e-3: looser tolerances give stresses off by orders of magnitude)", minimum=0, exclusive_minimum=True, maximum=1.0e-3),
-        "atol": P("number", 1.0e-12, "m", "absolute tolerance of LSODA on displacements", minimum=0, exclusive_minimum=True),
+        "integrator": P(
+            "choice",
+            "exponential",
+            "",
+            "modal time stepping: exact exponential propagation of the modes (fast) or LSODA variable-step Adams/BDF (the paper's)",
+            choices=("exponential", "lsoda"),
+        ),
+        "start": P(
+            "choice",
+            "ramp",
+            "",
+            "start of the run: ramp (unloaded track at rest, the wheel load rising smoothly over ramp_length: the steady moving-load response builds up with almost no free vibration), moving (quasi-steady: modes and wheel as under F0 already moving at v along the static deflection line) or rest (static deflection under F0, wheel at rest: the paper's, with a start-up transient)",
+            choices=("ramp", "moving", "rest"),
+        ),
+        "ramp_length": P(
+            "number",
+            16.0,
+            "bays",
+            "distance over which the wheel load rises from 0 to F0 (solver.start: ramp), in sleeper spacings",
+            minimum=0,
+            exclusive_minimum=True,
+        ),
+        "time_step": P(
+            "number",
+            5.0e-5,
+            "s",
+            "time step of the exponential and direct integrators",
+            minimum=0,
+            exclusive_minimum=True,
+        ),
+        "rtol": P(
+            "number",
+            1.0e-6,
+            "1",
+            "relative tolerance of LSODA (at most 1e-3: looser tolerances give stresses off by orders of magnitude)",
+            minimum=0,
+            exclusive_minimum=True,
+            maximum=1.0e-3,
+        ),
+        "atol": P(
+            "number", 1.0e-12, "m", "absolute tolerance of LSODA on displacements", minimum=0, exclusive_minimum=True
+        ),
     },
     "evaluation": {
-        "first_sleeper": P("integer", 20, "1", "first sleeper (1-based, counted from the left end) of the evaluated zone", minimum=1),
-        "last_sleeper": P("integer", 27, "1", "last sleeper of the evaluated zone; the bays between first_sleeper and last_sleeper are evaluated for the rail", minimum=1),
-        "steady_tolerance": P("number", 1.0e-3, "1", "a run is flagged when the maxima of the zone's first and second half, or of an edge section and the interior, differ by more than this fraction of the zone maximum (start-up transient or end effect)", minimum=0, exclusive_minimum=True),
-        "output_time_step": P("number", 2.0e-4, "s", "time spacing of the stored histories (maxima use every step)", minimum=0, exclusive_minimum=True),
+        "first_sleeper": P(
+            "integer", 20, "1", "first sleeper (1-based, counted from the left end) of the evaluated zone", minimum=1
+        ),
+        "last_sleeper": P(
+            "integer",
+            27,
+            "1",
+            "last sleeper of the evaluated zone; the bays between first_sleeper and last_sleeper are evaluated for the rail",
+            minimum=1,
+        ),
+        "steady_tolerance": P(
+            "number",
+            1.0e-3,
+            "1",
+            "a run is flagged when the maxima of the zone's first and second half, or of an edge section and the interior, differ by more than this fraction of the zone maximum (start-up transient or end effect)",
+            minimum=0,
+            exclusive_minimum=True,
+        ),
+        "output_time_step": P(
+            "number",
+            2.0e-4,
+            "s",
+            "time spacing of the stored histories (maxima use every step)",
+            minimum=0,
+            exclusive_minimum=True,
+        ),
     },
 }
 
@@ -144,7 +433,11 @@ def _check_leaf(key: str, p: Param, value):
         raise ModelError(f"{key} must not be empty")
     if p.kind in ("number", "integer"):
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            hint = " (write exponents with a sign, e.g. 4.0e+6: YAML reads 4.0e6 as a string)" if isinstance(value, str) else ""
+            hint = (
+                " (write exponents with a sign, e.g. 4.0e+6: YAML reads 4.0e6 as a string)"
+                if isinstance(value, str)
+                else ""
+            )
             raise ModelError(f"{key} must be a number [{p.unit}], got {value!r}{hint}")
         if not math.isfinite(value):
             raise ModelError(f"{key} must be finite, got {value!r}")
@@ -186,12 +479,23 @@ def _check_leaf(key: str, p: Param, value):
         return value
     if p.kind == "segments":
         if not isinstance(value, list) or len(value) != 5:
-            raise ModelError(f"{key} must be a list of five segments {{length, top_width, bottom_width, height}} or {{length, width, height}}, got {value!r}")
+            raise ModelError(
+                f"{key} must be a list of five segments {{length, top_width, bottom_width, height}} or {{length, width, height}}, got {value!r}"
+            )
         out = []
         for i, seg in enumerate(value):
             if not isinstance(seg, dict) or set(seg) not in _SEGMENT_KEYS:
-                raise ModelError(f"{key}[{i}] must have exactly the keys length, top_width, bottom_width, height (trapezoid) or length, width, height (rectangle), got {seg!r}")
-            out.append({k: _check_leaf(f"{key}[{i}].{k}", Param("number", None, "m", "", minimum=0, exclusive_minimum=True), seg[k]) for k in seg})
+                raise ModelError(
+                    f"{key}[{i}] must have exactly the keys length, top_width, bottom_width, height (trapezoid) or length, width, height (rectangle), got {seg!r}"
+                )
+            out.append(
+                {
+                    k: _check_leaf(
+                        f"{key}[{i}].{k}", Param("number", None, "m", "", minimum=0, exclusive_minimum=True), seg[k]
+                    )
+                    for k in seg
+                }
+            )
         return out
     raise AssertionError(p.kind)
 
@@ -206,7 +510,9 @@ def _validate(spec: dict, data, prefix: str) -> dict:
         where = prefix or "the model"
         close = difflib.get_close_matches(str(unknown[0]), list(spec), n=1)
         hint = f" (did you mean {prefix + '.' if prefix else ''}{close[0]}?)" if close else ""
-        raise ModelError(f"unknown key {prefix + '.' if prefix else ''}{unknown[0]} in {where}{hint}: allowed keys are {', '.join(spec)}")
+        raise ModelError(
+            f"unknown key {prefix + '.' if prefix else ''}{unknown[0]} in {where}{hint}: allowed keys are {', '.join(spec)}"
+        )
     out = {}
     for name, sub in spec.items():
         key = f"{prefix}.{name}" if prefix else name
@@ -229,15 +535,23 @@ def validate_model(data: dict | None) -> dict:
     t, w, e = m["track"], m["wheel"], m["evaluation"]
     n = t["n_bays"]
     if t["rail"]["elements_per_bay"] % 2:
-        raise ModelError(f"track.rail.elements_per_bay must be even (a node midway between sleepers), got {t['rail']['elements_per_bay']}")
+        raise ModelError(
+            f"track.rail.elements_per_bay must be even (a node midway between sleepers), got {t['rail']['elements_per_bay']}"
+        )
     half = sum(s["length"] for s in t["sleeper"]["segments"])
     if not t["sleeper"]["rail_seat"] < half:
-        raise ModelError(f"track.sleeper.rail_seat = {t['sleeper']['rail_seat']} m must lie inside the half sleeper (length {half:g} m)")
+        raise ModelError(
+            f"track.sleeper.rail_seat = {t['sleeper']['rail_seat']} m must lie inside the half sleeper (length {half:g} m)"
+        )
     if not t["sleeper"]["centre_portion"] < half:
-        raise ModelError(f"track.sleeper.centre_portion = {t['sleeper']['centre_portion']} m must be shorter than the half sleeper ({half:g} m)")
+        raise ModelError(
+            f"track.sleeper.centre_portion = {t['sleeper']['centre_portion']} m must be shorter than the half sleeper ({half:g} m)"
+        )
     pad = t["pad"]
     if pad["model"] == "distributed" and pad["width"] > t["sleeper_spacing"]:
-        raise ModelError(f"track.pad.width = {pad['width']} m must not exceed track.sleeper_spacing = {t['sleeper_spacing']} m (neighbouring distributed pads would overlap)")
+        raise ModelError(
+            f"track.pad.width = {pad['width']} m must not exceed track.sleeper_spacing = {t['sleeper_spacing']} m (neighbouring distributed pads would overlap)"
+        )
     if w["contact"] == "rigid" and t["rail"]["theory"] == "timoshenko" and m["solver"]["method"] == "direct":
         raise ModelError(
             "wheel.contact = rigid with track.rail.theory = timoshenko needs solver.method = modal: on the full "
@@ -245,7 +559,12 @@ def validate_model(data: dict | None) -> dict:
             "kink Newmark's average-acceleration rule leaves the contact force oscillating undamped from step to step "
             "(+-8 kN at dt = 5e-5 s, growing as the step shrinks); the modal solver with the residual terms is well posed"
         )
-    if w["contact"] == "rigid" and t["rail"]["theory"] == "timoshenko" and not m["solver"]["residual"] and m["solver"]["method"] == "modal":
+    if (
+        w["contact"] == "rigid"
+        and t["rail"]["theory"] == "timoshenko"
+        and not m["solver"]["residual"]
+        and m["solver"]["method"] == "modal"
+    ):
         raise ModelError(
             "wheel.contact = rigid with track.rail.theory = timoshenko needs solver.residual = true: without the residual "
             "terms the rigid contact is the acceleration form of eq. 6, which misses the finite force jump Z v dtheta at "
@@ -254,17 +573,27 @@ def validate_model(data: dict | None) -> dict:
         )
     irr = m["irregularity"]
     if w["contact"] == "rigid" and (irr["kind"] != "none" or w["flat_length"] > 0):
-        raise ModelError("irregularity.kind / wheel.flat_length need wheel.contact = hertz or linear: a rigid contact can neither follow a dip's curvature jumps nor lose contact")
+        raise ModelError(
+            "irregularity.kind / wheel.flat_length need wheel.contact = hertz or linear: a rigid contact can neither follow a dip's curvature jumps nor lose contact"
+        )
     if irr["kind"] == "random" and not irr["min_wavelength"] < irr["max_wavelength"]:
-        raise ModelError(f"irregularity.min_wavelength ({irr['min_wavelength']}) must be < irregularity.max_wavelength ({irr['max_wavelength']})")
+        raise ModelError(
+            f"irregularity.min_wavelength ({irr['min_wavelength']}) must be < irregularity.max_wavelength ({irr['max_wavelength']})"
+        )
     if irr["kind"] == "profile" and irr["file"] is None:
         raise ModelError("irregularity.kind = profile needs irregularity.file (CSV: x [m], dip [m])")
     if w["flat_length"] >= 2 * math.pi * w["radius"]:
-        raise ModelError(f"wheel.flat_length = {w['flat_length']} m must be shorter than the wheel circumference {2 * math.pi * w['radius']:.3f} m")
+        raise ModelError(
+            f"wheel.flat_length = {w['flat_length']} m must be shorter than the wheel circumference {2 * math.pi * w['radius']:.3f} m"
+        )
     if not w["entry_bay"] < w["exit_bay"] <= n:
-        raise ModelError(f"wheel.entry_bay ({w['entry_bay']}) must be < wheel.exit_bay ({w['exit_bay']}) <= track.n_bays ({n})")
+        raise ModelError(
+            f"wheel.entry_bay ({w['entry_bay']}) must be < wheel.exit_bay ({w['exit_bay']}) <= track.n_bays ({n})"
+        )
     if not e["first_sleeper"] < e["last_sleeper"] <= n:
-        raise ModelError(f"evaluation.first_sleeper ({e['first_sleeper']}) must be < evaluation.last_sleeper ({e['last_sleeper']}) <= track.n_bays ({n}): the zone needs at least one bay for sigma_C")
+        raise ModelError(
+            f"evaluation.first_sleeper ({e['first_sleeper']}) must be < evaluation.last_sleeper ({e['last_sleeper']}) <= track.n_bays ({n}): the zone needs at least one bay for sigma_C"
+        )
     if not (w["entry_bay"] <= e["first_sleeper"] - 1 and e["last_sleeper"] <= w["exit_bay"]):
         raise ModelError(
             f"the evaluated zone (bays {e['first_sleeper']}..{e['last_sleeper']}, x = {e['first_sleeper'] - 1}..{e['last_sleeper']} bays) "
@@ -292,7 +621,10 @@ def _check_conditioning(m: dict) -> None:
     candidates = {
         "track.pad.stiffness": (t["pad"]["stiffness"], "N/m"),
         "track.ballast.stiffness_centre": (b["stiffness_centre"] * half, "N/m per m x 1.35 m"),
-        "track.ballast.stiffness_end": (b["stiffness_end"] * half * b["end_sleeper_stiffness_factor"], "N/m per m x 1.35 m"),
+        "track.ballast.stiffness_end": (
+            b["stiffness_end"] * half * b["end_sleeper_stiffness_factor"],
+            "N/m per m x 1.35 m",
+        ),
         "track.ballast.rigid_stiffness": (b["rigid_stiffness"] or 0.0, "N/m"),
     }
     for key, (k, unit) in candidates.items():
@@ -300,7 +632,8 @@ def _check_conditioning(m: dict) -> None:
             raise ModelError(
                 f"{key} = {flatten(m)[key]:g} [{unit.split(' x ')[0]}] is {k / k_rail:.3g} times the bending stiffness of a "
                 f"rail element (12 EI / L^3 = {k_rail:.3g} N/m); above {MAX_STIFFNESS_RATIO:g} times the stiffness "
-                f"matrix is numerically singular: use at most {MAX_STIFFNESS_RATIO * k_rail / (k / flatten(m)[key]):.3g}")
+                f"matrix is numerically singular: use at most {MAX_STIFFNESS_RATIO * k_rail / (k / flatten(m)[key]):.3g}"
+            )
 
 
 def flatten(model: dict, prefix: str = "") -> dict:

@@ -30,14 +30,19 @@ def stress_histories(ds, path):
     """Paper Fig. 2: normalised sigma_A, sigma_B (middle sleeper) and sigma_C (middle bay)."""
     fig, ax = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
     x = ds.wheel_position.values
-    for a, (name, dim) in zip(ax, (("sigma_rail_seat", "sleeper"), ("sigma_sleeper_centre", "sleeper"), ("sigma_rail", "bay"))):
+    for a, (name, dim) in zip(
+        ax, (("sigma_rail_seat", "sleeper"), ("sigma_sleeper_centre", "sleeper"), ("sigma_rail", "bay"))
+    ):
         if name not in ds:
             a.text(0.5, 0.5, f"{name}: not available (rigid sleepers)", ha="center", transform=a.transAxes)
             continue
         sec = ds[dim].values[len(ds[dim]) // 2]
         a.plot(x, ds[f"{name}_normalised"].sel({dim: sec}), lw=1)
         a.axhline(1.0, color="0.6", lw=0.8, ls="--")
-        a.set_ylabel({"sigma_rail_seat": r"$\sigma_A$", "sigma_sleeper_centre": r"$\sigma_B$", "sigma_rail": r"$\sigma_C$"}[name] + " / static")
+        a.set_ylabel(
+            {"sigma_rail_seat": r"$\sigma_A$", "sigma_sleeper_centre": r"$\sigma_B$", "sigma_rail": r"$\sigma_C$"}[name]
+            + " / static"
+        )
         a.set_title(f"{LABELS[name]} at {dim} {sec}", fontsize=9)
     ax[-1].set_xlabel("wheel position x [m]")
     _save(fig, path)
@@ -135,7 +140,9 @@ def contact_force_history(ds, path):
     ax[0].axhline(model_of(ds)["wheel"]["static_load"] / 1e3, color="0.6", lw=0.8, ls="--", label="static load")
     lost = ds.in_contact.values == 0
     if lost.any():
-        ax[0].fill_between(x, 0, 1, where=lost, transform=ax[0].get_xaxis_transform(), color="C3", alpha=0.3, label="contact lost")
+        ax[0].fill_between(
+            x, 0, 1, where=lost, transform=ax[0].get_xaxis_transform(), color="C3", alpha=0.3, label="contact lost"
+        )
     ax[0].set_ylabel("contact force [kN]")
     ax[0].legend(fontsize=7)
     ax[1].plot(x, ds.irregularity.values * 1e3, lw=0.8, color="C2")

@@ -11,8 +11,12 @@ import pandas as pd  # noqa: E402
 
 from .plots import LABELS, _save  # noqa: E402
 
-_SWEEP = [("sigma_rail_seat", 1e-6, "MPa"), ("sigma_sleeper_centre", 1e-6, "MPa"),
-          ("sigma_rail", 1e-6, "MPa"), ("contact_force", 1e-3, "kN")]
+_SWEEP = [
+    ("sigma_rail_seat", 1e-6, "MPa"),
+    ("sigma_sleeper_centre", 1e-6, "MPa"),
+    ("sigma_rail", 1e-6, "MPa"),
+    ("contact_force", 1e-3, "kN"),
+]
 
 
 def speed_sweep(table: pd.DataFrame, resonance: pd.DataFrame, path):
@@ -38,8 +42,11 @@ def speed_sweep(table: pd.DataFrame, resonance: pd.DataFrame, path):
         ax.grid(alpha=0.3)
     for ax in axes[-1]:
         ax.set_xlabel("speed [km/h]")
-    lines = ", ".join(f"{r['point']}: f_res = {r['f_res_sleeper_hz']:.1f} Hz, v = f_res S = "
-                      f"{r['critical_speed_sleeper_kmh']:.0f} km/h" for _, r in resonance.iterrows())
+    lines = ", ".join(
+        f"{r['point']}: f_res = {r['f_res_sleeper_hz']:.1f} Hz, v = f_res S = "
+        f"{r['critical_speed_sleeper_kmh']:.0f} km/h"
+        for _, r in resonance.iterrows()
+    )
     fig.suptitle(f"Speed sweep (dashed: v/S = f_res, dotted: 2v/S = f_res)\n{lines}", fontsize=9)
     axes.flat[0].legend(fontsize=8)
     _save(fig, path)
@@ -48,8 +55,9 @@ def speed_sweep(table: pd.DataFrame, resonance: pd.DataFrame, path):
 def alias_check(comparison: pd.DataFrame, members: pd.DataFrame, path, responses=None):
     """Per response: main effects (fraction against full) and every 2fi class split into its members."""
     responses = list(responses or comparison.response.unique())
-    fig, axes = plt.subplots(len(responses), 2, figsize=(15, 3.2 * len(responses)),
-                             gridspec_kw={"width_ratios": [1, 3]}, squeeze=False)
+    fig, axes = plt.subplots(
+        len(responses), 2, figsize=(15, 3.2 * len(responses)), gridspec_kw={"width_ratios": [1, 3]}, squeeze=False
+    )
     for row, r in zip(axes, responses):
         c = comparison[comparison.response == r]
         scale = np.abs(c.loc[c.kind != "mean", "estimate"]).max() or 1.0
@@ -71,16 +79,26 @@ def alias_check(comparison: pd.DataFrame, members: pd.DataFrame, path, responses
             for j, (_, mm) in enumerate(two.iterrows()):
                 ax.bar(i - 0.4 + (j + 0.5) * w, mm.contribution / scale, w, color=f"C{j}")
                 if len(two) > 1:
-                    ax.text(i - 0.4 + (j + 0.5) * w, 0, mm.member.lstrip("-"), rotation=90, fontsize=6,
-                            ha="center", va="bottom" if mm.contribution < 0 else "top")
+                    ax.text(
+                        i - 0.4 + (j + 0.5) * w,
+                        0,
+                        mm.member.lstrip("-"),
+                        rotation=90,
+                        fontsize=6,
+                        ha="center",
+                        va="bottom" if mm.contribution < 0 else "top",
+                    )
             ho = g[g.order >= 3].contribution.sum()
             ax.bar(i - 0.4 + (n - 0.5) * w, ho / scale, w, color="0.6")
             est = chains.loc[chains.term == term, "estimate"].iloc[0]
             ax.plot(i, est / scale, "k_", ms=12, mew=2)
         ax.set_xticks(np.arange(len(chains)), chains.term, rotation=60, fontsize=7)
         ax.axhline(0, color="k", lw=0.5)
-        ax.set_title("2fi classes: member 2fis from the full factorial (coloured), their 3fi+ aliases "
-                     "(grey), fraction estimate (black)", fontsize=8)
+        ax.set_title(
+            "2fi classes: member 2fis from the full factorial (coloured), their 3fi+ aliases "
+            "(grey), fraction estimate (black)",
+            fontsize=8,
+        )
     axes[0][0].legend(fontsize=7)
     _save(fig, path)
 

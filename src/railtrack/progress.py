@@ -19,8 +19,7 @@ INTERVAL = 0.5  # s between updates
 class Progress:
     """``label: 42 % (step 4200 of 10000), 3 s, about 4 s left`` on one line of ``stream``."""
 
-    def __init__(self, total: int, label: str, stream=None, delay: float | None = None,
-                 interval: float | None = None):
+    def __init__(self, total: int, label: str, stream=None, delay: float | None = None, interval: float | None = None):
         self.stream = sys.stderr if stream is None else stream
         self.total, self.label = int(total), label
         self.delay = DELAY if delay is None else delay
@@ -47,7 +46,9 @@ class Progress:
         self.last = now
         frac = min(max(float(done) / self.total, 0.0), 1.0)
         left = f", about {elapsed * (1.0 - frac) / frac:.0f} s left" if frac > 0 else ""
-        self.stream.write(f"\r{self.label}: {100 * frac:3.0f} % (step {int(done)} of {self.total}), {elapsed:.0f} s{left}  ")
+        self.stream.write(
+            f"\r{self.label}: {100 * frac:3.0f} % (step {int(done)} of {self.total}), {elapsed:.0f} s{left}  "
+        )
         self.stream.flush()
         self.shown = True
 

@@ -81,9 +81,7 @@ def rail_section(name: str) -> RailSection:
     """Return a catalogue rail by name (``"R65"``, ``"R75"``, ``"UIC60"``)."""
     cat = _catalogue()
     if not isinstance(name, str) or name not in cat:
-        raise ModelError(
-            f"unknown rail {name!r}: allowed rails are {', '.join(rail_names())}"
-        )
+        raise ModelError(f"unknown rail {name!r}: allowed rails are {', '.join(rail_names())}")
     return RailSection(name=name, **{k: float(cat[name][k]) for k in _RAIL_KEYS})
 
 
@@ -94,9 +92,7 @@ def interpolate_rails(low: RailSection, high: RailSection, fraction: float) -> R
     """
     if not 0.0 <= fraction <= 1.0:
         raise ModelError(f"rail interpolation fraction {fraction!r} must lie in [0, 1]")
-    values = {
-        k: (1.0 - fraction) * getattr(low, k) + fraction * getattr(high, k) for k in _RAIL_KEYS
-    }
+    values = {k: (1.0 - fraction) * getattr(low, k) + fraction * getattr(high, k) for k in _RAIL_KEYS}
     return RailSection(name=f"{low.name}..{high.name}@{fraction:.2f}", **values)
 
 
@@ -114,7 +110,9 @@ def rail_from_spec(spec) -> RailSection:
         pair = spec["between"]
         if not (isinstance(pair, list) and len(pair) == 2):
             raise ModelError(f"track.rail.section.between must be a list of two rail names, got {pair!r}")
-        return interpolate_rails(rail_section(pair[0]), rail_section(pair[1]), _number(spec, "fraction", "track.rail.section"))
+        return interpolate_rails(
+            rail_section(pair[0]), rail_section(pair[1]), _number(spec, "fraction", "track.rail.section")
+        )
     if isinstance(spec, dict):
         missing = [k for k in _RAIL_KEYS if k not in spec]
         if missing:
@@ -266,8 +264,7 @@ def scale_segments(segments, target_mean_area: float, rule: str = "height"):
     c = target_mean_area / mean_area(segments)
     fh, fb = {"height": (c, 1.0), "width": (1.0, c), "both": (c**0.5, c**0.5)}[rule]
     scaled = tuple(
-        replace(s, height=s.height * fh, top_width=s.top_width * fb, bottom_width=s.bottom_width * fb)
-        for s in segments
+        replace(s, height=s.height * fh, top_width=s.top_width * fb, bottom_width=s.bottom_width * fb) for s in segments
     )
     return scaled, fb
 

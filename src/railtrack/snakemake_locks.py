@@ -56,5 +56,7 @@ def release_stale_locks(workdir=".") -> str | None:
     for lock in locks:
         lock.unlink(missing_ok=True)
     owner.unlink(missing_ok=True)
-    return (f"removed the lock left by a killed snakemake run (PID {pid} on {host} no longer exists); "
-            "its incomplete jobs are rerun")
+    return (
+        f"removed the lock left by a killed snakemake run (PID {pid} on {host} no longer exists); "
+        "its incomplete jobs are rerun"
+    )

@@ -30,8 +30,7 @@ import numpy as np
 
 from .parameters import validate_model
 
-__all__ = ["speed_label", "speed_model", "contact_stiffness", "coupled_receptance",
-           "wheel_track_resonance"]
+__all__ = ["speed_label", "speed_model", "contact_stiffness", "coupled_receptance", "wheel_track_resonance"]
 
 
 def speed_label(kmh: float) -> str:
@@ -42,8 +41,9 @@ def speed_label(kmh: float) -> str:
     return text.replace(".", "p")
 
 
-def speed_model(model: dict, kmh: float, reference_kmh: float, constant_step_length: bool = True,
-                max_time_step: float = 5.0e-4) -> dict:
+def speed_model(
+    model: dict, kmh: float, reference_kmh: float, constant_step_length: bool = True, max_time_step: float = 5.0e-4
+) -> dict:
     """The model at another wheel speed.
 
     Parameters

@@ -24,7 +24,9 @@ def zone_sections(model):
     the clamped rail end).
     """
     e = model["evaluation"]
-    return np.arange(e["first_sleeper"], e["last_sleeper"] + 1), np.arange(e["first_sleeper"] + 1, e["last_sleeper"] + 1)
+    return np.arange(e["first_sleeper"], e["last_sleeper"] + 1), np.arange(
+        e["first_sleeper"] + 1, e["last_sleeper"] + 1
+    )
 
 
 def section_columns(result, kind, sections):
@@ -90,14 +92,17 @@ def maxima(result) -> dict:
             "normalised": float(arr[k, j] / static[j]),
         }
     _, _, in_zone = zone(result)
-    for name, static in (("contact_force", result.model["wheel"]["static_load"]),
-                         ("wheel_displacement", None)):
+    for name, static in (("contact_force", result.model["wheel"]["static_load"]), ("wheel_displacement", None)):
         arr = getattr(result, name)
         k = np.flatnonzero(in_zone)[np.argmax(arr[in_zone])]
         ref = static if static is not None else result.static["wheel_displacement"][k]
-        out[name] = {"value": float(arr[k]), "time": float(result.time[k]),
-                     "position": float(result.wheel_position[k]), "static": float(ref),
-                     "normalised": float(arr[k] / ref)}
+        out[name] = {
+            "value": float(arr[k]),
+            "time": float(result.time[k]),
+            "position": float(result.wheel_position[k]),
+            "static": float(ref),
+            "normalised": float(arr[k] / ref),
+        }
     out["min_contact_force"] = {"value": float(result.contact_force[in_zone].min())}
     return out
 

@@ -66,8 +66,10 @@ def check_factors(factors: dict) -> None:
     for letter, f in factors.items():
         key = f.get("key") if isinstance(f, dict) else None
         if key in keys:
-            raise ModelError(f"factors.{letter}.key = {key!r} is also the key of factor {keys[key]}: the later factor would "
-                             f"overwrite the earlier one and its effect would come out exactly 0; give each factor its own key")
+            raise ModelError(
+                f"factors.{letter}.key = {key!r} is also the key of factor {keys[key]}: the later factor would "
+                f"overwrite the earlier one and its effect would come out exactly 0; give each factor its own key"
+            )
         keys[key] = letter
     for letter, f in factors.items():
         where = f"factors.{letter}"
@@ -96,8 +98,9 @@ def build_design(config: dict) -> FactorialDesign:
     """
     d = config["design"]
     letters = list(config["factors"])
-    design = FactorialDesign.from_generators(letters, d["generators"], center_points=d["center_points"],
-                                             resolution=d.get("resolution"))
+    design = FactorialDesign.from_generators(
+        letters, d["generators"], center_points=d["center_points"], resolution=d.get("resolution")
+    )
     fold = d.get("fold_over")
     if fold:
         design = design.fold_over(None if fold == "full" else fold)
@@ -129,9 +132,16 @@ def base_model(config: dict) -> dict:
     m = copy.deepcopy(config.get("base_model") or {})
     lc = config["load_case"]
     m.setdefault("wheel", {})
-    m["wheel"].update({"mass": lc["wheel_mass"], "static_load": lc["static_load"],
-                       "speed": lc["speed_kmh"] / 3.6, "contact": lc["contact"],
-                       "hertz_constant": lc["hertz_constant"], "contact_stiffness": lc["contact_stiffness"]})
+    m["wheel"].update(
+        {
+            "mass": lc["wheel_mass"],
+            "static_load": lc["static_load"],
+            "speed": lc["speed_kmh"] / 3.6,
+            "contact": lc["contact"],
+            "hertz_constant": lc["hertz_constant"],
+            "contact_stiffness": lc["contact_stiffness"],
+        }
+    )
     return m
 
 
@@ -162,7 +172,10 @@ def design_table(config: dict, design: FactorialDesign) -> pd.DataFrame:
         col = f"{f['name']} [{unit}]"
         out[col] = [physical_value(f, x) for x in coded[letter]]
         if f["key"] == RAIL_KEY:
-            out[f"{f['name']} rail"] = [str(factor_value(f, x)) if x in (-1, 1) else f"{f['low']}..{f['high']}@{(x + 1) / 2:.2f}" for x in coded[letter]]
+            out[f"{f['name']} rail"] = [
+                str(factor_value(f, x)) if x in (-1, 1) else f"{f['low']}..{f['high']}@{(x + 1) / 2:.2f}"
+                for x in coded[letter]
+            ]
     out.insert(0, "kind", ["centre" if r in design.centre_runs else "factorial" for r in coded.index])
     return out
 
@@ -222,8 +235,11 @@ def analyse_study(config: dict, design: FactorialDesign, responses: pd.DataFrame
     empirical = pd.concat([f.to_frame().assign(response=r) for r, f in functions.items()], ignore_index=True)
     stresses = [r for r in STRESS_RESPONSES if r in functions]
     centre = y.loc[design.centre_runs].mean() if design.centre_runs else y.mean()
-    optimum = best_levels({r: functions[r] for r in stresses}, criterion="max_normalised",
-                          normalise_by={r: float(centre[r]) for r in stresses})
+    optimum = best_levels(
+        {r: functions[r] for r in stresses},
+        criterion="max_normalised",
+        normalise_by={r: float(centre[r]) for r in stresses},
+    )
     pvs = analysis.predicted_vs_simulated_for(a_cfg["empirical_terms"])
     return {
         "analysis": analysis,
@@ -247,7 +263,6 @@ def dump_json(obj, path):
     write_text(json.dumps(obj, indent=2, sort_keys=True, default=float), path)
 
 
-
 def write_csv(df: pd.DataFrame, path, **kwargs):
     """Write a CSV atomically."""
     with atomic_path(path) as tmp:
@@ -258,8 +273,9 @@ def write_csv(df: pd.DataFrame, path, **kwargs):
 # Beyond the paper (issue 6): speed sweep, alias check on the full factorial, follow-up designs
 
 
-def study_point(point: str, design: FactorialDesign, optimum: pd.DataFrame | None = None,
-                responses: pd.DataFrame | None = None) -> dict:
+def study_point(
+    point: str, design: FactorialDesign, optimum: pd.DataFrame | None = None, responses: pd.DataFrame | None = None
+) -> dict:
     """Coded levels of a named point of the study: ``centre``, ``best`` or ``worst``.
 
     ``best``: the combined-criterion row (``max_normalised``) of ``optimum.csv``.
@@ -292,8 +308,10 @@ def speed_runs(config: dict) -> dict:
     speeds = sorted(float(v) for v in sw["speeds_kmh"])
     for a, b in zip(speeds, speeds[1:]):
         if b - a <= SPEED_RESOLUTION_KMH or speed_label(a) == speed_label(b):
-            raise ModelError(f"speed_sweep.speeds_kmh: {a:g} and {b:g} km/h are the same or nearly the same speed "
-                             f"(closer than {SPEED_RESOLUTION_KMH:g} km/h); list each speed once")
+            raise ModelError(
+                f"speed_sweep.speeds_kmh: {a:g} and {b:g} km/h are the same or nearly the same speed "
+                f"(closer than {SPEED_RESOLUTION_KMH:g} km/h); list each speed once"
+            )
     out = {}
     for point in sw["points"]:
         for kmh in sw["speeds_kmh"]:
@@ -310,8 +328,13 @@ def speed_point_model(config: dict, coded: dict, kmh: float) -> dict:
     from .speed import speed_model
 
     sw = config["speed_sweep"]
-    m = speed_model(model_at(config, coded), kmh, config["load_case"]["speed_kmh"],
-                    constant_step_length=sw["constant_step_length"], max_time_step=sw["max_time_step"])
+    m = speed_model(
+        model_at(config, coded),
+        kmh,
+        config["load_case"]["speed_kmh"],
+        constant_step_length=sw["constant_step_length"],
+        max_time_step=sw["max_time_step"],
+    )
     return _plain(m)
 
 
@@ -341,11 +364,25 @@ def speed_sweep_table(runs: dict, paths: dict, resonances: dict) -> pd.DataFrame
     for run, meta in runs.items():
         res = resonances[meta["point"]]
         v = meta["speed_kmh"] / 3.6
-        row = {"run": run, "point": meta["point"], "speed_kmh": meta["speed_kmh"],
-               "sleeper_passing_hz": v / res["sleeper_spacing"]}
+        row = {
+            "run": run,
+            "point": meta["point"],
+            "speed_kmh": meta["speed_kmh"],
+            "sleeper_passing_hz": v / res["sleeper_spacing"],
+        }
         row.update(read_sweep_maxima(paths[run]))
-        row.update({k: res[k] for k in ("sleeper_spacing", "f_res_sleeper_hz", "f_res_midspan_hz",
-                                        "critical_speed_sleeper_kmh", "critical_speed_midspan_kmh")})
+        row.update(
+            {
+                k: res[k]
+                for k in (
+                    "sleeper_spacing",
+                    "f_res_sleeper_hz",
+                    "f_res_midspan_hz",
+                    "critical_speed_sleeper_kmh",
+                    "critical_speed_midspan_kmh",
+                )
+            }
+        )
         row["passing_over_resonance"] = row["sleeper_passing_hz"] / res["f_res_sleeper_hz"]
         rows.append(row)
     return pd.DataFrame(rows).sort_values(["point", "speed_kmh"]).reset_index(drop=True)
@@ -366,12 +403,12 @@ def full_run_sources(full: FactorialDesign, design: FactorialDesign, reuse: bool
     if reuse:
         for run, row in design.coded.loc[design.factorial_runs].iterrows():
             study_runs[tuple(int(v) for v in row)] = run
-    return {run: study_runs.get(tuple(int(v) for v in row)) for run, row in
-            full.coded.loc[full.factorial_runs].iterrows()}
+    return {
+        run: study_runs.get(tuple(int(v) for v in row)) for run, row in full.coded.loc[full.factorial_runs].iterrows()
+    }
 
 
-def alias_check_tables(config: dict, design: FactorialDesign, full: FactorialDesign,
-                       responses: pd.DataFrame) -> dict:
+def alias_check_tables(config: dict, design: FactorialDesign, full: FactorialDesign, responses: pd.DataFrame) -> dict:
     """Full-factorial effects and the fraction's estimates against them.
 
     Returns ``effects`` (255 contrasts + mean per response), ``comparison`` (one row per
@@ -388,7 +425,8 @@ def alias_check_tables(config: dict, design: FactorialDesign, full: FactorialDes
     sig = frac.effects.set_index(["response", "term"])
     comparison["significant_in_fraction"] = [
         bool(sig.loc[(r, t), f"significant_{config['analysis']['significance']}"]) if t != "mean" else False
-        for r, t in zip(comparison.response, comparison.term)]
+        for r, t in zip(comparison.response, comparison.term)
+    ]
     comparison.insert(2, "design", design.name)
     return {"effects": eff, "comparison": comparison, "members": chain_members(design, eff, names)}
 
@@ -459,28 +497,53 @@ def fit_followup(config: dict, table: pd.DataFrame, responses: pd.DataFrame) -> 
     others = {f: float(table[f].iloc[0]) for f in letters if f not in factors}
     names = [r for r in config["analysis"]["responses"] if r in responses]
     y = responses.loc[table.index, names]
-    note = ("coded units; full quadratic response surface in " + "".join(factors)
-            + " (a term 'A^2' is b * x_A^2); valid with the other factors at "
-            + ", ".join(f"{f}={v:g}" for f, v in others.items()))
+    note = (
+        "coded units; full quadratic response surface in "
+        + "".join(factors)
+        + " (a term 'A^2' is b * x_A^2); valid with the other factors at "
+        + ", ".join(f"{f}={v:g}" for f, v in others.items())
+    )
     fits, coef_rows, functions, pvs = {}, [], {}, []
     for r in names:
         fit = fit_quadratic(table, y[r], factors, response=r, all_factors=letters, note=note)
         fits[r] = fit
         coef_rows.append(fit.to_frame().assign(response=r, **fit.summary()))
-        functions[r] = {"function": fit.function.to_dict(), "fit": fit.summary(), "fixed": others,
-                        "factors": factors, "canonical": canonical_analysis(fit.function, factors)}
+        functions[r] = {
+            "function": fit.function.to_dict(),
+            "fit": fit.summary(),
+            "fixed": others,
+            "factors": factors,
+            "canonical": canonical_analysis(fit.function, factors),
+        }
         for run in table.index:
-            pvs.append({"run": run, "kind": table.loc[run, "kind"], "response": r,
-                        "simulated": float(y.loc[run, r]), "predicted": float(fit.fitted[run]),
-                        "residual": float(fit.residuals[run])})
+            pvs.append(
+                {
+                    "run": run,
+                    "kind": table.loc[run, "kind"],
+                    "response": r,
+                    "simulated": float(y.loc[run, r]),
+                    "predicted": float(fit.fitted[run]),
+                    "residual": float(fit.residuals[run]),
+                }
+            )
     stresses = [r for r in STRESS_RESPONSES if r in fits]
     centre = table.index[(table[factors] == 0).all(axis=1)]
     ref = y.loc[centre].mean() if len(centre) else y.mean()
-    optimum = optimise({r: fits[r].function for r in stresses}, factors, criterion="max_normalised",
-                       normalise_by={r: float(ref[r]) for r in stresses}, grid=config["followup"]["grid"],
-                       fixed=others)
+    optimum = optimise(
+        {r: fits[r].function for r in stresses},
+        factors,
+        criterion="max_normalised",
+        normalise_by={r: float(ref[r]) for r in stresses},
+        grid=config["followup"]["grid"],
+        fixed=others,
+    )
     optimum = optimum[["objective"] + letters + [c for c in optimum.columns if c not in letters and c != "objective"]]
     coefficients = pd.concat(coef_rows, ignore_index=True)
     coefficients = coefficients[["response"] + [c for c in coefficients.columns if c != "response"]]
-    return {"coefficients": coefficients, "functions": functions, "fits": fits,
-            "predicted_vs_simulated": pd.DataFrame(pvs), "optimum": optimum.reset_index()}
+    return {
+        "coefficients": coefficients,
+        "functions": functions,
+        "fits": fits,
+        "predicted_vs_simulated": pd.DataFrame(pvs),
+        "optimum": optimum.reset_index(),
+    }

@@ -35,7 +35,9 @@ def blas_thread_limit() -> int | None:
     except ValueError:
         n = -1
     if n < 1:
-        raise ModelError(f"environment variable {ENV} = {raw!r}: allowed are a positive integer (BLAS threads) or 0 / none (no limit)")
+        raise ModelError(
+            f"environment variable {ENV} = {raw!r}: allowed are a positive integer (BLAS threads) or 0 / none (no limit)"
+        )
     return n
 
 

@@ -21,8 +21,8 @@ import scipy.sparse.linalg as sla
 
 from .beam import element_matrices, shape_functions, shear_parameter
 from .errors import ModelError
-from .sections import RailSection, SleeperSegment, rail_from_spec, sleeper_segments
 from .parameters import validate_model
+from .sections import RailSection, SleeperSegment, rail_from_spec, sleeper_segments
 
 
 @dataclass
@@ -167,7 +167,9 @@ class TrackModel:
                 self._add("K", d, pad_k * spring)
                 self._add("C", d, pad_c * spring)
                 continue
-            for e, d, block in distributed_pad_blocks(self.rail_x, self.rail_seat_nodes[j] * le, t["pad"]["width"], self.rail_phi):
+            for e, d, block in distributed_pad_blocks(
+                self.rail_x, self.rail_seat_nodes[j] * le, t["pad"]["width"], self.rail_phi
+            ):
                 d = d + [seat_dofs[j]]
                 self._add("K", d, pad_k * block)
                 self._add("C", d, pad_c * block)
@@ -193,7 +195,6 @@ class TrackModel:
         self.rail_w_dofs = self.free_index[2 * np.arange(n_rail_nodes)]
         self.rail_psi_dofs = self.free_index[2 * np.arange(n_rail_nodes) + 1]
         self._stress_operators(sleeper_elements)
-
 
     def _row(self, full_dofs, coeffs):
         """Sparse row on the free DOFs from coefficients on full DOFs (constrained ones drop)."""
@@ -225,7 +226,10 @@ class TrackModel:
             for d, Kp, Cp in self.pad_on_rail_element.get(e, ()):
                 D.append(self._row(d, sign * Kp[i] * c_foot))
                 V.append(self._row(d, sign * Cp[i] * c_foot))
-            cat = lambda parts: (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]))
+
+            def cat(parts):
+                return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]))
+
             return cat(D), (cat(V) if V else None)
 
         for j, m in enumerate(self.rail_mid_nodes):
@@ -258,7 +262,10 @@ class TrackModel:
                 cenV[j] = self._row(d, -Cf[1] / W)
 
         def merge(rows):
-            return {j: (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])) for j, parts in rows.items()}
+            return {
+                j: (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]))
+                for j, parts in rows.items()
+            }
 
         self.sigma_rail_seat = self._operator(merge(seatD), merge(seatV), n)
         self.sigma_sleeper_centre = self._operator(cenD, cenV, n)
@@ -401,8 +408,18 @@ def sleeper_element_properties(track_params: dict, segments, y):
         ymid = 0.5 * (y0 + y1)
         seg = segments[int(np.searchsorted(edges, ymid)) - 1]
         k_bed = b["stiffness_centre"] if ymid < s["centre_portion"] else b["stiffness_end"]
-        out.append((y1 - y0, Es * seg.second_moment, s["shear_coefficient"] * Gs * seg.area,
-                    rho * seg.area, rho * seg.second_moment, bed * k_bed, bed * b["damping"], seg))
+        out.append(
+            (
+                y1 - y0,
+                Es * seg.second_moment,
+                s["shear_coefficient"] * Gs * seg.area,
+                rho * seg.area,
+                rho * seg.second_moment,
+                bed * k_bed,
+                bed * b["damping"],
+                seg,
+            )
+        )
     return out
 
 

@@ -5,20 +5,21 @@
 
 FULL_DESIGN = study.full_design(config)
 FULL_SOURCES = study.full_run_sources(FULL_DESIGN, DESIGN, config["alias_check"]["reuse_study_runs"])
-FULL_FILES = {run: f"results/runs/{src}.nc" if src else f"results/full/runs/{run}.nc"
-              for run, src in FULL_SOURCES.items()}
+FULL_FILES = {
+    run: f"results/runs/{src}.nc" if src else f"results/full/runs/{run}.nc" for run, src in FULL_SOURCES.items()
+}
 
 
 use rule simulate as simulate_full with:
     output:
         nc="results/full/runs/{run}.nc",
         model="results/full/runs/{run}.yaml",
-    params:
-        model=lambda w: study.model_at(config, FULL_DESIGN.coded.loc[w.run].to_dict()),
     log:
         "logs/full/{run}.log",
     benchmark:
         "logs/benchmarks/full/{run}.tsv"
+    params:
+        model=lambda w: study.model_at(config, FULL_DESIGN.coded.loc[w.run].to_dict()),
 
 
 rule full_responses:
@@ -26,10 +27,10 @@ rule full_responses:
         list(FULL_FILES.values()),
     output:
         "results/full/responses.csv",
-    params:
-        runs=list(FULL_FILES),
     log:
         "logs/full/responses.log",
+    params:
+        runs=list(FULL_FILES),
     script:
         "../scripts/full_responses.py"
 
@@ -39,16 +40,20 @@ rule alias_check_tables:
         responses="results/full/responses.csv",
         code=ANALYSIS_CODE + BEYOND_CODE,
     output:
-        table=report("results/alias_check/alias_check.csv", category="Beyond the paper", caption="../report/alias_check.rst"),
+        table=report(
+            "results/alias_check/alias_check.csv", category="Beyond the paper", caption="../report/alias_check.rst"
+        ),
         effects="results/alias_check/full_effects.csv",
         members="results/alias_check/alias_members.csv",
-        figure=report("results/alias_check/alias_check.png", category="Beyond the paper", caption="../report/alias_check.rst"),
+        figure=report(
+            "results/alias_check/alias_check.png", category="Beyond the paper", caption="../report/alias_check.rst"
+        ),
+    log:
+        "logs/alias_check.log",
     params:
         design=lambda w: study._plain(config["design"]),
         factors=lambda w: study._plain(config["factors"]),
         analysis=lambda w: study._plain(config["analysis"]),
-    log:
-        "logs/alias_check.log",
     script:
         "../scripts/alias_check.py"
 

@@ -9,12 +9,12 @@ rule analyse:
         functions="results/empirical.json",
         predicted="results/predicted_vs_simulated.csv",
         optimum="results/analysis/optimum_predicted.csv",
+    log:
+        "logs/analyse.log",
     params:
         design=lambda w: study._plain(config["design"]),
         factors=lambda w: study._plain(config["factors"]),
         analysis=lambda w: study._plain(config["analysis"]),
-    log:
-        "logs/analyse.log",
     script:
         "../scripts/analyse.py"
 
@@ -62,11 +62,11 @@ rule findings:
         paper=lambda w: [PAPER_RESPONSES] if Path(PAPER_RESPONSES).exists() else [],
     output:
         report("results/findings.md", category="Analysis", caption="../report/findings.rst"),
+    log:
+        "logs/findings.log",
     params:
         results="results",
         paper="results/paper/results",
-    log:
-        "logs/findings.log",
     script:
         "../scripts/findings.py"
 
@@ -79,9 +79,9 @@ rule paper:
     output:
         "results/paper/results/responses.csv",
         "results/paper/results/findings.md",
-    threads: 2  # scaled down to --cores by Snakemake; the nested study gets -c{threads}
     log:
         "logs/paper.log",
+    threads: 2  # scaled down to --cores by Snakemake; the nested study gets -c{threads}
     params:
         snakemake=f"{sys.executable} -m snakemake",
     shell:

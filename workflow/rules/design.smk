@@ -1,13 +1,13 @@
 rule design:
+    input:
+        code=ANALYSIS_CODE,
     output:
         design="results/design/design.csv",
         aliases="results/design/aliases.csv",
+    log:
+        "logs/design.log",
     params:
         design=lambda w: study._plain(config["design"]),
         factors=lambda w: study._plain(config["factors"]),
-    input:
-        code=ANALYSIS_CODE,
-    log:
-        "logs/design.log",
     script:
         "../scripts/design.py"

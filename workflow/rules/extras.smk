@@ -13,10 +13,10 @@ rule load_case:
     output:
         nc="results/load_cases/{case}.nc",
         png=report("results/load_cases/{case}.png", category="Load cases", caption="../report/load_case.rst"),
-    wildcard_constraints:
-        case="|".join(LOAD_CASES),
     log:
         "logs/load_cases/{case}.log",
+    wildcard_constraints:
+        case="|".join(LOAD_CASES),
     script:
         "../scripts/load_case.py"
 
@@ -31,9 +31,9 @@ rule receptance:
         code=[str(_PKG / "exact.py"), str(_PKG / "track.py")],
     output:
         report("results/figures/receptance.png", category="Track", caption="../report/receptance.rst"),
-    params:
-        model=lambda w: study.model_at(config, {}),
     log:
         "logs/receptance.log",
+    params:
+        model=lambda w: study.model_at(config, {}),
     script:
         "../scripts/receptance.py"

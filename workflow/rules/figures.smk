@@ -7,11 +7,11 @@ rule figures:
         code=PLOT_CODE,
     output:
         [report(f, category="Figures", caption=f"../report/{Path(f).stem}.rst") for f in FIGURES],
+    log:
+        "logs/figures.log",
     params:
         design=lambda w: study._plain(config["design"]),
         factors=lambda w: study._plain(config["factors"]),
         analysis=lambda w: study._plain(config["analysis"]),
-    log:
-        "logs/figures.log",
     script:
         "../scripts/figures.py"

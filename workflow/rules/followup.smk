@@ -20,11 +20,11 @@ checkpoint followup_design:
         **_FU_INPUT,
     output:
         design="results/followup/design.csv",
+    log:
+        "logs/followup/design.log",
     params:
         factors=lambda w: study._plain(config["factors"]),
         followup=lambda w: study._plain(config["followup"]),
-    log:
-        "logs/followup/design.log",
     script:
         "../scripts/followup_design.py"
 
@@ -33,12 +33,12 @@ use rule simulate as simulate_followup with:
     output:
         nc="results/followup/runs/{run}.nc",
         model="results/followup/runs/{run}.yaml",
-    params:
-        model=followup_model,
     log:
         "logs/followup/{run}.log",
     benchmark:
         "logs/benchmarks/followup/{run}.tsv"
+    params:
+        model=followup_model,
 
 
 rule followup_fit:
@@ -47,18 +47,20 @@ rule followup_fit:
         runs=followup_run_files,
         code=ANALYSIS_CODE + BEYOND_CODE,
     output:
-        coefficients=report("results/followup/quadratic.csv", category="Beyond the paper", caption="../report/followup.rst"),
+        coefficients=report(
+            "results/followup/quadratic.csv", category="Beyond the paper", caption="../report/followup.rst"
+        ),
         functions="results/followup/quadratic.json",
         predicted="results/followup/predicted_vs_simulated.csv",
         responses="results/followup/responses.csv",
         optimum="results/followup/optimum_predicted.csv",
         figure=report("results/followup/quadratic.png", category="Beyond the paper", caption="../report/followup.rst"),
+    log:
+        "logs/followup/fit.log",
     params:
         factors=lambda w: study._plain(config["factors"]),
         analysis=lambda w: study._plain(config["analysis"]),
         followup=lambda w: study._plain(config["followup"]),
-    log:
-        "logs/followup/fit.log",
     script:
         "../scripts/followup_fit.py"
 

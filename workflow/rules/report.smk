@@ -13,10 +13,10 @@ rule verification:
         code=ANALYSIS_CODE + [str(_PKG / "report.py")],
     output:
         report("results/verification.csv", category="Verification", caption="../report/verification.rst"),
-    params:
-        resolution=config["design"].get("resolution"),
     log:
         "logs/verification.log",
+    params:
+        resolution=config["design"].get("resolution"),
     script:
         "../scripts/verification.py"
 
@@ -36,9 +36,9 @@ if HAS_FINDINGS:
             code=[str(_PKG / "report.py")],
         output:
             report("results/report/findings.html", category="Findings", caption="../report/findings.rst"),
-        params:
-            title="railtrack findings",
         log:
             "logs/findings_page.log",
+        params:
+            title="railtrack findings",
         script:
             "../scripts/markdown_page.py"

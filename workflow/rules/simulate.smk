@@ -3,14 +3,12 @@ wildcard_constraints:
 
 
 rule simulate:
+    input:
+        code=SOLVER_CODE,
     """One wheel passage over one track model (its own parameters only, through params)."""
     output:
         nc="results/runs/{run}.nc",
         model="results/runs/{run}.yaml",
-    params:
-        model=run_model,
-    input:
-        code=SOLVER_CODE,
     log:
         "logs/simulate/{run}.log",
     benchmark:
@@ -18,6 +16,8 @@ rule simulate:
     resources:
         mem_mb=1000,
         runtime=10,
+    params:
+        model=run_model,
     script:
         "../scripts/simulate.py"
 

@@ -14,11 +14,11 @@ checkpoint speed_points:
         **{p: _SPEED_STUDY_INPUT[p] for p in _SPEED_STUDY_POINTS},
     output:
         "results/speed/points.json",
+    log:
+        "logs/speed/points.log",
     params:
         design=lambda w: study._plain(config["design"]),
         factors=lambda w: study._plain(config["factors"]),
-    log:
-        "logs/speed/points.log",
     script:
         "../scripts/speed_point.py"
 
@@ -27,12 +27,12 @@ use rule simulate as simulate_speed with:
     output:
         nc="results/speed/runs/{run}.nc",
         model="results/speed/runs/{run}.yaml",
-    params:
-        model=speed_run_model,
     log:
         "logs/speed/{run}.log",
     benchmark:
         "logs/benchmarks/speed/{run}.tsv"
+    params:
+        model=speed_run_model,
 
 
 rule speed_sweep_table:
@@ -43,10 +43,10 @@ rule speed_sweep_table:
         table=report("results/speed/sweep.csv", category="Beyond the paper", caption="../report/speed_sweep.rst"),
         figure=report("results/speed/sweep.png", category="Beyond the paper", caption="../report/speed_sweep.rst"),
         resonance="results/speed/resonance.csv",
-    params:
-        runs=lambda w: study._plain(SPEED_RUNS),
     log:
         "logs/speed/sweep.log",
+    params:
+        runs=lambda w: study._plain(SPEED_RUNS),
     script:
         "../scripts/speed_sweep.py"
 

@@ -1,4 +1,5 @@
 """Full-factorial effects, the design's estimates against their aliased effects, the figure."""
+
 import pandas as pd
 
 from railtrack import plots_beyond, study
@@ -16,4 +17,8 @@ names = [r for r in study.STRESS_RESPONSES + ["contact_force"] if r in set(out["
 plots_beyond.alias_check(out["comparison"], out["members"], snakemake.output.figure, names)
 c = out["comparison"]
 print("largest |identity error|:", c.identity_error.abs().max())
-print(c[c.kind == "2fi chain"][["response", "term", "estimate", "two_factor_sum", "higher_order_sum", "largest_member"]].to_string())
+print(
+    c[c.kind == "2fi chain"][
+        ["response", "term", "estimate", "two_factor_sum", "higher_order_sum", "largest_member"]
+    ].to_string()
+)

@@ -1,4 +1,5 @@
 """Effects, curvature check, empirical functions and best levels."""
+
 import pandas as pd
 
 from railtrack import study

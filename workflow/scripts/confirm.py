@@ -1,4 +1,5 @@
 """Confirmation run of the best combination of levels."""
+
 import pandas as pd
 
 from railtrack import study

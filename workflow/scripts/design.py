@@ -1,4 +1,5 @@
 """Design table and alias structure of the study."""
+
 from railtrack import study
 
 study.log_to(snakemake.log[0])

@@ -1,4 +1,5 @@
 """The study's figures."""
+
 from pathlib import Path
 
 import pandas as pd
@@ -22,7 +23,13 @@ if snakemake.input.centre:
 factor_names = {k: v["name"] for k, v in config["factors"].items()}
 plots.main_effects(coded, responses, names + ["contact_force"], out["main_effects"], factor_names)
 plots.half_normal(effects, names, out["half_normal"])
-chains = effects[(effects.kind == "2fi chain") & effects.term.str.contains("=") & (effects.response == "sigma_sleeper_centre")]
-top = chains.sort_values("abs_effect").iloc[-1] if len(chains) else effects[effects.kind == "2fi chain"].sort_values("abs_effect").iloc[-1]
+chains = effects[
+    (effects.kind == "2fi chain") & effects.term.str.contains("=") & (effects.response == "sigma_sleeper_centre")
+]
+top = (
+    chains.sort_values("abs_effect").iloc[-1]
+    if len(chains)
+    else effects[effects.kind == "2fi chain"].sort_values("abs_effect").iloc[-1]
+)
 plots.interaction(coded, responses, top.response, top.term, out["interaction"])
 plots.predicted_vs_simulated(pd.read_csv(snakemake.input.predicted), out["predicted_vs_simulated"])

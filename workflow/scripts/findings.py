@@ -1,4 +1,5 @@
 """The findings page (results/findings.md) from the study's tables; the paper's method beside it if run."""
+
 from railtrack import findings, study
 
 study.log_to(snakemake.log[0])

@@ -1,4 +1,5 @@
 """The follow-up design: chosen factors on three levels (CCD or 3^k), the others fixed."""
+
 import pandas as pd
 
 from railtrack import study

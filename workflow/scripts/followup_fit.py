@@ -1,11 +1,15 @@
 """Full quadratic model per response on the follow-up runs, optimum in the box, figure."""
+
 import pandas as pd
 
 from railtrack import plots_beyond, study
 
 study.log_to(snakemake.log[0])
-config = {"factors": snakemake.params.factors, "analysis": snakemake.params.analysis,
-          "followup": snakemake.params.followup}
+config = {
+    "factors": snakemake.params.factors,
+    "analysis": snakemake.params.analysis,
+    "followup": snakemake.params.followup,
+}
 table = pd.read_csv(snakemake.input.design, index_col="run")
 responses = study.read_responses(snakemake.input.runs)
 out = study.fit_followup(config, table, responses)

@@ -1,4 +1,5 @@
 """Maxima of the full-factorial runs (some read from the study's own runs) under the full run ids."""
+
 import pandas as pd
 
 from railtrack import study

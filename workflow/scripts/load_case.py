@@ -1,4 +1,5 @@
 """One example load case from config/models/: NetCDF history and contact-force figure."""
+
 from railtrack import plots
 from railtrack.atomic import log_to
 from railtrack.interaction import simulate

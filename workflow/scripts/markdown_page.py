@@ -1,4 +1,5 @@
 """A markdown file of the results as an HTML page of the report (railtrack.report.markdown_to_html)."""
+
 from pathlib import Path
 
 from railtrack import study
@@ -6,5 +7,7 @@ from railtrack.atomic import write_text
 from railtrack.report import markdown_to_html
 
 study.log_to(snakemake.log[0])
-write_text(markdown_to_html(Path(snakemake.input[0]).read_text(encoding="utf-8"), title=snakemake.params.title),
-           snakemake.output[0])
+write_text(
+    markdown_to_html(Path(snakemake.input[0]).read_text(encoding="utf-8"), title=snakemake.params.title),
+    snakemake.output[0],
+)

@@ -1,4 +1,5 @@
 """Best combination of levels with predicted and (confirmation run) simulated maxima."""
+
 import pandas as pd
 
 from railtrack import study

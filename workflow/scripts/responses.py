@@ -1,4 +1,5 @@
 """Maxima of every run in one table."""
+
 from railtrack import study
 
 study.log_to(snakemake.log[0])

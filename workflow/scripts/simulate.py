@@ -3,6 +3,7 @@
 A run that fails a numerical guard (or any model check) fails its own job, the run id
 and the reason in the log and on the console.
 """
+
 import sys
 
 from railtrack.atomic import log_to

@@ -1,4 +1,5 @@
 """Coded levels of the study's best (optimum.csv) and/or worst (responses.csv) point."""
+
 import pandas as pd
 
 from railtrack import study

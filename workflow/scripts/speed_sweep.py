@@ -1,4 +1,5 @@
 """Speed sweep table, wheel-track resonance per point and the figure."""
+
 import pandas as pd
 
 from railtrack import plots_beyond, study

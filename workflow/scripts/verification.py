@@ -1,4 +1,5 @@
 """The verification summary of the study for the report (railtrack.report.verification_summary)."""
+
 import pandas as pd
 
 from railtrack import study

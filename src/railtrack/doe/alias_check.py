@@ -26,8 +26,7 @@ from .design import FactorialDesign
 from .errors import DesignError
 from .words import signed_word_str, word_length, word_sort_key, word_str
 
-__all__ = ["full_effects", "fraction_responses", "alias_comparison", "chain_members",
-           "ORDER_NAMES"]
+__all__ = ["full_effects", "fraction_responses", "alias_comparison", "chain_members", "ORDER_NAMES"]
 
 ORDER_NAMES = {1: "main", 2: "2fi", 3: "3fi"}
 
@@ -63,25 +62,23 @@ def full_effects(full: FactorialDesign, responses: pd.DataFrame) -> pd.DataFrame
         raise DesignError(f"responses lack {len(missing)} full-factorial run(s), e.g. {missing[:5]}")
     Y = responses.loc[runs].to_numpy(dtype=float)
     k, N = full.n_factors, full.n_runs
-    masks = sorted(range(1, 2 ** k), key=word_sort_key)
+    masks = sorted(range(1, 2**k), key=word_sort_key)
     X = np.column_stack([full._column(m) for m in masks]).astype(float)
     E = 2.0 * (X.T @ Y) / N
-    out = pd.DataFrame(E, columns=list(responses.columns),
-                       index=pd.Index([word_str(m, full.factors) for m in masks], name="word"))
+    out = pd.DataFrame(
+        E, columns=list(responses.columns), index=pd.Index([word_str(m, full.factors) for m in masks], name="word")
+    )
     out.insert(0, "kind", [_kind(word_length(m)) for m in masks])
     out.insert(0, "order", [word_length(m) for m in masks])
-    mean = pd.DataFrame([[0, "mean", *Y.mean(axis=0)]], columns=out.columns,
-                        index=pd.Index(["mean"], name="word"))
+    mean = pd.DataFrame([[0, "mean", *Y.mean(axis=0)]], columns=out.columns, index=pd.Index(["mean"], name="word"))
     return pd.concat([mean, out])
 
 
-def fraction_responses(fraction: FactorialDesign, full: FactorialDesign,
-                       responses: pd.DataFrame) -> pd.DataFrame:
+def fraction_responses(fraction: FactorialDesign, full: FactorialDesign, responses: pd.DataFrame) -> pd.DataFrame:
     """The full factorial's responses at the fraction's factorial points, under the fraction's run ids."""
     if tuple(fraction.factors) != tuple(full.factors):
         raise DesignError("fraction and full factorial must have the same factors")
-    key = {tuple(int(v) for v in row): run for run, row in
-           full.coded.loc[full.factorial_runs].iterrows()}
+    key = {tuple(int(v) for v in row): run for run, row in full.coded.loc[full.factorial_runs].iterrows()}
     rows = {}
     for run, row in fraction.coded.loc[fraction.factorial_runs].iterrows():
         rows[run] = key[tuple(int(v) for v in row)]
@@ -90,8 +87,7 @@ def fraction_responses(fraction: FactorialDesign, full: FactorialDesign,
     return out
 
 
-def chain_members(fraction: FactorialDesign, effects: pd.DataFrame,
-                  responses: Sequence[str]) -> pd.DataFrame:
+def chain_members(fraction: FactorialDesign, effects: pd.DataFrame, responses: Sequence[str]) -> pd.DataFrame:
     """Every member of every alias class of the fraction with its full-factorial effect.
 
     Returns
@@ -106,29 +102,59 @@ def chain_members(fraction: FactorialDesign, effects: pd.DataFrame,
     rows = []
     factors = fraction.factors
     for r in responses:
-        rows.append({"response": r, "term": "mean", "class_kind": "mean", "member": "I",
-                     "order": 0, "kind": "mean", "sign": 1,
-                     "full_effect": float(effects.loc["mean", r]),
-                     "contribution": float(effects.loc["mean", r])})
+        rows.append(
+            {
+                "response": r,
+                "term": "mean",
+                "class_kind": "mean",
+                "member": "I",
+                "order": 0,
+                "kind": "mean",
+                "sign": 1,
+                "full_effect": float(effects.loc["mean", r]),
+                "contribution": float(effects.loc["mean", r]),
+            }
+        )
         for s, m in fraction._words:
             e = float(effects.loc[word_str(m, factors), r])
-            rows.append({"response": r, "term": "mean", "class_kind": "mean",
-                         "member": signed_word_str(s, m, factors), "order": word_length(m),
-                         "kind": _kind(word_length(m)), "sign": s, "full_effect": e,
-                         "contribution": s * e / 2.0})
+            rows.append(
+                {
+                    "response": r,
+                    "term": "mean",
+                    "class_kind": "mean",
+                    "member": signed_word_str(s, m, factors),
+                    "order": word_length(m),
+                    "kind": _kind(word_length(m)),
+                    "sign": s,
+                    "full_effect": e,
+                    "contribution": s * e / 2.0,
+                }
+            )
         for c in fraction.alias_classes():
             for s, m in c.members:
                 e = float(effects.loc[word_str(m, factors), r])
-                rows.append({"response": r, "term": c.term, "class_kind": c.kind,
-                             "member": signed_word_str(s, m, factors), "order": word_length(m),
-                             "kind": _kind(word_length(m)), "sign": s, "full_effect": e,
-                             "contribution": s * e})
+                rows.append(
+                    {
+                        "response": r,
+                        "term": c.term,
+                        "class_kind": c.kind,
+                        "member": signed_word_str(s, m, factors),
+                        "order": word_length(m),
+                        "kind": _kind(word_length(m)),
+                        "sign": s,
+                        "full_effect": e,
+                        "contribution": s * e,
+                    }
+                )
     return pd.DataFrame(rows)
 
 
-def alias_comparison(fraction: FactorialDesign, effects: pd.DataFrame,
-                     fraction_effects: pd.DataFrame | None = None,
-                     responses: Sequence[str] | None = None) -> pd.DataFrame:
+def alias_comparison(
+    fraction: FactorialDesign,
+    effects: pd.DataFrame,
+    fraction_effects: pd.DataFrame | None = None,
+    responses: Sequence[str] | None = None,
+) -> pd.DataFrame:
     """One row per response and contrast of the fraction: estimate against its aliased effects.
 
     Parameters
@@ -159,8 +185,7 @@ def alias_comparison(fraction: FactorialDesign, effects: pd.DataFrame,
         The ``mean`` row compares the fraction mean with the full mean plus the
         defining words' coefficients (effect / 2).
     """
-    responses = list(responses) if responses is not None else \
-        [c for c in effects.columns if c not in ("order", "kind")]
+    responses = list(responses) if responses is not None else [c for c in effects.columns if c not in ("order", "kind")]
     members = chain_members(fraction, effects, responses)
     est = None
     if fraction_effects is not None:
@@ -185,14 +210,24 @@ def alias_comparison(fraction: FactorialDesign, effects: pd.DataFrame,
         j = int(np.argmax(np.abs(contrib)))
         abs_sum = float(np.abs(contrib).sum())
         low = g[g["order"] <= 2]
-        rows.append({
-            "response": r, "term": term, "kind": g["class_kind"].iloc[0], "n_members": len(g),
-            "estimate": estimate, "leader_effect": float(g["full_effect"].iloc[0]),
-            "main_sum": main, "two_factor_sum": two, "higher_order_sum": higher,
-            "aliased_sum": total, "identity_error": estimate - total,
-            "largest_member": g["member"].iloc[j], "largest_effect": float(contrib[j]),
-            "largest_share": float(abs(contrib[j]) / abs_sum) if abs_sum > 0 else float("nan"),
-            "higher_order_share": float(abs(higher) / abs(estimate)) if estimate != 0 else float("nan"),
-            "members": " ".join(f"{m}:{c:+.4g}" for m, c in zip(low["member"], low["contribution"])),
-        })
+        rows.append(
+            {
+                "response": r,
+                "term": term,
+                "kind": g["class_kind"].iloc[0],
+                "n_members": len(g),
+                "estimate": estimate,
+                "leader_effect": float(g["full_effect"].iloc[0]),
+                "main_sum": main,
+                "two_factor_sum": two,
+                "higher_order_sum": higher,
+                "aliased_sum": total,
+                "identity_error": estimate - total,
+                "largest_member": g["member"].iloc[j],
+                "largest_effect": float(contrib[j]),
+                "largest_share": float(abs(contrib[j]) / abs_sum) if abs_sum > 0 else float("nan"),
+                "higher_order_share": float(abs(higher) / abs(estimate)) if estimate != 0 else float("nan"),
+                "members": " ".join(f"{m}:{c:+.4g}" for m, c in zip(low["member"], low["contribution"])),
+            }
+        )
     return pd.DataFrame(rows)

@@ -110,7 +110,7 @@ def alias_classes(factors: Sequence[str], words: Sequence[tuple[int, int]]) -> l
     group = [(1, 0)] + list(words)
     done = {m for _, m in words}
     classes = []
-    for mask in sorted(range(1, 2 ** k), key=word_sort_key):
+    for mask in sorted(range(1, 2**k), key=word_sort_key):
         if mask in done:
             continue
         members = sorted(((s, mask ^ w) for s, w in group), key=lambda sm: word_sort_key(sm[1]))

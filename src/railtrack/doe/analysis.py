@@ -33,14 +33,42 @@ from .lenth import LenthResult, lenth
 
 __all__ = ["Analysis", "analyse", "EFFECT_COLUMNS", "CURVATURE_COLUMNS"]
 
-EFFECT_COLUMNS = ["response", "term", "kind", "aliases", "representative", "effect",
-                  "coefficient", "abs_effect", "lenth_pse", "lenth_me", "lenth_sme",
-                  "significant_me", "significant_sme", "half_normal_quantile", "rank"]
+EFFECT_COLUMNS = [
+    "response",
+    "term",
+    "kind",
+    "aliases",
+    "representative",
+    "effect",
+    "coefficient",
+    "abs_effect",
+    "lenth_pse",
+    "lenth_me",
+    "lenth_sme",
+    "significant_me",
+    "significant_sme",
+    "half_normal_quantile",
+    "rank",
+]
 
-CURVATURE_COLUMNS = ["factorial_mean", "centre_mean", "difference", "relative_difference",
-                     "ss_curvature", "lenth_pse", "ratio_to_pse", "se_difference", "t_ratio",
-                     "threshold", "curvature_significant", "n_factorial", "n_centre",
-                     "pure_error_df", "pure_error_sd", "note"]
+CURVATURE_COLUMNS = [
+    "factorial_mean",
+    "centre_mean",
+    "difference",
+    "relative_difference",
+    "ss_curvature",
+    "lenth_pse",
+    "ratio_to_pse",
+    "se_difference",
+    "t_ratio",
+    "threshold",
+    "curvature_significant",
+    "n_factorial",
+    "n_centre",
+    "pure_error_df",
+    "pure_error_sd",
+    "note",
+]
 
 _REL_TOL = 1e-12
 
@@ -65,14 +93,18 @@ def _check_responses(design: FactorialDesign, responses: pd.DataFrame) -> pd.Dat
     known = set(design.run_ids)
     extra = [r for r in responses.index if r not in known]
     if extra:
-        raise DesignError(f"responses have run ids not in the design: {', '.join(extra[:10])}"
-                          f"; the design has {design.run_ids[0]}..{design.factorial_runs[-1]}"
-                          + (f" and {', '.join(design.centre_runs)}" if design.centre_runs else ""))
+        raise DesignError(
+            f"responses have run ids not in the design: {', '.join(extra[:10])}"
+            f"; the design has {design.run_ids[0]}..{design.factorial_runs[-1]}"
+            + (f" and {', '.join(design.centre_runs)}" if design.centre_runs else "")
+        )
     missing = [r for r in design.factorial_runs if r not in responses.index]
     if missing:
-        raise DesignError(f"responses lack factorial run(s) {', '.join(missing[:10])}"
-                          f"{' ...' if len(missing) > 10 else ''}; all {design.n_runs} are "
-                          "needed for the effects")
+        raise DesignError(
+            f"responses lack factorial run(s) {', '.join(missing[:10])}"
+            f"{' ...' if len(missing) > 10 else ''}; all {design.n_runs} are "
+            "needed for the effects"
+        )
     if responses.shape[1] == 0:
         raise DesignError("responses have no response columns")
     bad = [c for c in responses.columns if not pd.api.types.is_numeric_dtype(responses[c])]
@@ -135,8 +167,9 @@ class Analysis:
         self._check_response(response)
         return self.effects[self.effects["response"] == response].set_index("term")
 
-    def significant_terms(self, response: str, rule: str | None = None,
-                          kinds: Sequence[str] = ("main", "2fi chain")) -> list[str]:
+    def significant_terms(
+        self, response: str, rule: str | None = None, kinds: Sequence[str] = ("main", "2fi chain")
+    ) -> list[str]:
         """Terms marked significant by ``rule`` (``"me"`` or ``"sme"``).
 
         Parameters
@@ -168,8 +201,9 @@ class Analysis:
         """
         t = self.effect_table(response)
         t = t[t["kind"] != "mean"].sort_values("half_normal_quantile")
-        return t.reset_index()[["term", "kind", "abs_effect", "half_normal_quantile",
-                                "significant_me", "significant_sme"]]
+        return t.reset_index()[
+            ["term", "kind", "abs_effect", "half_normal_quantile", "significant_me", "significant_sme"]
+        ]
 
     def centre_values(self) -> dict[str, float]:
         """Mean centre-run response per response (NaN without centre runs)."""
@@ -183,8 +217,7 @@ class Analysis:
 
     def _check_response(self, response):
         if response not in self.responses.columns:
-            raise KeyError(f"unknown response {response!r}; analysed: "
-                           f"{', '.join(map(str, self.responses.columns))}")
+            raise KeyError(f"unknown response {response!r}; analysed: {', '.join(map(str, self.responses.columns))}")
 
     def _lookup(self) -> tuple[dict, dict]:
         by_term = {c.term: c for c in self._classes}
@@ -194,9 +227,13 @@ class Analysis:
                 by_word[mask_of_str(m, self.design.factors)] = (c, s)
         return by_term, by_word
 
-    def empirical_function(self, response: str, terms: str | Sequence[str] = "significant",
-                           representatives: Mapping[str, str] | None = None,
-                           rule: str | None = None) -> EmpiricalFunction:
+    def empirical_function(
+        self,
+        response: str,
+        terms: str | Sequence[str] = "significant",
+        representatives: Mapping[str, str] | None = None,
+        rule: str | None = None,
+    ) -> EmpiricalFunction:
         """Empirical function ``y_hat(x)`` in coded units.
 
         Parameters
@@ -250,15 +287,16 @@ class Analysis:
                 c, sign = by_word[label.lstrip("+-")]
                 rep = label.lstrip("+-")
             else:
-                raise KeyError(f"unknown term {label!r} for response {response!r}; use a "
-                               f"main-effect letter, a chain label like "
-                               f"{next((c.term for c in self._classes if '=' in c.term), 'AB')!r}"
-                               " or one of its 2fis")
+                raise KeyError(
+                    f"unknown term {label!r} for response {response!r}; use a "
+                    f"main-effect letter, a chain label like "
+                    f"{next((c.term for c in self._classes if '=' in c.term), 'AB')!r}"
+                    " or one of its 2fis"
+                )
             if c.term in reps:
                 want = reps[c.term].lstrip("+-")
                 if want not in by_word or by_word[want][0] is not c:
-                    raise KeyError(f"representative {reps[c.term]!r} is not a member of "
-                                   f"{c.term!r}")
+                    raise KeyError(f"representative {reps[c.term]!r} is not a member of {c.term!r}")
                 rep, sign = want, by_word[want][1]
             if any(c is o for o, _, _ in chosen):
                 raise ValueError(f"term {label!r} selects alias class {c.term!r} twice")
@@ -268,14 +306,17 @@ class Analysis:
             coefficients[c.term] = sign * float(table.loc[c.term, "coefficient"])
             representatives_out[c.term] = rep
         intercept = float(table.loc["mean", "coefficient"])
-        return EmpiricalFunction(response=str(response), intercept=intercept,
-                                 coefficients=coefficients,
-                                 representatives=representatives_out,
-                                 factors=self.design.factors)
+        return EmpiricalFunction(
+            response=str(response),
+            intercept=intercept,
+            coefficients=coefficients,
+            representatives=representatives_out,
+            factors=self.design.factors,
+        )
 
-    def predicted_vs_simulated_for(self, terms: str | Sequence[str] | None = None,
-                                   representatives: Mapping[str, str] | None = None
-                                   ) -> pd.DataFrame:
+    def predicted_vs_simulated_for(
+        self, terms: str | Sequence[str] | None = None, representatives: Mapping[str, str] | None = None
+    ) -> pd.DataFrame:
         """Predicted vs simulated at every design point (factorial and centre).
 
         Parameters
@@ -298,11 +339,16 @@ class Analysis:
             pred = fn(coded)
             for run in coded.index:
                 sim = float(self.responses.loc[run, resp])
-                rows.append({"run": run,
-                             "point": "centre" if run.startswith("c") else "factorial",
-                             "response": resp, "simulated": sim,
-                             "predicted": float(pred[run]),
-                             "residual": sim - float(pred[run])})
+                rows.append(
+                    {
+                        "run": run,
+                        "point": "centre" if run.startswith("c") else "factorial",
+                        "response": resp,
+                        "simulated": sim,
+                        "predicted": float(pred[run]),
+                        "residual": sim - float(pred[run]),
+                    }
+                )
         return pd.DataFrame(rows)
 
     @property
@@ -316,8 +362,9 @@ def mask_of_str(mask: int, factors: Sequence[str]) -> str:
     return "".join(f for i, f in enumerate(factors) if mask >> i & 1)
 
 
-def _effects_for(design: FactorialDesign, classes: list[AliasClass], name: str,
-                 y: np.ndarray, alpha: float) -> tuple[list[dict], LenthResult]:
+def _effects_for(
+    design: FactorialDesign, classes: list[AliasClass], name: str, y: np.ndarray, alpha: float
+) -> tuple[list[dict], LenthResult]:
     N = design.n_runs
     X = np.column_stack([design._column(c.leader) for c in classes]).astype(float)
     effects = 2.0 * (X.T @ y) / N
@@ -332,35 +379,69 @@ def _effects_for(design: FactorialDesign, classes: list[AliasClass], name: str,
         rank[j] = r
     i_asc = m - rank + 1
     from scipy import stats  # lazy: scipy.stats/optimize cost ~1 s to import
+
     q = stats.norm.ppf(0.5 + 0.5 * (i_asc - 0.5) / m)
-    rows = [{"response": name, "term": "mean", "kind": "mean",
-             "aliases": "=".join(["I"] + design.defining_relation()),
-             "representative": "I", "effect": np.nan, "coefficient": float(y.mean()),
-             "abs_effect": np.nan, "lenth_pse": L.pse, "lenth_me": L.me, "lenth_sme": L.sme,
-             "significant_me": False, "significant_sme": False,
-             "half_normal_quantile": np.nan, "rank": np.nan}]
+    rows = [
+        {
+            "response": name,
+            "term": "mean",
+            "kind": "mean",
+            "aliases": "=".join(["I"] + design.defining_relation()),
+            "representative": "I",
+            "effect": np.nan,
+            "coefficient": float(y.mean()),
+            "abs_effect": np.nan,
+            "lenth_pse": L.pse,
+            "lenth_me": L.me,
+            "lenth_sme": L.sme,
+            "significant_me": False,
+            "significant_sme": False,
+            "half_normal_quantile": np.nan,
+            "rank": np.nan,
+        }
+    ]
     for j, c in enumerate(classes):
         e = float(effects[j])
-        rows.append({"response": name, "term": c.term, "kind": c.kind, "aliases": c.aliases,
-                     "representative": mask_of_str(c.leader, design.factors),
-                     "effect": e, "coefficient": e / 2, "abs_effect": abs(e),
-                     "lenth_pse": L.pse, "lenth_me": L.me, "lenth_sme": L.sme,
-                     "significant_me": bool(abs(e) > L.me and not zero[j]),
-                     "significant_sme": bool(abs(e) > L.sme and not zero[j]),
-                     "half_normal_quantile": float(q[j]), "rank": float(rank[j])})
+        rows.append(
+            {
+                "response": name,
+                "term": c.term,
+                "kind": c.kind,
+                "aliases": c.aliases,
+                "representative": mask_of_str(c.leader, design.factors),
+                "effect": e,
+                "coefficient": e / 2,
+                "abs_effect": abs(e),
+                "lenth_pse": L.pse,
+                "lenth_me": L.me,
+                "lenth_sme": L.sme,
+                "significant_me": bool(abs(e) > L.me and not zero[j]),
+                "significant_sme": bool(abs(e) > L.sme and not zero[j]),
+                "half_normal_quantile": float(q[j]),
+                "rank": float(rank[j]),
+            }
+        )
     return rows, L
 
 
 def _curvature_for(y_f: np.ndarray, y_c: np.ndarray, L: LenthResult) -> dict:
     nF, nC = len(y_f), len(y_c)
     yF = float(y_f.mean())
-    row = {"factorial_mean": yF, "n_factorial": nF, "n_centre": nC,
-           "lenth_pse": L.pse, "pure_error_df": max(nC - 1, 0)}
+    row = {"factorial_mean": yF, "n_factorial": nF, "n_centre": nC, "lenth_pse": L.pse, "pure_error_df": max(nC - 1, 0)}
     if nC == 0:
-        row.update(centre_mean=np.nan, difference=np.nan, relative_difference=np.nan,
-                   ss_curvature=np.nan, ratio_to_pse=np.nan, se_difference=np.nan,
-                   t_ratio=np.nan, threshold=np.nan, curvature_significant=False,
-                   pure_error_sd=np.nan, note="no centre runs: curvature cannot be checked")
+        row.update(
+            centre_mean=np.nan,
+            difference=np.nan,
+            relative_difference=np.nan,
+            ss_curvature=np.nan,
+            ratio_to_pse=np.nan,
+            se_difference=np.nan,
+            t_ratio=np.nan,
+            threshold=np.nan,
+            curvature_significant=False,
+            pure_error_sd=np.nan,
+            note="no centre runs: curvature cannot be checked",
+        )
         return row
     yC = float(y_c.mean())
     diff = yF - yC
@@ -376,19 +457,29 @@ def _curvature_for(y_f: np.ndarray, y_c: np.ndarray, L: LenthResult) -> dict:
     if nC == 1:
         note = "single centre run: no pure error; judged against Lenth's PSE"
     else:
-        note = (f"{nC} centre runs: {nC - 1} pure-error df (a deterministic simulation "
-                "repeats itself, so their spread is zero); judged against Lenth's PSE")
-    row.update(centre_mean=yC, difference=diff,
-               relative_difference=diff / yC if yC != 0 else np.nan,
-               ss_curvature=nF * nC * diff ** 2 / (nF + nC), ratio_to_pse=float(ratio),
-               se_difference=float(se), t_ratio=float(t_ratio), threshold=float(threshold),
-               curvature_significant=bool(abs(diff) > threshold and diff != 0),
-               pure_error_sd=float(np.std(y_c, ddof=1)) if nC > 1 else np.nan, note=note)
+        note = (
+            f"{nC} centre runs: {nC - 1} pure-error df (a deterministic simulation "
+            "repeats itself, so their spread is zero); judged against Lenth's PSE"
+        )
+    row.update(
+        centre_mean=yC,
+        difference=diff,
+        relative_difference=diff / yC if yC != 0 else np.nan,
+        ss_curvature=nF * nC * diff**2 / (nF + nC),
+        ratio_to_pse=float(ratio),
+        se_difference=float(se),
+        t_ratio=float(t_ratio),
+        threshold=float(threshold),
+        curvature_significant=bool(abs(diff) > threshold and diff != 0),
+        pure_error_sd=float(np.std(y_c, ddof=1)) if nC > 1 else np.nan,
+        note=note,
+    )
     return row
 
 
-def analyse(design: FactorialDesign, responses: pd.DataFrame, terms: str | list = "all",
-            rule: str = "me", alpha: float = 0.05) -> Analysis:
+def analyse(
+    design: FactorialDesign, responses: pd.DataFrame, terms: str | list = "all", rule: str = "me", alpha: float = 0.05
+) -> Analysis:
     """Effects, Lenth's test, curvature check and empirical functions.
 
     Parameters
@@ -442,5 +533,14 @@ def analyse(design: FactorialDesign, responses: pd.DataFrame, terms: str | list 
     effects = pd.DataFrame(rows, columns=EFFECT_COLUMNS)
     curvature = pd.DataFrame.from_dict(curv, orient="index")[CURVATURE_COLUMNS]
     curvature.index.name = "response"
-    return Analysis(design=design, responses=resp, effects=effects, curvature=curvature,
-                    lenth=lenths, terms=terms, rule=rule, alpha=alpha, _classes=classes)
+    return Analysis(
+        design=design,
+        responses=resp,
+        effects=effects,
+        curvature=curvature,
+        lenth=lenths,
+        terms=terms,
+        rule=rule,
+        alpha=alpha,
+        _classes=classes,
+    )

@@ -21,11 +21,9 @@ def _check(levels: Mapping[str, tuple[float, float]]) -> dict[str, tuple[float, 
         try:
             low, high = (float(v) for v in lv)
         except (TypeError, ValueError):
-            raise DesignError(f"levels[{f!r}] must be a (low, high) pair of numbers, "
-                              f"got {lv!r}") from None
+            raise DesignError(f"levels[{f!r}] must be a (low, high) pair of numbers, got {lv!r}") from None
         if low == high:
-            raise DesignError(f"levels[{f!r}]: low and high are equal ({low}); "
-                              "they must differ")
+            raise DesignError(f"levels[{f!r}]: low and high are equal ({low}); they must differ")
         out[f] = (low, high)
     return out
 

@@ -36,8 +36,14 @@ __all__ = ["FactorialDesign", "standard_design", "STANDARD_DESIGNS", "STUDY_FACT
 
 #: Factor letters of the track study and the parameters they stand for.
 STUDY_FACTORS: dict[str, str] = {
-    "A": "A_sleeper", "B": "S", "C": "A_rail", "D": "k_pad",
-    "E": "c_pad", "F": "k_centre", "G": "k_end", "H": "c_ball",
+    "A": "A_sleeper",
+    "B": "S",
+    "C": "A_rail",
+    "D": "k_pad",
+    "E": "c_pad",
+    "F": "k_centre",
+    "G": "k_end",
+    "H": "c_ball",
 }
 
 #: Named designs for :func:`standard_design`: name -> generators.
@@ -71,9 +77,15 @@ class FactorialDesign:
         (no defining words; see :attr:`resolution_roman`).
     """
 
-    def __init__(self, factors: Sequence[str], generators: Sequence[Generator],
-                 matrix: np.ndarray, center_points: int = 0,
-                 description: str | None = None, blocks: Sequence[int] | None = None):
+    def __init__(
+        self,
+        factors: Sequence[str],
+        generators: Sequence[Generator],
+        matrix: np.ndarray,
+        center_points: int = 0,
+        description: str | None = None,
+        blocks: Sequence[int] | None = None,
+    ):
         # Low-level constructor; prefer from_generators / full / fold_over.
         self.factors: tuple[str, ...] = check_factors(factors)
         self._gens: tuple[Generator, ...] = tuple(generators)
@@ -90,23 +102,24 @@ class FactorialDesign:
             raise DesignError(f"center_points must be a non-negative integer, got {center_points!r}")
         self.center_points: int = int(center_points)
         self.n_runs: int = m.shape[0]
-        self._words = tuple(sorted(defining_group(self.factors, self._gens),
-                                   key=lambda sm: word_sort_key(sm[1])))
+        self._words = tuple(sorted(defining_group(self.factors, self._gens), key=lambda sm: word_sort_key(sm[1])))
         self.description = description or self._default_description()
         self._blocks = None if blocks is None else tuple(int(b) for b in blocks)
         # every defining word must be constant (= its sign) over the runs
         for sign, mask in self._words:
             col = self._column(mask)
             if not np.all(col == sign):
-                raise DesignError(f"design matrix does not satisfy I = "
-                                  f"{signed_word_str(sign, mask, self.factors)}")
+                raise DesignError(f"design matrix does not satisfy I = {signed_word_str(sign, mask, self.factors)}")
 
     # ------------------------------------------------------------ builders
     @classmethod
-    def from_generators(cls, factors: Sequence[str] | str,
-                        generators: Mapping[str, str] | Sequence[str] | str | None = None,
-                        center_points: int = 0,
-                        resolution: int | None = None) -> "FactorialDesign":
+    def from_generators(
+        cls,
+        factors: Sequence[str] | str,
+        generators: Mapping[str, str] | Sequence[str] | str | None = None,
+        center_points: int = 0,
+        resolution: int | None = None,
+    ) -> "FactorialDesign":
         """Design from generators, runs in standard (Yates) order.
 
         Parameters
@@ -146,7 +159,7 @@ class FactorialDesign:
         gen_letters = {g.letter for g in gens}
         base = [f for f in factors if f not in gen_letters]
         n = len(base)
-        N = 2 ** n
+        N = 2**n
         idx = np.arange(N)
         cols = {}
         for j, f in enumerate(base):
@@ -189,23 +202,25 @@ class FactorialDesign:
         k, p = len(self.factors), len(self._gens)
         best, exact = max_resolution(k, p)
         shortest = [w for w in self.defining_relation() if len(w.lstrip("-")) == got]
-        msg = (f"requested resolution {roman(requested)} ({requested}), but generators "
-               f"{self._gen_text()} give resolution {roman(got)} ({got}); shortest "
-               f"defining words: {', '.join(shortest)}.")
+        msg = (
+            f"requested resolution {roman(requested)} ({requested}), but generators "
+            f"{self._gen_text()} give resolution {roman(got)} ({got}); shortest "
+            f"defining words: {', '.join(shortest)}."
+        )
         if best is not None and best < requested:
             qual = "is" if exact else "is at most"
-            msg += (f" A {self.n_runs}-run 2^({k}-{p}) design of resolution "
-                    f"{roman(requested)} does not exist: the maximum for {k} factors in "
-                    f"{self.n_runs} runs {qual} {roman(best)}.")
+            msg += (
+                f" A {self.n_runs}-run 2^({k}-{p}) design of resolution "
+                f"{roman(requested)} does not exist: the maximum for {k} factors in "
+                f"{self.n_runs} runs {qual} {roman(best)}."
+            )
             for q in range(p - 1, -1, -1):
                 r, ex = max_resolution(k, q)
                 if r is None or r >= requested:
-                    msg += (f" Resolution {roman(requested)} needs at least {2 ** (k - q)} "
-                            f"runs (a 2^({k}-{q}) design).")
+                    msg += f" Resolution {roman(requested)} needs at least {2 ** (k - q)} runs (a 2^({k}-{q}) design)."
                     break
         else:
-            msg += (f" A 2^({k}-{p}) design of resolution {roman(best)} exists; choose "
-                    "other generators.")
+            msg += f" A 2^({k}-{p}) design of resolution {roman(best)} exists; choose other generators."
         raise DesignError(msg)
 
     # ------------------------------------------------------------ basic facts
@@ -279,10 +294,10 @@ class FactorialDesign:
         pandas.DataFrame
             Index ``run`` (``"r01"``.., ``"c1"``..), one int column per factor.
         """
-        values = np.vstack([self._matrix.astype(np.int64),
-                            np.zeros((self.center_points, self.n_factors), dtype=np.int64)])
-        df = pd.DataFrame(values, columns=list(self.factors),
-                          index=pd.Index(self.run_ids, name="run"))
+        values = np.vstack(
+            [self._matrix.astype(np.int64), np.zeros((self.center_points, self.n_factors), dtype=np.int64)]
+        )
+        df = pd.DataFrame(values, columns=list(self.factors), index=pd.Index(self.run_ids, name="run"))
         return df
 
     @property
@@ -291,15 +306,15 @@ class FactorialDesign:
         runs added by a fold-over (all 1 unless built by :meth:`fold_over`);
         centre runs belong to block 1."""
         b = self._blocks or (1,) * self.n_runs
-        return pd.Series(list(b) + [1] * self.center_points,
-                         index=pd.Index(self.run_ids, name="run"), name="block")
+        return pd.Series(list(b) + [1] * self.center_points, index=pd.Index(self.run_ids, name="run"), name="block")
 
     def physical(self, levels: Mapping[str, tuple[float, float]]) -> pd.DataFrame:
         """Physical values of every run (see :func:`railtrack.doe.to_physical`)."""
         return to_physical(self.coded, levels)
 
-    def side_by_side(self, levels: Mapping[str, tuple[float, float]],
-                     names: Mapping[str, str] | None = None) -> pd.DataFrame:
+    def side_by_side(
+        self, levels: Mapping[str, tuple[float, float]], names: Mapping[str, str] | None = None
+    ) -> pd.DataFrame:
         """Coded and physical values side by side.
 
         Parameters
@@ -515,7 +530,7 @@ class FactorialDesign:
             except ValueError as exc:
                 raise DesignError(f"fold_over({factor!r}): {exc}") from None
             what = f"factor {factor}" if len(factor) == 1 else f"factors {factor}"
-        if self.n_runs * 2 > 2 ** self.n_factors:
+        if self.n_runs * 2 > 2**self.n_factors:
             raise DesignError("a full factorial cannot be folded over (it would repeat runs)")
         kept = [(s, m) for s, m in self._words if word_length(m & flip_mask) % 2 == 0]
         gens = generators_from_group(self.factors, kept)
@@ -528,15 +543,15 @@ class FactorialDesign:
     # ------------------------------------------------------------ display
     def summary(self) -> str:
         """Multi-line text: generators, defining relation, WLP, aliases, chains."""
-        lines = [f"{self.name}: {self.n_runs} factorial runs + {self.center_points} centre "
-                 f"run(s); {self.description}",
-                 f"factors: {', '.join(self.factors)} (base: {', '.join(self.base_factors)})",
-                 f"generators: {self._gen_text()}",
-                 "defining relation: I" + "".join(f" = {w}" for w in self.defining_relation()),
-                 "word-length pattern: " + ", ".join(f"A{L}={n}" for L, n in
-                                                     self.word_length_pattern().items()),
-                 f"resolution: {self.resolution_roman}",
-                 "main-effect aliases (to 3fi):"]
+        lines = [
+            f"{self.name}: {self.n_runs} factorial runs + {self.center_points} centre run(s); {self.description}",
+            f"factors: {', '.join(self.factors)} (base: {', '.join(self.base_factors)})",
+            f"generators: {self._gen_text()}",
+            "defining relation: I" + "".join(f" = {w}" for w in self.defining_relation()),
+            "word-length pattern: " + ", ".join(f"A{L}={n}" for L, n in self.word_length_pattern().items()),
+            f"resolution: {self.resolution_roman}",
+            "main-effect aliases (to 3fi):",
+        ]
         for f, al in self.aliases(3).items():
             lines.append(f"  {'='.join([f] + al)}")
         lines.append("2fi chains: " + "; ".join("=".join(c) for c in self.aliased_two_factor_chains()))
@@ -544,22 +559,28 @@ class FactorialDesign:
         return "\n".join(lines)
 
     def __repr__(self) -> str:
-        return (f"FactorialDesign({self.name}, factors={''.join(self.factors)}, "
-                f"generators={self.generator_strings}, n_runs={self.n_runs}, "
-                f"center_points={self.center_points})")
+        return (
+            f"FactorialDesign({self.name}, factors={''.join(self.factors)}, "
+            f"generators={self.generator_strings}, n_runs={self.n_runs}, "
+            f"center_points={self.center_points})"
+        )
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, FactorialDesign):
             return NotImplemented
-        return (self.factors == other.factors and self.center_points == other.center_points
-                and np.array_equal(self._matrix, other._matrix))
+        return (
+            self.factors == other.factors
+            and self.center_points == other.center_points
+            and np.array_equal(self._matrix, other._matrix)
+        )
 
     def __hash__(self) -> int:
         return hash((self.factors, self.center_points, self._matrix.tobytes()))
 
 
-def standard_design(name: str = "2^(8-3)_IV", center_points: int = 0,
-                    factors: Sequence[str] | str = "ABCDEFGH") -> FactorialDesign:
+def standard_design(
+    name: str = "2^(8-3)_IV", center_points: int = 0, factors: Sequence[str] | str = "ABCDEFGH"
+) -> FactorialDesign:
     """One of the named designs of the study.
 
     Parameters
@@ -582,8 +603,6 @@ def standard_design(name: str = "2^(8-3)_IV", center_points: int = 0,
         For an unknown name.
     """
     if name not in STANDARD_DESIGNS:
-        raise DesignError(f"unknown standard design {name!r}; known: "
-                          f"{', '.join(STANDARD_DESIGNS)}")
+        raise DesignError(f"unknown standard design {name!r}; known: {', '.join(STANDARD_DESIGNS)}")
     required = {"2^(8-3)_IV": 4, "2^(8-2)_V": 5, "2^8": None}[name]
-    return FactorialDesign.from_generators(factors, STANDARD_DESIGNS[name], center_points,
-                                           resolution=required)
+    return FactorialDesign.from_generators(factors, STANDARD_DESIGNS[name], center_points, resolution=required)

@@ -48,34 +48,35 @@ class EmpiricalFunction:
     coefficients: dict[str, float]
     representatives: dict[str, str]
     factors: tuple[str, ...]
-    note: str = field(default="coded units: low = -1, centre = 0, high = +1; "
-                              "a chain coefficient is attributed to its representative 2fi")
+    note: str = field(
+        default="coded units: low = -1, centre = 0, high = +1; "
+        "a chain coefficient is attributed to its representative 2fi"
+    )
 
     def __post_init__(self):
         self.factors = tuple(self.factors)
         self.intercept = float(self.intercept)
         self.coefficients = {k: float(v) for k, v in self.coefficients.items()}
-        self.representatives = {k: self.representatives.get(k, k.split("=")[0])
-                                for k in self.coefficients}
+        self.representatives = {k: self.representatives.get(k, k.split("=")[0]) for k in self.coefficients}
         for term, rep in self.representatives.items():
             bad = [c for c in rep if c not in self.factors]
             if bad or not rep:
-                raise ValueError(f"representative {rep!r} of term {term!r} uses letters "
-                                 f"not among the factors {''.join(self.factors)}")
+                raise ValueError(
+                    f"representative {rep!r} of term {term!r} uses letters "
+                    f"not among the factors {''.join(self.factors)}"
+                )
 
     # ---------------------------------------------------------------- helpers
     @property
     def used_factors(self) -> list[str]:
         """Factors appearing in a term with non-zero coefficient."""
-        used = {c for t, rep in self.representatives.items()
-                if self.coefficients[t] != 0 for c in rep}
+        used = {c for t, rep in self.representatives.items() if self.coefficients[t] != 0 for c in rep}
         return [f for f in self.factors if f in used]
 
     @property
     def has_interactions(self) -> bool:
         """True if any term is a product of two or more factors."""
-        return any(len(r) > 1 and self.coefficients[t] != 0
-                   for t, r in self.representatives.items())
+        return any(len(r) > 1 and self.coefficients[t] != 0 for t, r in self.representatives.items())
 
     def _frame(self, point) -> tuple[pd.DataFrame, bool]:
         if isinstance(point, pd.DataFrame):
@@ -88,8 +89,10 @@ class EmpiricalFunction:
             raise TypeError("point must be a dict, pandas Series or DataFrame of coded values")
         missing = [f for f in self.used_factors if f not in df.columns]
         if missing:
-            raise ValueError(f"point lacks coded value(s) for factor(s) {', '.join(missing)} "
-                             f"used by the empirical function of {self.response!r}")
+            raise ValueError(
+                f"point lacks coded value(s) for factor(s) {', '.join(missing)} "
+                f"used by the empirical function of {self.response!r}"
+            )
         return df, single
 
     def _eval_frame(self, df: pd.DataFrame) -> np.ndarray:
@@ -181,12 +184,14 @@ class EmpiricalFunction:
         """
         df, _ = self._frame(points)
         flags = self.extrapolation_flags(df)
-        return pd.DataFrame({
-            "predicted": self._eval_frame(df),
-            "extrapolating": flags.any(axis=1).to_numpy(),
-            "extrapolated_factors": ["".join(c for c in flags.columns if row[c])
-                                     for _, row in flags.iterrows()],
-        }, index=df.index)
+        return pd.DataFrame(
+            {
+                "predicted": self._eval_frame(df),
+                "extrapolating": flags.any(axis=1).to_numpy(),
+                "extrapolated_factors": ["".join(c for c in flags.columns if row[c]) for _, row in flags.iterrows()],
+            },
+            index=df.index,
+        )
 
     def predict_physical(self, point, levels: Mapping[str, tuple[float, float]]):
         """Predict at physical value(s): converted to coded units first.
@@ -231,10 +236,13 @@ class EmpiricalFunction:
     @classmethod
     def from_dict(cls, data: Mapping) -> "EmpiricalFunction":
         """Inverse of :meth:`to_dict`."""
-        return cls(response=data["response"], intercept=data["intercept"],
-                   coefficients=dict(data["coefficients"]),
-                   representatives=dict(data.get("representatives", {})),
-                   factors=tuple(data["factors"]))
+        return cls(
+            response=data["response"],
+            intercept=data["intercept"],
+            coefficients=dict(data["coefficients"]),
+            representatives=dict(data.get("representatives", {})),
+            factors=tuple(data["factors"]),
+        )
 
     def to_frame(self) -> pd.DataFrame:
         """Table of terms: ``term``, ``representative``, ``coefficient``.
@@ -242,6 +250,8 @@ class EmpiricalFunction:
         The first row is the intercept (term ``"mean"``).
         """
         rows = [{"term": "mean", "representative": "I", "coefficient": self.intercept}]
-        rows += [{"term": t, "representative": self.representatives[t], "coefficient": c}
-                 for t, c in self.coefficients.items()]
+        rows += [
+            {"term": t, "representative": self.representatives[t], "coefficient": c}
+            for t, c in self.coefficients.items()
+        ]
         return pd.DataFrame(rows)

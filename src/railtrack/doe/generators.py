@@ -107,11 +107,11 @@ def check_factors(factors: Sequence[str] | str) -> tuple[str, ...]:
         raise DesignError("a design needs at least one factor")
     for f in factors:
         if not isinstance(f, str) or not _LETTER.match(f):
-            raise DesignError(f"factor label {f!r} is not allowed: labels are single "
-                              "upper-case letters A-Z (not I)")
+            raise DesignError(f"factor label {f!r} is not allowed: labels are single upper-case letters A-Z (not I)")
         if f == "I":
-            raise DesignError("factor label 'I' is reserved for the identity of the "
-                              "defining relation; skip it (use ...H, J, K...)")
+            raise DesignError(
+                "factor label 'I' is reserved for the identity of the defining relation; skip it (use ...H, J, K...)"
+            )
     dup = sorted({f for f in factors if factors.count(f) > 1})
     if dup:
         raise DesignError(f"factor label(s) {', '.join(dup)} repeated in {''.join(factors)}")
@@ -133,8 +133,7 @@ def _tokens(generators) -> list[tuple[str, str, str]]:
     if isinstance(generators, Mapping):
         for key, val in generators.items():
             if not isinstance(key, str) or not isinstance(val, str):
-                raise DesignError(f"generator {key!r}: {val!r} must map a letter to a "
-                                  "word string, e.g. {'F': 'ABC'}")
+                raise DesignError(f"generator {key!r}: {val!r} must map a letter to a word string, e.g. {{'F': 'ABC'}}")
             out.append((f"{key}={val}", key, val))
         return out
     if isinstance(generators, Iterable):
@@ -147,13 +146,16 @@ def _tokens(generators) -> list[tuple[str, str, str]]:
             if g.strip() == "":
                 raise DesignError("empty generator string; expected e.g. 'F=ABC'")
             if g.count("=") != 1:
-                raise DesignError(f"generator {g!r} must have the form 'F=ABC' "
-                                  "(one generated letter, '=', a word of base letters)")
+                raise DesignError(
+                    f"generator {g!r} must have the form 'F=ABC' (one generated letter, '=', a word of base letters)"
+                )
             lhs, rhs = g.split("=")
             out.append((g, lhs, rhs))
         return out
-    raise DesignError(f"generators must be a dict like {{'F': 'ABC'}}, a list like "
-                      f"['F=ABC'], or None; got {type(generators).__name__}")
+    raise DesignError(
+        f"generators must be a dict like {{'F': 'ABC'}}, a list like "
+        f"['F=ABC'], or None; got {type(generators).__name__}"
+    )
 
 
 def _split_sign(part: str, original: str, factors: Sequence[str]) -> tuple[int, str]:
@@ -165,20 +167,21 @@ def _split_sign(part: str, original: str, factors: Sequence[str]) -> tuple[int, 
         part = part[1:]
     allowed = "".join(factors)
     if part == "":
-        raise DesignError(f"generator {original!r} is incomplete: expected e.g. 'F=ABC' "
-                          f"with letters from {allowed}")
+        raise DesignError(f"generator {original!r} is incomplete: expected e.g. 'F=ABC' with letters from {allowed}")
     bad = [ch for ch in part if not _LETTER.match(ch)]
     if bad:
         if part.upper() != part and all(_LETTER.match(c.upper()) for c in part):
-            raise DesignError(f"generator {original!r}: factor letters must be upper-case "
-                              f"(allowed: {allowed})")
-        raise DesignError(f"generator {original!r} contains {''.join(bad)!r}: only "
-                          f"upper-case factor letters {allowed} and an optional sign are "
-                          "allowed")
+            raise DesignError(f"generator {original!r}: factor letters must be upper-case (allowed: {allowed})")
+        raise DesignError(
+            f"generator {original!r} contains {''.join(bad)!r}: only "
+            f"upper-case factor letters {allowed} and an optional sign are "
+            "allowed"
+        )
     unknown = [ch for ch in part if ch not in factors]
     if unknown:
-        raise DesignError(f"generator {original!r} uses unknown letter(s) "
-                          f"{''.join(unknown)}; the factors are {allowed}")
+        raise DesignError(
+            f"generator {original!r} uses unknown letter(s) {''.join(unknown)}; the factors are {allowed}"
+        )
     return sign, part
 
 
@@ -216,23 +219,28 @@ def parse_generators(factors: Sequence[str], generators) -> list[Generator]:
         ls, letter = _split_sign(lhs, original, factors)
         rs, word = _split_sign(rhs, original, factors)
         if len(letter) != 1:
-            raise DesignError(f"generator {original!r}: the left-hand side must be one "
-                              f"generated factor letter, not {letter!r}")
+            raise DesignError(
+                f"generator {original!r}: the left-hand side must be one generated factor letter, not {letter!r}"
+            )
         if letter in seen:
-            raise DesignError(f"generator {original!r} repeats factor {letter}, already "
-                              f"generated by {seen[letter]!r}; each factor may have at "
-                              "most one generator")
+            raise DesignError(
+                f"generator {original!r} repeats factor {letter}, already "
+                f"generated by {seen[letter]!r}; each factor may have at "
+                "most one generator"
+            )
         dup = sorted({c for c in word if word.count(c) > 1})
         if dup:
-            raise DesignError(f"generator {original!r} repeats letter(s) {''.join(dup)} "
-                              "in its word; each base factor may appear once")
+            raise DesignError(
+                f"generator {original!r} repeats letter(s) {''.join(dup)} in its word; each base factor may appear once"
+            )
         if letter in word:
-            raise DesignError(f"generator {original!r} defines {letter} in terms of "
-                              "itself")
+            raise DesignError(f"generator {original!r} defines {letter} in terms of itself")
         if len(word) < 2:
-            raise DesignError(f"generator {original!r} would alias main effect {letter} "
-                              f"with main effect {word} (defining word of length 2); a "
-                              "generator word needs at least two base factors")
+            raise DesignError(
+                f"generator {original!r} would alias main effect {letter} "
+                f"with main effect {word} (defining word of length 2); a "
+                "generator word needs at least two base factors"
+            )
         seen[letter] = original
         parsed.append((letter, ls * rs, word))
     generated = {p[0] for p in parsed}
@@ -243,10 +251,13 @@ def parse_generators(factors: Sequence[str], generators) -> list[Generator]:
             raise DesignError(
                 f"generator {seen[letter]!r} uses generated factor(s) {''.join(used)}; "
                 f"generator words may only contain base factors {', '.join(base)} "
-                f"(a factor cannot be both generated and used as a base factor)")
+                f"(a factor cannot be both generated and used as a base factor)"
+            )
     order = {f: i for i, f in enumerate(factors)}
-    gens = [Generator(letter, sign, "".join(sorted(word, key=order.get)))
-            for letter, sign, word in sorted(parsed, key=lambda p: order[p[0]])]
+    gens = [
+        Generator(letter, sign, "".join(sorted(word, key=order.get)))
+        for letter, sign, word in sorted(parsed, key=lambda p: order[p[0]])
+    ]
     # words of the defining relation must have length >= 3
     for subset, (sign, mask) in defining_group(factors, gens, with_subsets=True):
         if word_length(mask) <= 2:
@@ -257,12 +268,12 @@ def parse_generators(factors: Sequence[str], generators) -> list[Generator]:
                 f"inconsistent generators {names}: together they give the defining word "
                 f"{w} of length {len(w)}, i.e. main effects {mains} would be aliased; "
                 "choose generator words that are different (independent) products of "
-                "the base factors")
+                "the base factors"
+            )
     return gens
 
 
-def defining_group(factors: Sequence[str], gens: Sequence[Generator],
-                   with_subsets: bool = False):
+def defining_group(factors: Sequence[str], gens: Sequence[Generator], with_subsets: bool = False):
     """All ``2^p - 1`` signed words of the defining relation.
 
     Parameters
@@ -285,7 +296,7 @@ def defining_group(factors: Sequence[str], gens: Sequence[Generator],
         basic.append((g.sign, mask_of(g.word + g.letter, factors)))
     out = []
     p = len(gens)
-    for code in range(1, 2 ** p):
+    for code in range(1, 2**p):
         sign, mask, subset = 1, 0, []
         for j in range(p):
             if code >> j & 1:
@@ -296,8 +307,7 @@ def defining_group(factors: Sequence[str], gens: Sequence[Generator],
     return out
 
 
-def generators_from_group(factors: Sequence[str],
-                          words: Sequence[tuple[int, int]]) -> list[Generator]:
+def generators_from_group(factors: Sequence[str], words: Sequence[tuple[int, int]]) -> list[Generator]:
     """Generators (with base factors first) spanning a given defining group.
 
     Gauss-Jordan elimination over GF(2) with pivots on the last factors, so the
@@ -342,10 +352,11 @@ def generators_from_group(factors: Sequence[str],
 # maximum resolution of a regular 2^(k-p) design
 # ----------------------------------------------------------------------------
 
+
 def _griesmer_max(k: int, p: int) -> int:
     """Largest d with sum_{i<p} ceil(d/2^i) <= k (Griesmer bound on the dual code)."""
     d = 1
-    while sum(-(-(d + 1) // 2 ** i) for i in range(p)) <= k:
+    while sum(-(-(d + 1) // 2**i) for i in range(p)) <= k:
         d += 1
     return d
 
@@ -365,7 +376,7 @@ def _exists(k: int, n: int, r: int, budget: list[int]) -> bool | None:
     sums = [{0} for _ in range(max(r - 2, 0) + 1)]
     for u in units:
         sums = _add_column(sums, u, r)
-    candidates = [v for v in range(1, 2 ** n) if v.bit_count() >= 2]
+    candidates = [v for v in range(1, 2**n) if v.bit_count() >= 2]
 
     def search(start: int, sums: list[set[int]], left: int) -> bool | None:
         if left == 0:
@@ -423,7 +434,7 @@ def max_resolution(k: int, p: int, budget: int = 200_000) -> tuple[int | None, b
     n = k - p
     if p == 0:
         return None, True
-    if n < 1 or k > 2 ** n - 1:
+    if n < 1 or k > 2**n - 1:
         return 0, True
     upper = min(k, _griesmer_max(k, p))
     if k > 2 ** (n - 1):

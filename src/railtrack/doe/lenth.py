@@ -95,8 +95,10 @@ def lenth(effects, alpha: float = 0.05) -> LenthResult:
     pse = 1.5 * float(np.median(kept)) if kept.size else 0.0
     df = m / 3.0
     from scipy import stats  # lazy: scipy.stats/optimize cost ~1 s to import
+
     t_me = float(stats.t.ppf(1 - alpha / 2, df))
     gamma = (1 + (1 - alpha) ** (1.0 / m)) / 2
     t_sme = float(stats.t.ppf(gamma, df))
-    return LenthResult(m=m, df=df, s0=s0, pse=pse, t_me=t_me, t_sme=t_sme, gamma=gamma,
-                       me=t_me * pse, sme=t_sme * pse, alpha=alpha)
+    return LenthResult(
+        m=m, df=df, s0=s0, pse=pse, t_me=t_me, t_sme=t_sme, gamma=gamma, me=t_me * pse, sme=t_sme * pse, alpha=alpha
+    )

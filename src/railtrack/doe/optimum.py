@@ -45,9 +45,12 @@ def _linear_parts(fn: EmpiricalFunction, factors: list[str]) -> tuple[float, np.
     return fn.intercept, b
 
 
-def best_levels(functions: Mapping[str, EmpiricalFunction], criterion: str = "each",
-                normalise_by: Mapping[str, float] | None = None,
-                region: str = "vertices") -> pd.DataFrame:
+def best_levels(
+    functions: Mapping[str, EmpiricalFunction],
+    criterion: str = "each",
+    normalise_by: Mapping[str, float] | None = None,
+    region: str = "vertices",
+) -> pd.DataFrame:
     """Level combinations minimising each response and/or a combined criterion.
 
     Parameters
@@ -95,8 +98,7 @@ def best_levels(functions: Mapping[str, EmpiricalFunction], criterion: str = "ea
     factors = list(fns[0].factors)
     for n, f in zip(names, fns):
         if list(f.factors) != factors:
-            raise ValueError(f"function {n!r} has factors {''.join(f.factors)}, expected "
-                             f"{''.join(factors)}")
+            raise ValueError(f"function {n!r} has factors {''.join(f.factors)}, expected {''.join(factors)}")
     k = len(factors)
     if k > _MAX_FACTORS:
         raise ValueError(f"{k} factors: vertex enumeration is limited to {_MAX_FACTORS}")
@@ -113,9 +115,11 @@ def best_levels(functions: Mapping[str, EmpiricalFunction], criterion: str = "ea
         r.update({"free_factors": free, "region": region, "method": method})
         return r
 
-    vertex_method = ("vertex enumeration (exact: a multilinear function attains its "
-                     "minimum over the box at a vertex)" if region == "box"
-                     else "vertex enumeration")
+    vertex_method = (
+        "vertex enumeration (exact: a multilinear function attains its minimum over the box at a vertex)"
+        if region == "box"
+        else "vertex enumeration"
+    )
     for j, n in enumerate(names):
         i = int(np.argmin(P[:, j]))  # first minimum -> deterministic tie-break
         rows.append(row(n, V[i], P[i, j], vertex_method, _free([fns[j]], factors)))
@@ -126,8 +130,10 @@ def best_levels(functions: Mapping[str, EmpiricalFunction], criterion: str = "ea
             v = (normalise_by or {}).get(n, f.intercept)
             v = float(v)
             if not np.isfinite(v) or v <= 0:
-                raise ValueError(f"normaliser of {n!r} must be positive and finite, got {v}; "
-                                 "pass magnitudes (e.g. the centre-run value)")
+                raise ValueError(
+                    f"normaliser of {n!r} must be positive and finite, got {v}; "
+                    "pass magnitudes (e.g. the centre-run value)"
+                )
             norm[n] = v
         nv = np.array([norm[n] for n in names])
         C = (P / nv).max(axis=1)
@@ -160,8 +166,10 @@ def _box_minimax(fns, nv, factors, V, C, x0, c0):
         c = np.zeros(k + 1)
         c[-1] = 1.0
         from scipy import optimize  # lazy: scipy.stats/optimize cost ~1 s to import
-        res = optimize.linprog(c, A_ub=np.array(A), b_ub=np.array(b),
-                               bounds=[(-1, 1)] * k + [(None, None)], method="highs")
+
+        res = optimize.linprog(
+            c, A_ub=np.array(A), b_ub=np.array(b), bounds=[(-1, 1)] * k + [(None, None)], method="highs"
+        )
         if res.success and res.x[-1] <= c0:
             x = np.clip(res.x[:k], -1, 1)
             val = max(float(f.predict_array(x[None, :])[0]) / n for f, n in zip(fns, nv))
@@ -178,13 +186,24 @@ def _box_minimax(fns, nv, factors, V, C, x0, c0):
     for s in starts:
         t0 = max(float(f.predict_array(s[None, :])[0]) / n for f, n in zip(fns, nv))
         from scipy import optimize  # lazy: scipy.stats/optimize cost ~1 s to import
-        res = optimize.minimize(lambda z: z[k], np.append(s, t0), method="SLSQP",
-                                bounds=[(-1, 1)] * k + [(None, None)],
-                                constraints=[{"type": "ineq", "fun": cons}],
-                                options={"maxiter": 200, "ftol": 1e-12})
+
+        res = optimize.minimize(
+            lambda z: z[k],
+            np.append(s, t0),
+            method="SLSQP",
+            bounds=[(-1, 1)] * k + [(None, None)],
+            constraints=[{"type": "ineq", "fun": cons}],
+            options={"maxiter": 200, "ftol": 1e-12},
+        )
         x = np.clip(res.x[:k], -1, 1)
         val = max(float(f.predict_array(x[None, :])[0]) / n for f, n in zip(fns, nv))
         if val < best_c - 1e-12:
             best_x, best_c = x, val
-    return best_x, best_c, ("SLSQP from the centre and the best vertices (local optimum: the "
-                            "maximum of multilinear functions is not multilinear)")
+    return (
+        best_x,
+        best_c,
+        (
+            "SLSQP from the centre and the best vertices (local optimum: the "
+            "maximum of multilinear functions is not multilinear)"
+        ),
+    )

@@ -35,8 +35,16 @@ import pandas as pd
 from .empirical import EmpiricalFunction
 from .errors import DesignError
 
-__all__ = ["central_composite", "three_level", "quadratic_terms", "model_matrix",
-           "QuadraticFit", "fit_quadratic", "canonical_analysis", "optimise"]
+__all__ = [
+    "central_composite",
+    "three_level",
+    "quadratic_terms",
+    "model_matrix",
+    "QuadraticFit",
+    "fit_quadratic",
+    "canonical_analysis",
+    "optimise",
+]
 
 
 def _letters(factors) -> list[str]:
@@ -51,14 +59,14 @@ def _letters(factors) -> list[str]:
 def _frame(rows, factors, kinds, prefix):
     width = max(2, len(str(len(rows))))
     idx = pd.Index([f"{prefix}{i + 1:0{width}d}" for i in range(len(rows))], name="run")
-    df = pd.DataFrame(np.asarray(rows, dtype=float).reshape(len(rows), len(factors)),
-                      columns=factors, index=idx)
+    df = pd.DataFrame(np.asarray(rows, dtype=float).reshape(len(rows), len(factors)), columns=factors, index=idx)
     df.insert(0, "kind", kinds)
     return df
 
 
-def central_composite(factors: Sequence[str], alpha: float = 1.0, center_points: int = 1,
-                      prefix: str = "q") -> pd.DataFrame:
+def central_composite(
+    factors: Sequence[str], alpha: float = 1.0, center_points: int = 1, prefix: str = "q"
+) -> pd.DataFrame:
     """Central composite design in coded units.
 
     Parameters
@@ -89,7 +97,7 @@ def central_composite(factors: Sequence[str], alpha: float = 1.0, center_points:
         raise DesignError(f"center_points must be a non-negative integer, got {center_points!r}")
     k = len(factors)
     rows, kinds = [], []
-    for i in range(2 ** k):
+    for i in range(2**k):
         rows.append([1.0 if (i >> j) & 1 else -1.0 for j in range(k)])
         kinds.append("factorial")
     for j in range(k):
@@ -117,8 +125,9 @@ def three_level(factors: Sequence[str], prefix: str = "q") -> pd.DataFrame:
     factors = _letters(factors)
     k = len(factors)
     rows = [list(reversed(p)) for p in product((-1.0, 0.0, 1.0), repeat=k)]
-    kinds = ["centre" if all(v == 0 for v in r) else
-             "factorial" if all(v != 0 for v in r) else "three_level" for r in rows]
+    kinds = [
+        "centre" if all(v == 0 for v in r) else "factorial" if all(v != 0 for v in r) else "three_level" for r in rows
+    ]
     return _frame(rows, factors, kinds, prefix)
 
 
@@ -199,8 +208,9 @@ class QuadraticFit:
 
     def to_frame(self) -> pd.DataFrame:
         """``term``, ``representative``, ``kind`` (intercept/linear/2fi/quadratic), ``coefficient``."""
-        rows = [{"term": "mean", "representative": "I", "kind": "intercept",
-                 "coefficient": float(self.coefficients[0])}]
+        rows = [
+            {"term": "mean", "representative": "I", "kind": "intercept", "coefficient": float(self.coefficients[0])}
+        ]
         for (label, rep), c in zip(self.terms, self.coefficients[1:]):
             kind = "linear" if len(rep) == 1 else "quadratic" if rep[0] == rep[1] else "2fi"
             rows.append({"term": label, "representative": rep, "kind": kind, "coefficient": float(c)})
@@ -208,13 +218,23 @@ class QuadraticFit:
 
     def summary(self) -> dict:
         """Fit statistics as a dict (JSON-ready)."""
-        return {"r2": float(self.r2), "r2_adj": float(self.r2_adj), "rmse": float(self.rmse),
-                "residual_dof": int(self.dof),
-                "max_abs_residual": float(np.max(np.abs(self.residuals))) if len(self.residuals) else 0.0}
+        return {
+            "r2": float(self.r2),
+            "r2_adj": float(self.r2_adj),
+            "rmse": float(self.rmse),
+            "residual_dof": int(self.dof),
+            "max_abs_residual": float(np.max(np.abs(self.residuals))) if len(self.residuals) else 0.0,
+        }
 
 
-def fit_quadratic(coded: pd.DataFrame, y, factors: Sequence[str], response: str = "y",
-                  all_factors: Sequence[str] | None = None, note: str | None = None) -> QuadraticFit:
+def fit_quadratic(
+    coded: pd.DataFrame,
+    y,
+    factors: Sequence[str],
+    response: str = "y",
+    all_factors: Sequence[str] | None = None,
+    note: str | None = None,
+) -> QuadraticFit:
     """Full quadratic model by least squares.
 
     Parameters
@@ -255,9 +275,11 @@ def fit_quadratic(coded: pd.DataFrame, y, factors: Sequence[str], response: str 
     n, p = X.shape
     rank = np.linalg.matrix_rank(X)
     if rank < p:
-        raise DesignError(f"the design ({n} runs) cannot estimate the {p} terms of the full "
-                          f"quadratic model in {''.join(factors)} (rank {rank}); use a "
-                          "three-level or central-composite design")
+        raise DesignError(
+            f"the design ({n} runs) cannot estimate the {p} terms of the full "
+            f"quadratic model in {''.join(factors)} (rank {rank}); use a "
+            "three-level or central-composite design"
+        )
     beta, *_ = np.linalg.lstsq(X, y, rcond=None)
     fitted = X @ beta
     resid = y - fitted
@@ -268,17 +290,26 @@ def fit_quadratic(coded: pd.DataFrame, y, factors: Sequence[str], response: str 
     r2_adj = 1.0 - (ss_res / dof) / (ss_tot / (n - 1)) if dof > 0 and ss_tot > 0 else float("nan")
     terms = quadratic_terms(factors)
     fn = EmpiricalFunction(
-        response=str(response), intercept=float(beta[0]),
+        response=str(response),
+        intercept=float(beta[0]),
         coefficients={label: float(c) for (label, _), c in zip(terms, beta[1:])},
         representatives={label: rep for label, rep in terms},
         factors=tuple(all_factors) if all_factors is not None else tuple(factors),
-        note=note or "coded units; full quadratic response surface: a term 'A^2' is b * x_A^2")
+        note=note or "coded units; full quadratic response surface: a term 'A^2' is b * x_A^2",
+    )
     idx = coded.index
-    return QuadraticFit(function=fn, terms=terms, coefficients=beta,
-                        fitted=pd.Series(fitted, index=idx, name=response),
-                        residuals=pd.Series(resid, index=idx, name=response),
-                        r2=float(r2), r2_adj=float(r2_adj), rmse=float(np.sqrt(ss_res / n)),
-                        dof=int(dof), factors=tuple(factors))
+    return QuadraticFit(
+        function=fn,
+        terms=terms,
+        coefficients=beta,
+        fitted=pd.Series(fitted, index=idx, name=response),
+        residuals=pd.Series(resid, index=idx, name=response),
+        r2=float(r2),
+        r2_adj=float(r2_adj),
+        rmse=float(np.sqrt(ss_res / n)),
+        dof=int(dof),
+        factors=tuple(factors),
+    )
 
 
 def canonical_analysis(fn: EmpiricalFunction, factors: Sequence[str]) -> dict:
@@ -324,17 +355,26 @@ def canonical_analysis(fn: EmpiricalFunction, factors: Sequence[str]) -> dict:
         xs = np.linalg.solve(2 * B, -b) if np.all(np.abs(ev) > tol) else None
     except np.linalg.LinAlgError:
         xs = None
-    out = {"factors": factors, "eigenvalues": [float(v) for v in ev], "nature": nature,
-           "stationary_point": None if xs is None else {f: float(v) for f, v in zip(factors, xs)},
-           "inside_box": bool(xs is not None and np.all(np.abs(xs) <= 1 + 1e-12))}
+    out = {
+        "factors": factors,
+        "eigenvalues": [float(v) for v in ev],
+        "nature": nature,
+        "stationary_point": None if xs is None else {f: float(v) for f, v in zip(factors, xs)},
+        "inside_box": bool(xs is not None and np.all(np.abs(xs) <= 1 + 1e-12)),
+    }
     if xs is not None:
         out["value_at_stationary_point"] = float(fn(dict(zip(factors, xs))))
     return out
 
 
-def optimise(functions: Mapping[str, EmpiricalFunction], factors: Sequence[str],
-             criterion: str = "max_normalised", normalise_by: Mapping[str, float] | None = None,
-             grid: int = 21, fixed: Mapping[str, float] | None = None) -> pd.DataFrame:
+def optimise(
+    functions: Mapping[str, EmpiricalFunction],
+    factors: Sequence[str],
+    criterion: str = "max_normalised",
+    normalise_by: Mapping[str, float] | None = None,
+    grid: int = 21,
+    fixed: Mapping[str, float] | None = None,
+) -> pd.DataFrame:
     """Minimum of each function and of ``max_i y_i(x) / n_i`` over the box ``[-1, 1]^k``.
 
     Parameters
@@ -366,7 +406,7 @@ def optimise(functions: Mapping[str, EmpiricalFunction], factors: Sequence[str],
         raise ValueError("no functions given")
     factors = _letters(factors)
     k = len(factors)
-    if grid < 2 or grid ** k > 5_000_000:
+    if grid < 2 or grid**k > 5_000_000:
         raise ValueError(f"grid of {grid} points per factor is too small or too large for {k} factors")
     names = list(functions)
     fns = [functions[n] for n in names]
@@ -400,9 +440,14 @@ def optimise(functions: Mapping[str, EmpiricalFunction], factors: Sequence[str],
     def polish_combined(x0):
         t0 = combined(x0)
         cons = {"type": "ineq", "fun": lambda z: z[k] - predict(z[:k])[0] / nv}
-        res = optimize.minimize(lambda z: z[k], np.append(x0, t0), method="SLSQP",
-                                bounds=bounds + [(None, None)], constraints=[cons],
-                                options={"maxiter": 300, "ftol": 1e-14})
+        res = optimize.minimize(
+            lambda z: z[k],
+            np.append(x0, t0),
+            method="SLSQP",
+            bounds=bounds + [(None, None)],
+            constraints=[cons],
+            options={"maxiter": 300, "ftol": 1e-14},
+        )
         return np.clip(res.x[:k], -1, 1)
 
     rows = []

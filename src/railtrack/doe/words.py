@@ -138,8 +138,7 @@ def mask_of(word: str, factors: Sequence[str]) -> int:
     mask = 0
     for ch in word:
         if ch not in index:
-            raise ValueError(f"unknown factor letter {ch!r} in word {word!r}; "
-                             f"factors are {''.join(factors)}")
+            raise ValueError(f"unknown factor letter {ch!r} in word {word!r}; factors are {''.join(factors)}")
         bit = 1 << index[ch]
         if mask & bit:
             raise ValueError(f"letter {ch!r} repeated in word {word!r}")
