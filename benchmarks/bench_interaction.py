@@ -1,4 +1,4 @@
-"""Benchmark of the wheel-track interaction solvers (issue 3, performance).
+"""Benchmark of the wheel-track interaction solvers.
 
     python benchmarks/bench_interaction.py [--repeat 3] [--skip-scaling]
 

@@ -1,6 +1,6 @@
 # The paper's study: eight track factors at two levels, 2^(8-3) resolution IV design plus one
 # centre run, under one wheel of a 2M62 locomotive at 100 km/h. SI units; sources in
-# shared/reference/track-data.md. Every key is described in workflow/schemas/config.schema.yaml.
+# docs/track-data.md. Every key is described in workflow/schemas/config.schema.yaml.
 
 design:
   generators: ["F=ABC", "G=ABD", "H=BCDE"]   # Montgomery's 2^(8-3)_IV (minimum aberration 8-3.1)

@@ -1,4 +1,4 @@
-"""Timoshenko IIE beam element against closed-form beam theory (issue 2).
+"""Timoshenko IIE beam element against closed-form beam theory.
 
 Sign convention of :mod:`railtrack.beam`: w positive downwards (with the load), psi the
 section rotation (dw/dx for Euler-Bernoulli), DOFs [w1, psi1, w2, psi2].

@@ -1,4 +1,4 @@
-"""Verification of the moving-wheel / track interaction (issue 3).
+"""Verification of the moving-wheel / track interaction.
 
 - quasi-static limit: at very low speed the maxima equal the static influence lines;
 - modal vs direct solver on the paper's centre-point track at 100 km/h (0.5 %);

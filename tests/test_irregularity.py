@@ -1,4 +1,4 @@
-"""Rail irregularities and wheel flats through the contact constraint (issue 6 load cases)."""
+"""Rail irregularities and wheel flats through the contact constraint."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
 """Complex modal analysis: sparse vs dense, modal identities, residual flexibility, receptance
-convergence, pinned-pinned frequency and mesh convergence (issue 2)."""
+convergence, pinned-pinned frequency and mesh convergence."""
 
 import numpy as np
 import pytest
@@ -32,8 +32,8 @@ def _match(lam, ref):
 # --------------------------------------------------------------------------- eigenvalues
 def test_sparse_shift_invert_equals_dense(small):
     """ARPACK (shift-invert on B^-1 A) against a dense eig of the pencil built independently by
-    dense_eigenvalues (la.solve(B, A)): the 30 lowest pairs agree to 1e-8 relative (issue;
-    measured 5.5e-10), and none of the 30 lowest dense eigenvalues is missed."""
+    dense_eigenvalues (la.solve(B, A)): the 30 lowest pairs agree to 1e-8 relative
+    (measured 5.5e-10), and none of the 30 lowest dense eigenvalues is missed."""
     tr, _, _ = small
     b = modal_analysis(tr, n_modes=30)
     ref = dense_eigenvalues(tr)
@@ -202,7 +202,7 @@ def test_pinned_pinned_formula_reproduces_reference():
 def test_pinned_pinned_frequency_of_rail_on_stiff_supports(theory):
     """Rail on 1e11 N/m pads over massless, rigidly supported sleepers: the lowest modes form the
     first propagation band (one mode per span), whose lower edge is the pinned-pinned frequency.
-    Within 3 % (issue): measured Timoshenko +1.0 % (4 elements per bay; +0.27 % with 8), Euler
+    Within 3 %: measured Timoshenko +1.0 % (4 elements per bay; +0.27 % with 8), Euler
     +0.11 %. The Timoshenko rail is 25 % below the Euler value, so the test separates the theories.
     The three lowest modes crowd at the edge (measured within +1.9 % / +0.9 %)."""
     tr = _stiff_support_track(theory)
@@ -241,7 +241,7 @@ def test_pinned_pinned_mode_shape():
 # --------------------------------------------------------------------------- mesh convergence
 def test_mesh_convergence_of_lowest_25_frequencies():
     """Centre-point default track: doubling elements per bay (4 -> 8) and per sleeper interval
-    (2 -> 4) changes the 25 lowest |lambda|/2pi by < 0.5 % (issue; measured 3.3e-5 max).
+    (2 -> 4) changes the 25 lowest |lambda|/2pi by < 0.5 % (measured 3.3e-5 max).
     The damping ratios of the same modes move by < 0.005 (measured ~1e-5)."""
 
     def lowest(epb, eps):

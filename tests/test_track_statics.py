@@ -1,6 +1,6 @@
-"""Statics of beams on elastic foundations: Hetényi / Zimmermann (issue 2).
+"""Statics of beams on elastic foundations: Hetényi / Zimmermann.
 
-Reference (shared/reference/verification.md): beta = (k / 4EI)^(1/4), w0 = P beta / 2k,
+Reference (Hetényi 1946; Zimmermann): beta = (k / 4EI)^(1/4), w0 = P beta / 2k,
 M0 = P / 4 beta for an infinite Euler-Bernoulli beam on a Winkler bed. These are Euler results;
 for a Timoshenko beam the exact infinite-beam solution below (same bed, shear deformation
 included) is the reference, and the difference between the two is itself checked.
@@ -184,7 +184,7 @@ def _rail_moment_at_node(tr, u, node):
 
 @pytest.mark.parametrize("theory", ["euler-bernoulli", "timoshenko"])
 def test_rail_on_close_discrete_supports_vs_continuous(short_model, theory):
-    """w0 and M0 within 2 % (issue) of the continuous beam with k = k_pad/S, for the load at
+    """w0 and M0 within 2 % of the continuous beam with k = k_pad/S, for the load at
     midspan of a middle bay (moment via rail_sigma * W_foot) and over a middle sleeper.
     Reference: Zimmermann for the Euler rail, the exact Timoshenko-Winkler beam for the
     Timoshenko rail. The discreteness error grows like (beta S)^2 (at the default S = 0.5 m,

@@ -9,7 +9,7 @@ parameters) and uses it to verify the finite-element model:
 
 * :func:`member_stiffness` -- the exact 4x4 dynamic stiffness of a uniform damped
   Timoshenko (or Euler-Bernoulli) member, optionally on a viscoelastic Winkler
-  foundation (``shared/reference/verification.md``);
+  foundation (Hetényi, Beams on Elastic Foundation, 1946; Timoshenko beam theory);
 * :class:`ExactStructure` -- generic assembly of members, discrete complex springs and
   constraints into ``E(s)``; :class:`ExactTrack` -- the half track;
 * :meth:`ExactTrack.receptance` -- rail receptance without a mesh;

@@ -236,3 +236,44 @@ def write_findings(directory, out_path, paper_directory=None) -> str:
     text = study_findings(directory, paper_directory)
     write_text(text, out_path)
     return text
+
+
+README_BEGIN = "<!-- findings:begin: generated from results/findings.md by `python -m railtrack.findings README.md` -->"
+README_END = "<!-- findings:end -->"
+
+
+def readme_with_findings(readme: str, findings_text: str, demote: int = 1) -> str:
+    """``readme`` with the block between :data:`README_BEGIN` and :data:`README_END` replaced by the findings.
+
+    The findings' headings are demoted by ``demote`` levels to sit under the README's own section.
+
+    Raises
+    ------
+    ValueError
+        If the README does not hold each marker exactly once, in order.
+    """
+    if readme.count(README_BEGIN) != 1 or readme.count(README_END) != 1 or readme.index(README_BEGIN) > readme.index(README_END):
+        raise ValueError(f"the README must hold {README_BEGIN!r} and then {README_END!r}, once each")
+    lines = [("#" * demote + line) if line.startswith("#") else line for line in findings_text.strip().splitlines()]
+    head, rest = readme.split(README_BEGIN)
+    _, tail = rest.split(README_END)
+    return head + README_BEGIN + "\n" + "\n".join(lines) + "\n" + README_END + tail
+
+
+def main(argv=None) -> int:
+    """``python -m railtrack.findings README.md [results/findings.md]``: copy the findings page into the README."""
+    import argparse
+
+    from .atomic import write_text
+
+    p = argparse.ArgumentParser(prog="python -m railtrack.findings", description=main.__doc__)
+    p.add_argument("readme")
+    p.add_argument("findings", nargs="?", default="results/findings.md")
+    args = p.parse_args(argv)
+    text = readme_with_findings(Path(args.readme).read_text(), Path(args.findings).read_text(), demote=3)
+    write_text(text, args.readme)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,6 +1,6 @@
 """Complex modal analysis of the non-proportionally damped track (paper eqs 2-4).
 
-First-order form (``shared/reference/verification.md``): y = [u; u'],
+First-order form: y = [u; u'],
 A = [[C, M], [M, 0]], B = [[K, 0], [0, -M]], A y' + B y = [f; 0].
 Eigenpairs (lambda_n A + B) psi_n = 0 with psi_n = [phi_n; lambda_n phi_n]; the
 normalisation constants a_n = psi_n^T A psi_n and b_n = psi_n^T B psi_n = -lambda_n a_n

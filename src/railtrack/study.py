@@ -270,7 +270,7 @@ def write_csv(df: pd.DataFrame, path, **kwargs):
 
 
 # ---------------------------------------------------------------------------------------------
-# Beyond the paper (issue 6): speed sweep, alias check on the full factorial, follow-up designs
+# Beyond the paper: speed sweep, alias check on the full factorial, follow-up designs
 
 
 def study_point(

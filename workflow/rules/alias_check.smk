@@ -1,4 +1,4 @@
-# Opt-in target `alias_check`: the full 2^k factorial against the design's estimates (issue 6).
+# Opt-in target `alias_check`: the full 2^k factorial against the design's estimates.
 #   snakemake -c2 alias_check      -> results/alias_check/alias_check.csv, .png
 # The design's factorial runs are points of the full factorial: with alias_check.reuse_study_runs
 # their results/runs files stand in for those full-factorial runs (identical models, no rerun).

@@ -1,5 +1,5 @@
 # Opt-in target `followup`: three-level follow-up on the most important factors, full quadratic
-# model per response, its optimum in the box [-1, 1]^k with a confirmation run (issue 6).
+# model per response, its optimum in the box [-1, 1]^k with a confirmation run.
 #   snakemake -c2 followup         -> results/followup/{design,quadratic,optimum}.csv, quadratic.json, quadratic.png
 # The design depends on the study's results (followup.factors: auto, followup.others: best), so it is
 # a checkpoint; each follow-up run is one solver job with its model through params (input functions in

@@ -1,4 +1,4 @@
-# Opt-in target `speed_sweep`: selected design points over a list of speeds (issue 6).
+# Opt-in target `speed_sweep`: selected design points over a list of speeds.
 #   snakemake -c2 speed_sweep      -> results/speed/sweep.csv, results/speed/sweep.png
 # Each run is one solver job (rule simulate, its model through params). The centre point is known
 # from the config; `best` and `worst` come from the study's results through the checkpoint

@@ -1,4 +1,4 @@
-"""Exact vs finite-element receptance of the centre-point track (issue 7 figure)."""
+"""Exact vs finite-element receptance of the centre-point track."""
 
 from railtrack.atomic import log_to
 from railtrack.exact import plot_receptance_comparison

@@ -1,4 +1,4 @@
-# Section catalogue. SI units: kg/m, m^2, m^4, m. Sources in shared/reference/track-data.md.
+# Section catalogue. SI units: kg/m, m^2, m^4, m. Sources in docs/track-data.md.
 rails:
   R65:
     mass_per_length: 64.72        # kg/m
