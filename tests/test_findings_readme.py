@@ -18,7 +18,9 @@ def test_block_is_replaced_and_headings_demoted():
     assert readme_with_findings(out, PAGE) == out  # idempotent
 
 
-@pytest.mark.parametrize("readme", ["no markers", f"{README_END}\n{README_BEGIN}", f"{README_BEGIN}{README_BEGIN}{README_END}"])
+@pytest.mark.parametrize(
+    "readme", ["no markers", f"{README_END}\n{README_BEGIN}", f"{README_BEGIN}{README_BEGIN}{README_END}"]
+)
 def test_malformed_blocks_are_refused(readme):
     with pytest.raises(ValueError, match="once each"):
         readme_with_findings(readme, PAGE)

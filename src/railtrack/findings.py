@@ -252,7 +252,11 @@ def readme_with_findings(readme: str, findings_text: str, demote: int = 1) -> st
     ValueError
         If the README does not hold each marker exactly once, in order.
     """
-    if readme.count(README_BEGIN) != 1 or readme.count(README_END) != 1 or readme.index(README_BEGIN) > readme.index(README_END):
+    if (
+        readme.count(README_BEGIN) != 1
+        or readme.count(README_END) != 1
+        or readme.index(README_BEGIN) > readme.index(README_END)
+    ):
         raise ValueError(f"the README must hold {README_BEGIN!r} and then {README_END!r}, once each")
     lines = [("#" * demote + line) if line.startswith("#") else line for line in findings_text.strip().splitlines()]
     head, rest = readme.split(README_BEGIN)
