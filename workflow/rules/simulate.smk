@@ -3,9 +3,9 @@ wildcard_constraints:
 
 
 rule simulate:
+    """One wheel passage over one track model (its own parameters only, through params)."""
     input:
         code=SOLVER_CODE,
-    """One wheel passage over one track model (its own parameters only, through params)."""
     output:
         nc="results/runs/{run}.nc",
         model="results/runs/{run}.yaml",
