@@ -31,6 +31,7 @@ solver:
   n_modes: 80
   residual: true
   integrator: exponential
+  start: rest                      # the peer codes start from the static state: the same case, transient included
   time_step: 5.0e-5                # s
 evaluation:
   first_sleeper: 15
