@@ -90,6 +90,7 @@ class InteractionResult:
     irregularity: np.ndarray | None = None
     sections: dict = field(default_factory=dict)
     load_factor: np.ndarray | None = None  # applied fraction of the static wheel load (solver.start: ramp)
+    vehicle: dict | None = None  # vehicle.wheels: per-wheel histories (n_t, n_wheels), railtrack.vehicle
 
     @property
     def contact_lost(self):
@@ -281,6 +282,10 @@ def simulate(model: dict, steps: int | None = None) -> InteractionResult:
     InteractionResult
     """
     model = validate_model(model)
+    if model["vehicle"]["wheels"] is not None:
+        from .vehicle import simulate_vehicle
+
+        return simulate_vehicle(model, steps)
     t0 = _time.perf_counter()
     track = TrackModel(model)
     path = WheelPath(track, model)
@@ -405,6 +410,15 @@ def zone_operators(track, model):
     return ops, {"sleeper": sleepers, "bay": bays}
 
 
+def contact_vectors(basis, path, k0, k1, P=None):
+    """g = N^T phi / a (modal load per unit contact force) and c = N^T phi w (rail deflection
+    under the wheel = Re(c . z)) of steps k0..k1-1 of a wheel path."""
+    if P is None:
+        P = basis.phi[path.dofs[k0:k1]]  # (m, 4, r)
+    C_raw = np.einsum("ki,kir->kr", path.N[k0:k1], P)  # N^T phi
+    return C_raw / basis.a, C_raw * basis.weight
+
+
 def _chunks(n, size):
     """Consecutive step ranges [k0, k1) covering 0..n."""
     return [(k0, min(n, k0 + size)) for k0 in range(0, n, size)]
@@ -454,8 +468,7 @@ class _ModalSolver:
         deflection under the wheel = Re(c . z)) and, for the acceleration form, d."""
         mb, path = self.basis, self.path
         P = mb.phi[path.dofs[k0:k1]]  # (m, 4, r)
-        C_raw = np.einsum("ki,kir->kr", path.N[k0:k1], P)  # N^T phi
-        g, c = C_raw / mb.a, C_raw * mb.weight
+        g, c = contact_vectors(mb, path, k0, k1, P)
         if not self.accel_form:
             return g, c, None
         # rail-head acceleration under the wheel, paper eq. 6: Re(d . z) + Re(c . lam g) F with

@@ -303,6 +303,18 @@ MODEL_SPEC: dict = {
         "entry_bay": P("number", 2.0, "bays", "wheel start position, in sleeper spacings from the left end", minimum=0),
         "exit_bay": P("number", 29.0, "bays", "wheel end position, in sleeper spacings from the left end", minimum=0),
     },
+    "vehicle": {
+        "wheels": P(
+            "wheels",
+            None,
+            "",
+            "several wheels on the rail in one run: a list of {offset [m] behind the reference position that follows "
+            "wheel.entry_bay..wheel.exit_bay, and optionally mass [kg], static_load [N], radius [m], flat_length [m], "
+            "flat_start [m]} (missing keys: the wheel section's); speed, contact law and contact constants are the wheel "
+            "section's; empty: the one wheel of the wheel section",
+            nullable=True,
+        ),
+    },
     "irregularity": {
         "kind": P(
             "choice",
@@ -497,7 +509,89 @@ def _check_leaf(key: str, p: Param, value):
                 }
             )
         return out
+    if p.kind == "wheels":
+        return _check_wheels(key, value)
     raise AssertionError(p.kind)
+
+
+#: the keys of one wheel of ``vehicle.wheels`` and their specification (the wheel section's where shared)
+_VEHICLE_WHEEL_KEYS = ("offset", "mass", "static_load", "radius", "flat_length", "flat_start")
+
+
+def _check_wheels(key, value):
+    if not isinstance(value, list) or not value:
+        raise ModelError(f"{key} must be a non-empty list of wheels {{offset, mass, static_load, ...}}, got {value!r}")
+    wheel_spec = MODEL_SPEC["wheel"]
+    offset = Param("number", None, "m", "", minimum=0)
+    out = []
+    for i, item in enumerate(value):
+        if not isinstance(item, dict) or "offset" not in item or set(item) - set(_VEHICLE_WHEEL_KEYS):
+            raise ModelError(
+                f"{key}[{i}] must be a mapping with offset and optionally {', '.join(_VEHICLE_WHEEL_KEYS[1:])}, got {item!r}"
+            )
+        out.append(
+            {k: _check_leaf(f"{key}[{i}].{k}", offset if k == "offset" else wheel_spec[k], item[k]) for k in item}
+        )
+    return out
+
+
+def vehicle_wheels(m: dict) -> list[dict]:
+    """The wheels of a validated model, each with offset, mass, static_load, radius, flat_length, flat_start.
+
+    ``vehicle.wheels`` empty: the one wheel of the wheel section at offset 0.
+    """
+    w = m["wheel"]
+    base = {"offset": 0.0, **{k: w[k] for k in _VEHICLE_WHEEL_KEYS[1:]}}
+    listed = m.get("vehicle", {}).get("wheels")
+    return [base] if listed is None else [{**base, **item} for item in listed]
+
+
+def _check_vehicle(m: dict) -> None:
+    """Every wheel of the vehicle on the track, over the whole evaluated zone, and the wheels apart."""
+    listed = m["vehicle"]["wheels"]
+    if listed is None:
+        return
+    t, w, e = m["track"], m["wheel"], m["evaluation"]
+    S, n = t["sleeper_spacing"], t["n_bays"]
+    wheels = vehicle_wheels(m)
+    offsets = sorted(wh["offset"] for wh in wheels)
+    length = offsets[-1] - offsets[0]
+    gaps = [b - a for a, b in zip(offsets, offsets[1:])]
+    if gaps and min(gaps) < S:
+        raise ModelError(
+            f"vehicle.wheels: offsets {offsets} m put two wheels {min(gaps):g} m apart, closer than one sleeper "
+            f"spacing ({S:g} m); the contacts are coupled through the track, not within one rail element"
+        )
+    for wh in wheels:
+        if wh["flat_length"] >= 2 * math.pi * wh["radius"]:
+            raise ModelError(
+                f"vehicle.wheels: flat_length = {wh['flat_length']} m must be shorter than the wheel circumference "
+                f"{2 * math.pi * wh['radius']:.3f} m"
+            )
+    rear_entry = w["entry_bay"] - offsets[-1] / S
+    rear_exit = w["exit_bay"] - offsets[-1] / S
+    lead_entry = w["entry_bay"] - offsets[0] / S
+    if rear_entry < 0.0 or rear_exit < e["last_sleeper"] or lead_entry > e["first_sleeper"] - 1:
+        need = e["last_sleeper"] + offsets[-1] / S
+        raise ModelError(
+            f"the vehicle ({len(wheels)} wheels over {length:g} m, offsets {offsets[0]:g}..{offsets[-1]:g} m) does not fit "
+            f"the track: every wheel must run from x >= 0 over the whole evaluated zone (bays {e['first_sleeper'] - 1}.."
+            f"{e['last_sleeper']}); the rear wheel runs from bay {rear_entry:.3g} to {rear_exit:.3g} and the leading "
+            f"wheel starts at bay {lead_entry:.3g}, for wheel.entry_bay..exit_bay = {w['entry_bay']:g}..{w['exit_bay']:g}: "
+            f"use wheel.entry_bay >= {offsets[-1] / S:.3g} and wheel.exit_bay >= {need:.3g} (<= track.n_bays = {n}; "
+            f"lengthen the track if needed)"
+        )
+    if m["solver"]["method"] == "direct" and w["contact"] == "rigid":
+        raise ModelError(
+            "vehicle.wheels with wheel.contact = rigid needs solver.method = modal (the direct solver's rigid contact "
+            "is the acceleration form of one wheel only)"
+        )
+    if m["solver"]["method"] == "modal" and (m["solver"]["integrator"] != "exponential" or not m["solver"]["residual"]):
+        if w["contact"] == "rigid" or m["solver"]["integrator"] != "exponential":
+            raise ModelError(
+                "vehicle.wheels needs solver.integrator = exponential (LSODA carries one wheel), and with "
+                "wheel.contact = rigid solver.residual = true (the displacement form of the constraint)"
+            )
 
 
 def _validate(spec: dict, data, prefix: str) -> dict:
@@ -599,6 +693,7 @@ def validate_model(data: dict | None) -> dict:
             f"the evaluated zone (bays {e['first_sleeper']}..{e['last_sleeper']}, x = {e['first_sleeper'] - 1}..{e['last_sleeper']} bays) "
             f"must lie on the wheel's path wheel.entry_bay..wheel.exit_bay = {w['entry_bay']}..{w['exit_bay']}"
         )
+    _check_vehicle(m)
     _check_conditioning(m)
     return m
 

@@ -1,0 +1,471 @@
+"""Several wheels on the track in one run (``vehicle.wheels``): modal and direct time integration.
+
+Every wheel i is a rigid mass M_i under its static load F_i at its own offset behind the
+vehicle's reference position (which runs wheel.entry_bay..wheel.exit_bay at the speed v),
+with its own contact (the wheel section's law) and its own irregularity (rail dip at its
+position, its own flat). The wheels interact through the track only: at every time step
+the contact equations of all wheels form one small coupled system,
+
+    D_i - sum_j B_ij F_j = delta_c(F_i),     i = 1..n_wheels,
+
+with D_i the approach of wheel i predicted without the new contact forces and B the
+combined flexibility over the step: the wheel's own trapezoidal term h^2 / (4 M_i) on the
+diagonal, the track's response at contact point i to a force at contact point j (modal:
+Re(c_i . I1 g_j); direct: the Newmark flexibility N_i^T (K + 2C/h + 4M/h^2)^-1 N_j), the
+static residual flexibility of the truncated modes between the contact points
+N_i^T G_res N_j (modal, cross terms included) and the element-interior flexibility of
+each contact on the diagonal (the wheels are at least one sleeper spacing apart, so
+never in one rail element). B is symmetric positive definite; the Hertz contacts, with
+loss and recovery of contact per wheel, are solved by projected Gauss-Seidel sweeps over
+the wheels (each sweep is the scalar contact solution of :mod:`railtrack.contact` per
+wheel), linear and rigid contacts by one linear solve.
+
+One wheel (no ``vehicle.wheels``) runs the single-wheel solvers of
+:mod:`railtrack.interaction` unchanged.
+"""
+
+from __future__ import annotations
+
+import copy
+import time as _time
+
+import numpy as np
+import scipy.sparse.linalg as sla
+
+from . import guards
+from .contact import ContactLaw
+from .interaction import (
+    InteractionResult,
+    PathFlexibility,
+    WheelPath,
+    _chunks,
+    _Wheel,
+    contact_vectors,
+    zone_operators,
+)
+from .modal import modal_analysis
+from .parameters import vehicle_wheels
+from .progress import Progress
+from .threads import with_limited_blas
+from .track import TrackModel, combine_rail_sides, unit_columns
+
+
+def wheel_models(model: dict) -> list[dict]:
+    """One single-wheel model per wheel of the vehicle: the wheel section with its offset's path and data."""
+    S = model["track"]["sleeper_spacing"]
+    out = []
+    for wh in vehicle_wheels(model):
+        m = copy.deepcopy(model)
+        w = m["wheel"]
+        w.update({k: v for k, v in wh.items() if k != "offset"})
+        w["entry_bay"] -= wh["offset"] / S
+        w["exit_bay"] -= wh["offset"] / S
+        m["vehicle"]["wheels"] = None
+        out.append(m)
+    return out
+
+
+def cross_point(solve, n_dof, path_i, path_j, batch=256):
+    """N_i^T G[d_i, d_j] N_j at every step for two wheel paths; ``solve(X)`` = G X for dense X."""
+    elems, step_elem = np.unique(path_j.dofs, axis=0, return_inverse=True)
+    step_elem = step_elem.ravel()
+    out = np.empty(len(path_j.time))
+    for b0 in range(0, len(elems), batch):
+        d = elems[b0 : b0 + batch]
+        cols = np.unique(d)
+        Y = solve(unit_columns(n_dof, cols))  # (n_dof, n_cols)
+        steps = np.flatnonzero((step_elem >= b0) & (step_elem < b0 + len(d)))
+        cj = np.searchsorted(cols, path_j.dofs[steps])  # (m, 4) columns of wheel j's DOFs
+        rows = path_i.dofs[steps]  # (m, 4)
+        G = Y[rows[:, :, None], cj[:, None, :]]  # (m, 4, 4)
+        out[steps] = np.einsum("ki,kij,kj->k", path_i.N[steps], G, path_j.N[steps])
+    return out
+
+
+def solve_contacts(contact: ContactLaw, D, B, guess, tol=1e-12, max_sweeps=200):
+    """Contact forces F of all wheels from D - B F = delta_c(F) (F >= 0 for Hertz, with loss of contact)."""
+    if contact.kind != "hertz":
+        return np.linalg.solve(B + contact.compliance * np.eye(len(D)), D)
+    F = np.array(guess, dtype=float)
+    n = len(D)
+    for _ in range(max_sweeps):
+        change = 0.0
+        for i in range(n):
+            Di = D[i] - B[i] @ F + B[i, i] * F[i]
+            f = contact.solve(Di, B[i, i], 0.0, F[i])
+            change = max(change, abs(f - F[i]))
+            F[i] = f
+        if change <= tol * max(float(np.abs(F).max()), 1.0):
+            return F
+    raise guards.NumericalGuardError(
+        f"the coupled contact equations of the {n} wheels did not converge in {max_sweeps} Gauss-Seidel sweeps "
+        f"(last change {change:.3g} N): use a smaller solver.time_step"
+    )
+
+
+class VehiclePath:
+    """The wheel paths of all wheels (one :class:`~railtrack.interaction.WheelPath` each) on one time grid."""
+
+    def __init__(self, track, model):
+        self.models = wheel_models(model)
+        self.paths = [WheelPath(track, m) for m in self.models]
+        p0 = self.paths[0]
+        self.time, self.dt, self.speed = p0.time, p0.dt, p0.speed
+        self.x = np.stack([p.x for p in self.paths], axis=1)  # (n_t, n_w)
+        self.r = np.stack([p.r for p in self.paths], axis=1)
+        self.load_factor = p0.load_factor  # the same in time for every wheel
+        self.mass = np.array([m["wheel"]["mass"] for m in self.models])
+        self.static_load = np.array([m["wheel"]["static_load"] for m in self.models])
+        self.g_elem = np.stack([p.g_elem for p in self.paths], axis=1)
+
+    @property
+    def load(self):
+        """Applied wheel loads (n_t, n_w) [N]."""
+        return self.load_factor[:, None] * self.static_load[None, :]
+
+    def __len__(self):
+        return len(self.time)
+
+
+class _VehicleModal:
+    """Exponential modal stepping with several contact points (see the module docstring)."""
+
+    CHUNK_BYTES = 2**24
+
+    def __init__(self, track, vpath, model, contact, info, ops, flexes):
+        self.track, self.vpath, self.model, self.contact, self.info = track, vpath, model, contact, info
+        self.ops, self.flexes = ops, flexes
+        s = model["solver"]
+        t = _time.perf_counter()
+        self.basis = mb = modal_analysis(track, n_modes=s["n_modes"], max_frequency=s["max_frequency"])
+        info["modal_time"] = _time.perf_counter() - t
+        info["n_mode_pairs"] = mb.n_pairs
+        info["max_mode_frequency"] = float(mb.frequencies.max())
+        t = _time.perf_counter()
+        nw, n = len(vpath.paths), len(vpath)
+        self.chunk = max(64, self.CHUNK_BYTES // (16 * len(mb.lam) * nw))
+        self.residual = s["residual"]
+        # G[k, i, j]: static flexibility between contact points i and j beyond the kept modes' response
+        G = np.zeros((n, nw, nw))
+        self.stress_residual = {name: 0.0 for name in ops}
+        if self.residual:
+            d = mb.weight / (mb.lam * mb.a)
+            for i, (flex, path) in enumerate(zip(flexes, vpath.paths)):
+                blocks, GDT = flex.residual(mb)
+                G[:, i, i] = flex.point(blocks)
+                for name in ops:  # zone stresses per unit force of every wheel, (n_t, n_sec, n_w)
+                    inf = flex.influence(GDT[name])
+                    if i == 0:
+                        self.stress_residual[name] = np.empty(inf.shape + (nw,))
+                    self.stress_residual[name][:, :, i] = inf
+            for i in range(nw):
+                for j in range(i + 1, nw):
+                    Kij = cross_point(track.K_factor.solve, track.n_dof, vpath.paths[i], vpath.paths[j])
+                    for c0, c1 in _chunks(n, self.chunk):
+                        gi, _ = contact_vectors(mb, vpath.paths[i], c0, c1)
+                        gj, _ = contact_vectors(mb, vpath.paths[j], c0, c1)
+                        # sum_kept weight Re(phi phi^T / (lam a)): N_i^T phi = g_i a
+                        Kij[c0:c1] += np.einsum("kr,r,kr->k", gi * mb.a, d, gj * mb.a).real
+                    G[:, i, j] = G[:, j, i] = Kij
+        idx = np.arange(nw)
+        G[:, idx, idx] += vpath.g_elem
+        self.G = G
+        self.SZ, self.SV = {}, {}
+        for name, op in ops.items():
+            SD = op.D @ (mb.phi * mb.weight)
+            SVw = op.V @ (mb.phi * mb.weight)
+            self.SZ[name] = (SD + SVw * mb.lam).T
+            self.SV[name] = SVw.T if SVw.any() else None
+        info["precompute_time"] = _time.perf_counter() - t
+
+    def vectors(self, k0, k1):
+        """g, c of steps k0..k1-1 for every wheel: (m, n_w, r) each."""
+        gc = [contact_vectors(self.basis, p, k0, k1) for p in self.vpath.paths]
+        return np.stack([a for a, _ in gc], axis=1), np.stack([b for _, b in gc], axis=1)
+
+    def run(self):
+        vp, mb = self.vpath, self.basis
+        n, nw = len(vp), len(vp.paths)
+        h, lam = vp.dt, mb.lam
+        E = np.exp(lam * h)
+        I0 = (E - 1.0) / lam
+        I1 = (E - 1.0 - lam * h) / (lam * lam * h)
+        load = vp.load
+        wheel = _Wheel(vp.mass, load, h)
+        self.x_a, self.F, self.w_rail = np.empty((n, nw)), np.empty((n, nw)), np.empty((n, nw))
+        self.sig = {name: np.empty((n, op.D.shape[0])) for name, op in self.ops.items()}
+        self.info["stress_time"] = 0.0
+        t = _time.perf_counter()
+        z, x, v = self._initial(load[0])
+        f = load[0].copy()
+        self.x_a[0], self.F[0] = x, f
+        G, r, contact = self.G, vp.r, self.contact
+        tick = Progress(n - 1, "modal solver (vehicle)")
+        diag = np.arange(nw)
+        for c0, c1 in _chunks(n, self.chunk):
+            s0 = max(c0 - 1, 0)
+            g, c = self.vectors(s0, c1)
+            A0 = (I0 - I1) * g  # (m, n_w, r)
+            A1 = I1 * g
+            alpha = np.einsum("kir,kjr->kij", c, A1).real  # track response at i to F_j over the step
+            alpha[:, diag, diag] += wheel.beta
+            B = alpha + G[s0:c1]
+            Z = np.empty((c1 - s0, len(lam)), complex)
+            Z[0] = z
+            for k in range(max(c0, 1) - 1, c1 - 1):
+                if k % tick.every == 0:
+                    tick(k)
+                j = k - s0
+                zE = E * z + f @ A0[j]
+                x_pred = wheel.predict(k, x, v, f)
+                D = x_pred - (c[j + 1] @ zE).real - r[k + 1]
+                f_new = solve_contacts(contact, D, B[j + 1], f)
+                z = zE + f_new @ A1[j + 1]
+                x, v = wheel.update(k, x, v, f, f_new)
+                f = f_new
+                Z[j + 1], self.x_a[k + 1], self.F[k + 1] = z, x, f
+            self._outputs(s0, c1, Z, c, g)
+        tick.close()
+        self.info["solve_time"] = _time.perf_counter() - t - self.info["stress_time"]
+        self.info["integrator"] = "exponential"
+        return _vehicle_result(self.track, vp, self.model, self.x_a, self.w_rail, self.F, self.sig, self.info)
+
+    def _initial(self, F):
+        """Modal state, wheel displacements and velocities at t = 0 for the wheel loads F (``solver.start``)."""
+        vp, lam, dt = self.vpath, self.basis.lam, self.vpath.dt
+        g, c = self.vectors(0, min(2, len(vp)))
+        z0 = -(F @ g[0]) / lam
+        v0 = np.zeros(len(F))
+        if self.model["solver"]["start"] == "moving" and len(g) > 1:
+            z0 = z0 - (F @ (g[1] - g[0])) / dt / lam**2
+            x_stat = [(c[k] @ (-(F @ g[k]) / lam)).real + self.G[k] @ F + vp.r[k] for k in (0, 1)]
+            v0 = (x_stat[1] - x_stat[0]) / dt
+        x0 = (c[0] @ z0).real + self.G[0] @ F + np.array([self.contact.deformation(f) for f in F]) + vp.r[0]
+        return z0, x0, v0
+
+    def _outputs(self, k0, k1, Z, c, g):
+        t = _time.perf_counter()
+        F = self.F[k0:k1]
+        self.w_rail[k0:k1] = np.einsum("kr,kir->ki", Z, c).real + np.einsum("kij,kj->ki", self.G[k0:k1], F)
+        for name in self.ops:
+            sig = (Z @ self.SZ[name]).real
+            if self.SV[name] is not None:
+                sig += np.einsum("kir,rs,ki->ks", g, self.SV[name], F).real
+            if self.residual:
+                sig += np.einsum("ksi,ki->ks", self.stress_residual[name][k0:k1], F)
+            self.sig[name][k0:k1] = sig
+        self.info["stress_time"] += _time.perf_counter() - t
+
+
+class _VehicleDirect:
+    """Newmark average acceleration on the full FE model with several contact points."""
+
+    def __init__(self, track, vpath, model, contact, info, ops, flexes):
+        self.track, self.vpath, self.model, self.contact, self.info = track, vpath, model, contact, info
+        self.ops, self.flexes = ops, flexes
+
+    def run(self):
+        track, vp = self.track, self.vpath
+        t = _time.perf_counter()
+        h = vp.dt
+        a0, a1 = 4.0 / h**2, 2.0 / h
+        M, C, K = track.M, track.C, track.K
+        lu = sla.splu((K + a1 * C + a0 * M).tocsc())
+        n, nw = len(vp), len(vp.paths)
+        load = vp.load
+        wheel = _Wheel(vp.mass, load, h)
+        paths = vp.paths
+        e_now, Qe = [-1] * nw, [None] * nw
+
+        def static_u(k, F):
+            rhs = sum(track.load_vector(vp.x[k, i], F[i]) for i in range(nw))
+            return track.K_factor.solve(rhs)
+
+        def under(k, u):  # rail deflection under every wheel from the FE displacements
+            return np.array([p.N[k] @ u[p.dofs[k]] for p in paths])
+
+        F0 = load[0]
+        u = static_u(0, F0)
+        v = np.zeros_like(u)
+        acc = np.zeros_like(u)
+        xv = np.zeros(nw)
+        if self.model["solver"]["start"] == "moving":
+            u_next = static_u(1, F0)
+            x_stat = [under(k, uk) + vp.g_elem[k] * F0 + vp.r[k] for k, uk in ((0, u), (1, u_next))]
+            xv = (x_stat[1] - x_stat[0]) / h
+            v = (u_next - u) / h
+            u = u - track.K_factor.solve(C @ v)
+        defo = np.array([self.contact.deformation(f) for f in F0])
+        x = under(0, u) + defo + vp.r[0] + vp.g_elem[0] * F0
+        f = F0.copy()
+        sig = {k: np.empty((n, op.D.shape[0])) for k, op in self.ops.items()}
+        x_a, F, w_rail = np.empty((n, nw)), np.empty((n, nw)), np.empty((n, nw))
+
+        def store(k):
+            x_a[k], F[k] = x, f
+            w_rail[k] = under(k, u) + vp.g_elem[k] * f
+            for name, op in self.ops.items():
+                sig[name][k] = op(u, v)
+
+        store(0)
+        self.info["precompute_time"] = _time.perf_counter() - t
+        t = _time.perf_counter()
+        tick = Progress(n - 1, "direct solver (vehicle)")
+        diag = np.arange(nw)
+        for k in range(n - 1):
+            if k % tick.every == 0:
+                tick(k)
+            u_star = lu.solve(M @ (a0 * u + 4.0 / h * v + acc) + C @ (a1 * u + v))
+            q = np.empty((track.n_dof, nw))
+            for i, p in enumerate(paths):
+                e = self.flexes[i].step_elem[k + 1]
+                if e != e_now[i]:
+                    e_now[i] = e
+                    Qe[i] = lu.solve(unit_columns(track.n_dof, self.flexes[i].elem_dofs[e]))
+                q[:, i] = Qe[i] @ p.N[k + 1]
+            B = np.array([p.N[k + 1] @ q[p.dofs[k + 1]] for p in paths])  # (n_w, n_w): response at i to F_j
+            B[diag, diag] += wheel.beta + vp.g_elem[k + 1]
+            x_pred = wheel.predict(k, x, xv, f)
+            D = x_pred - under(k + 1, u_star) - vp.r[k + 1]
+            f_new = solve_contacts(self.contact, D, B, f)
+            u_new = u_star + q @ f_new
+            acc_new = a0 * (u_new - u) - 4.0 / h * v - acc
+            v = v + 0.5 * h * (acc + acc_new)
+            u, acc = u_new, acc_new
+            x, xv = wheel.update(k, x, xv, f, f_new)
+            f = f_new
+            store(k + 1)
+        tick.close()
+        self.info["solve_time"] = _time.perf_counter() - t
+        self.info["integrator"] = "newmark"
+        return _vehicle_result(track, vp, self.model, x_a, w_rail, F, sig, self.info)
+
+
+def _rail_side(track, vp, bays):
+    """Per step and bay: the side (interaction.combine_rail_sides) of the wheel nearest to the bay's midspan."""
+    mid = track.bay_midpoints[np.asarray(bays) - 1]  # (n_sec,)
+    nearest = np.argmin(np.abs(vp.x[:, :, None] - mid[None, None, :]), axis=1)  # (n_t, n_sec)
+    sides = np.stack([track.wheel_side(vp.x[:, i], bays) for i in range(vp.x.shape[1])], axis=1)
+    return np.take_along_axis(sides, nearest[:, None, :], axis=1)[:, 0, :]
+
+
+def _vehicle_result(track, vp, model, x_a, w_rail, F, sig, info):
+    """InteractionResult of a vehicle: per-wheel histories (n_t, n_w) in ``vehicle``, wheel 1's in the 1-D fields."""
+    res = InteractionResult(
+        model=model,
+        track=track,
+        time=vp.time,
+        wheel_position=vp.x[:, 0],
+        wheel_displacement=x_a[:, 0],
+        rail_displacement=w_rail[:, 0],
+        contact_force=F[:, 0],
+        sigma_rail_seat=sig.get("rail_seat"),
+        sigma_sleeper_centre=sig.get("sleeper_centre"),
+        sigma_rail=sig["rail_left"],  # replaced in simulate_vehicle (needs the zone's bays)
+        static={},
+        info=info,
+        irregularity=vp.r[:, 0],
+        load_factor=vp.load_factor,
+    )
+    res.vehicle = {
+        "wheel_position": vp.x,
+        "wheel_displacement": x_a,
+        "rail_displacement": w_rail,
+        "contact_force": F,
+        "irregularity": vp.r,
+        "offset": np.array([wh["offset"] for wh in vehicle_wheels(model)]),
+        "static_load": vp.static_load,
+        "mass": vp.mass,
+    }
+    res._sig_sides = (sig["rail_left"], sig["rail_right"])
+    return res
+
+
+def static_vehicle_references(track, vp, contact, flexes):
+    """Static references of the whole vehicle standing at every step: superposed single-wheel influence lines."""
+    nw = len(vp.paths)
+    F0 = vp.static_load
+    Kin = np.zeros((len(vp), nw, nw))
+    for i, flex in enumerate(flexes):
+        Kin[:, i, i] = flex.point(flex.Kinv_blocks) + vp.g_elem[:, i]
+        for j in range(i + 1, nw):
+            Kin[:, i, j] = Kin[:, j, i] = cross_point(track.K_factor.solve, track.n_dof, vp.paths[i], vp.paths[j])
+    x_stat = Kin @ F0 + np.array([contact.deformation(f) for f in F0])
+    out = {"wheel_displacement": x_stat[:, 0], "vehicle_wheel_displacement": x_stat}
+    names = list(flexes[0].Kinv_DT)
+    line = {name: sum(flex.influence(flex.Kinv_DT[name]) * F0[i] for i, flex in enumerate(flexes)) for name in names}
+    out["side"] = _rail_side(track, vp, flexes[0].path_bays)
+    out["sigma_rail"] = combine_rail_sides(line["rail_left"], line["rail_right"], out.pop("side"))
+    if "rail_seat" in line:
+        out["sigma_rail_seat"] = line["rail_seat"]
+        out["sigma_sleeper_centre"] = line["sleeper_centre"]
+    return out
+
+
+@with_limited_blas
+def simulate_vehicle(model: dict, steps: int | None = None) -> InteractionResult:
+    """Run a vehicle of several wheels (``vehicle.wheels``) over one validated track model.
+
+    The result's 1-D wheel histories are the first listed wheel's; ``result.vehicle`` holds
+    every wheel's, (n_t, n_wheels); the stresses and their static references are those of
+    all wheels together.
+    """
+    import warnings
+
+    from .stresses import steadiness
+
+    t0 = _time.perf_counter()
+    track = TrackModel(model)
+    vp = VehiclePath(track, model)
+    w = model["wheel"]
+    contact = ContactLaw(w["contact"], w["contact_stiffness"], w["hertz_constant"])
+    info = {
+        "assembly_time": _time.perf_counter() - t0,
+        "n_dof": track.n_dof,
+        "n_steps": len(vp) - 1,
+        "time_step": vp.dt,
+        "n_wheels": len(vp.paths),
+    }
+    t1 = _time.perf_counter()
+    ops, sections = zone_operators(track, model)
+    flexes = [PathFlexibility(track, p, ops, sections) for p in vp.paths]
+    for f in flexes:
+        f.path_bays = sections["bay"]
+    info["flexibility_time"] = _time.perf_counter() - t1
+    for m, p in zip(vp.models, vp.paths):  # every wheel's step against its contact, irregularity, rail mesh
+        info.update(guards.check_path(m, p))
+    if model["solver"]["method"] == "modal":
+        solver = _VehicleModal(track, vp, model, contact, info, ops, flexes)
+    else:
+        solver = _VehicleDirect(track, vp, model, contact, info, ops, flexes)
+    if steps is not None:
+        guards.keep_first_steps(steps + 1, vp, *vp.paths, *flexes)
+        if hasattr(solver, "G"):
+            solver.G = solver.G[: steps + 1]
+            solver.stress_residual = {k: v[: steps + 1] for k, v in solver.stress_residual.items()}
+    res = solver.run()
+    res.sections = sections
+    left, right = res._sig_sides
+    del res._sig_sides
+    res.sigma_rail = combine_rail_sides(left, right, _rail_side(track, vp, sections["bay"]))
+    t1 = _time.perf_counter()
+    res.static = static_vehicle_references(track, vp, contact, flexes)
+    res.vehicle["static_wheel_displacement"] = res.static.pop("vehicle_wheel_displacement")
+    info["static_time"] = _time.perf_counter() - t1
+    info["total_time"] = _time.perf_counter() - t0
+    lost = (res.vehicle["contact_force"] <= 0.0) & (vp.load_factor[:, None] > 0.0)
+    info["contact_loss_steps"] = int(np.count_nonzero(lost))
+    info["contact_loss_steps_per_wheel"] = [int(c) for c in lost.sum(axis=0)]
+    info["contact_loss_intervals"] = res.contact_loss_intervals()
+    guards.check_result(res)
+    if steps is None:
+        info.update(steadiness(res))
+        if not info["steady"]:
+            warnings.warn(
+                f"zone maxima not steady ({info['steady_flags']}): a start-up transient or end effect exceeds "
+                f"evaluation.steady_tolerance = {model['evaluation']['steady_tolerance']:g} of the maximum; lengthen "
+                "solver.ramp_length / the run-in or move the evaluated zone away from the ends",
+                guards.RailtrackAccuracyWarning,
+                stacklevel=2,
+            )
+    return res
