@@ -38,6 +38,33 @@ def small_run():
     return result, to_dataset(result)
 
 
+VEHICLE = {
+    **SMALL,
+    "vehicle": {"wheels": [{"offset": 0.0}, {"offset": 1.0, "static_load": 80e3}]},
+    "evaluation": {"first_sleeper": 4, "last_sleeper": 8},
+}
+
+
+@pytest.fixture(scope="module")
+def vehicle_run():
+    result = simulate(VEHICLE)
+    return result, to_dataset(result)
+
+
+def test_vehicle_file_has_per_wheel_histories_and_the_single_wheel_layout(vehicle_run, small_run):
+    result, ds = vehicle_run
+    assert ds.sizes["wheel"] == 2 and list(ds.wheel.values) == [1, 2]
+    for name in ("wheel_position", "wheel_displacement", "rail_displacement", "contact_force", "in_contact"):
+        assert ds[f"vehicle_{name}"].dims == ("time", "wheel")
+        assert ds[name].dims == small_run[1][name].dims  # the single-wheel variables keep their layout
+        np.testing.assert_array_equal(ds[name].values, ds[f"vehicle_{name}"].values[:, 0])
+    np.testing.assert_allclose(ds.wheel_offset.values, [0.0, 1.0])
+    np.testing.assert_allclose(ds.vehicle_wheel_position.values[:, 0] - ds.vehicle_wheel_position.values[:, 1], 1.0)
+    F = ds.max_vehicle_contact_force.values
+    assert F[0] > 0.9 * 99e3 and 0.9 * 80e3 < F[1] < 0.9 * 99e3  # each wheel carries about its own load
+    assert "vehicle_wheel_position" not in small_run[1]
+
+
 def write_yaml(path, data):
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     return path
@@ -304,9 +331,10 @@ CF_TABLES = Path(__file__).parent / "data" / "cf"  # local copies of the CF tabl
     importlib.util.find_spec("cfchecker") is None or ctypes.util.find_library("udunits2") is None,
     reason="cfchecker or the udunits2 library not installed (pip install cfchecker; libudunits2-0)",
 )
-def test_netcdf_passes_the_cf_checker(small_run, tmp_path):
-    _, ds = small_run
-    path = write_atomic(ds, tmp_path / "run.nc")
+@pytest.mark.parametrize("run", ["small_run", "vehicle_run"])
+def test_netcdf_passes_the_cf_checker(run, request, tmp_path):
+    result, _ = request.getfixturevalue(run)
+    path = write_run(result, tmp_path / "run.nc")
     res = subprocess.run(
         [
             sys.executable,

@@ -205,6 +205,8 @@ def run_variables(result):
         mx["min_contact_force"]["value"],
         {"units": "N", "long_name": "minimum contact force with the wheel in the evaluated zone (0: loss of contact)"},
     )
+    if result.vehicle is not None:
+        _vehicle_variables(result, sl, coords, data)
     attrs = {
         "title": "railtrack: moving wheel-set mass on a flexible half track",
         "Conventions": "CF-1.8",
@@ -219,6 +221,53 @@ def run_variables(result):
         if isinstance(value, (bool, int, float, str, np.integer, np.floating)):
             attrs[f"info_{key}"] = _attr(value)
     return coords, data, attrs
+
+
+def _vehicle_variables(result, sl, coords, data):
+    """Per-wheel histories of a vehicle run (``vehicle.wheels``) on a ``wheel`` dimension.
+
+    The single-wheel variables keep their names and layout and hold the first listed wheel.
+    """
+    veh = result.vehicle
+    n_w = veh["contact_force"].shape[1]
+    coords["wheel"] = (
+        "wheel",
+        np.arange(1, n_w + 1),
+        {"units": "1", "long_name": "wheel number as listed in vehicle.wheels"},
+    )
+    for name in ("wheel_position", "wheel_displacement", "rail_displacement", "contact_force"):
+        dims, _, var_attrs = data[name]
+        var_attrs["comment"] = "first wheel of the vehicle; every wheel: vehicle_" + name
+        data["vehicle_" + name] = (
+            ("time", "wheel"),
+            veh[name][sl],
+            {
+                **{k: v for k, v in var_attrs.items() if k != "comment"},
+                "long_name": var_attrs["long_name"] + ", per wheel",
+            },
+        )
+    data["vehicle_in_contact"] = (
+        ("time", "wheel"),
+        (veh["contact_force"][sl] > 0).astype("i1"),
+        {**data["in_contact"][2], "long_name": "wheel-rail contact state, per wheel"},
+    )
+    data["in_contact"][2]["comment"] = "first wheel of the vehicle; every wheel: vehicle_in_contact"
+    data["wheel_offset"] = (
+        ("wheel",),
+        veh["offset"],
+        {"units": "m", "long_name": "wheel offset behind the vehicle's reference position"},
+    )
+    data["wheel_static_load"] = (("wheel",), veh["static_load"], {"units": "N", "long_name": "static wheel load"})
+    data["wheel_mass"] = (("wheel",), veh["mass"], {"units": "kg", "long_name": "unsprung wheel mass"})
+    ev, S = result.model["evaluation"], result.model["track"]["sleeper_spacing"]
+    x = veh["wheel_position"]
+    inside = (x >= (ev["first_sleeper"] - 1) * S) & (x <= ev["last_sleeper"] * S)
+    F = np.where(inside, veh["contact_force"], -np.inf).max(axis=0)
+    data["max_vehicle_contact_force"] = (
+        ("wheel",),
+        np.where(np.isfinite(F), F, np.nan),
+        {"units": "N", "long_name": "maximum contact force of each wheel while it is in the evaluated zone"},
+    )
 
 
 def write_run(result, path) -> Path:
