@@ -120,3 +120,42 @@ def test_a_vehicle_that_does_not_fit_the_track_is_refused():
         validate_model(_model([{"offset": 0.0}, {"offset": 2.1, "static_load": -1.0}]))
     with pytest.raises(ModelError, match=r"vehicle.wheels\[0\] must be a mapping with offset"):
         validate_model(_model([{"ofset": 0.0}]))
+
+
+def test_bogie_frequencies_match_the_hand_calculation():
+    """Frame on n primary springs, axles held: f_bounce = sqrt(n k / m) / 2 pi, f_pitch = sqrt(k sum a^2 / J) / 2 pi,
+    zeta_bounce = n c / (2 sqrt(n k m)); the body's static share = sum F_0 - g (sum M_a + m_frame)."""
+    from railtrack.vehicle import RunningGear, VehiclePath
+
+    bogie = {"enabled": True, "frame_mass": 3000.0, "frame_pitch_inertia": 9000.0}
+    bogie.update(primary_stiffness=1.5e6, primary_damping=15e3)
+    m = validate_model({**_model(BOGIE), "vehicle": {"wheels": BOGIE, "bogie": bogie}})
+    gear = RunningGear(m, VehiclePath(TrackModel(m), m), 1e-4)
+    k, c, n = 1.5e6, 15e3, 3
+    assert gear.info["bogie_bounce_frequency"] == pytest.approx(np.sqrt(n * k / 3000.0) / (2 * np.pi), rel=1e-12)
+    assert gear.info["bogie_pitch_frequency"] == pytest.approx(
+        np.sqrt(k * 2 * 2.1**2 / 9000.0) / (2 * np.pi), rel=1e-12
+    )
+    assert gear.info["bogie_bounce_damping_ratio"] == pytest.approx(n * c / (2 * np.sqrt(n * k * 3000.0)), rel=1e-12)
+    assert gear.info["bogie_pitch_damping_ratio"] == pytest.approx(
+        c * 2 * 2.1**2 / (2 * np.sqrt(k * 2 * 2.1**2 * 9000.0)), rel=1e-12
+    )
+    assert gear.info["bogie_body_share"] == pytest.approx(3 * 99e3 - 9.81 * (3 * 1925.0 + 3000.0))
+
+
+def test_bogie_modal_matches_direct_and_the_frame_loads_the_axles(bogie_runs):
+    """With the primary suspension: modal vs direct within 0.5 % on every wheel; the frame stays near its
+    static state, so the contact forces stay within 1 % of the wheels without it."""
+    m = _model(BOGIE)
+    m["vehicle"] = {"wheels": BOGIE, "bogie": {"enabled": True}}
+    modal, direct = _run(m), _run({**m, "solver": {**m["solver"], "method": "direct"}})
+    np.testing.assert_allclose(
+        modal.vehicle["contact_force"].max(axis=0), direct.vehicle["contact_force"].max(axis=0), rtol=5e-3
+    )
+    assert 5.0 < modal.info["bogie_bounce_frequency"] < 7.0
+    free = bogie_runs["modal"].vehicle["contact_force"]
+    np.testing.assert_allclose(modal.vehicle["contact_force"], free, atol=1e-2 * 99e3)
+    with pytest.raises(ModelError, match="at least two wheels"):
+        validate_model(
+            {**_model([{"offset": 0.0}]), "vehicle": {"wheels": [{"offset": 0.0}], "bogie": {"enabled": True}}}
+        )

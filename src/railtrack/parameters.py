@@ -314,6 +314,53 @@ MODEL_SPEC: dict = {
             "section's; empty: the one wheel of the wheel section",
             nullable=True,
         ),
+        "bogie": {
+            "enabled": P(
+                "bool",
+                False,
+                "",
+                "carry the wheels of vehicle.wheels on one rigid bogie frame (bounce and pitch) through primary springs "
+                "and dampers; the static wheel loads then include the frame's and the body's static share",
+            ),
+            "frame_mass": P(
+                "number",
+                2750.0,
+                "kg",
+                "bogie frame mass per rail (half the frame); M62 estimate, docs/vehicle.md",
+                minimum=0,
+                exclusive_minimum=True,
+            ),
+            "frame_pitch_inertia": P(
+                "number",
+                8250.0,
+                "kg m^2",
+                "pitch moment of inertia of that half frame about its centre; M62 estimate, docs/vehicle.md",
+                minimum=0,
+                exclusive_minimum=True,
+            ),
+            "centre": P(
+                "number",
+                None,
+                "m",
+                "offset of the frame centre behind the vehicle's reference position; default: the mean wheel offset",
+                nullable=True,
+            ),
+            "primary_stiffness": P(
+                "number",
+                1.2e6,
+                "N/m",
+                "primary spring stiffness per wheel (axle box); M62 estimate, docs/vehicle.md",
+                minimum=0,
+                exclusive_minimum=True,
+            ),
+            "primary_damping": P(
+                "number",
+                20.0e3,
+                "N s/m",
+                "primary damping per wheel (equivalent viscous); M62 estimate, docs/vehicle.md",
+                minimum=0,
+            ),
+        },
     },
     "irregularity": {
         "kind": P(
@@ -550,6 +597,8 @@ def _check_vehicle(m: dict) -> None:
     """Every wheel of the vehicle on the track, over the whole evaluated zone, and the wheels apart."""
     listed = m["vehicle"]["wheels"]
     if listed is None:
+        if m["vehicle"]["bogie"]["enabled"]:
+            raise ModelError("vehicle.bogie.enabled = true needs vehicle.wheels (the wheels the bogie frame rests on)")
         return
     t, w, e = m["track"], m["wheel"], m["evaluation"]
     S, n = t["sleeper_spacing"], t["n_bays"]
@@ -568,6 +617,11 @@ def _check_vehicle(m: dict) -> None:
                 f"vehicle.wheels: flat_length = {wh['flat_length']} m must be shorter than the wheel circumference "
                 f"{2 * math.pi * wh['radius']:.3f} m"
             )
+    if m["vehicle"]["bogie"]["enabled"] and len(wheels) < 2:
+        raise ModelError(
+            f"vehicle.bogie.enabled = true needs at least two wheels in vehicle.wheels (got {len(wheels)}): "
+            "one axle cannot hold the frame's pitch"
+        )
     rear_entry = w["entry_bay"] - offsets[-1] / S
     rear_exit = w["exit_bay"] - offsets[-1] / S
     lead_entry = w["entry_bay"] - offsets[0] / S

@@ -34,12 +34,12 @@ import scipy.sparse.linalg as sla
 
 from . import guards
 from .contact import ContactLaw
+from .errors import ModelError
 from .interaction import (
     InteractionResult,
     PathFlexibility,
     WheelPath,
     _chunks,
-    _Wheel,
     contact_vectors,
     zone_operators,
 )
@@ -101,6 +101,111 @@ def solve_contacts(contact: ContactLaw, D, B, guess, tol=1e-12, max_sweeps=200):
         f"the coupled contact equations of the {n} wheels did not converge in {max_sweeps} Gauss-Seidel sweeps "
         f"(last change {change:.3g} N): use a smaller solver.time_step"
     )
+
+
+GRAVITY = 9.81  # m/s^2
+
+
+class RunningGear:
+    """Wheels (and the optional bogie frame) as a small linear system, advanced by the trapezoidal rule.
+
+    DOFs q = [x_1..x_n] (wheels, downwards), plus [z, theta] (frame bounce at its centre,
+    pitch, positive with the frame's rear end down) with ``vehicle.bogie``:
+    M q'' + C q' + K q = L(t) - P^T F, L the wheel loads F_0 load_factor(t) on the wheels.
+    The primary spring of wheel i acts between x_i and the frame point above it,
+    y_i = z + a_i theta (a_i its offset behind the frame centre); its static preload is part
+    of F_0, so the frame carries no external load about the static state. Newmark average
+    acceleration (trapezoidal rule): x_{k+1} = x_pred - Beta F_{k+1} with the constant
+    matrix Beta = P (K + 2C/h + 4M/h^2)^-1 P^T (diagonal h^2 / (4 M_i) without the bogie).
+    """
+
+    def __init__(self, model, vp, h):
+        n = len(vp.mass)
+        self.n, self.h, self.load = n, h, vp.load
+        b = model["vehicle"]["bogie"]
+        self.bogie = b["enabled"]
+        nq = n + 2 if self.bogie else n
+        M, C, K = np.zeros((nq, nq)), np.zeros((nq, nq)), np.zeros((nq, nq))
+        M[:n, :n] = np.diag(vp.mass)
+        self.info = {}
+        if self.bogie:
+            offsets = np.array([wh["offset"] for wh in vehicle_wheels(model)])
+            centre = offsets.mean() if b["centre"] is None else b["centre"]
+            a = self.arm = offsets - centre
+            M[n, n], M[n + 1, n + 1] = b["frame_mass"], b["frame_pitch_inertia"]
+            T = np.zeros((n, nq))  # spring elongation y_i - x_i = T q
+            T[:, :n] = -np.eye(n)
+            T[:, n], T[:, n + 1] = 1.0, a
+            K += b["primary_stiffness"] * T.T @ T
+            C += b["primary_damping"] * T.T @ T
+            self.info.update(frame_frequencies(M, K, C, n))
+            carried = vp.static_load.sum() - GRAVITY * (vp.mass.sum() + b["frame_mass"])
+            if carried <= 0.0:
+                raise ModelError(
+                    f"vehicle.bogie: the static wheel loads ({vp.static_load.sum():g} N) do not carry the wheels' and "
+                    f"the frame's weight ({GRAVITY * (vp.mass.sum() + b['frame_mass']):g} N): raise static_load"
+                )
+            self.info["bogie_body_share"] = float(carried)  # N on this rail: the body's static share
+        self.M, self.C, self.K = M, C, K
+        Khat = K + 2.0 / h * C + 4.0 / h**2 * M
+        self.Khat_inv = np.linalg.inv(Khat)
+        self.Beta = self.Khat_inv[:n, :n]
+        self.nq = nq
+
+    def start(self, x0, v0, F0):
+        """State at t = 0: wheels at x0 moving at v0; the frame in static equilibrium on its springs."""
+        n = self.n
+        q, v = np.zeros(self.nq), np.zeros(self.nq)
+        q[:n], v[:n] = x0, v0
+        if self.bogie:  # frame points over the axles fitted to the wheels: no net spring force or moment
+            A = np.column_stack([np.ones(n), self.arm])
+            q[n:] = np.linalg.lstsq(A, x0, rcond=None)[0]
+            v[n:] = np.linalg.lstsq(A, v0, rcond=None)[0]
+        self.q, self.v = q, v
+        self.a = np.linalg.solve(self.M, self._force(0, F0) - self.C @ v - self.K @ q)
+        return q[:n].copy()
+
+    def _force(self, k, F):
+        f = np.zeros(self.nq)
+        f[: self.n] = self.load[k] - F
+        return f
+
+    def predict(self, k):
+        """Wheel displacements at step k+1 without the new contact forces."""
+        h = self.h
+        rhs = self._force(k + 1, 0.0) + self.M @ (4.0 / h**2 * self.q + 4.0 / h * self.v + self.a)
+        rhs += self.C @ (2.0 / h * self.q + self.v)
+        self.q_pred = self.Khat_inv @ rhs
+        return self.q_pred[: self.n]
+
+    def update(self, F_new):
+        """Advance with the contact forces F_new of step k+1; returns the new wheel displacements."""
+        h = self.h
+        q = self.q_pred - self.Khat_inv[:, : self.n] @ F_new
+        a = 4.0 / h**2 * (q - self.q) - 4.0 / h * self.v - self.a
+        self.v = self.v + 0.5 * h * (self.a + a)
+        self.q, self.a = q, a
+        return q[: self.n].copy()
+
+    @property
+    def wheel_velocity(self):
+        return self.v[: self.n]
+
+
+def frame_frequencies(M, K, C, n):
+    """Bounce and pitch of the frame on the primary springs with the axles held: undamped frequencies [Hz]
+    and modal damping ratios, from the frame block of the model's matrices (the test checks them against
+    the hand formulas sqrt(n k_p / m) / 2 pi and sqrt(k_p sum a_i^2 / J) / 2 pi)."""
+    Mf, Kf, Cf = M[n:, n:], K[n:, n:], C[n:, n:]
+    w2, V = np.linalg.eig(np.linalg.solve(Mf, Kf))
+    out = {}
+    for i in range(2):
+        phi = V[:, i].real
+        label = "bounce" if abs(phi[0]) * np.sqrt(Mf[0, 0]) >= abs(phi[1]) * np.sqrt(Mf[1, 1]) else "pitch"
+        omega = float(np.sqrt(w2[i].real))
+        out[f"bogie_{label}_frequency"] = omega / (2 * np.pi)
+        out[f"bogie_{label}_damping_ratio"] = float(phi @ Cf @ phi / (2 * omega * (phi @ Mf @ phi)))
+    return out
 
 
 class VehiclePath:
@@ -191,25 +296,25 @@ class _VehicleModal:
         I0 = (E - 1.0) / lam
         I1 = (E - 1.0 - lam * h) / (lam * lam * h)
         load = vp.load
-        wheel = _Wheel(vp.mass, load, h)
+        gear = RunningGear(self.model, vp, h)
+        self.info.update(gear.info)
         self.x_a, self.F, self.w_rail = np.empty((n, nw)), np.empty((n, nw)), np.empty((n, nw))
         self.sig = {name: np.empty((n, op.D.shape[0])) for name, op in self.ops.items()}
         self.info["stress_time"] = 0.0
         t = _time.perf_counter()
         z, x, v = self._initial(load[0])
         f = load[0].copy()
+        x = gear.start(x, v, f)
         self.x_a[0], self.F[0] = x, f
         G, r, contact = self.G, vp.r, self.contact
         tick = Progress(n - 1, "modal solver (vehicle)")
-        diag = np.arange(nw)
         for c0, c1 in _chunks(n, self.chunk):
             s0 = max(c0 - 1, 0)
             g, c = self.vectors(s0, c1)
             A0 = (I0 - I1) * g  # (m, n_w, r)
             A1 = I1 * g
             alpha = np.einsum("kir,kjr->kij", c, A1).real  # track response at i to F_j over the step
-            alpha[:, diag, diag] += wheel.beta
-            B = alpha + G[s0:c1]
+            B = alpha + G[s0:c1] + gear.Beta
             Z = np.empty((c1 - s0, len(lam)), complex)
             Z[0] = z
             for k in range(max(c0, 1) - 1, c1 - 1):
@@ -217,12 +322,10 @@ class _VehicleModal:
                     tick(k)
                 j = k - s0
                 zE = E * z + f @ A0[j]
-                x_pred = wheel.predict(k, x, v, f)
-                D = x_pred - (c[j + 1] @ zE).real - r[k + 1]
-                f_new = solve_contacts(contact, D, B[j + 1], f)
-                z = zE + f_new @ A1[j + 1]
-                x, v = wheel.update(k, x, v, f, f_new)
-                f = f_new
+                D = gear.predict(k) - (c[j + 1] @ zE).real - r[k + 1]
+                f = solve_contacts(contact, D, B[j + 1], f)
+                z = zE + f @ A1[j + 1]
+                x = gear.update(f)
                 Z[j + 1], self.x_a[k + 1], self.F[k + 1] = z, x, f
             self._outputs(s0, c1, Z, c, g)
         tick.close()
@@ -273,7 +376,8 @@ class _VehicleDirect:
         lu = sla.splu((K + a1 * C + a0 * M).tocsc())
         n, nw = len(vp), len(vp.paths)
         load = vp.load
-        wheel = _Wheel(vp.mass, load, h)
+        gear = RunningGear(self.model, vp, h)
+        self.info.update(gear.info)
         paths = vp.paths
         e_now, Qe = [-1] * nw, [None] * nw
 
@@ -298,6 +402,7 @@ class _VehicleDirect:
         defo = np.array([self.contact.deformation(f) for f in F0])
         x = under(0, u) + defo + vp.r[0] + vp.g_elem[0] * F0
         f = F0.copy()
+        x = gear.start(x, xv, f)
         sig = {k: np.empty((n, op.D.shape[0])) for k, op in self.ops.items()}
         x_a, F, w_rail = np.empty((n, nw)), np.empty((n, nw)), np.empty((n, nw))
 
@@ -324,16 +429,14 @@ class _VehicleDirect:
                     Qe[i] = lu.solve(unit_columns(track.n_dof, self.flexes[i].elem_dofs[e]))
                 q[:, i] = Qe[i] @ p.N[k + 1]
             B = np.array([p.N[k + 1] @ q[p.dofs[k + 1]] for p in paths])  # (n_w, n_w): response at i to F_j
-            B[diag, diag] += wheel.beta + vp.g_elem[k + 1]
-            x_pred = wheel.predict(k, x, xv, f)
-            D = x_pred - under(k + 1, u_star) - vp.r[k + 1]
-            f_new = solve_contacts(self.contact, D, B, f)
-            u_new = u_star + q @ f_new
+            B[diag, diag] += vp.g_elem[k + 1]
+            D = gear.predict(k) - under(k + 1, u_star) - vp.r[k + 1]
+            f = solve_contacts(self.contact, D, B + gear.Beta, f)
+            u_new = u_star + q @ f
             acc_new = a0 * (u_new - u) - 4.0 / h * v - acc
             v = v + 0.5 * h * (acc + acc_new)
             u, acc = u_new, acc_new
-            x, xv = wheel.update(k, x, xv, f, f_new)
-            f = f_new
+            x = gear.update(f)
             store(k + 1)
         tick.close()
         self.info["solve_time"] = _time.perf_counter() - t
