@@ -106,6 +106,8 @@ def test_smoke_outputs_exist_and_make_sense(smoke_study):
 
     both = study_findings(r, paper_directory=r)
     assert "The paper's method against the default" in both and both.count("+0.00 %") == 4
+    with_bogie = study_findings(r, bogie_directory=r)
+    assert "The M62 bogie against the single wheel" in with_bogie and "| M62 bogie |" in with_bogie
     with xr.open_dataset(r / "runs" / "c1.nc") as ds:
         assert ds.sigma_rail.attrs["units"] == "Pa"
         assert float(ds.max_sigma_rail) == pytest.approx(resp.loc["c1", "sigma_rail"])

@@ -100,7 +100,7 @@ def _best_levels(optimum: pd.DataFrame, letters, criterion="max_normalised"):
     return " ".join(f"{k}{'+' if row[k] > 0 else '−' if row[k] < 0 else '0'}" for k in letters if k in row)
 
 
-def study_findings(directory, paper_directory=None, title="What the default study finds") -> str:
+def study_findings(directory, paper_directory=None, title="What the default study finds", bogie_directory=None) -> str:
     """Markdown findings of the study in ``directory`` (and, if given and present, the paper's method)."""
     st = read_study(directory)
     letters = _letters(st["design"])
@@ -188,12 +188,23 @@ def study_findings(directory, paper_directory=None, title="What the default stud
 
     if paper_directory is not None and (Path(paper_directory) / "responses.csv").exists():
         lines += paper_comparison(st, read_study(paper_directory), letters)
+    if bogie_directory is not None and (Path(bogie_directory) / "responses.csv").exists():
+        lines += paper_comparison(
+            st,
+            read_study(bogie_directory),
+            letters,
+            label="M62 bogie",
+            title="## The M62 bogie against the single wheel",
+        )
     return "\n".join(lines) + "\n"
 
 
-def paper_comparison(default: dict, paper: dict, letters) -> list[str]:
-    """Markdown lines: the paper's method against the default, maxima, main effects, best levels."""
-    lines = ["## The paper's method against the default", ""]
+def paper_comparison(
+    default: dict, paper: dict, letters, label="paper's method", title="## The paper's method against the default"
+) -> list[str]:
+    """Markdown lines: another study (the paper's method, the bogie) against the default: maxima, main
+    effects, best levels; ``label`` names the other study's column."""
+    lines = [title, ""]
     cd, cp = centre_maxima(default).set_index("response"), centre_maxima(paper).set_index("response")
     rows = [
         [
@@ -205,7 +216,7 @@ def paper_comparison(default: dict, paper: dict, letters) -> list[str]:
         for r in MAIN_RESPONSES
         if r in cd.index and r in cp.index
     ]
-    lines += ["Centre run maxima:", "", _md_table(["response", "default", "paper's method", "difference"], rows), ""]
+    lines += ["Centre run maxima:", "", _md_table(["response", "default", label, "difference"], rows), ""]
     ed, ep = main_effects(default), main_effects(paper)
     rows = []
     for r in MAIN_RESPONSES:
@@ -217,22 +228,22 @@ def paper_comparison(default: dict, paper: dict, letters) -> list[str]:
     lines += [
         "Main effects (low → high level):",
         "",
-        _md_table(["response", "factor", "default", "paper's method", "unit"], rows),
+        _md_table(["response", "factor", "default", label, "unit"], rows),
         "",
     ]
     if "optimum" in default and "optimum" in paper:
         lines += [
             f"Best levels (largest stress / centre value): default {_best_levels(default['optimum'], letters)}; "
-            f"paper's method {_best_levels(paper['optimum'], letters)}.",
+            f"{label} {_best_levels(paper['optimum'], letters)}.",
             "",
         ]
     return lines
 
 
-def write_findings(directory, out_path, paper_directory=None) -> str:
+def write_findings(directory, out_path, paper_directory=None, bogie_directory=None) -> str:
     """Write :func:`study_findings` to ``out_path`` atomically; returns the text."""
     from .atomic import write_text
 
-    text = study_findings(directory, paper_directory)
+    text = study_findings(directory, paper_directory, bogie_directory=bogie_directory)
     write_text(text, out_path)
     return text

@@ -142,6 +142,8 @@ def base_model(config: dict) -> dict:
             "contact_stiffness": lc["contact_stiffness"],
         }
     )
+    if lc.get("vehicle") is not None:  # several wheels (and the bogie frame): the model's vehicle section
+        m["vehicle"] = copy.deepcopy(lc["vehicle"])
     return m
 
 

@@ -46,6 +46,7 @@ rule optimum:
 
 
 PAPER_RESPONSES = "results/paper/results/responses.csv"
+BOGIE_RESPONSES = "results/bogie/results/responses.csv"
 
 
 rule findings:
@@ -60,6 +61,7 @@ rule findings:
         code=[str(_PKG / "findings.py")],
         # once `snakemake -c2 paper` has run, its responses join the page (and a newer paper run refreshes it)
         paper=lambda w: [PAPER_RESPONSES] if Path(PAPER_RESPONSES).exists() else [],
+        bogie=lambda w: [BOGIE_RESPONSES] if Path(BOGIE_RESPONSES).exists() else [],
     output:
         report("results/findings.md", category="Analysis", caption="../report/findings.rst"),
     log:
@@ -67,6 +69,7 @@ rule findings:
     params:
         results="results",
         paper="results/paper/results",
+        bogie="results/bogie/results",
     script:
         "../scripts/findings.py"
 
@@ -87,3 +90,21 @@ rule paper:
     shell:
         "{params.snakemake} --snakefile {workflow.main_snakefile} --configfile {workflow.basedir}/config/paper.yaml "
         "--directory results/paper -c{threads} > {log} 2>&1"
+
+
+rule bogie:
+    """Opt-in: the design under one M62 bogie (config/bogie.yaml: three wheels on the frame with its
+    primary suspension) as a study of its own under results/bogie/, then the findings page with both."""
+    input:
+        code=SOLVER_CODE,
+    output:
+        "results/bogie/results/responses.csv",
+        "results/bogie/results/findings.md",
+    log:
+        "logs/bogie.log",
+    threads: 2  # scaled down to --cores by Snakemake; the nested study gets -c{threads}
+    params:
+        snakemake=f"{sys.executable} -m snakemake",
+    shell:
+        "{params.snakemake} --snakefile {workflow.main_snakefile} --configfile {workflow.basedir}/config/bogie.yaml "
+        "--directory results/bogie -c{threads} > {log} 2>&1"

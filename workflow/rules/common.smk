@@ -46,6 +46,7 @@ SOLVER_CODE = sorted(
         "stresses.py",
         "threads.py",
         "track.py",
+        "vehicle.py",
         "data/sections.yaml",
     )
 )

@@ -56,6 +56,10 @@ properties:
       contact: {enum: [hertz, linear, rigid], description: "contact law (rigid needs an Euler-Bernoulli rail)", default: hertz}
       hertz_constant: {type: number, exclusiveMinimum: 0, description: "Hertz constant C_H [N/m^1.5]", default: 9.0e+10}
       contact_stiffness: {type: number, exclusiveMinimum: 0, description: "linear contact stiffness [N/m]", default: 1.2e+9}
+      vehicle:
+        type: [object, "null"]
+        description: "null: the single wheel above (the paper's); else the model's vehicle section (wheels with offsets, optional bogie; docs/vehicle.md), the wheel data above as every wheel's default"
+        default: null
   base_model:
     type: object
     description: "all other model keys (track, solver, evaluation), validated by railtrack itself; `railtrack describe` lists them with units and defaults"

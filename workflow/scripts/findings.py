@@ -1,6 +1,10 @@
-"""The findings page (results/findings.md) from the study's tables; the paper's method beside it if run."""
+"""The findings page (results/findings.md) from the study's tables; the paper's method and the M62 bogie beside it if run."""
 
 from railtrack import findings, study
 
 study.log_to(snakemake.log[0])
-print(findings.write_findings(snakemake.params.results, snakemake.output[0], snakemake.params.paper))
+print(
+    findings.write_findings(
+        snakemake.params.results, snakemake.output[0], snakemake.params.paper, snakemake.params.bogie
+    )
+)
