@@ -159,3 +159,11 @@ def test_bogie_modal_matches_direct_and_the_frame_loads_the_axles(bogie_runs):
         validate_model(
             {**_model([{"offset": 0.0}]), "vehicle": {"wheels": [{"offset": 0.0}], "bogie": {"enabled": True}}}
         )
+
+
+def test_the_modal_step_guard_checks_every_wheel():
+    from railtrack.guards import NumericalGuardError
+
+    m = _model([{"offset": 0.0}, {"offset": 2.1}], time_step=1e-3)
+    with pytest.raises(NumericalGuardError, match="beyond the stability limit"):
+        _run(m)

@@ -505,6 +505,36 @@ def static_vehicle_references(track, vp, contact, flexes):
     return out
 
 
+def check_wheel_steps(solver) -> dict:
+    """The single-wheel guards of the modal step (guards.check_modal_step) for every wheel of the vehicle.
+
+    Each wheel is checked on its own path with its own residual flexibility, its coupling to the
+    other wheels left out (it is weak: the track's cross flexibility between axles 2.1 m apart is a
+    few per cent of the point flexibility). Returns the worst figure of each guard over the wheels.
+    """
+    from types import SimpleNamespace
+
+    worst = {}
+    for i, (m, path, flex) in enumerate(zip(solver.vpath.models, solver.vpath.paths, solver.flexes)):
+
+        def vectors(k0, k1, path=path):
+            return (*contact_vectors(solver.basis, path, k0, k1), None)
+
+        one = SimpleNamespace(
+            basis=solver.basis,
+            path=path,
+            model=m,
+            track=solver.track,
+            vectors=vectors,
+            g_res=solver.G[:, i, i],
+            accel_form=False,
+            flex=flex,
+        )
+        for key, value in guards.check_modal_step(one).items():
+            worst[key] = max(worst.get(key, value), value)
+    return worst
+
+
 @with_limited_blas
 def simulate_vehicle(model: dict, steps: int | None = None) -> InteractionResult:
     """Run a vehicle of several wheels (``vehicle.wheels``) over one validated track model.
@@ -539,6 +569,7 @@ def simulate_vehicle(model: dict, steps: int | None = None) -> InteractionResult
         info.update(guards.check_path(m, p))
     if model["solver"]["method"] == "modal":
         solver = _VehicleModal(track, vp, model, contact, info, ops, flexes)
+        info.update(check_wheel_steps(solver))  # every wheel's step stability and mode band, as a single wheel
     else:
         solver = _VehicleDirect(track, vp, model, contact, info, ops, flexes)
     if steps is not None:
