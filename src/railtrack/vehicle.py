@@ -304,6 +304,7 @@ class _VehicleModal:
         t = _time.perf_counter()
         z, x, v = self._initial(load[0])
         f = load[0].copy()
+        f_prev = f  # the contact iteration starts from the linear extrapolation of the last two steps
         x = gear.start(x, v, f)
         self.x_a[0], self.F[0] = x, f
         G, r, contact = self.G, vp.r, self.contact
@@ -323,7 +324,7 @@ class _VehicleModal:
                 j = k - s0
                 zE = E * z + f @ A0[j]
                 D = gear.predict(k) - (c[j + 1] @ zE).real - r[k + 1]
-                f = solve_contacts(contact, D, B[j + 1], f)
+                f, f_prev = solve_contacts(contact, D, B[j + 1], np.maximum(2.0 * f - f_prev, 0.0)), f
                 z = zE + f @ A1[j + 1]
                 x = gear.update(f)
                 Z[j + 1], self.x_a[k + 1], self.F[k + 1] = z, x, f
@@ -402,6 +403,7 @@ class _VehicleDirect:
         defo = np.array([self.contact.deformation(f) for f in F0])
         x = under(0, u) + defo + vp.r[0] + vp.g_elem[0] * F0
         f = F0.copy()
+        f_prev = f  # the contact iteration starts from the linear extrapolation of the last two steps
         x = gear.start(x, xv, f)
         sig = {k: np.empty((n, op.D.shape[0])) for k, op in self.ops.items()}
         x_a, F, w_rail = np.empty((n, nw)), np.empty((n, nw)), np.empty((n, nw))
@@ -431,7 +433,7 @@ class _VehicleDirect:
             B = np.array([p.N[k + 1] @ q[p.dofs[k + 1]] for p in paths])  # (n_w, n_w): response at i to F_j
             B[diag, diag] += vp.g_elem[k + 1]
             D = gear.predict(k) - under(k + 1, u_star) - vp.r[k + 1]
-            f = solve_contacts(self.contact, D, B + gear.Beta, f)
+            f, f_prev = solve_contacts(self.contact, D, B + gear.Beta, np.maximum(2.0 * f - f_prev, 0.0)), f
             u_new = u_star + q @ f
             acc_new = a0 * (u_new - u) - 4.0 / h * v - acc
             v = v + 0.5 * h * (acc + acc_new)
