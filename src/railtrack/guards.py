@@ -427,9 +427,12 @@ def check_static_flexibility(solver, steps, g, c, info):
     difference lands in ``info["guard_static_error"]``. It is round-off with the residual
     terms and the truncation error without them.
     """
-    mb, flex = solver.basis, solver.flex
-    exact = flex.point(flex.Kinv_blocks) + solver.path.g_elem
-    err = max(abs(float((c[j] @ (-g[j] / mb.lam)).real + solver.g_res[j]) - exact[j]) / abs(exact[j]) for j in steps)
+    mb, flex, path = solver.basis, solver.flex, solver.path
+
+    def exact(j):  # N^T K^-1 N + element flexibility at step j only
+        return float(path.N[j] @ flex.Kinv_blocks[flex.step_elem[j]] @ path.N[j]) + path.g_elem[j]
+
+    err = max(abs(float((c[j] @ (-g[j] / mb.lam)).real + solver.g_res[j]) - exact(j)) / abs(exact(j)) for j in steps)
     info["guard_static_error"] = err
     if err > MAX_STATIC_ERROR:
         _warn(

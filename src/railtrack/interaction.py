@@ -320,20 +320,30 @@ def simulate(model: dict, steps: int | None = None) -> InteractionResult:
     info["total_time"] = _time.perf_counter() - t0
     info["contact_loss_steps"] = int(np.count_nonzero(res.contact_lost))
     info["contact_loss_intervals"] = res.contact_loss_intervals()
-    guards.check_result(res)  # NaN/inf in any history, plausibility
-    if steps is None:  # a shortened run (railtrack check) has no zone maxima to judge
-        from .stresses import steadiness
-
-        info.update(steadiness(res))
-        if not info["steady"]:
-            warnings.warn(
-                f"zone maxima not steady ({info['steady_flags']}): a start-up transient or end effect exceeds "
-                f"evaluation.steady_tolerance = {model['evaluation']['steady_tolerance']:g} of the maximum; lengthen "
-                "solver.ramp_length / the run-in or move the evaluated zone away from the ends",
-                guards.RailtrackAccuracyWarning,
-                stacklevel=2,
-            )
+    check_run(res, shortened=steps is not None)
     return res
+
+
+def check_run(res, shortened: bool = False):
+    """After a run: finite histories and plausibility (guards), then the steadiness of the zone maxima.
+
+    A shortened run (``railtrack check``) has no zone maxima to judge, so it skips the steadiness check.
+    """
+    guards.check_result(res)
+    if shortened:
+        return
+    from .stresses import steadiness
+
+    info = res.info
+    info.update(steadiness(res))
+    if not info["steady"]:
+        warnings.warn(
+            f"zone maxima not steady ({info['steady_flags']}): a start-up transient or end effect exceeds "
+            f"evaluation.steady_tolerance = {res.model['evaluation']['steady_tolerance']:g} of the maximum; lengthen "
+            "solver.ramp_length / the run-in or move the evaluated zone away from the ends",
+            guards.RailtrackAccuracyWarning,
+            stacklevel=3,
+        )
 
 
 def _warn_truncation_bias(res, truncated):
@@ -419,6 +429,17 @@ def contact_vectors(basis, path, k0, k1, P=None):
     return C_raw / basis.a, C_raw * basis.weight
 
 
+def track_modes(track, model, info):
+    """The modal basis of ``solver.n_modes`` / ``solver.max_frequency``, its cost and band in ``info``."""
+    s = model["solver"]
+    t = _time.perf_counter()
+    mb = modal_analysis(track, n_modes=s["n_modes"], max_frequency=s["max_frequency"])
+    info["modal_time"] = _time.perf_counter() - t
+    info["n_mode_pairs"] = mb.n_pairs
+    info["max_mode_frequency"] = float(mb.frequencies.max())
+    return mb
+
+
 def _chunks(n, size):
     """Consecutive step ranges [k0, k1) covering 0..n."""
     return [(k0, min(n, k0 + size)) for k0 in range(0, n, size)]
@@ -439,11 +460,7 @@ class _ModalSolver:
         self.track, self.path, self.model, self.contact, self.info = track, path, model, contact, info
         self.ops, self.flex = ops, flex
         s = model["solver"]
-        t = _time.perf_counter()
-        self.basis = mb = modal_analysis(track, n_modes=s["n_modes"], max_frequency=s["max_frequency"])
-        info["modal_time"] = _time.perf_counter() - t
-        info["n_mode_pairs"] = mb.n_pairs
-        info["max_mode_frequency"] = float(mb.frequencies.max())
+        self.basis = mb = track_modes(track, model, info)
         t = _time.perf_counter()
         self.chunk = max(64, self.CHUNK_BYTES // (16 * len(mb.lam)))
         self.residual = s["residual"]

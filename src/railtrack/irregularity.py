@@ -12,8 +12,6 @@ distance. A dip or a flat lets the wheel fall; a bump pushes it up.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
 from .errors import ModelError
@@ -77,22 +75,10 @@ def load_profile(path):
     Every value must be a finite number. Messages name the file and the line, never its
     content (an arbitrary file given by mistake is not echoed into the log).
     """
-    p = Path(path)
+    from .modelfile import read_text_file
+
     label = f"irregularity.file {str(path)!r}"
-    try:
-        if p.is_dir():
-            raise ModelError(f"{label} is a directory, not a CSV profile")
-        if p.stat().st_size > MAX_PROFILE_BYTES:
-            raise ModelError(f"{label} is larger than {MAX_PROFILE_BYTES} bytes")
-        raw = p.read_bytes()
-    except FileNotFoundError:
-        raise ModelError(f"{label} does not exist") from None
-    except OSError as exc:
-        raise ModelError(f"{label} cannot be read: {exc.strerror}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError:
-        raise ModelError(f"{label} is not a UTF-8 text CSV file (binary?)") from None
+    text = read_text_file(path, label, MAX_PROFILE_BYTES, "CSV profile")
     rows = []
     for number, line in enumerate(text.splitlines(), start=1):
         line = line.split("#", 1)[0].strip()

@@ -88,10 +88,10 @@ def parse_yaml(text: str, what: str):
         raise ModelError(f"{what} is not valid YAML: {exc}") from None
 
 
-def read_yaml(path, what: str = "file"):
-    """Read a YAML file strictly: a regular, readable, text file of at most MAX_BYTES, no repeated keys."""
+def read_text_file(path, label: str, max_bytes: int, kind: str) -> str:
+    """The text of a regular, readable UTF-8 file of at most ``max_bytes``; every failure a
+    :class:`ModelError` naming ``label`` (never the file's content)."""
     path = Path(path)
-    label = f"{what} {path}"
     try:
         st = path.stat()
     except FileNotFoundError:
@@ -99,19 +99,25 @@ def read_yaml(path, what: str = "file"):
     except OSError as exc:
         raise ModelError(f"{label} cannot be read: {exc.strerror}") from None
     if stat.S_ISDIR(st.st_mode):
-        raise ModelError(f"{label} is a directory, not a YAML file")
+        raise ModelError(f"{label} is a directory, not a {kind}")
     if not stat.S_ISREG(st.st_mode):
         raise ModelError(f"{label} is not a regular file (a device, pipe or socket)")
-    if st.st_size > MAX_BYTES:
-        raise ModelError(f"{label} has {st.st_size} bytes, more than the {MAX_BYTES} a YAML model may have")
+    if st.st_size > max_bytes:
+        raise ModelError(f"{label} has {st.st_size} bytes, more than the {max_bytes} a {kind} may have")
     try:
         raw = path.read_bytes()
     except OSError as exc:
         raise ModelError(f"{label} cannot be read: {exc.strerror}") from None
     try:
-        text = raw.decode("utf-8")
+        return raw.decode("utf-8")
     except UnicodeDecodeError:
         raise ModelError(f"{label} is not a UTF-8 text file (binary?)") from None
+
+
+def read_yaml(path, what: str = "file"):
+    """Read a YAML file strictly: a regular, readable, text file of at most MAX_BYTES, no repeated keys."""
+    label = f"{what} {Path(path)}"
+    text = read_text_file(path, label, MAX_BYTES, "YAML file")
     if "\x00" in text:
         raise ModelError(f"{label} is not a text file (it holds NUL bytes)")
     return parse_yaml(text, label)

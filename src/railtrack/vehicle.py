@@ -40,10 +40,11 @@ from .interaction import (
     PathFlexibility,
     WheelPath,
     _chunks,
+    check_run,
     contact_vectors,
+    track_modes,
     zone_operators,
 )
-from .modal import modal_analysis
 from .parameters import vehicle_wheels
 from .progress import Progress
 from .threads import with_limited_blas
@@ -241,11 +242,7 @@ class _VehicleModal:
         self.track, self.vpath, self.model, self.contact, self.info = track, vpath, model, contact, info
         self.ops, self.flexes = ops, flexes
         s = model["solver"]
-        t = _time.perf_counter()
-        self.basis = mb = modal_analysis(track, n_modes=s["n_modes"], max_frequency=s["max_frequency"])
-        info["modal_time"] = _time.perf_counter() - t
-        info["n_mode_pairs"] = mb.n_pairs
-        info["max_mode_frequency"] = float(mb.frequencies.max())
+        self.basis = mb = track_modes(track, model, info)
         t = _time.perf_counter()
         nw, n = len(vpath.paths), len(vpath)
         self.chunk = max(64, self.CHUNK_BYTES // (16 * len(mb.lam) * nw))
@@ -545,10 +542,6 @@ def simulate_vehicle(model: dict, steps: int | None = None) -> InteractionResult
     every wheel's, (n_t, n_wheels); the stresses and their static references are those of
     all wheels together.
     """
-    import warnings
-
-    from .stresses import steadiness
-
     t0 = _time.perf_counter()
     track = TrackModel(model)
     vp = VehiclePath(track, model)
@@ -593,15 +586,5 @@ def simulate_vehicle(model: dict, steps: int | None = None) -> InteractionResult
     info["contact_loss_steps"] = int(np.count_nonzero(lost))
     info["contact_loss_steps_per_wheel"] = [int(c) for c in lost.sum(axis=0)]
     info["contact_loss_intervals"] = res.contact_loss_intervals()
-    guards.check_result(res)
-    if steps is None:
-        info.update(steadiness(res))
-        if not info["steady"]:
-            warnings.warn(
-                f"zone maxima not steady ({info['steady_flags']}): a start-up transient or end effect exceeds "
-                f"evaluation.steady_tolerance = {model['evaluation']['steady_tolerance']:g} of the maximum; lengthen "
-                "solver.ramp_length / the run-in or move the evaluated zone away from the ends",
-                guards.RailtrackAccuracyWarning,
-                stacklevel=2,
-            )
+    check_run(res, shortened=steps is not None)
     return res
