@@ -40,9 +40,9 @@ RAILTRACK = [sys.executable, "-m", "railtrack.cli"]
 CHILD = r"""
 import json, resource, sys, time
 t0 = time.perf_counter()
-from railtrack.interaction import simulate
-from railtrack.modelfile import load_model
-from railtrack.stresses import maxima
+from railtrack.dynamics.interaction import simulate
+from railtrack.io.modelfile import load_model
+from railtrack.dynamics.stresses import maxima
 t_import = time.perf_counter() - t0
 spec = json.loads(sys.argv[1])
 m = load_model(spec["model"])
@@ -198,8 +198,8 @@ def startup(args):
         "xarray",
         "pandas",
         "matplotlib",
-        "railtrack.interaction",
-        "railtrack.netcdf",
+        "railtrack.dynamics.interaction",
+        "railtrack.io.netcdf",
     ):
         print(f"  {name:24s} " + (f"{cum[name]:.3f} s (cumulative, first import)" if name in cum else "not imported"))
 

@@ -13,7 +13,7 @@ the centre; any design run id such as ``r16``) it runs
    (``solver.start: rest``), zone sleepers 8-18, 80 mode pairs;
 
 and prints the maxima of sigma_A, sigma_B, sigma_C and the contact force, their deviation
-from the doubled run-in, the steadiness flags (``railtrack.stresses.steadiness``) and the
+from the doubled run-in, the steadiness flags (``railtrack.dynamics.stresses.steadiness``) and the
 phase times of the run (``InteractionResult.info``, best of ``--repeat``). BLAS on one thread.
 """
 
@@ -34,9 +34,9 @@ import warnings  # noqa: E402
 import yaml  # noqa: E402
 
 from railtrack import study  # noqa: E402
-from railtrack.interaction import simulate  # noqa: E402
-from railtrack.parameters import set_value  # noqa: E402
-from railtrack.stresses import maxima  # noqa: E402
+from railtrack.dynamics.interaction import simulate  # noqa: E402
+from railtrack.dynamics.stresses import maxima  # noqa: E402
+from railtrack.model.parameters import set_value  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 KEYS = ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "contact_force")

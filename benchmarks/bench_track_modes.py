@@ -18,8 +18,8 @@ import time
 import numpy as np
 import scipy
 
-from railtrack.modal import modal_analysis
-from railtrack.track import TrackModel
+from railtrack.dynamics.modal import modal_analysis
+from railtrack.track.assembly import TrackModel
 
 CENTRE_POINT = {"track": {"rail": {"section": {"between": ["R65", "R75"], "fraction": 0.5}}}}
 
@@ -41,7 +41,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
 
     if args.model:
-        from railtrack.modelfile import load_model
+        from railtrack.io.modelfile import load_model
 
         model, label = load_model(args.model), args.model
     else:

@@ -1,4 +1,4 @@
-"""Benchmark: cost of the time step with several wheels (railtrack.vehicle).
+"""Benchmark: cost of the time step with several wheels (railtrack.dynamics.vehicle).
 
     python benchmarks/bench_vehicle.py [--repeat 3]
 
@@ -24,8 +24,8 @@ from pathlib import Path
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[_var] = "1"
 
-from railtrack.interaction import simulate  # noqa: E402
-from railtrack.modelfile import load_model  # noqa: E402
+from railtrack.dynamics.interaction import simulate  # noqa: E402
+from railtrack.io.modelfile import load_model  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 

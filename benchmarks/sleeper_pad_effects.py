@@ -14,7 +14,7 @@ pads   the centre-point model with point pads and pads distributed over 0.125 / 
        need elements shorter than the pad: docs/sleeper-and-pads.md): the maxima and the
        contact force's dynamic increment max F / F0.
 
-Prints tables; the model runs are the study's own (railtrack.study.model_at), so the design
+Prints tables; the model runs are the study's own (railtrack.study.design_study.model_at), so the design
 and load case follow config/config.yaml.
 """
 
@@ -32,11 +32,11 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from railtrack.interaction import simulate  # noqa: E402
-from railtrack.parameters import set_value, validate_model  # noqa: E402
-from railtrack.sections import RECTANGULAR_SLEEPER_SEGMENTS  # noqa: E402
-from railtrack.stresses import maxima  # noqa: E402
-from railtrack.study import build_design, model_at  # noqa: E402
+from railtrack.dynamics.interaction import simulate  # noqa: E402
+from railtrack.dynamics.stresses import maxima  # noqa: E402
+from railtrack.model.parameters import set_value, validate_model  # noqa: E402
+from railtrack.model.sections import RECTANGULAR_SLEEPER_SEGMENTS  # noqa: E402
+from railtrack.study.design_study import build_design, model_at  # noqa: E402
 
 KEYS = ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "contact_force")
 RECTANGLE = [{"length": g.length, "width": g.top_width, "height": g.height} for g in RECTANGULAR_SLEEPER_SEGMENTS]

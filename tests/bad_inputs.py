@@ -4,7 +4,7 @@
 A case is ``(category, files, argv, expect)``: ``files`` {name: text or bytes} written to a
 scratch folder, ``argv`` the ``railtrack`` arguments (``{d}`` = that folder), ``expect`` either
 ``("error", [words in the message])`` (exit code 2, no traceback) or ``("ok", [])``. Study-level
-cases (``argv`` a callable name) call :mod:`railtrack.study` with the config file instead.
+cases (``argv`` a callable name) call :mod:`railtrack.study.design_study` with the config file instead.
 """
 
 from __future__ import annotations
@@ -348,7 +348,7 @@ CASES = {
 
 def config_file_check(path):
     """What the workflow does with a config file: the strict re-read (if any), then the factor checks."""
-    from railtrack import study
+    from railtrack.study import design_study as study
 
     if hasattr(study, "check_config_file"):
         study.check_config_file(path)
@@ -356,13 +356,13 @@ def config_file_check(path):
 
 
 def factors_check(path):
-    from railtrack import study
+    from railtrack.study import design_study as study
 
     study.check_factors(yaml.safe_load(open(path))["factors"])
 
 
 def speeds_check(path):
-    from railtrack import study
+    from railtrack.study import design_study as study
 
     study.speed_runs(yaml.safe_load(open(path)))
 

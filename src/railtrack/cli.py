@@ -9,14 +9,14 @@ from pathlib import Path
 
 import yaml
 
-from . import __version__
-from .errors import ModelError
-from .threads import limit_blas_at_start
+from railtrack import __version__
+from railtrack.errors import ModelError
+from railtrack.runtime.threads import limit_blas_at_start
 
 
 def describe_rows(spec=None, prefix=""):
     """One dict per model key: key, unit, choices, default (JSON-ready) and meaning."""
-    from .parameters import MODEL_SPEC, Param
+    from railtrack.model.parameters import MODEL_SPEC, Param
 
     rows = []
     for name, sub in (MODEL_SPEC if spec is None else spec).items():
@@ -60,7 +60,7 @@ def _describe(fmt: str) -> str:
 
 
 def _parse_set(items):
-    from .modelfile import parse_yaml
+    from railtrack.io.modelfile import parse_yaml
 
     out = []
     for item in items or []:
@@ -76,7 +76,7 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
 
 
 def _load(args):
-    from .modelfile import load_model
+    from railtrack.io.modelfile import load_model
 
     return load_model(args.model, _parse_set(args.set))
 
@@ -142,7 +142,7 @@ def main(argv=None) -> int:
         if args.command == "plot":
             import xarray as xr
 
-            from . import plots
+            from railtrack.plotting import figures as plots
 
             try:
                 with xr.open_dataset(args.run) as ds:
@@ -158,8 +158,8 @@ def main(argv=None) -> int:
             return 0
         import warnings
 
-        from .atomic import check_output_path
-        from .interaction import simulate
+        from railtrack.dynamics.interaction import simulate
+        from railtrack.io.atomic import check_output_path
 
         warnings.showwarning = _show_warning
         model = _load(args)  # all --set overrides first, then one validation
@@ -173,8 +173,8 @@ def main(argv=None) -> int:
             return 0
         inputs = [args.model, model["irregularity"]["file"] if model["irregularity"]["kind"] == "profile" else None]
         check_output_path(args.output, inputs)  # before the solve, not after it
-        from .netcdf import write_run
-        from .stresses import maxima
+        from railtrack.dynamics.stresses import maxima
+        from railtrack.io.netcdf import write_run
 
         result = simulate(model)
         try:

@@ -58,7 +58,7 @@ rule findings:
         "results/effects.csv",
         "results/curvature.csv",
         "results/optimum.csv",
-        code=[str(_PKG / "findings.py")],
+        code=package_files("study/findings.py"),
         # once `snakemake -c2 paper` has run, its responses join the page (and a newer paper run refreshes it)
         paper=lambda w: [PAPER_RESPONSES] if Path(PAPER_RESPONSES).exists() else [],
         bogie=lambda w: [BOGIE_RESPONSES] if Path(BOGIE_RESPONSES).exists() else [],

@@ -5,7 +5,8 @@ from pathlib import Path
 from snakemake.utils import validate
 
 import railtrack
-from railtrack import snakemake_locks, study
+from railtrack.runtime import snakemake_locks
+from railtrack.study import design_study as study
 
 # A killed run (SIGKILL, power loss) leaves its lock behind: remove it when its process is gone, so that
 # a plain `snakemake -c2` resumes (rerun-incomplete in profiles/default reruns its unfinished jobs).
@@ -31,29 +32,22 @@ RUNS = list(MODELS)
 CENTRE_RUN = DESIGN.centre_runs[0] if DESIGN.centre_runs else None
 
 _PKG = Path(railtrack.__file__).parent
-# Snakemake does not see edits to the imported package: list the files each stage depends on.
-SOLVER_CODE = sorted(
-    str(_PKG / f)
-    for f in (
-        "beam.py",
-        "contact.py",
-        "guards.py",
-        "interaction.py",
-        "irregularity.py",
-        "modal.py",
-        "netcdf.py",
-        "parameters.py",
-        "sections.py",
-        "speed.py",
-        "stresses.py",
-        "threads.py",
-        "track.py",
-        "vehicle.py",
-        "data/sections.yaml",
-    )
-)
-ANALYSIS_CODE = sorted(str(p) for p in (_PKG / "doe").glob("*.py")) + [str(_PKG / "study.py")]
-PLOT_CODE = [str(_PKG / "plots.py")]
+
+
+def package_files(*parts):
+    """Files of the package's layers (subpackage names or module paths): Snakemake does not see edits
+    to an imported package, so each stage lists the code it depends on."""
+    out = []
+    for part in parts:
+        path = _PKG / part
+        out += sorted(str(p) for p in path.rglob("*") if p.suffix in {".py", ".yaml"}) if path.is_dir() else [str(path)]
+    return out
+
+
+# the solver: the model specification, the track, the dynamics, the NetCDF writer and the BLAS threads
+SOLVER_CODE = package_files("model", "track", "dynamics", "io/netcdf.py", "runtime/threads.py")
+ANALYSIS_CODE = package_files("doe", "study/design_study.py")
+PLOT_CODE = package_files("plotting/figures.py")
 
 FIGURE_NAMES = [
     "stress_histories",
@@ -74,7 +68,7 @@ def run_model(wildcards):
 
 # ---- opt-in targets: speed sweep (speed.smk) and follow-up (followup.smk) ----------------------------
 # package files of the opt-in targets (Snakemake does not see edits to the imported package)
-BEYOND_CODE = [str(_PKG / f) for f in ("speed.py", "plots_beyond.py")]
+BEYOND_CODE = package_files("dynamics/resonance.py", "plotting/study_figures.py")
 SPEED_RUNS = study.speed_runs(config)  # run id "{point}_{kmh}" -> {point, speed_kmh}
 _SPEED_STUDY_POINTS = [p for p in config["speed_sweep"]["points"] if p != "centre"]
 

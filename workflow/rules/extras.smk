@@ -9,7 +9,7 @@ LOAD_CASES = ["wheel_flat", "random_irregularity"]
 rule load_case:
     input:
         model=str(Path(workflow.basedir) / "config" / "models" / "{case}.yaml"),
-        code=SOLVER_CODE + [str(_PKG / "irregularity.py")],
+        code=SOLVER_CODE,
     output:
         nc="results/load_cases/{case}.nc",
         png=report("results/load_cases/{case}.png", category="Load cases", caption="../report/load_case.rst"),
@@ -28,7 +28,7 @@ rule load_cases:
 
 rule receptance:
     input:
-        code=[str(_PKG / "exact.py"), str(_PKG / "track.py")],
+        code=package_files("track"),
     output:
         report("results/figures/receptance.png", category="Track", caption="../report/receptance.rst"),
     log:

@@ -10,7 +10,7 @@ rule verification:
         predicted="results/predicted_vs_simulated.csv",
         curvature="results/curvature.csv",
         optimum="results/optimum.csv",
-        code=ANALYSIS_CODE + [str(_PKG / "report.py")],
+        code=ANALYSIS_CODE + package_files("study/report.py"),
     output:
         report("results/verification.csv", category="Verification", caption="../report/verification.rst"),
     log:
@@ -33,7 +33,7 @@ if HAS_FINDINGS:
     rule findings_page:
         input:
             FINDINGS_MD,
-            code=[str(_PKG / "report.py")],
+            code=package_files("study/report.py"),
         output:
             report("results/report/findings.html", category="Findings", caption="../report/findings.rst"),
         log:

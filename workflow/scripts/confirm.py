@@ -2,10 +2,10 @@
 
 import pandas as pd
 
-from railtrack import study
-from railtrack.interaction import simulate
-from railtrack.modelfile import dump_model
-from railtrack.netcdf import to_dataset, write_atomic
+from railtrack.dynamics.interaction import simulate
+from railtrack.io.modelfile import dump_model
+from railtrack.io.netcdf import to_dataset, write_atomic
+from railtrack.study import design_study as study
 
 study.log_to(snakemake.log[0])
 config = snakemake.config

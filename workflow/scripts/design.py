@@ -1,6 +1,6 @@
 """Design table and alias structure of the study."""
 
-from railtrack import study
+from railtrack.study import design_study as study
 
 study.log_to(snakemake.log[0])
 config = {"design": snakemake.params.design, "factors": snakemake.params.factors}

@@ -5,7 +5,8 @@ from pathlib import Path
 import pandas as pd
 import xarray as xr
 
-from railtrack import plots, study
+from railtrack.plotting import figures as plots
+from railtrack.study import design_study as study
 
 study.log_to(snakemake.log[0])
 config = {"design": snakemake.params.design, "factors": snakemake.params.factors, "analysis": snakemake.params.analysis}

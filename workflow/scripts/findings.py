@@ -1,6 +1,7 @@
 """The findings page (results/findings.md) from the study's tables; the paper's method and the M62 bogie beside it if run."""
 
-from railtrack import findings, study
+from railtrack.study import design_study as study
+from railtrack.study import findings
 
 study.log_to(snakemake.log[0])
 print(

@@ -2,7 +2,7 @@
 
 import pandas as pd
 
-from railtrack import study
+from railtrack.study import design_study as study
 
 study.log_to(snakemake.log[0])
 config = {"factors": snakemake.params.factors, "followup": snakemake.params.followup}

@@ -2,7 +2,8 @@
 
 import pandas as pd
 
-from railtrack import plots_beyond, study
+from railtrack.plotting import study_figures as plots_beyond
+from railtrack.study import design_study as study
 
 study.log_to(snakemake.log[0])
 config = {

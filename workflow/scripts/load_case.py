@@ -1,10 +1,10 @@
 """One example load case from config/models/: NetCDF history and contact-force figure."""
 
-from railtrack import plots
-from railtrack.atomic import log_to
-from railtrack.interaction import simulate
-from railtrack.modelfile import load_model
-from railtrack.netcdf import to_dataset, write_atomic
+from railtrack.dynamics.interaction import simulate
+from railtrack.io.atomic import log_to
+from railtrack.io.modelfile import load_model
+from railtrack.io.netcdf import to_dataset, write_atomic
+from railtrack.plotting import figures as plots
 
 log_to(snakemake.log[0])
 result = simulate(load_model(snakemake.input.model))

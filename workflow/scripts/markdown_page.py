@@ -1,10 +1,10 @@
-"""A markdown file of the results as an HTML page of the report (railtrack.report.markdown_to_html)."""
+"""A markdown file of the results as an HTML page of the report (railtrack.study.report.markdown_to_html)."""
 
 from pathlib import Path
 
-from railtrack import study
-from railtrack.atomic import write_text
-from railtrack.report import markdown_to_html
+from railtrack.io.atomic import write_text
+from railtrack.study import design_study as study
+from railtrack.study.report import markdown_to_html
 
 study.log_to(snakemake.log[0])
 write_text(

@@ -6,12 +6,12 @@ and the reason in the log and on the console.
 
 import sys
 
-from railtrack.atomic import log_to
+from railtrack.dynamics.interaction import simulate
+from railtrack.dynamics.stresses import maxima
 from railtrack.errors import ModelError
-from railtrack.interaction import simulate
-from railtrack.modelfile import dump_model
-from railtrack.netcdf import write_run
-from railtrack.stresses import maxima
+from railtrack.io.atomic import log_to
+from railtrack.io.modelfile import dump_model
+from railtrack.io.netcdf import write_run
 
 log_to(snakemake.log[0])
 model = snakemake.params.model

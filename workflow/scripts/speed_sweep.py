@@ -2,9 +2,10 @@
 
 import pandas as pd
 
-from railtrack import plots_beyond, study
-from railtrack.modelfile import load_model
-from railtrack.speed import wheel_track_resonance
+from railtrack.dynamics.resonance import wheel_track_resonance
+from railtrack.io.modelfile import load_model
+from railtrack.plotting import study_figures as plots_beyond
+from railtrack.study import design_study as study
 
 study.log_to(snakemake.log[0])
 runs = snakemake.params.runs

@@ -1,9 +1,9 @@
-"""The verification summary of the study for the report (railtrack.report.verification_summary)."""
+"""The verification summary of the study for the report (railtrack.study.report.verification_summary)."""
 
 import pandas as pd
 
-from railtrack import study
-from railtrack.report import verification_summary
+from railtrack.study import design_study as study
+from railtrack.study.report import verification_summary
 
 study.log_to(snakemake.log[0])
 inp = snakemake.input

@@ -1,0 +1,273 @@
+"""Complex modal analysis of the non-proportionally damped track (paper eqs 2-4).
+
+First-order form: y = [u; u'],
+A = [[C, M], [M, 0]], B = [[K, 0], [0, -M]], A y' + B y = [f; 0].
+Eigenpairs (lambda_n A + B) psi_n = 0 with psi_n = [phi_n; lambda_n phi_n]; the
+normalisation constants a_n = psi_n^T A psi_n and b_n = psi_n^T B psi_n = -lambda_n a_n
+decouple the equations into a_n z_n' + b_n z_n = phi_n^T f (paper eq. 4).
+
+The lowest modes come from sparse shift-invert Arnoldi (ARPACK) on B^-1 A, which needs
+only a factorisation of K, because B^-1 A [v1; v2] = [K^-1 (C v1 + M v2); -v1].
+Modes come in complex-conjugate pairs (underdamped) or as real eigenvalues
+(overdamped); one representative of each pair is kept with weight 2, real modes with
+weight 1, so u = sum_n weight_n Re(phi_n z_n).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as la
+import scipy.sparse as sp
+import scipy.sparse.linalg as sla
+
+from railtrack.errors import ModelError
+from railtrack.runtime.threads import with_limited_blas
+from railtrack.track.assembly import unit_columns
+
+DENSE_MAX_DOF = 1500
+"""Largest track (DOFs) whose modes may come from a dense eigen-solution of B^-1 A: that forms
+two dense 2N x 2N matrices (2 x 72 MB at this size), so longer tracks always use ARPACK."""
+
+
+def state_matrices(M, C, K):
+    """The first-order pencil (A, B) of ``M u'' + C u' + K u = f`` (sparse)."""
+    Z = sp.csc_matrix(M.shape)
+    A = sp.bmat([[C, M], [M, None]], format="csc")
+    B = sp.bmat([[K, Z], [Z, -M]], format="csc")
+    return A, B
+
+
+def _representatives(lam, vec, tol=1e-9):
+    """Keep one eigenvalue of each conjugate pair (Im > 0) and every real one."""
+    scale = np.abs(lam)
+    real = np.abs(lam.imag) <= tol * scale
+    keep = real | (lam.imag > 0)
+    lam = np.where(real, lam.real, lam)[keep]
+    vec = vec[:, keep]
+    vec[:, real[keep]] = vec[:, real[keep]].real
+    weight = np.where(real[keep], 1.0, 2.0)
+    return lam, vec, weight
+
+
+def _pair_count(weight):
+    """Number of 'mode pairs': a complex pair counts one, each real eigenvalue a half."""
+    return weight.sum() / 2.0
+
+
+class EigenvalueProperties:
+    """Frequencies and damping ratios of complex eigenvalues ``self.lam`` [1/s]."""
+
+    @property
+    def frequencies(self):
+        """Undamped natural frequencies |lambda_n| / 2 pi [Hz]."""
+        return np.abs(self.lam) / (2 * np.pi)
+
+    @property
+    def damping_ratios(self):
+        """Modal damping ratios -Re(lambda_n) / |lambda_n| [1]."""
+        return -self.lam.real / np.abs(self.lam)
+
+
+@dataclass
+class ModalBasis(EigenvalueProperties):
+    """Truncated complex modal basis of a track model.
+
+    Attributes
+    ----------
+    lam : ndarray, complex, shape (n,)
+        Eigenvalues lambda_n (one per conjugate pair, Im > 0, plus real ones) [1/s].
+    phi : ndarray, complex, shape (n_dof, n)
+        Displacement part of the eigenvectors.
+    a : ndarray, complex, shape (n,)
+        Normalisation constants a_n = psi_n^T A psi_n (paper eq. 4); b_n = -lambda_n a_n.
+    weight : ndarray, shape (n,)
+        2 for a conjugate pair, 1 for a real (overdamped) eigenvalue.
+    """
+
+    lam: np.ndarray
+    phi: np.ndarray
+    a: np.ndarray
+    weight: np.ndarray
+    K_factor: object = None
+
+    @property
+    def b(self):
+        """Modal stiffness constants b_n = -lambda_n a_n."""
+        return -self.lam * self.a
+
+    @property
+    def n_pairs(self) -> float:
+        """Number of mode pairs kept."""
+        return _pair_count(self.weight)
+
+    def modal_load(self, f):
+        """z_n' = lambda_n z_n + phi_n^T f / a_n: the factor phi_n^T f / a_n for load(s) f."""
+        return (self.phi.T @ f) / self.a if np.ndim(f) == 1 else (self.phi.T @ f) / self.a[:, None]
+
+    def physical(self, z, rows=None):
+        """u = sum weight_n Re(phi_n z_n); ``rows`` selects DOFs."""
+        phi = self.phi if rows is None else self.phi[rows]
+        return (phi * self.weight) @ z if np.isrealobj(z) and np.isrealobj(phi) else ((phi * self.weight) @ z).real
+
+    def truncated_static(self, f):
+        """Static response of the kept modes, -sum_kept Re(phi phi^T f / (lambda a)) (f: vector or matrix)."""
+        d = self.weight / (self.lam * self.a)
+        return -((self.phi * d) @ (self.phi.T @ f)).real
+
+    def residual_static(self, f):
+        """Static correction of the truncated modes, G_res f = K^-1 f + sum_kept phi phi^T f/(lambda a)."""
+        return self.K_factor.solve(f) - self.truncated_static(f)
+
+    def residual_flexibility(self, cols):
+        """Columns ``cols`` of G_res (dense, shape (n_dof, len(cols)))."""
+        return self.residual_static(unit_columns(self.phi.shape[0], cols))
+
+    def receptance(self, omega, f, rows=None, residual=False):
+        """Modal frequency response sum phi phi^T f / (a (i omega - lambda)) (+ G_res f).
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies [rad/s].
+        f : ndarray, shape (n_dof,)
+            Load pattern.
+        rows : index, optional
+            DOFs of the response.
+        residual : bool
+            Add the static residual flexibility of the truncated modes.
+        """
+        omega = np.atleast_1d(omega)[:, None]
+        phi_r = self.phi if rows is None else self.phi[rows]
+        g = self.phi.T @ f / self.a
+        c1 = g / (1j * omega - self.lam)
+        c2 = np.where(self.weight == 2, np.conj(g) / (1j * omega - np.conj(self.lam)), 0.0)
+        H = c1 @ phi_r.T + c2 @ np.conj(phi_r).T
+        if residual:
+            res = self.residual_static(f)
+            H = H + (res if rows is None else res[rows])
+        return H
+
+
+def undamped_mode_count(track, frequency: float) -> int:
+    """Number of undamped natural frequencies of the track below ``frequency`` [Hz].
+
+    Sylvester's law of inertia: the count of negative eigenvalues of K - omega^2 M, read
+    off the pivots of its symmetric (no-pivoting) sparse LDL^T factorisation. One sparse
+    factorisation: cheap next to the eigen-solution, whose size it sets (the damped pencil
+    has about as many eigenvalue pairs below the same frequency; the caller verifies).
+    """
+    D = (track.K - (2.0 * np.pi * frequency) ** 2 * track.M).tocsc()
+    lu = sla.splu(D, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    return int(np.count_nonzero(lu.U.diagonal() < 0.0))
+
+
+@with_limited_blas
+def modal_analysis(
+    track, n_modes: int | None = 150, max_frequency: float | None = None, tol: float = 0.0, method: str = "arpack"
+) -> ModalBasis:
+    """Lowest complex modes of a :class:`~railtrack.track.assembly.TrackModel` (paper eq. 3).
+
+    Parameters
+    ----------
+    track : TrackModel
+        Assembled track (sparse M, C, K).
+    n_modes : int or None
+        Number of mode pairs to keep (smallest |lambda| first); ``None`` with
+        ``method="dense"`` keeps the complete set.
+    max_frequency : float, optional
+        Keep instead every mode with |lambda| / 2 pi <= max_frequency [Hz].
+    tol : float
+        ARPACK tolerance (0: machine precision).
+    method : {"arpack", "dense"}
+        Sparse shift-invert Arnoldi on B^-1 A (default), or a dense eigen-solution of
+        B^-1 A (small models and verification only: O(N^3)).
+
+    Returns
+    -------
+    ModalBasis
+    """
+    M, C, _K = track.M, track.C, track.K
+    n = M.shape[0]
+    K_factor = track.K_factor
+
+    def matvec(v):
+        v1, v2 = v[:n], v[n:]
+        return np.concatenate([K_factor.solve(C @ v1 + M @ v2), -v1])
+
+    def dense():
+        mu, vec = la.eig(matvec(np.eye(2 * n)))
+        return -1.0 / mu, vec
+
+    if method == "dense":
+        lam, vec = dense()
+    elif method == "arpack":
+        op = sla.LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=float)
+        # a fixed start vector: ARPACK's default is random, which makes the modes (and every result)
+        # differ between runs in the last digits; a seeded generic vector keeps runs bit-identical
+        v0 = np.random.default_rng(2 * n).standard_normal(2 * n)
+        if max_frequency is None:
+            want = 2 * (n_modes or 50) + 4
+        else:
+            # one Arnoldi run of the right size: the undamped count below 1.05 f_max, with a margin
+            want = 2 * undamped_mode_count(track, 1.05 * max_frequency) + 8
+        while True:
+            k = min(want, 2 * n - 2)
+            # Krylov space: k + 80 was measured 10-30 % faster than ARPACK's suggested 2k + 1 for k ~ 160;
+            # for the many clustered modes of long tracks 1.5 k is faster (k = 366: 4.5 s against 5.6 s)
+            ncv = k + 80 if k < 240 else 3 * k // 2
+            mu, vec = sla.eigs(op, k=k, which="LM", tol=tol, ncv=min(2 * n, ncv), v0=v0)
+            lam = -1.0 / mu
+            top = np.abs(lam).max() / (2 * np.pi)
+            if max_frequency is None or top > max_frequency or k >= 2 * n - 2:
+                break
+            # eigenvalue count grows about linearly with frequency here: extrapolate, with a margin
+            want = int(np.ceil(1.15 * k * max_frequency / top)) + 8
+            if want > 2 * n // 3 and n <= DENSE_MAX_DOF:  # Arnoldi on most of the spectrum is slower than a dense solve
+                lam, vec = dense()
+                break
+    else:
+        raise ModelError(f"modal method must be 'arpack' or 'dense', got {method!r}")
+    order = np.argsort(np.abs(lam))
+    lam, phi = lam[order], vec[:n, order]
+    lam, phi, weight = _representatives(lam, phi)
+    if max_frequency is not None:
+        keep = np.abs(lam) / (2 * np.pi) <= max_frequency
+        if not keep.any():
+            raise ModelError(
+                f"solver.max_frequency = {max_frequency} Hz is below the lowest track mode ({np.abs(lam[0]) / 2 / np.pi:.1f} Hz)"
+            )
+    elif n_modes is None:
+        keep = np.ones(len(lam), bool)
+    else:
+        if n_modes > n:
+            raise ModelError(f"solver.n_modes = {n_modes} exceeds the {n} mode pairs of a {n}-DOF track")
+        cum = np.cumsum(weight) / 2.0
+        keep = cum <= n_modes + 1e-9
+        first_out = np.argmin(keep)
+        if not keep.all() and weight[first_out] == 1 and cum[first_out] - 0.5 <= n_modes:
+            keep[first_out] = True  # do not split a pair of real (overdamped) eigenvalues
+    lam, phi, weight = lam[keep], phi[:, keep], weight[keep]
+    idx = np.argmax(np.abs(phi), axis=0)
+    phi = phi / phi[idx, np.arange(phi.shape[1])]
+    a = np.einsum("ij,ij->j", phi, C @ phi) + 2 * lam * np.einsum("ij,ij->j", phi, M @ phi)
+    return ModalBasis(lam=lam, phi=phi, a=a, weight=weight, K_factor=K_factor)
+
+
+def dense_eigenvalues(track):
+    """All 2N eigenvalues of the pencil, dense eigen-solution of B^-1 A (verification)."""
+    A, B = state_matrices(track.M, track.C, track.K)
+    mu = la.eigvals(la.solve(B.toarray(), A.toarray()))
+    lam = -1.0 / mu
+    return lam[np.argsort(np.abs(lam))]
+
+
+def direct_receptance(track, omega, f, rows=None):
+    """Frequency response (K + i omega C - omega^2 M)^-1 f at angular frequencies omega."""
+    out = []
+    for wk in np.atleast_1d(omega):
+        D = (track.K + 1j * wk * track.C - wk**2 * track.M).tocsc()
+        u = sla.spsolve(D, f.astype(complex))
+        out.append(u if rows is None else u[rows])
+    return np.array(out)

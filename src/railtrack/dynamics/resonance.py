@@ -1,0 +1,142 @@
+"""Speed sweep: models at other wheel speeds and the wheel-track resonance they pass.
+
+On a smooth rail the only excitation of the moving wheel is the periodic support of
+the rail: the track receptance under the wheel varies with the position between
+sleepers, so the wheel is excited parametrically at the sleeper-passing frequency
+``f_s = v / S`` (and its harmonics). The response grows when ``f_s`` (or ``2 f_s``,
+...) meets the resonance of the wheel mass on the track, estimated here from the
+coupled receptance at a point load,
+
+    alpha_c(omega) = alpha(omega) / (1 - M_a omega^2 alpha(omega)),
+    alpha(omega) = N^T (K + i omega C - omega^2 M)^-1 N + 1 / k_contact,
+
+``alpha`` the FE point receptance of the rail (over a sleeper or at midspan, in the
+middle of the evaluated zone) plus the contact flexibility linearised at the static
+load (Hertz: ``k = 1.5 C_H^(2/3) F_0^(1/3)``). Its peak ``f_res`` gives the critical
+speed ``v = f_res S`` where the sleeper-passing frequency hits it.
+
+Time step: the exponential integrator propagates the track modes exactly, so the step
+only has to resolve the variation of the contact force along the rail; a sweep keeps
+the distance travelled per step (and per stored sample) of the study's own runs,
+``dt(v) = dt_study v_study / v``, capped at ``max_time_step`` so that the contact
+dynamics are still resolved at low speed (check in the report of the sweep).
+"""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+
+from railtrack.model.parameters import validate_model
+
+__all__ = ["speed_label", "speed_model", "contact_stiffness", "coupled_receptance", "wheel_track_resonance"]
+
+
+def speed_label(kmh: float) -> str:
+    """File-name label of a speed: ``10 -> "10"``, ``62.5 -> "62p5"``."""
+    text = f"{float(kmh):g}"
+    if "e" in text:
+        raise ValueError(f"speed {kmh!r} km/h cannot be labelled")
+    return text.replace(".", "p")
+
+
+def speed_model(
+    model: dict, kmh: float, reference_kmh: float, constant_step_length: bool = True, max_time_step: float = 5.0e-4
+) -> dict:
+    """The model at another wheel speed.
+
+    Parameters
+    ----------
+    model : dict
+        Validated model (at the reference speed).
+    kmh : float
+        New speed [km/h].
+    reference_kmh : float
+        Speed the model's ``solver.time_step`` and ``evaluation.output_time_step`` were chosen for.
+    constant_step_length : bool, optional
+        Scale both steps by ``reference_kmh / kmh`` (same distance per step), the solver
+        step capped at ``max_time_step``; otherwise keep them.
+    max_time_step : float, optional
+        Largest solver time step [s] at low speed.
+
+    Returns
+    -------
+    dict
+        A new validated model.
+    """
+    if not kmh > 0:
+        raise ValueError(f"speed must be positive, got {kmh!r} km/h")
+    m = copy.deepcopy(model)
+    m["wheel"]["speed"] = float(kmh) / 3.6
+    if constant_step_length:
+        scale = float(reference_kmh) / float(kmh)
+        dt = min(float(max_time_step), m["solver"]["time_step"] * scale)
+        m["solver"]["time_step"] = dt
+        m["evaluation"]["output_time_step"] = max(dt, m["evaluation"]["output_time_step"] * scale)
+    return validate_model(m)
+
+
+def contact_stiffness(wheel: dict) -> float:
+    """Contact stiffness [N/m] linearised at the static load (``inf`` for the rigid contact)."""
+    kind = wheel["contact"]
+    if kind == "hertz":
+        return 1.5 * wheel["hertz_constant"] ** (2.0 / 3.0) * wheel["static_load"] ** (1.0 / 3.0)
+    if kind == "linear":
+        return float(wheel["contact_stiffness"])
+    return float("inf")
+
+
+def coupled_receptance(model: dict, x: float, frequencies) -> tuple[np.ndarray, np.ndarray]:
+    """Rail point receptance at ``x`` and the coupled wheel-track receptance [m/N].
+
+    Returns
+    -------
+    alpha_track, alpha_coupled : ndarray, complex
+        ``N^T H(omega) N`` of the FE track at ``x`` (no contact), and
+        ``(alpha + 1/k_c) / (1 - M_a omega^2 (alpha + 1/k_c))``.
+    """
+    from railtrack.dynamics.modal import direct_receptance
+    from railtrack.track.assembly import TrackModel
+
+    model = validate_model(model)
+    track = TrackModel(model)
+    f = np.asarray(frequencies, dtype=float)
+    omega = 2 * np.pi * f
+    N = track.load_vector(x)
+    alpha = direct_receptance(track, omega, N) @ N
+    w = model["wheel"]
+    a = alpha + 1.0 / contact_stiffness(w)
+    return alpha, a / (1.0 - w["mass"] * omega**2 * a)
+
+
+def _peak(model, x, f_min, f_max, df):
+    f = np.arange(f_min, f_max + 0.5 * df, df)
+    _, H = coupled_receptance(model, x, f)
+    i = int(np.argmax(np.abs(H)))
+    lo, hi = f[max(i - 1, 0)], f[min(i + 1, len(f) - 1)]
+    fine = np.linspace(lo, hi, 41)
+    alpha, Hf = coupled_receptance(model, x, fine)
+    j = int(np.argmax(np.abs(Hf)))
+    return float(fine[j]), float(np.abs(Hf[j])), float(np.abs(H[0]))
+
+
+def wheel_track_resonance(model: dict, f_min: float = 2.0, f_max: float = 400.0, df: float = 1.0) -> dict:
+    """Peak of the coupled wheel-track receptance over a sleeper and at midspan.
+
+    The positions are the middle sleeper of the evaluated zone and the midspan of the
+    bay after it. Returns frequencies [Hz], peak and quasi-static coupled receptances
+    [m/N], the sleeper spacing [m] and the critical speeds ``f_res S`` [km/h].
+    """
+    model = validate_model(model)
+    e = model["evaluation"]
+    S = model["track"]["sleeper_spacing"]
+    j = (e["first_sleeper"] + e["last_sleeper"]) // 2
+    out = {"sleeper_spacing": float(S)}
+    for name, x in (("sleeper", j * S), ("midspan", (j + 0.5) * S)):
+        f_res, peak, static = _peak(model, x, f_min, f_max, df)
+        out[f"f_res_{name}_hz"] = f_res
+        out[f"receptance_peak_{name}"] = peak
+        out[f"receptance_static_{name}"] = static
+        out[f"critical_speed_{name}_kmh"] = f_res * S * 3.6
+    return out

@@ -1,0 +1,590 @@
+"""Several wheels on the track in one run (``vehicle.wheels``): modal and direct time integration.
+
+Every wheel i is a rigid mass M_i under its static load F_i at its own offset behind the
+vehicle's reference position (which runs wheel.entry_bay..wheel.exit_bay at the speed v),
+with its own contact (the wheel section's law) and its own irregularity (rail dip at its
+position, its own flat). The wheels interact through the track only: at every time step
+the contact equations of all wheels form one small coupled system,
+
+    D_i - sum_j B_ij F_j = delta_c(F_i),     i = 1..n_wheels,
+
+with D_i the approach of wheel i predicted without the new contact forces and B the
+combined flexibility over the step: the wheel's own trapezoidal term h^2 / (4 M_i) on the
+diagonal, the track's response at contact point i to a force at contact point j (modal:
+Re(c_i . I1 g_j); direct: the Newmark flexibility N_i^T (K + 2C/h + 4M/h^2)^-1 N_j), the
+static residual flexibility of the truncated modes between the contact points
+N_i^T G_res N_j (modal, cross terms included) and the element-interior flexibility of
+each contact on the diagonal (the wheels are at least one sleeper spacing apart, so
+never in one rail element). B is symmetric positive definite; the Hertz contacts, with
+loss and recovery of contact per wheel, are solved by projected Gauss-Seidel sweeps over
+the wheels (each sweep is the scalar contact solution of :mod:`railtrack.dynamics.contact` per
+wheel), linear and rigid contacts by one linear solve.
+
+One wheel (no ``vehicle.wheels``) runs the single-wheel solvers of
+:mod:`railtrack.dynamics.interaction` unchanged.
+"""
+
+from __future__ import annotations
+
+import copy
+import time as _time
+
+import numpy as np
+import scipy.sparse.linalg as sla
+
+from railtrack.dynamics import guards
+from railtrack.dynamics.contact import ContactLaw
+from railtrack.dynamics.interaction import (
+    InteractionResult,
+    PathFlexibility,
+    WheelPath,
+    _chunks,
+    check_run,
+    contact_vectors,
+    track_modes,
+    zone_operators,
+)
+from railtrack.errors import ModelError
+from railtrack.model.parameters import vehicle_wheels
+from railtrack.runtime.progress import Progress
+from railtrack.runtime.threads import with_limited_blas
+from railtrack.track.assembly import TrackModel, combine_rail_sides, unit_columns
+
+
+def wheel_models(model: dict) -> list[dict]:
+    """One single-wheel model per wheel of the vehicle: the wheel section with its offset's path and data."""
+    S = model["track"]["sleeper_spacing"]
+    out = []
+    for wh in vehicle_wheels(model):
+        m = copy.deepcopy(model)
+        w = m["wheel"]
+        w.update({k: v for k, v in wh.items() if k != "offset"})
+        w["entry_bay"] -= wh["offset"] / S
+        w["exit_bay"] -= wh["offset"] / S
+        m["vehicle"]["wheels"] = None
+        out.append(m)
+    return out
+
+
+def cross_point(solve, n_dof, path_i, path_j, batch=256):
+    """N_i^T G[d_i, d_j] N_j at every step for two wheel paths; ``solve(X)`` = G X for dense X."""
+    elems, step_elem = np.unique(path_j.dofs, axis=0, return_inverse=True)
+    step_elem = step_elem.ravel()
+    out = np.empty(len(path_j.time))
+    for b0 in range(0, len(elems), batch):
+        d = elems[b0 : b0 + batch]
+        cols = np.unique(d)
+        Y = solve(unit_columns(n_dof, cols))  # (n_dof, n_cols)
+        steps = np.flatnonzero((step_elem >= b0) & (step_elem < b0 + len(d)))
+        cj = np.searchsorted(cols, path_j.dofs[steps])  # (m, 4) columns of wheel j's DOFs
+        rows = path_i.dofs[steps]  # (m, 4)
+        G = Y[rows[:, :, None], cj[:, None, :]]  # (m, 4, 4)
+        out[steps] = np.einsum("ki,kij,kj->k", path_i.N[steps], G, path_j.N[steps])
+    return out
+
+
+def solve_contacts(contact: ContactLaw, D, B, guess, tol=1e-12, max_sweeps=200):
+    """Contact forces F of all wheels from D - B F = delta_c(F) (F >= 0 for Hertz, with loss of contact)."""
+    if contact.kind != "hertz":
+        return np.linalg.solve(B + contact.compliance * np.eye(len(D)), D)
+    F = np.array(guess, dtype=float)
+    n = len(D)
+    for _ in range(max_sweeps):
+        change = 0.0
+        for i in range(n):
+            Di = D[i] - B[i] @ F + B[i, i] * F[i]
+            f = contact.solve(Di, B[i, i], 0.0, F[i])
+            change = max(change, abs(f - F[i]))
+            F[i] = f
+        if change <= tol * max(float(np.abs(F).max()), 1.0):
+            return F
+    raise guards.NumericalGuardError(
+        f"the coupled contact equations of the {n} wheels did not converge in {max_sweeps} Gauss-Seidel sweeps "
+        f"(last change {change:.3g} N): use a smaller solver.time_step"
+    )
+
+
+GRAVITY = 9.81  # m/s^2
+
+
+class RunningGear:
+    """Wheels (and the optional bogie frame) as a small linear system, advanced by the trapezoidal rule.
+
+    DOFs q = [x_1..x_n] (wheels, downwards), plus [z, theta] (frame bounce at its centre,
+    pitch, positive with the frame's rear end down) with ``vehicle.bogie``:
+    M q'' + C q' + K q = L(t) - P^T F, L the wheel loads F_0 load_factor(t) on the wheels.
+    The primary spring of wheel i acts between x_i and the frame point above it,
+    y_i = z + a_i theta (a_i its offset behind the frame centre); its static preload is part
+    of F_0, so the frame carries no external load about the static state. Newmark average
+    acceleration (trapezoidal rule): x_{k+1} = x_pred - Beta F_{k+1} with the constant
+    matrix Beta = P (K + 2C/h + 4M/h^2)^-1 P^T (diagonal h^2 / (4 M_i) without the bogie).
+    """
+
+    def __init__(self, model, vp, h):
+        n = len(vp.mass)
+        self.n, self.h, self.load = n, h, vp.load
+        b = model["vehicle"]["bogie"]
+        self.bogie = b["enabled"]
+        nq = n + 2 if self.bogie else n
+        M, C, K = np.zeros((nq, nq)), np.zeros((nq, nq)), np.zeros((nq, nq))
+        M[:n, :n] = np.diag(vp.mass)
+        self.info = {}
+        if self.bogie:
+            offsets = np.array([wh["offset"] for wh in vehicle_wheels(model)])
+            centre = offsets.mean() if b["centre"] is None else b["centre"]
+            a = self.arm = offsets - centre
+            M[n, n], M[n + 1, n + 1] = b["frame_mass"], b["frame_pitch_inertia"]
+            T = np.zeros((n, nq))  # spring elongation y_i - x_i = T q
+            T[:, :n] = -np.eye(n)
+            T[:, n], T[:, n + 1] = 1.0, a
+            K += b["primary_stiffness"] * T.T @ T
+            C += b["primary_damping"] * T.T @ T
+            self.info.update(frame_frequencies(M, K, C, n))
+            carried = vp.static_load.sum() - GRAVITY * (vp.mass.sum() + b["frame_mass"])
+            if carried <= 0.0:
+                raise ModelError(
+                    f"vehicle.bogie: the static wheel loads ({vp.static_load.sum():g} N) do not carry the wheels' and "
+                    f"the frame's weight ({GRAVITY * (vp.mass.sum() + b['frame_mass']):g} N): raise static_load"
+                )
+            self.info["bogie_body_share"] = float(carried)  # N on this rail: the body's static share
+        self.M, self.C, self.K = M, C, K
+        Khat = K + 2.0 / h * C + 4.0 / h**2 * M
+        self.Khat_inv = np.linalg.inv(Khat)
+        self.Beta = self.Khat_inv[:n, :n]
+        self.nq = nq
+
+    def start(self, x0, v0, F0):
+        """State at t = 0: wheels at x0 moving at v0; the frame in static equilibrium on its springs."""
+        n = self.n
+        q, v = np.zeros(self.nq), np.zeros(self.nq)
+        q[:n], v[:n] = x0, v0
+        if self.bogie:  # frame points over the axles fitted to the wheels: no net spring force or moment
+            A = np.column_stack([np.ones(n), self.arm])
+            q[n:] = np.linalg.lstsq(A, x0, rcond=None)[0]
+            v[n:] = np.linalg.lstsq(A, v0, rcond=None)[0]
+        self.q, self.v = q, v
+        self.a = np.linalg.solve(self.M, self._force(0, F0) - self.C @ v - self.K @ q)
+        return q[:n].copy()
+
+    def _force(self, k, F):
+        f = np.zeros(self.nq)
+        f[: self.n] = self.load[k] - F
+        return f
+
+    def predict(self, k):
+        """Wheel displacements at step k+1 without the new contact forces."""
+        h = self.h
+        rhs = self._force(k + 1, 0.0) + self.M @ (4.0 / h**2 * self.q + 4.0 / h * self.v + self.a)
+        rhs += self.C @ (2.0 / h * self.q + self.v)
+        self.q_pred = self.Khat_inv @ rhs
+        return self.q_pred[: self.n]
+
+    def update(self, F_new):
+        """Advance with the contact forces F_new of step k+1; returns the new wheel displacements."""
+        h = self.h
+        q = self.q_pred - self.Khat_inv[:, : self.n] @ F_new
+        a = 4.0 / h**2 * (q - self.q) - 4.0 / h * self.v - self.a
+        self.v = self.v + 0.5 * h * (self.a + a)
+        self.q, self.a = q, a
+        return q[: self.n].copy()
+
+    @property
+    def wheel_velocity(self):
+        return self.v[: self.n]
+
+
+def frame_frequencies(M, K, C, n):
+    """Bounce and pitch of the frame on the primary springs with the axles held: undamped frequencies [Hz]
+    and modal damping ratios, from the frame block of the model's matrices (the test checks them against
+    the hand formulas sqrt(n k_p / m) / 2 pi and sqrt(k_p sum a_i^2 / J) / 2 pi)."""
+    Mf, Kf, Cf = M[n:, n:], K[n:, n:], C[n:, n:]
+    w2, V = np.linalg.eig(np.linalg.solve(Mf, Kf))
+    out = {}
+    for i in range(2):
+        phi = V[:, i].real
+        label = "bounce" if abs(phi[0]) * np.sqrt(Mf[0, 0]) >= abs(phi[1]) * np.sqrt(Mf[1, 1]) else "pitch"
+        omega = float(np.sqrt(w2[i].real))
+        out[f"bogie_{label}_frequency"] = omega / (2 * np.pi)
+        out[f"bogie_{label}_damping_ratio"] = float(phi @ Cf @ phi / (2 * omega * (phi @ Mf @ phi)))
+    return out
+
+
+class VehiclePath:
+    """The wheel paths of all wheels (one :class:`~railtrack.dynamics.interaction.WheelPath` each) on one time grid."""
+
+    def __init__(self, track, model):
+        self.models = wheel_models(model)
+        self.paths = [WheelPath(track, m) for m in self.models]
+        p0 = self.paths[0]
+        self.time, self.dt, self.speed = p0.time, p0.dt, p0.speed
+        self.x = np.stack([p.x for p in self.paths], axis=1)  # (n_t, n_w)
+        self.r = np.stack([p.r for p in self.paths], axis=1)
+        self.load_factor = p0.load_factor  # the same in time for every wheel
+        self.mass = np.array([m["wheel"]["mass"] for m in self.models])
+        self.static_load = np.array([m["wheel"]["static_load"] for m in self.models])
+        self.g_elem = np.stack([p.g_elem for p in self.paths], axis=1)
+
+    @property
+    def load(self):
+        """Applied wheel loads (n_t, n_w) [N]."""
+        return self.load_factor[:, None] * self.static_load[None, :]
+
+    def __len__(self):
+        return len(self.time)
+
+
+class _VehicleModal:
+    """Exponential modal stepping with several contact points (see the module docstring)."""
+
+    CHUNK_BYTES = 2**24
+
+    def __init__(self, track, vpath, model, contact, info, ops, flexes):
+        self.track, self.vpath, self.model, self.contact, self.info = track, vpath, model, contact, info
+        self.ops, self.flexes = ops, flexes
+        s = model["solver"]
+        self.basis = mb = track_modes(track, model, info)
+        t = _time.perf_counter()
+        nw, n = len(vpath.paths), len(vpath)
+        self.chunk = max(64, self.CHUNK_BYTES // (16 * len(mb.lam) * nw))
+        self.residual = s["residual"]
+        # G[k, i, j]: static flexibility between contact points i and j beyond the kept modes' response
+        G = np.zeros((n, nw, nw))
+        self.stress_residual = {name: 0.0 for name in ops}
+        if self.residual:
+            d = mb.weight / (mb.lam * mb.a)
+            for i, (flex, path) in enumerate(zip(flexes, vpath.paths)):
+                blocks, GDT = flex.residual(mb)
+                G[:, i, i] = flex.point(blocks)
+                for name in ops:  # zone stresses per unit force of every wheel, (n_t, n_sec, n_w)
+                    inf = flex.influence(GDT[name])
+                    if i == 0:
+                        self.stress_residual[name] = np.empty(inf.shape + (nw,))
+                    self.stress_residual[name][:, :, i] = inf
+            for i in range(nw):
+                for j in range(i + 1, nw):
+                    Kij = cross_point(track.K_factor.solve, track.n_dof, vpath.paths[i], vpath.paths[j])
+                    for c0, c1 in _chunks(n, self.chunk):
+                        gi, _ = contact_vectors(mb, vpath.paths[i], c0, c1)
+                        gj, _ = contact_vectors(mb, vpath.paths[j], c0, c1)
+                        # sum_kept weight Re(phi phi^T / (lam a)): N_i^T phi = g_i a
+                        Kij[c0:c1] += np.einsum("kr,r,kr->k", gi * mb.a, d, gj * mb.a).real
+                    G[:, i, j] = G[:, j, i] = Kij
+        idx = np.arange(nw)
+        G[:, idx, idx] += vpath.g_elem
+        self.G = G
+        self.SZ, self.SV = {}, {}
+        for name, op in ops.items():
+            SD = op.D @ (mb.phi * mb.weight)
+            SVw = op.V @ (mb.phi * mb.weight)
+            self.SZ[name] = (SD + SVw * mb.lam).T
+            self.SV[name] = SVw.T if SVw.any() else None
+        info["precompute_time"] = _time.perf_counter() - t
+
+    def vectors(self, k0, k1):
+        """g, c of steps k0..k1-1 for every wheel: (m, n_w, r) each."""
+        gc = [contact_vectors(self.basis, p, k0, k1) for p in self.vpath.paths]
+        return np.stack([a for a, _ in gc], axis=1), np.stack([b for _, b in gc], axis=1)
+
+    def run(self):
+        vp, mb = self.vpath, self.basis
+        n, nw = len(vp), len(vp.paths)
+        h, lam = vp.dt, mb.lam
+        E = np.exp(lam * h)
+        I0 = (E - 1.0) / lam
+        I1 = (E - 1.0 - lam * h) / (lam * lam * h)
+        load = vp.load
+        gear = RunningGear(self.model, vp, h)
+        self.info.update(gear.info)
+        self.x_a, self.F, self.w_rail = np.empty((n, nw)), np.empty((n, nw)), np.empty((n, nw))
+        self.sig = {name: np.empty((n, op.D.shape[0])) for name, op in self.ops.items()}
+        self.info["stress_time"] = 0.0
+        t = _time.perf_counter()
+        z, x, v = self._initial(load[0])
+        f = load[0].copy()
+        f_prev = f  # the contact iteration starts from the linear extrapolation of the last two steps
+        x = gear.start(x, v, f)
+        self.x_a[0], self.F[0] = x, f
+        G, r, contact = self.G, vp.r, self.contact
+        tick = Progress(n - 1, "modal solver (vehicle)")
+        for c0, c1 in _chunks(n, self.chunk):
+            s0 = max(c0 - 1, 0)
+            g, c = self.vectors(s0, c1)
+            A0 = (I0 - I1) * g  # (m, n_w, r)
+            A1 = I1 * g
+            alpha = np.einsum("kir,kjr->kij", c, A1).real  # track response at i to F_j over the step
+            B = alpha + G[s0:c1] + gear.Beta
+            Z = np.empty((c1 - s0, len(lam)), complex)
+            Z[0] = z
+            for k in range(max(c0, 1) - 1, c1 - 1):
+                if k % tick.every == 0:
+                    tick(k)
+                j = k - s0
+                zE = E * z + f @ A0[j]
+                D = gear.predict(k) - (c[j + 1] @ zE).real - r[k + 1]
+                f, f_prev = solve_contacts(contact, D, B[j + 1], np.maximum(2.0 * f - f_prev, 0.0)), f
+                z = zE + f @ A1[j + 1]
+                x = gear.update(f)
+                Z[j + 1], self.x_a[k + 1], self.F[k + 1] = z, x, f
+            self._outputs(s0, c1, Z, c, g)
+        tick.close()
+        self.info["solve_time"] = _time.perf_counter() - t - self.info["stress_time"]
+        self.info["integrator"] = "exponential"
+        return _vehicle_result(self.track, vp, self.model, self.x_a, self.w_rail, self.F, self.sig, self.info)
+
+    def _initial(self, F):
+        """Modal state, wheel displacements and velocities at t = 0 for the wheel loads F (``solver.start``)."""
+        vp, lam, dt = self.vpath, self.basis.lam, self.vpath.dt
+        g, c = self.vectors(0, min(2, len(vp)))
+        z0 = -(F @ g[0]) / lam
+        v0 = np.zeros(len(F))
+        if self.model["solver"]["start"] == "moving" and len(g) > 1:
+            z0 = z0 - (F @ (g[1] - g[0])) / dt / lam**2
+            x_stat = [(c[k] @ (-(F @ g[k]) / lam)).real + self.G[k] @ F + vp.r[k] for k in (0, 1)]
+            v0 = (x_stat[1] - x_stat[0]) / dt
+        x0 = (c[0] @ z0).real + self.G[0] @ F + np.array([self.contact.deformation(f) for f in F]) + vp.r[0]
+        return z0, x0, v0
+
+    def _outputs(self, k0, k1, Z, c, g):
+        t = _time.perf_counter()
+        F = self.F[k0:k1]
+        self.w_rail[k0:k1] = np.einsum("kr,kir->ki", Z, c).real + np.einsum("kij,kj->ki", self.G[k0:k1], F)
+        for name in self.ops:
+            sig = (Z @ self.SZ[name]).real
+            if self.SV[name] is not None:
+                sig += np.einsum("kir,rs,ki->ks", g, self.SV[name], F).real
+            if self.residual:
+                sig += np.einsum("ksi,ki->ks", self.stress_residual[name][k0:k1], F)
+            self.sig[name][k0:k1] = sig
+        self.info["stress_time"] += _time.perf_counter() - t
+
+
+class _VehicleDirect:
+    """Newmark average acceleration on the full FE model with several contact points."""
+
+    def __init__(self, track, vpath, model, contact, info, ops, flexes):
+        self.track, self.vpath, self.model, self.contact, self.info = track, vpath, model, contact, info
+        self.ops, self.flexes = ops, flexes
+
+    def run(self):
+        track, vp = self.track, self.vpath
+        t = _time.perf_counter()
+        h = vp.dt
+        a0, a1 = 4.0 / h**2, 2.0 / h
+        M, C, K = track.M, track.C, track.K
+        lu = sla.splu((K + a1 * C + a0 * M).tocsc())
+        n, nw = len(vp), len(vp.paths)
+        load = vp.load
+        gear = RunningGear(self.model, vp, h)
+        self.info.update(gear.info)
+        paths = vp.paths
+        e_now, Qe = [-1] * nw, [None] * nw
+
+        def static_u(k, F):
+            rhs = sum(track.load_vector(vp.x[k, i], F[i]) for i in range(nw))
+            return track.K_factor.solve(rhs)
+
+        def under(k, u):  # rail deflection under every wheel from the FE displacements
+            return np.array([p.N[k] @ u[p.dofs[k]] for p in paths])
+
+        F0 = load[0]
+        u = static_u(0, F0)
+        v = np.zeros_like(u)
+        acc = np.zeros_like(u)
+        xv = np.zeros(nw)
+        if self.model["solver"]["start"] == "moving":
+            u_next = static_u(1, F0)
+            x_stat = [under(k, uk) + vp.g_elem[k] * F0 + vp.r[k] for k, uk in ((0, u), (1, u_next))]
+            xv = (x_stat[1] - x_stat[0]) / h
+            v = (u_next - u) / h
+            u = u - track.K_factor.solve(C @ v)
+        defo = np.array([self.contact.deformation(f) for f in F0])
+        x = under(0, u) + defo + vp.r[0] + vp.g_elem[0] * F0
+        f = F0.copy()
+        f_prev = f  # the contact iteration starts from the linear extrapolation of the last two steps
+        x = gear.start(x, xv, f)
+        sig = {k: np.empty((n, op.D.shape[0])) for k, op in self.ops.items()}
+        x_a, F, w_rail = np.empty((n, nw)), np.empty((n, nw)), np.empty((n, nw))
+
+        def store(k):
+            x_a[k], F[k] = x, f
+            w_rail[k] = under(k, u) + vp.g_elem[k] * f
+            for name, op in self.ops.items():
+                sig[name][k] = op(u, v)
+
+        store(0)
+        self.info["precompute_time"] = _time.perf_counter() - t
+        t = _time.perf_counter()
+        tick = Progress(n - 1, "direct solver (vehicle)")
+        diag = np.arange(nw)
+        for k in range(n - 1):
+            if k % tick.every == 0:
+                tick(k)
+            u_star = lu.solve(M @ (a0 * u + 4.0 / h * v + acc) + C @ (a1 * u + v))
+            q = np.empty((track.n_dof, nw))
+            for i, p in enumerate(paths):
+                e = self.flexes[i].step_elem[k + 1]
+                if e != e_now[i]:
+                    e_now[i] = e
+                    Qe[i] = lu.solve(unit_columns(track.n_dof, self.flexes[i].elem_dofs[e]))
+                q[:, i] = Qe[i] @ p.N[k + 1]
+            B = np.array([p.N[k + 1] @ q[p.dofs[k + 1]] for p in paths])  # (n_w, n_w): response at i to F_j
+            B[diag, diag] += vp.g_elem[k + 1]
+            D = gear.predict(k) - under(k + 1, u_star) - vp.r[k + 1]
+            f, f_prev = solve_contacts(self.contact, D, B + gear.Beta, np.maximum(2.0 * f - f_prev, 0.0)), f
+            u_new = u_star + q @ f
+            acc_new = a0 * (u_new - u) - 4.0 / h * v - acc
+            v = v + 0.5 * h * (acc + acc_new)
+            u, acc = u_new, acc_new
+            x = gear.update(f)
+            store(k + 1)
+        tick.close()
+        self.info["solve_time"] = _time.perf_counter() - t
+        self.info["integrator"] = "newmark"
+        return _vehicle_result(track, vp, self.model, x_a, w_rail, F, sig, self.info)
+
+
+def _rail_side(track, vp, bays):
+    """Per step and bay: the side (interaction.combine_rail_sides) of the wheel nearest to the bay's midspan."""
+    mid = track.bay_midpoints[np.asarray(bays) - 1]  # (n_sec,)
+    nearest = np.argmin(np.abs(vp.x[:, :, None] - mid[None, None, :]), axis=1)  # (n_t, n_sec)
+    sides = np.stack([track.wheel_side(vp.x[:, i], bays) for i in range(vp.x.shape[1])], axis=1)
+    return np.take_along_axis(sides, nearest[:, None, :], axis=1)[:, 0, :]
+
+
+def _vehicle_result(track, vp, model, x_a, w_rail, F, sig, info):
+    """InteractionResult of a vehicle: per-wheel histories (n_t, n_w) in ``vehicle``, wheel 1's in the 1-D fields."""
+    res = InteractionResult(
+        model=model,
+        track=track,
+        time=vp.time,
+        wheel_position=vp.x[:, 0],
+        wheel_displacement=x_a[:, 0],
+        rail_displacement=w_rail[:, 0],
+        contact_force=F[:, 0],
+        sigma_rail_seat=sig.get("rail_seat"),
+        sigma_sleeper_centre=sig.get("sleeper_centre"),
+        sigma_rail=sig["rail_left"],  # replaced in simulate_vehicle (needs the zone's bays)
+        static={},
+        info=info,
+        irregularity=vp.r[:, 0],
+        load_factor=vp.load_factor,
+    )
+    res.vehicle = {
+        "wheel_position": vp.x,
+        "wheel_displacement": x_a,
+        "rail_displacement": w_rail,
+        "contact_force": F,
+        "irregularity": vp.r,
+        "offset": np.array([wh["offset"] for wh in vehicle_wheels(model)]),
+        "static_load": vp.static_load,
+        "mass": vp.mass,
+    }
+    res._sig_sides = (sig["rail_left"], sig["rail_right"])
+    return res
+
+
+def static_vehicle_references(track, vp, contact, flexes):
+    """Static references of the whole vehicle standing at every step: superposed single-wheel influence lines."""
+    nw = len(vp.paths)
+    F0 = vp.static_load
+    Kin = np.zeros((len(vp), nw, nw))
+    for i, flex in enumerate(flexes):
+        Kin[:, i, i] = flex.point(flex.Kinv_blocks) + vp.g_elem[:, i]
+        for j in range(i + 1, nw):
+            Kin[:, i, j] = Kin[:, j, i] = cross_point(track.K_factor.solve, track.n_dof, vp.paths[i], vp.paths[j])
+    x_stat = Kin @ F0 + np.array([contact.deformation(f) for f in F0])
+    out = {"wheel_displacement": x_stat[:, 0], "vehicle_wheel_displacement": x_stat}
+    names = list(flexes[0].Kinv_DT)
+    line = {name: sum(flex.influence(flex.Kinv_DT[name]) * F0[i] for i, flex in enumerate(flexes)) for name in names}
+    out["side"] = _rail_side(track, vp, flexes[0].path_bays)
+    out["sigma_rail"] = combine_rail_sides(line["rail_left"], line["rail_right"], out.pop("side"))
+    if "rail_seat" in line:
+        out["sigma_rail_seat"] = line["rail_seat"]
+        out["sigma_sleeper_centre"] = line["sleeper_centre"]
+    return out
+
+
+def check_wheel_steps(solver) -> dict:
+    """The single-wheel guards of the modal step (guards.check_modal_step) for every wheel of the vehicle.
+
+    Each wheel is checked on its own path with its own residual flexibility, its coupling to the
+    other wheels left out (it is weak: the track's cross flexibility between axles 2.1 m apart is a
+    few per cent of the point flexibility). Returns the worst figure of each guard over the wheels.
+    """
+    from types import SimpleNamespace
+
+    worst = {}
+    for i, (m, path, flex) in enumerate(zip(solver.vpath.models, solver.vpath.paths, solver.flexes)):
+
+        def vectors(k0, k1, path=path):
+            return (*contact_vectors(solver.basis, path, k0, k1), None)
+
+        one = SimpleNamespace(
+            basis=solver.basis,
+            path=path,
+            model=m,
+            track=solver.track,
+            vectors=vectors,
+            g_res=solver.G[:, i, i],
+            accel_form=False,
+            flex=flex,
+        )
+        for key, value in guards.check_modal_step(one).items():
+            worst[key] = max(worst.get(key, value), value)
+    return worst
+
+
+@with_limited_blas
+def simulate_vehicle(model: dict, steps: int | None = None) -> InteractionResult:
+    """Run a vehicle of several wheels (``vehicle.wheels``) over one validated track model.
+
+    The result's 1-D wheel histories are the first listed wheel's; ``result.vehicle`` holds
+    every wheel's, (n_t, n_wheels); the stresses and their static references are those of
+    all wheels together.
+    """
+    t0 = _time.perf_counter()
+    track = TrackModel(model)
+    vp = VehiclePath(track, model)
+    w = model["wheel"]
+    contact = ContactLaw(w["contact"], w["contact_stiffness"], w["hertz_constant"])
+    info = {
+        "assembly_time": _time.perf_counter() - t0,
+        "n_dof": track.n_dof,
+        "n_steps": len(vp) - 1,
+        "time_step": vp.dt,
+        "n_wheels": len(vp.paths),
+    }
+    t1 = _time.perf_counter()
+    ops, sections = zone_operators(track, model)
+    flexes = [PathFlexibility(track, p, ops, sections) for p in vp.paths]
+    for f in flexes:
+        f.path_bays = sections["bay"]
+    info["flexibility_time"] = _time.perf_counter() - t1
+    for m, p in zip(vp.models, vp.paths):  # every wheel's step against its contact, irregularity, rail mesh
+        info.update(guards.check_path(m, p))
+    if model["solver"]["method"] == "modal":
+        solver = _VehicleModal(track, vp, model, contact, info, ops, flexes)
+        info.update(check_wheel_steps(solver))  # every wheel's step stability and mode band, as a single wheel
+    else:
+        solver = _VehicleDirect(track, vp, model, contact, info, ops, flexes)
+    if steps is not None:
+        guards.keep_first_steps(steps + 1, vp, *vp.paths, *flexes)
+        if hasattr(solver, "G"):
+            solver.G = solver.G[: steps + 1]
+            solver.stress_residual = {k: v[: steps + 1] for k, v in solver.stress_residual.items()}
+    res = solver.run()
+    res.sections = sections
+    left, right = res._sig_sides
+    del res._sig_sides
+    res.sigma_rail = combine_rail_sides(left, right, _rail_side(track, vp, sections["bay"]))
+    t1 = _time.perf_counter()
+    res.static = static_vehicle_references(track, vp, contact, flexes)
+    res.vehicle["static_wheel_displacement"] = res.static.pop("vehicle_wheel_displacement")
+    info["static_time"] = _time.perf_counter() - t1
+    info["total_time"] = _time.perf_counter() - t0
+    lost = (res.vehicle["contact_force"] <= 0.0) & (vp.load_factor[:, None] > 0.0)
+    info["contact_loss_steps"] = int(np.count_nonzero(lost))
+    info["contact_loss_steps_per_wheel"] = [int(c) for c in lost.sum(axis=0)]
+    info["contact_loss_intervals"] = res.contact_loss_intervals()
+    check_run(res, shortened=steps is not None)
+    return res

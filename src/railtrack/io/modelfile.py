@@ -1,0 +1,146 @@
+"""YAML model files: one track model with its load case and solver settings (SI units).
+
+Model files are read strictly: a repeated key, a document expanding to more than :data:`MAX_NODES`
+values through its aliases (a "billion laughs" alias bomb), a file larger than :data:`MAX_BYTES`, a binary file, a
+directory or an empty file are refused with a message. Numbers follow the YAML 1.2
+float rule (``1e8`` and ``4.0e6`` are numbers, as in YAML 1.2; YAML 1.1 reads them as
+strings).
+"""
+
+from __future__ import annotations
+
+import re
+import stat
+from pathlib import Path
+
+import yaml
+
+from railtrack.errors import ModelError
+from railtrack.io.atomic import write_text
+from railtrack.model.parameters import set_value, validate_model
+
+#: largest model or config file read [bytes]; real model files are a few kB
+MAX_BYTES = 1_000_000
+#: most values a document may expand to through its aliases (*name repeats a whole subtree: a 1 kB
+#: "billion laughs" file expands to 10^9 values); real model files have a few hundred
+MAX_NODES = 100_000
+
+_FLOAT_12 = re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$")
+
+
+def _expanded_size(node, memo) -> int:
+    """Number of values ``node`` stands for with every alias expanded (memoised per node)."""
+    key = id(node)
+    if key in memo:
+        if memo[key] is None:
+            raise yaml.YAMLError("a recursive alias (an anchor used inside itself): refused")
+        return memo[key]
+    memo[key] = None
+    if isinstance(node, yaml.SequenceNode):
+        size = 1 + sum(_expanded_size(n, memo) for n in node.value)
+    elif isinstance(node, yaml.MappingNode):
+        size = 1 + sum(_expanded_size(k, memo) + _expanded_size(v, memo) for k, v in node.value)
+    else:
+        size = 1
+    memo[key] = size
+    return size
+
+
+class StrictLoader(yaml.SafeLoader):
+    """Safe YAML loader refusing repeated keys and alias bombs (expanded size), with YAML 1.2 exponent floats."""
+
+    def construct_document(self, node):
+        size = _expanded_size(node, {})
+        if size > MAX_NODES:
+            raise yaml.YAMLError(
+                f"the document expands to {size:.3g} values through its aliases (at most {MAX_NODES} "
+                "allowed): refused, an alias bomb"
+            )
+        return super().construct_document(node)
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            try:
+                hash(key)
+            except TypeError:
+                continue  # SafeLoader reports unhashable keys itself
+            if key in seen:
+                raise yaml.YAMLError(
+                    f"key {key!r} is repeated (lines {seen[key] + 1} and {key_node.start_mark.line + 1}); "
+                    "YAML would silently keep the last one"
+                )
+            seen[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep=deep)
+
+
+StrictLoader.yaml_implicit_resolvers = {k: list(v) for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+StrictLoader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT_12, list("-+0123456789"))
+StrictLoader.add_constructor("tag:yaml.org,2002:map", StrictLoader.construct_yaml_map)
+
+
+def parse_yaml(text: str, what: str):
+    """Parse YAML text strictly; a ModelError names ``what`` (a file, a --set value)."""
+    try:
+        return yaml.load(text, Loader=StrictLoader)
+    except yaml.YAMLError as exc:
+        raise ModelError(f"{what} is not valid YAML: {exc}") from None
+
+
+def read_text_file(path, label: str, max_bytes: int, kind: str) -> str:
+    """The text of a regular, readable UTF-8 file of at most ``max_bytes``; every failure a
+    :class:`ModelError` naming ``label`` (never the file's content)."""
+    path = Path(path)
+    try:
+        st = path.stat()
+    except FileNotFoundError:
+        raise ModelError(f"{label} does not exist") from None
+    except OSError as exc:
+        raise ModelError(f"{label} cannot be read: {exc.strerror}") from None
+    if stat.S_ISDIR(st.st_mode):
+        raise ModelError(f"{label} is a directory, not a {kind}")
+    if not stat.S_ISREG(st.st_mode):
+        raise ModelError(f"{label} is not a regular file (a device, pipe or socket)")
+    if st.st_size > max_bytes:
+        raise ModelError(f"{label} has {st.st_size} bytes, more than the {max_bytes} a {kind} may have")
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise ModelError(f"{label} cannot be read: {exc.strerror}") from None
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise ModelError(f"{label} is not a UTF-8 text file (binary?)") from None
+
+
+def read_yaml(path, what: str = "file"):
+    """Read a YAML file strictly: a regular, readable, text file of at most MAX_BYTES, no repeated keys."""
+    label = f"{what} {Path(path)}"
+    text = read_text_file(path, label, MAX_BYTES, "YAML file")
+    if "\x00" in text:
+        raise ModelError(f"{label} is not a text file (it holds NUL bytes)")
+    return parse_yaml(text, label)
+
+
+def load_model(path, overrides=()) -> dict:
+    """Read a YAML model file, apply ``overrides`` [(dotted key, value), ...], then validate once.
+
+    An empty file (or one holding only comments) is refused: write ``{}`` to run the
+    default model on purpose. Errors name the file and the key.
+    """
+    data = read_yaml(path, "model file")
+    if data is None:
+        raise ModelError(f"model file {path} is empty; write {{}} in it to run the default model on purpose")
+    for key, value in overrides:
+        data = set_value(data, key, value)
+    try:
+        return validate_model(data)
+    except ModelError as exc:
+        raise ModelError(f"{path}: {exc}") from None
+
+
+def dump_model(model: dict, path) -> Path:
+    """Write a model to YAML atomically."""
+    text = "# railtrack model file (SI units; see `railtrack describe`)\n" + yaml.safe_dump(model, sort_keys=False)
+    return write_text(text, path)

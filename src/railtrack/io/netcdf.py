@@ -1,0 +1,296 @@
+"""One NetCDF file per run: histories, maxima and every input as attributes (CF-1.8).
+
+The model is stored once, as the JSON global attribute ``railtrack_model`` (read it back with
+:func:`model_of`; it round-trips exactly), its units as ``railtrack_model_units``; the solver
+statistics as ``railtrack_info`` (:func:`info_of`) and, where scalar, also flat as ``info_<key>``.
+CF allows only letters, digits and underscores in attribute names, so there are no dotted names.
+
+:func:`to_dataset` gives the run as an xarray Dataset; :func:`write_run` writes the same
+file straight through netCDF4, without importing xarray and pandas (a third of a
+second of every ``railtrack simulate`` process otherwise).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from railtrack import __version__
+from railtrack.dynamics.stresses import STRESSES, maxima, section_columns, zone, zone_histories
+from railtrack.errors import ModelError
+from railtrack.io.atomic import atomic_path
+from railtrack.model.parameters import flatten, spec_leaf
+
+
+def _attr(value):
+    if value is None:
+        return "none"
+    if isinstance(value, bool):
+        return int(value)
+    if isinstance(value, (int, float, str, np.integer, np.floating)):
+        return value
+    return json.dumps(value)
+
+
+MODEL_ATTR = "railtrack_model"
+MODEL_UNITS_ATTR = "railtrack_model_units"
+INFO_ATTR = "railtrack_info"
+
+
+def model_of(ds) -> dict:
+    """The model (nested dict, exactly as run) stored in a run's dataset.
+
+    Files of earlier railtrack versions held one dotted attribute per model key (``track.sleeper_spacing``);
+    their model is rebuilt from those (booleans come back as 0/1, None as "none").
+    """
+    if MODEL_ATTR in ds.attrs:
+        return json.loads(ds.attrs[MODEL_ATTR])
+    model = {}
+    for key, value in ds.attrs.items():
+        if "." in key and not key.endswith(".units") and not key.startswith("info."):
+            *path, leaf = key.split(".")
+            node = model
+            for part in path:
+                node = node.setdefault(part, {})
+            node[leaf] = value.item() if isinstance(value, np.generic) else value
+    if not model:
+        raise ModelError(f"the dataset holds no railtrack model (no {MODEL_ATTR!r} attribute)")
+    return model
+
+
+def info_of(ds) -> dict:
+    """The solver statistics (``InteractionResult.info``) stored in a run's dataset."""
+    return json.loads(ds.attrs[INFO_ATTR])
+
+
+def _json_default(value):
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"{type(value).__name__} is not JSON serialisable")
+
+
+def to_dataset(result):
+    """Convert an :class:`~railtrack.dynamics.interaction.InteractionResult` to an xarray Dataset.
+
+    Histories are thinned to ``evaluation.output_time_step``; the maxima (scalar
+    variables ``max_*``) come from every time step.
+    """
+    import xarray as xr
+
+    coords, data, attrs = run_variables(result)
+    ds = xr.Dataset(
+        {k: xr.Variable(*v) for k, v in data.items()}, coords={k: xr.Variable(*v) for k, v in coords.items()}
+    )
+    ds.attrs = attrs
+    return ds
+
+
+def run_variables(result):
+    """The run's variables as plain arrays: ``coords``, ``data`` (name -> (dims, values, attrs)) and
+    the global attributes (see :func:`to_dataset`)."""
+    model = result.model
+    dt = result.info["time_step"]
+    stride = max(1, int(round(model["evaluation"]["output_time_step"] / dt)))
+    sl = slice(None, None, stride)
+    sleepers, bays, _ = zone(result)
+    mx = maxima(result)
+    F0 = model["wheel"]["static_load"]
+    coords = {
+        "time": ("time", result.time[sl], {"units": "s", "long_name": "time since the wheel left its entry position"}),
+        "sleeper": (
+            "sleeper",
+            sleepers,
+            {"units": "1", "long_name": "sleeper number counted from the clamped rail end (sleeper j at x = j S)"},
+        ),
+        "bay": ("bay", bays, {"units": "1", "long_name": "bay number (bay j between sleepers j-1 and j)"}),
+    }
+    data = {
+        "wheel_position": (
+            ("time",),
+            result.wheel_position[sl],
+            {"units": "m", "long_name": "wheel position along the rail from the clamped end"},
+        ),
+        "wheel_displacement": (
+            ("time",),
+            result.wheel_displacement[sl],
+            {"units": "m", "long_name": "vertical wheel displacement, downwards positive"},
+        ),
+        "rail_displacement": (
+            ("time",),
+            result.rail_displacement[sl],
+            {"units": "m", "long_name": "rail deflection under the wheel, downwards positive"},
+        ),
+        "contact_force": (
+            ("time",),
+            result.contact_force[sl],
+            {"units": "N", "long_name": "wheel-rail contact force, compression positive"},
+        ),
+        "static_wheel_displacement": (
+            ("time",),
+            result.static["wheel_displacement"][sl],
+            {"units": "m", "long_name": "static displacement of the wheel under F0 at the same position"},
+        ),
+        "wheel_displacement_normalised": (
+            ("time",),
+            (result.wheel_displacement / result.static["wheel_displacement"])[sl],
+            {"units": "1", "long_name": "wheel displacement / static displacement"},
+        ),
+        "contact_force_normalised": (
+            ("time",),
+            result.contact_force[sl] / F0,
+            {"units": "1", "long_name": "contact force / static wheel load F0"},
+        ),
+        "irregularity": (
+            ("time",),
+            result.irregularity[sl],
+            {"units": "m", "long_name": "rail dip plus wheel radius loss at the contact, downwards positive"},
+        ),
+        "in_contact": (
+            ("time",),
+            (result.contact_force[sl] > 0).astype("i1"),
+            {
+                "units": "1",
+                "long_name": "wheel-rail contact state",
+                "flag_values": np.array([0, 1], dtype="i1"),
+                "flag_meanings": "contact_lost in_contact",
+            },
+        ),
+    }
+    for name, (idx, arr) in zone_histories(result).items():
+        dim, long_name = STRESSES[name]
+        static = result.static[name][:, section_columns(result, dim, idx)].max(axis=0)
+        data[name] = (("time", dim), arr[sl], {"units": "Pa", "long_name": long_name + ", tension positive"})
+        data[f"static_{name}"] = (
+            (dim,),
+            static,
+            {"units": "Pa", "long_name": f"largest static {name} under F0 anywhere on the wheel path"},
+        )
+        data[f"{name}_normalised"] = (
+            ("time", dim),
+            arr[sl] / static,
+            {"units": "1", "long_name": f"{name} / static_{name}"},
+        )
+        m = mx[name]
+        data[f"max_{name}"] = (
+            (),
+            m["value"],
+            {
+                "units": "Pa",
+                "long_name": f"maximum of {name} over time and the evaluated zone",
+                dim: m["section"],
+                "time": m["time"],
+                "wheel_position": m["position"],
+                "normalised": m["normalised"],
+            },
+        )
+    for name, unit in (("contact_force", "N"), ("wheel_displacement", "m")):
+        m = mx[name]
+        data[f"max_{name}"] = (
+            (),
+            m["value"],
+            {
+                "units": unit,
+                "long_name": f"maximum {name} with the wheel in the evaluated zone",
+                "time": m["time"],
+                "wheel_position": m["position"],
+                "normalised": m["normalised"],
+            },
+        )
+    data["min_contact_force"] = (
+        (),
+        mx["min_contact_force"]["value"],
+        {"units": "N", "long_name": "minimum contact force with the wheel in the evaluated zone (0: loss of contact)"},
+    )
+    if result.vehicle is not None:
+        _vehicle_variables(result, sl, coords, data)
+    attrs = {
+        "title": "railtrack: moving wheel-set mass on a flexible half track",
+        "Conventions": "CF-1.8",
+        "source": f"railtrack {__version__}",
+        "railtrack_version": __version__,
+        "references": "G. Bureika, R. Subacius, Mathematical model of dynamic interaction between wheel-set and rail track; J.C.O. Nielsen, Vehicle System Dynamics 23 (1994) 115-132",
+    }
+    attrs[MODEL_ATTR] = json.dumps(model)
+    attrs[MODEL_UNITS_ATTR] = json.dumps({k: u for k in flatten(model) if (u := spec_leaf(k).unit)})
+    attrs[INFO_ATTR] = json.dumps(result.info, default=_json_default)
+    for key, value in result.info.items():
+        if isinstance(value, (bool, int, float, str, np.integer, np.floating)):
+            attrs[f"info_{key}"] = _attr(value)
+    return coords, data, attrs
+
+
+def _vehicle_variables(result, sl, coords, data):
+    """Per-wheel histories of a vehicle run (``vehicle.wheels``) on a ``wheel`` dimension.
+
+    The single-wheel variables keep their names and layout and hold the first listed wheel.
+    """
+    veh = result.vehicle
+    n_w = veh["contact_force"].shape[1]
+    coords["wheel"] = (
+        "wheel",
+        np.arange(1, n_w + 1),
+        {"units": "1", "long_name": "wheel number as listed in vehicle.wheels"},
+    )
+    for name in ("wheel_position", "wheel_displacement", "rail_displacement", "contact_force"):
+        dims, _, var_attrs = data[name]
+        var_attrs["comment"] = "first wheel of the vehicle; every wheel: vehicle_" + name
+        data["vehicle_" + name] = (
+            ("time", "wheel"),
+            veh[name][sl],
+            {
+                **{k: v for k, v in var_attrs.items() if k != "comment"},
+                "long_name": var_attrs["long_name"] + ", per wheel",
+            },
+        )
+    data["vehicle_in_contact"] = (
+        ("time", "wheel"),
+        (veh["contact_force"][sl] > 0).astype("i1"),
+        {**data["in_contact"][2], "long_name": "wheel-rail contact state, per wheel"},
+    )
+    data["in_contact"][2]["comment"] = "first wheel of the vehicle; every wheel: vehicle_in_contact"
+    data["wheel_offset"] = (
+        ("wheel",),
+        veh["offset"],
+        {"units": "m", "long_name": "wheel offset behind the vehicle's reference position"},
+    )
+    data["wheel_static_load"] = (("wheel",), veh["static_load"], {"units": "N", "long_name": "static wheel load"})
+    data["wheel_mass"] = (("wheel",), veh["mass"], {"units": "kg", "long_name": "unsprung wheel mass"})
+    ev, S = result.model["evaluation"], result.model["track"]["sleeper_spacing"]
+    x = veh["wheel_position"]
+    inside = (x >= (ev["first_sleeper"] - 1) * S) & (x <= ev["last_sleeper"] * S)
+    F = np.where(inside, veh["contact_force"], -np.inf).max(axis=0)
+    data["max_vehicle_contact_force"] = (
+        ("wheel",),
+        np.where(np.isfinite(F), F, np.nan),
+        {"units": "N", "long_name": "maximum contact force of each wheel while it is in the evaluated zone"},
+    )
+
+
+def write_run(result, path) -> Path:
+    """Write the run's NetCDF file (the content of :func:`to_dataset`) atomically with netCDF4."""
+    import netCDF4
+
+    coords, data, attrs = run_variables(result)
+    with atomic_path(path) as tmp, netCDF4.Dataset(tmp, "w", format="NETCDF4") as nc:
+        for dims, values, _ in coords.values():
+            nc.createDimension(dims, len(values))
+        for name, (dims, values, var_attrs) in {**coords, **data}.items():
+            values = np.asarray(values)
+            dims = (dims,) if isinstance(dims, str) else dims
+            fill = np.nan if values.dtype.kind == "f" else None  # as xarray writes floats
+            var = nc.createVariable(name, values.dtype, dims, fill_value=fill)
+            var.setncatts(var_attrs)
+            var[...] = values
+        nc.setncatts(attrs)
+    return Path(path)
+
+
+def write_atomic(ds, path) -> Path:
+    """Write ``ds`` to ``path`` atomically (see :mod:`railtrack.io.atomic`)."""
+    with atomic_path(path) as tmp:
+        ds.to_netcdf(tmp, engine="netcdf4")
+    return Path(path)

@@ -1,0 +1,1 @@
+"""Figures (matplotlib); nothing here is imported by the physics."""

@@ -1,0 +1,1 @@
+"""Process concerns: BLAS threads, progress lines, Snakemake locks."""

@@ -1,0 +1,296 @@
+"""The study's findings as a Markdown page, generated from the tables under ``results/``.
+
+:func:`study_findings` reads ``design/design.csv``, ``responses.csv``, ``effects.csv``,
+``curvature.csv`` and ``optimum.csv`` of one study directory and writes the centre run's
+maxima, the largest effects per response with their Lenth limits, the curvature check,
+the best levels with predicted and confirmation values, and the runs flagged by the
+steadiness check (:func:`railtrack.dynamics.stresses.steadiness`). Given a second study (the
+paper's method, ``config/paper.yaml``) it adds a table of both: centre maxima, main
+effects and best levels. Nothing here is typed by hand, so the page cannot go stale.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+RESPONSE_LABELS = {
+    "sigma_rail_seat": ("σA", 1e-6, "MPa"),
+    "sigma_sleeper_centre": ("σB", 1e-6, "MPa"),
+    "sigma_rail": ("σC", 1e-6, "MPa"),
+    "contact_force": ("F", 1e-3, "kN"),
+    "wheel_displacement": ("x_a", 1e3, "mm"),
+}
+MAIN_RESPONSES = ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "contact_force")
+
+
+def read_study(directory) -> dict:
+    """The study tables of ``directory`` (a ``results/`` folder) as DataFrames."""
+    d = Path(directory)
+    out = {
+        "design": pd.read_csv(d / "design" / "design.csv", index_col="run"),
+        "responses": pd.read_csv(d / "responses.csv", index_col="run"),
+        "effects": pd.read_csv(d / "effects.csv"),
+        "curvature": pd.read_csv(d / "curvature.csv"),
+    }
+    if (d / "optimum.csv").exists():
+        out["optimum"] = pd.read_csv(d / "optimum.csv")
+    return out
+
+
+def _letters(design: pd.DataFrame):
+    return [c for c in design.columns if len(c) == 1 and c.isalpha() and c.isupper()]
+
+
+def centre_runs(design: pd.DataFrame) -> list:
+    """Run ids with every coded factor at 0."""
+    coded = design[_letters(design)]
+    return list(coded.index[(coded == 0).all(axis=1)])
+
+
+def _fmt(value, response):
+    _, scale, _ = RESPONSE_LABELS[response]
+    return f"{value * scale:.4g}" if np.isfinite(value) else "–"
+
+
+def centre_maxima(study: dict) -> pd.DataFrame:
+    """Maxima of the centre run(s), with the section that carried each."""
+    resp = study["responses"]
+    runs = centre_runs(study["design"])
+    rows = []
+    for r in MAIN_RESPONSES + ("wheel_displacement",):
+        if r not in resp or not runs:
+            continue
+        sec = next((f"{r}_{k}" for k in ("sleeper", "bay") if f"{r}_{k}" in resp), None)
+        rows.append(
+            {
+                "response": r,
+                "value": float(resp.loc[runs, r].mean()),
+                "section": (f"{sec.rsplit('_', 1)[1]} {int(resp.loc[runs[0], sec])}" if sec else ""),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def main_effects(study: dict) -> pd.DataFrame:
+    """Main effects (rows: factor letters, columns: responses) from ``effects.csv``."""
+    e = study["effects"]
+    e = e[e["kind"] == "main"]
+    return e.pivot(index="term", columns="response", values="effect")
+
+
+def largest_effects(study: dict, n: int = 5) -> pd.DataFrame:
+    """The ``n`` largest |effects| per response with the alias chain, Lenth PSE, ME and significance."""
+    e = study["effects"]
+    e = e[e["kind"] != "mean"].copy()
+    e["abs"] = e["effect"].abs()
+    return e.sort_values("abs", ascending=False).groupby("response", sort=False).head(n).drop(columns="abs")
+
+
+def _md_table(header, rows):
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(out)
+
+
+def _best_levels(optimum: pd.DataFrame, letters, criterion="max_normalised"):
+    row = optimum.set_index("criterion").loc[criterion]
+    return " ".join(f"{k}{'+' if row[k] > 0 else '−' if row[k] < 0 else '0'}" for k in letters if k in row)
+
+
+def study_findings(directory, paper_directory=None, title="What the default study finds", bogie_directory=None) -> str:
+    """Markdown findings of the study in ``directory`` (and, if given and present, the paper's method)."""
+    st = read_study(directory)
+    letters = _letters(st["design"])
+    resp = st["responses"]
+    lines = [f"# {title}", "", f"Generated from `{Path(directory).as_posix()}/` by `railtrack.study.findings`.", ""]
+
+    lines += ["## Centre run", ""]
+    cm = centre_maxima(st)
+    lines.append(
+        _md_table(
+            ["response", "maximum", "unit", "section"],
+            [
+                [RESPONSE_LABELS[r][0], _fmt(v, r), RESPONSE_LABELS[r][2], s]
+                for r, v, s in cm[["response", "value", "section"]].itertuples(index=False)
+            ],
+        )
+    )
+    factorial = [r for r in resp.index if r not in centre_runs(st["design"]) and r in st["design"].index]
+    spans = [
+        f"{RESPONSE_LABELS[r][0]} {_fmt(resp.loc[factorial, r].min(), r)}–{_fmt(resp.loc[factorial, r].max(), r)} "
+        f"{RESPONSE_LABELS[r][2]}"
+        for r in MAIN_RESPONSES
+        if r in resp
+    ]
+    lines += ["", f"Across the {len(factorial)} factorial runs: " + ", ".join(spans) + ".", ""]
+
+    lines += ["## Largest effects (low → high level)", ""]
+    rows = []
+    for r, g in largest_effects(st).groupby("response", sort=False):
+        if r not in RESPONSE_LABELS:
+            continue
+        lab, scale, unit = RESPONSE_LABELS[r]
+        for t in g.itertuples(index=False):
+            rows.append(
+                [
+                    lab,
+                    t.aliases,
+                    f"{t.effect * scale:+.4g} {unit}",
+                    f"{t.lenth_pse * scale:.3g}",
+                    f"{t.lenth_me * scale:.3g}",
+                    "yes" if t.significant_me else "no",
+                ]
+            )
+    lines += [_md_table(["response", "term (alias chain)", "effect", "Lenth PSE", "ME", "significant"], rows), ""]
+
+    lines += ["## Curvature check (factorial mean against the centre run)", ""]
+    cu = st["curvature"]
+    cols = ["factorial_mean", "centre_mean", "relative_difference", "ratio_to_pse", "curvature_significant"]
+    cols = [c for c in cols if c in cu.columns]
+    lines += [
+        _md_table(
+            ["response"] + cols,
+            [
+                [RESPONSE_LABELS.get(row["response"], (row["response"],))[0]]
+                + [f"{row[c]:.4g}" if isinstance(row[c], float) else row[c] for c in cols]
+                for _, row in cu.iterrows()
+            ],
+        ),
+        "",
+    ]
+
+    if "optimum" in st:
+        lines += ["## Best levels", ""]
+        op = st["optimum"]
+        rows = []
+        for _, row in op.iterrows():
+            levels = " ".join(f"{k}{'+' if row[k] > 0 else '−' if row[k] < 0 else '0'}" for k in letters if k in row)
+            vals = []
+            for r in ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail"):
+                p, s_ = row.get(f"predicted_{r}", np.nan), row.get(f"simulated_{r}", np.nan)
+                vals.append(f"{_fmt(p, r)} / {_fmt(s_, r)}")
+            rows.append([row["criterion"], levels] + vals)
+        lines += [_md_table(["criterion", "levels", "σA pred. / run [MPa]", "σB", "σC"], rows), ""]
+
+    lines += ["## Steadiness of the zone maxima (start-up transient, end effects)", ""]
+    if "steady" in resp:
+        bad = resp[~resp["steady"].astype(bool)]
+        lines.append(
+            f"{len(bad)} of {len(resp)} runs flagged (criterion: `evaluation.steady_tolerance`)."
+            + ("" if bad.empty else " " + "; ".join(f"{i}: {f}" for i, f in bad["steady_flags"].items()))
+        )
+    else:
+        lines.append("The runs carry no steadiness check.")
+    lines.append("")
+
+    if paper_directory is not None and (Path(paper_directory) / "responses.csv").exists():
+        lines += paper_comparison(st, read_study(paper_directory), letters)
+    if bogie_directory is not None and (Path(bogie_directory) / "responses.csv").exists():
+        lines += paper_comparison(
+            st,
+            read_study(bogie_directory),
+            letters,
+            label="M62 bogie",
+            title="## The M62 bogie against the single wheel",
+        )
+    return "\n".join(lines) + "\n"
+
+
+def paper_comparison(
+    default: dict, paper: dict, letters, label="paper's method", title="## The paper's method against the default"
+) -> list[str]:
+    """Markdown lines: another study (the paper's method, the bogie) against the default: maxima, main
+    effects, best levels; ``label`` names the other study's column."""
+    lines = [title, ""]
+    cd, cp = centre_maxima(default).set_index("response"), centre_maxima(paper).set_index("response")
+    rows = [
+        [
+            RESPONSE_LABELS[r][0] + f" [{RESPONSE_LABELS[r][2]}]",
+            _fmt(cd.loc[r, "value"], r),
+            _fmt(cp.loc[r, "value"], r),
+            f"{100 * (cp.loc[r, 'value'] / cd.loc[r, 'value'] - 1):+.2f} %",
+        ]
+        for r in MAIN_RESPONSES
+        if r in cd.index and r in cp.index
+    ]
+    lines += ["Centre run maxima:", "", _md_table(["response", "default", label, "difference"], rows), ""]
+    ed, ep = main_effects(default), main_effects(paper)
+    rows = []
+    for r in MAIN_RESPONSES:
+        if r not in ed or r not in ep:
+            continue
+        lab, scale, unit = RESPONSE_LABELS[r]
+        for k in ed.index:
+            rows.append([lab, k, f"{ed.loc[k, r] * scale:+.4g}", f"{ep.loc[k, r] * scale:+.4g}", unit])
+    lines += [
+        "Main effects (low → high level):",
+        "",
+        _md_table(["response", "factor", "default", label, "unit"], rows),
+        "",
+    ]
+    if "optimum" in default and "optimum" in paper:
+        lines += [
+            f"Best levels (largest stress / centre value): default {_best_levels(default['optimum'], letters)}; "
+            f"{label} {_best_levels(paper['optimum'], letters)}.",
+            "",
+        ]
+    return lines
+
+
+def write_findings(directory, out_path, paper_directory=None, bogie_directory=None) -> str:
+    """Write :func:`study_findings` to ``out_path`` atomically; returns the text."""
+    from railtrack.io.atomic import write_text
+
+    text = study_findings(directory, paper_directory, bogie_directory=bogie_directory)
+    write_text(text, out_path)
+    return text
+
+
+README_BEGIN = (
+    "<!-- findings:begin: generated from results/findings.md by `python -m railtrack.study.findings README.md` -->"
+)
+README_END = "<!-- findings:end -->"
+
+
+def readme_with_findings(readme: str, findings_text: str, demote: int = 1) -> str:
+    """``readme`` with the block between :data:`README_BEGIN` and :data:`README_END` replaced by the findings.
+
+    The findings' headings are demoted by ``demote`` levels to sit under the README's own section.
+
+    Raises
+    ------
+    ValueError
+        If the README does not hold each marker exactly once, in order.
+    """
+    if (
+        readme.count(README_BEGIN) != 1
+        or readme.count(README_END) != 1
+        or readme.index(README_BEGIN) > readme.index(README_END)
+    ):
+        raise ValueError(f"the README must hold {README_BEGIN!r} and then {README_END!r}, once each")
+    lines = [("#" * demote + line) if line.startswith("#") else line for line in findings_text.strip().splitlines()]
+    head, rest = readme.split(README_BEGIN)
+    _, tail = rest.split(README_END)
+    return head + README_BEGIN + "\n" + "\n".join(lines) + "\n" + README_END + tail
+
+
+def main(argv=None) -> int:
+    """``python -m railtrack.study.findings README.md [results/findings.md]``: copy the findings page into the README."""
+    import argparse
+
+    from railtrack.io.atomic import write_text
+
+    p = argparse.ArgumentParser(prog="python -m railtrack.study.findings", description=main.__doc__)
+    p.add_argument("readme")
+    p.add_argument("findings", nargs="?", default="results/findings.md")
+    args = p.parse_args(argv)
+    text = readme_with_findings(Path(args.readme).read_text(), Path(args.findings).read_text(), demote=3)
+    write_text(text, args.readme)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

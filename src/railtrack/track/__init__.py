@@ -1,0 +1,1 @@
+"""The track structure: beam elements, the finite-element assembly and the exact dynamic-stiffness track."""

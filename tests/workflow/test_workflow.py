@@ -1,0 +1,243 @@
+"""The Snakemake study as users run it: smoke study end to end, no-op rerun, partial reruns, bad config.
+
+Runs ``snakemake -s <repo>/Snakefile --configfile config/test/smoke.yaml --directory <tmp>``
+(the CI smoke workflow): 16 + 1 runs on a short, coarse track.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+import yaml
+
+REPO = Path(__file__).resolve().parents[2]
+SMOKE = REPO / "config" / "test" / "smoke.yaml"
+
+pytestmark = pytest.mark.skipif(shutil.which("snakemake") is None, reason="snakemake not installed")
+
+
+def snakemake(workdir, *args, configfile=SMOKE):
+    cmd = [
+        "snakemake",
+        "-s",
+        str(REPO / "Snakefile"),
+        "-c2",
+        "--directory",
+        str(workdir),
+        "--configfile",
+        str(configfile),
+        *args,
+    ]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+
+
+def job_counts(output: str) -> dict:
+    """Parse the 'Job stats' table of a (dry-)run."""
+    counts = {}
+    m = re.search(r"Job stats:\n.*?\n-+\s+-+\n(.*?)\n\s*\n", output, re.S)
+    if not m:
+        return counts
+    for line in m.group(1).splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit():
+            counts[parts[0]] = int(parts[1])
+    return counts
+
+
+@pytest.fixture(scope="module")
+def smoke_study(tmp_path_factory):
+    work = tmp_path_factory.mktemp("smoke")
+    res = snakemake(work)
+    assert res.returncode == 0, res.stderr[-3000:]
+    return work
+
+
+def test_every_solver_job_writes_a_benchmark(smoke_study):
+    tsv = sorted((smoke_study / "logs" / "benchmarks" / "simulate").glob("*.tsv"))
+    assert [p.stem for p in tsv] == sorted(pd.read_csv(smoke_study / "results" / "design" / "design.csv")["run"])
+    bench = pd.read_csv(tsv[0], sep="\t")
+    assert {"s", "max_rss"} <= set(bench.columns) and 0 < bench["s"].iloc[0] < 600
+
+
+def test_smoke_outputs_exist_and_make_sense(smoke_study):
+    r = smoke_study / "results"
+    design = pd.read_csv(r / "design" / "design.csv", index_col="run")
+    assert len(design) == 17 and list(design.index[-1:]) == ["c1"]
+    aliases = pd.read_csv(r / "design" / "aliases.csv")
+    assert "resolution" in set(aliases["item"])
+    resp = pd.read_csv(r / "responses.csv", index_col="run")
+    assert set(resp.index) == set(design.index)
+    # stresses are tensile and of the expected order for a 99 kN wheel (MPa for the sleeper, tens of MPa for the rail)
+    assert (resp.sigma_rail_seat.between(0.3e6, 20e6)).all()
+    assert (resp.sigma_rail.between(10e6, 150e6)).all()
+    # smooth rail: the contact force stays within +-30 % of F0 = 99 kN
+    assert (resp.contact_force.between(0.7 * 99e3, 1.3 * 99e3)).all()
+    effects = pd.read_csv(r / "effects.csv")
+    assert {"A", "B", "H"} <= set(effects.term)
+    assert set(effects.response) >= {"sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail"}
+    optimum = pd.read_csv(r / "optimum.csv")
+    row = optimum.set_index("criterion").loc["max_normalised"]
+    # the confirmation run of the best levels went through the solver
+    assert np.isfinite(row["simulated_sigma_rail"]) and row["simulated_sigma_rail"] > 0
+    for f in (
+        "stress_histories",
+        "wheel_histories",
+        "main_effects",
+        "half_normal",
+        "interaction",
+        "predicted_vs_simulated",
+    ):
+        png = r / "figures" / f"{f}.png"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # the findings page comes from these tables: the centre run's sigma_C as written in responses.csv
+    findings = (r / "findings.md").read_text()
+    assert f"| σC | {resp.loc['c1', 'sigma_rail'] * 1e-6:.4g} | MPa |" in findings
+    n_flagged = int((~resp["steady"].astype(bool)).sum())
+    assert f"{n_flagged} of {len(resp)} runs flagged" in findings
+    # the comparison table of two studies (here the study against itself: every difference 0)
+    from railtrack.study.findings import study_findings
+
+    both = study_findings(r, paper_directory=r)
+    assert "The paper's method against the default" in both and both.count("+0.00 %") == 4
+    with_bogie = study_findings(r, bogie_directory=r)
+    assert "The M62 bogie against the single wheel" in with_bogie and "| M62 bogie |" in with_bogie
+    with xr.open_dataset(r / "runs" / "c1.nc") as ds:
+        assert ds.sigma_rail.attrs["units"] == "Pa"
+        assert float(ds.max_sigma_rail) == pytest.approx(resp.loc["c1", "sigma_rail"])
+    # each run's model file repeats the run by hand
+    model = yaml.safe_load((r / "runs" / "c1.yaml").read_text())
+    assert model["track"]["rail"]["section"] == {"between": ["R65", "R75"], "fraction": 0.5}
+
+
+def test_second_run_does_nothing(smoke_study):
+    res = snakemake(smoke_study, "-n")
+    assert res.returncode == 0
+    assert "Nothing to be done" in res.stdout + res.stderr
+
+
+def test_one_factor_level_reruns_only_its_runs(smoke_study, tmp_path):
+    cfg = yaml.safe_load(SMOKE.read_text())
+    default = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    cfg["factors"] = default["factors"]
+    cfg["factors"]["D"]["high"] = 2.5e8  # k_pad high level: 8 of the 16 runs and the centre run change
+    changed = tmp_path / "changed.yaml"
+    changed.write_text(yaml.safe_dump(cfg))
+    res = snakemake(smoke_study, "-n", configfile=changed)
+    assert res.returncode == 0, res.stderr[-2000:]
+    counts = job_counts(res.stdout + res.stderr)
+    assert counts.get("simulate") == 9, counts
+    assert counts.get("analyse") == 1 and counts.get("responses") == 1
+
+
+@pytest.mark.parametrize(
+    "patch, message",
+    [
+        ({"factors": {"D": {"low": -1.0e8}}}, "track.pad.stiffness"),
+        ({"factors": {"C": {"high": "R99"}}}, "unknown rail 'R99'"),
+        ({"load_case": {"speed_kmh": "fast"}}, "speed_kmh"),
+        ({"base_model": {"track": {"n_baays": 25}}}, "n_baays"),
+        ({"design": {"generators": ["F=ABC", "G=ABD", "H=BCDE"], "resolution": 5}}, "resolution V (5)"),
+        ({"design": {"generators": ["F=ABC", "G=ABC"]}}, "inconsistent generators"),
+    ],
+)
+def test_bad_config_stops_with_the_key(tmp_path, patch, message):
+    cfg = yaml.safe_load(SMOKE.read_text())
+
+    def merge(a, b):
+        for k, v in b.items():
+            if isinstance(v, dict) and isinstance(a.get(k), dict):
+                merge(a[k], v)
+            else:
+                a[k] = v
+
+    if "factors" in patch:
+        cfg["factors"] = yaml.safe_load((REPO / "config" / "config.yaml").read_text())["factors"]
+    merge(cfg, patch)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(cfg))
+    res = snakemake(tmp_path / "work", "-n", configfile=bad)
+    assert res.returncode != 0
+    assert message in res.stdout + res.stderr
+    assert not (tmp_path / "work" / "results").exists()
+
+
+def test_report_shows_the_figures_with_captions(smoke_study):
+    res = snakemake(smoke_study, "--report", "results/report.html")
+    assert res.returncode == 0, res.stderr[-2000:]
+    html = (smoke_study / "results" / "report.html").read_text(errors="replace")
+    assert "stress_histories.png" in html and "Half-normal plots" in html
+
+
+BROWSER = next((shutil.which(b) for b in ("chromium", "chromium-browser", "google-chrome") if shutil.which(b)), None)
+# Appended to a copy of the report: show every embedded figure as an <img>, as the report's own pages do,
+# and write name and decoded pixel size of each into the page, for --dump-dom to return.
+FIGURE_PROBE = """<script>
+(() => {
+  const box = document.createElement("div");
+  box.id = "figure-box";
+  for (const [path, r] of Object.entries(results)) {
+    if (!(r.mime_type || "").startsWith("image/")) continue;
+    const img = new Image();
+    img.dataset.path = path;
+    img.src = r.data_uri;  // an image in the document holds the load event until it is decoded
+    box.appendChild(img);
+  }
+  document.body.appendChild(box);
+  window.addEventListener("load", () => {
+    const out = document.createElement("pre");
+    out.id = "figure-probe";
+    out.textContent = [...box.querySelectorAll("img")].map(
+      (img) => img.dataset.path + " " + (img.complete ? img.naturalWidth + "x" + img.naturalHeight : "unloaded")).join("\\n");
+    document.body.appendChild(out);
+  });
+})();
+</script>"""
+
+
+@pytest.mark.skipif(BROWSER is None, reason="no chromium/chrome browser installed")
+def test_report_opens_in_a_headless_browser_with_every_figure(smoke_study, tmp_path):
+    report = smoke_study / "results" / "report.html"
+    if not report.is_file():
+        assert snakemake(smoke_study, "--report", str(report)).returncode == 0
+    html = report.read_text(errors="replace")
+    cut = html.rindex("</body>")
+    probe = tmp_path / "report.html"
+    probe.write_text(html[:cut] + FIGURE_PROBE + html[cut:])
+    res = subprocess.run(
+        [
+            BROWSER,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--disable-dev-shm-usage",
+            "--no-first-run",
+            "--virtual-time-budget=20000",
+            "--dump-dom",
+            probe.as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    dom = res.stdout
+    m = re.search(r'<pre id="figure-probe">(.*?)</pre>', dom, re.S)
+    assert m, f"the report did not load in {BROWSER}: {res.stderr[-2000:]}"
+    shown = dict(line.rsplit(" ", 1) for line in m.group(1).splitlines())
+    figures = sorted(str(p.relative_to(smoke_study)) for p in (smoke_study / "results" / "figures").glob("*.png"))
+    assert sorted(shown) == figures and len(figures) == 6
+    for path, size in shown.items():
+        w, h = (int(v) for v in size.split("x"))  # "unreadable" fails here
+        assert w > 200 and h > 200, (path, size)
+    # the report's own page was built by its scripts: navigation with the categories, including the
+    # verification summary
+    text = re.sub(r"<[^>]+>", " ", re.sub(r"<script.*?</script>", "", dom, flags=re.S))
+    for category in ("Figures", "Analysis", "Verification"):
+        assert category in text, category

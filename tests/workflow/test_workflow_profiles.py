@@ -1,0 +1,128 @@
+"""The workflow's profiles as users meet them: with the default profile a study interrupted by Ctrl-C or
+killed resumes with a plain `snakemake` (no -c, no flags), and the SLURM profile runs the smoke study where
+a SLURM cluster answers."""
+
+from __future__ import annotations
+
+import base64
+import importlib.util
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+SMOKE = REPO / "config" / "test" / "smoke.yaml"
+_BESIDE = Path(sys.executable).with_name("snakemake")  # the environment's own, also when it is not on PATH
+SNAKEMAKE = str(_BESIDE) if _BESIDE.is_file() else shutil.which("snakemake")
+
+pytestmark = pytest.mark.skipif(SNAKEMAKE is None, reason="snakemake not installed")
+
+
+def plain(workdir, *args, timeout=600):
+    """`snakemake` as a user types it in the working directory: no -c, no --unlock, no --rerun-incomplete."""
+    cmd = [SNAKEMAKE, "-s", str(REPO / "Snakefile"), *args, "--configfile", str(SMOKE)]  # it takes nargs=+
+    return subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout)
+
+
+RUN_TARGETS = [f"results/runs/r{i:02d}.nc" for i in range(1, 7)]
+
+
+def _finished(workdir):
+    """Runs that Snakemake has recorded as finished: metadata written, no incomplete marker."""
+    meta = workdir / ".snakemake"
+    out = []
+    for target in RUN_TARGETS:
+        key = base64.b64encode(target.encode()).decode()
+        if (meta / "metadata" / key).is_file() and not (meta / "incomplete" / key).exists():
+            out.append(target)
+    return out
+
+
+def _interrupt_midway(workdir, sig):
+    """Run RUN_TARGETS, send `sig` to the whole process group once one more run has finished."""
+    before = len(_finished(workdir))
+    proc = subprocess.Popen(
+        [SNAKEMAKE, "-s", str(REPO / "Snakefile"), *RUN_TARGETS, "--configfile", str(SMOKE)],
+        cwd=workdir,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    try:
+        deadline = time.monotonic() + 300
+        while len(_finished(workdir)) <= before:
+            assert proc.poll() is None, "the study ended before it could be interrupted"
+            assert time.monotonic() < deadline
+            time.sleep(0.05)
+    finally:
+        os.killpg(proc.pid, sig)
+        proc.wait(timeout=120)
+    done = len(_finished(workdir))
+    assert before < done < len(RUN_TARGETS), f"{done} runs finished: not interrupted midway"
+    return done
+
+
+def test_study_resumes_after_ctrl_c_and_after_sigkill_with_a_plain_rerun(tmp_path):
+    locks = tmp_path / ".snakemake" / "locks"
+    _interrupt_midway(tmp_path, signal.SIGINT)  # Ctrl-C: snakemake stops its jobs and releases the lock
+    assert not list(locks.glob("*.lock"))
+    done = _interrupt_midway(tmp_path, signal.SIGKILL)  # the plain rerun resumes; now kill it outright
+    assert list(locks.glob("*.lock"))  # the killed process left its lock behind
+    res = plain(tmp_path, *RUN_TARGETS)  # no -c, no --unlock, no --rerun-incomplete
+    assert res.returncode == 0, res.stderr[-3000:]
+    # the default profile applies: it gives the cores (a real run without -c fails otherwise) and
+    # rerun-incomplete
+    assert "Using workflow specific profile" in res.stderr and "profiles/default" in res.stderr
+    assert "removed the lock left by a killed snakemake run" in res.stderr
+    assert all((tmp_path / t).is_file() for t in RUN_TARGETS)
+    n_jobs = int(next(line.split()[1] for line in res.stderr.splitlines() if line.startswith("total ")))
+    assert n_jobs == len(RUN_TARGETS) - done, res.stderr  # the finished runs are kept, the rest rerun
+    assert not list(locks.glob("*.lock"))
+
+
+def _slurm_answers() -> bool:
+    if shutil.which("sbatch") is None or shutil.which("sinfo") is None:
+        return False
+    try:
+        res = subprocess.run(["sinfo", "-h", "-o", "%t"], capture_output=True, text=True, timeout=20)
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+    return res.returncode == 0 and bool(res.stdout.split())
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(
+    importlib.util.find_spec("snakemake_executor_plugin_slurm") is None,
+    reason="snakemake-executor-plugin-slurm not installed (pip install -e '.[slurm]')",
+)
+@pytest.mark.skipif(not _slurm_answers(), reason="no SLURM cluster answers (sbatch/sinfo)")
+def test_smoke_study_through_slurm(tmp_path):
+    args = [
+        "--profile",
+        str(REPO / "profiles" / "slurm"),
+        "--directory",
+        str(tmp_path),
+        "--slurm-init-seconds-before-status-checks",
+        "5",
+    ]
+    sacct = (
+        subprocess.run(["sacct", "-n", "-X", "-o", "JobID"], capture_output=True, text=True)
+        if shutil.which("sacct")
+        else None
+    )
+    if sacct is None or sacct.returncode != 0:  # no accounting database: ask squeue instead (docs/cluster.md)
+        args += ["--slurm-status-command", "squeue"]
+    res = plain(REPO, *args, timeout=1800)
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert "submitted with SLURM jobid" in res.stderr + res.stdout
+    resp = pd.read_csv(tmp_path / "results" / "responses.csv", index_col="run")
+    assert len(resp) == 17 and np.isfinite(resp["sigma_rail_seat"]).all()
+    assert (resp["sigma_rail_seat"] > 0).all()
