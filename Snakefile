@@ -21,7 +21,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analyse.smk"
 include: "workflow/rules/figures.smk"
 # opt-in targets beyond the paper (README "Beyond the paper"): speed_sweep, alias_check, followup
-include: "workflow/rules/speed.smk"
+include: "workflow/rules/speed_sweep.smk"
 include: "workflow/rules/alias_check.smk"
 include: "workflow/rules/followup.smk"
 # opt-in figures: load_cases (wheel flat, random profile), receptance (exact vs FE)

@@ -14,7 +14,7 @@ pads   the centre-point model with point pads and pads distributed over 0.125 / 
        need elements shorter than the pad: docs/sleeper-and-pads.md): the maxima and the
        contact force's dynamic increment max F / F0.
 
-Prints tables; the model runs are the study's own (railtrack.study.design_study.model_at), so the design
+Prints tables; the model runs are the study's own (railtrack.study.models.model_at), so the design
 and load case follow config/config.yaml.
 """
 
@@ -36,7 +36,7 @@ from railtrack.dynamics.interaction import simulate  # noqa: E402
 from railtrack.dynamics.stresses import maxima  # noqa: E402
 from railtrack.model.parameters import set_value, validate_model  # noqa: E402
 from railtrack.model.sections import RECTANGULAR_SLEEPER_SEGMENTS  # noqa: E402
-from railtrack.study.design_study import build_design, model_at  # noqa: E402
+from railtrack.study.models import build_design, model_at  # noqa: E402
 
 KEYS = ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "contact_force")
 RECTANGLE = [{"length": g.length, "width": g.top_width, "height": g.height} for g in RECTANGULAR_SLEEPER_SEGMENTS]

@@ -2,14 +2,13 @@
 #   snakemake -c2 bogie                                                  -> results/bogie/results/
 #   snakemake -c2 --configfile config/bogie.yaml --directory results/bogie   (the same by hand)
 # Three wheels 2.1 m apart (bogie wheelbase 4.2 m) on the frame with its primary suspension
-# (M62 defaults and estimates: docs/vehicle.md), each with the load case's mass and 99 kN. The track is
+# (M62 defaults and estimates: docs/vehicle.md), each with the base model's wheel mass and 99 kN. The track is
 # longer than the single wheel's so that, at the smallest sleeper spacing (0.42 m: 4.2 m = 10 bays), the
 # rear wheel starts on the track, the load ramp ends before the zone and every wheel crosses the zone.
-load_case:
+base_model:
   vehicle:
     wheels: [{offset: 0.0}, {offset: 2.1}, {offset: 4.2}]
     bogie: {enabled: true}
-base_model:
   track:
     n_bays: 52              # leading wheel bays 10.5..45.5, load ramp to 26.5, zone 28-35, 6.5 bays beyond
   wheel: {entry_bay: 10.5, exit_bay: 45.5}

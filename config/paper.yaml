@@ -5,11 +5,9 @@
 # Timoshenko rail: displacement form), the variable-step Adams integrator (LSODA), the paper's
 # 25-bay geometry with the wheel starting loaded and at rest two bays from the clamped end and the
 # evaluated zone at sleepers 8-18 (six bays of run-in: the start-up transient is in the maxima).
-load_case:
-  contact: rigid
 base_model:
   track:
     n_bays: 25
-  wheel: {entry_bay: 2.0, exit_bay: 22.0}
+  wheel: {contact: rigid, entry_bay: 2.0, exit_bay: 22.0}
   solver: {method: modal, n_modes: 25, residual: true, integrator: lsoda, start: rest, rtol: 1.0e-6, atol: 1.0e-12}
   evaluation: {first_sleeper: 8, last_sleeper: 18}

@@ -4,7 +4,7 @@
 A case is ``(category, files, argv, expect)``: ``files`` {name: text or bytes} written to a
 scratch folder, ``argv`` the ``railtrack`` arguments (``{d}`` = that folder), ``expect`` either
 ``("error", [words in the message])`` (exit code 2, no traceback) or ``("ok", [])``. Study-level
-cases (``argv`` a callable name) call :mod:`railtrack.study.design_study` with the config file instead.
+cases (``argv`` a callable name) call :mod:`railtrack.study.models` (or :mod:`railtrack.study.speed_sweep`) with the config file instead.
 """
 
 from __future__ import annotations
@@ -348,23 +348,22 @@ CASES = {
 
 def config_file_check(path):
     """What the workflow does with a config file: the strict re-read (if any), then the factor checks."""
-    from railtrack.study import design_study as study
+    from railtrack.study import models
 
-    if hasattr(study, "check_config_file"):
-        study.check_config_file(path)
-    study.check_factors(yaml.safe_load(open(path))["factors"])  # Snakemake's loader keeps the last key
+    models.check_config_file(path)
+    models.check_factors(yaml.safe_load(open(path))["factors"])  # Snakemake's loader keeps the last key
 
 
 def factors_check(path):
-    from railtrack.study import design_study as study
+    from railtrack.study import models
 
-    study.check_factors(yaml.safe_load(open(path))["factors"])
+    models.check_factors(yaml.safe_load(open(path))["factors"])
 
 
 def speeds_check(path):
-    from railtrack.study import design_study as study
+    from railtrack.study import speed_sweep
 
-    study.speed_runs(yaml.safe_load(open(path)))
+    speed_sweep.speed_runs(yaml.safe_load(open(path)))
 
 
 STUDY_CALLS = {"config_file": config_file_check, "factors": factors_check, "speeds": speeds_check}

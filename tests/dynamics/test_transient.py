@@ -21,7 +21,7 @@ from railtrack.dynamics.guards import RailtrackAccuracyWarning
 from railtrack.dynamics.interaction import load_ramp, simulate
 from railtrack.dynamics.stresses import maxima
 from railtrack.model.parameters import set_value
-from railtrack.study import design_study as study
+from railtrack.study import models as study
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
@@ -188,7 +188,7 @@ def test_rigid_timoshenko_without_residual_or_direct_is_refused():
 
 def _with_config(wheel_contact, residual):
     cfg = copy.deepcopy(CONFIG)
-    cfg["load_case"]["contact"] = wheel_contact
+    cfg["base_model"]["wheel"]["contact"] = wheel_contact
     cfg["base_model"]["solver"]["residual"] = residual
     return cfg
 

@@ -141,7 +141,8 @@ def test_one_factor_level_reruns_only_its_runs(smoke_study, tmp_path):
     [
         ({"factors": {"D": {"low": -1.0e8}}}, "track.pad.stiffness"),
         ({"factors": {"C": {"high": "R99"}}}, "unknown rail 'R99'"),
-        ({"load_case": {"speed_kmh": "fast"}}, "speed_kmh"),
+        ({"base_model": {"wheel": {"speed": "fast"}}}, "wheel.speed"),
+        ({"load_case": {"speed_kmh": 100.0}}, "load_case.speed_kmh -> base_model.wheel.speed [m/s]"),
         ({"base_model": {"track": {"n_baays": 25}}}, "n_baays"),
         ({"design": {"generators": ["F=ABC", "G=ABD", "H=BCDE"], "resolution": 5}}, "resolution V (5)"),
         ({"design": {"generators": ["F=ABC", "G=ABC"]}}, "inconsistent generators"),

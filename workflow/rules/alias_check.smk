@@ -3,11 +3,7 @@
 # The design's factorial runs are points of the full factorial: with alias_check.reuse_study_runs
 # their results/runs files stand in for those full-factorial runs (identical models, no rerun).
 
-FULL_DESIGN = study.full_design(config)
-FULL_SOURCES = study.full_run_sources(FULL_DESIGN, DESIGN, config["alias_check"]["reuse_study_runs"])
-FULL_FILES = {
-    run: f"results/runs/{src}.nc" if src else f"results/full/runs/{run}.nc" for run, src in FULL_SOURCES.items()
-}
+# The full design, its runs' files and models (FULL_DESIGN, FULL_FILES, full_run_model) are in common.smk.
 
 
 use rule simulate as simulate_full with:
@@ -19,7 +15,7 @@ use rule simulate as simulate_full with:
     benchmark:
         "logs/benchmarks/full/{run}.tsv"
     params:
-        model=lambda w: study.model_at(config, FULL_DESIGN.coded.loc[w.run].to_dict()),
+        model=full_run_model,
 
 
 rule full_responses:
@@ -38,7 +34,7 @@ rule full_responses:
 rule alias_check_tables:
     input:
         responses="results/full/responses.csv",
-        code=ANALYSIS_CODE + BEYOND_CODE,
+        code=ANALYSIS_CODE + ALIAS_CHECK_CODE,
     output:
         table=report(
             "results/alias_check/alias_check.csv", category="Beyond the paper", caption="../report/alias_check.rst"
@@ -51,9 +47,9 @@ rule alias_check_tables:
     log:
         "logs/alias_check.log",
     params:
-        design=lambda w: study._plain(config["design"]),
-        factors=lambda w: study._plain(config["factors"]),
-        analysis=lambda w: study._plain(config["analysis"]),
+        design=lambda w: plain(config["design"]),
+        factors=lambda w: plain(config["factors"]),
+        analysis=lambda w: plain(config["analysis"]),
     script:
         "../scripts/alias_check.py"
 

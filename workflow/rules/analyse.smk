@@ -12,9 +12,9 @@ rule analyse:
     log:
         "logs/analyse.log",
     params:
-        design=lambda w: study._plain(config["design"]),
-        factors=lambda w: study._plain(config["factors"]),
-        analysis=lambda w: study._plain(config["analysis"]),
+        design=lambda w: plain(config["design"]),
+        factors=lambda w: plain(config["factors"]),
+        analysis=lambda w: plain(config["analysis"]),
     script:
         "../scripts/analyse.py"
 
@@ -29,6 +29,9 @@ rule confirm:
         model="results/confirmation/optimum.yaml",
     log:
         "logs/confirm.log",
+    params:
+        factors=lambda w: plain(config["factors"]),
+        base_model=lambda w: plain(config["base_model"]),
     script:
         "../scripts/confirm.py"
 

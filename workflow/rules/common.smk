@@ -1,12 +1,18 @@
-# Helpers shared by the rules: config validation, the design and one model per run.
+# Helpers and constants shared by the rules (the other rule files define none used elsewhere):
+# config validation, the design, one model per run, the code inputs of each stage and the input
+# functions of the opt-in targets.
 import sys
 from pathlib import Path
 
 from snakemake.utils import validate
 
 import railtrack
+from railtrack.io.tables import plain
 from railtrack.runtime import snakemake_locks
-from railtrack.study import design_study as study
+from railtrack.study import alias_check as alias_study
+from railtrack.study import followup as followup_study
+from railtrack.study import models as study_models
+from railtrack.study import speed_sweep as sweep_study
 
 # A killed run (SIGKILL, power loss) leaves its lock behind: remove it when its process is gone, so that
 # a plain `snakemake -c2` resumes (rerun-incomplete in profiles/default reruns its unfinished jobs).
@@ -23,11 +29,12 @@ onstart:
 
 
 for _configfile in workflow.configfiles:  # Snakemake's loader keeps the last of repeated keys: refuse them
-    study.check_config_file(_configfile)
+    study_models.check_config_file(_configfile)
+study_models.check_config_sections(config)  # a retired section (load_case): say where its keys went
 validate(config, "../schemas/config.schema.yaml")
-study.check_factors(config["factors"])
-DESIGN = study.build_design(config)
-MODELS = study.run_models(config, DESIGN)  # plain, repr-stable dicts: one per run
+study_models.check_factors(config["factors"])
+DESIGN = study_models.build_design(config)
+MODELS = study_models.run_models(config, DESIGN)  # plain, repr-stable dicts: one per run
 RUNS = list(MODELS)
 CENTRE_RUN = DESIGN.centre_runs[0] if DESIGN.centre_runs else None
 
@@ -46,8 +53,13 @@ def package_files(*parts):
 
 # the solver: the model specification, the track, the dynamics, the NetCDF writer and the BLAS threads
 SOLVER_CODE = package_files("model", "track", "dynamics", "io/netcdf.py", "runtime/threads.py")
-ANALYSIS_CODE = package_files("doe", "study/design_study.py")
+# the design study: the design, the analysis and the tables (study/models.py makes the runs' models)
+ANALYSIS_CODE = package_files("doe", "study/models.py", "study/design_study.py", "io/tables.py")
 PLOT_CODE = package_files("plotting/figures.py")
+# the opt-in targets, each its own module of railtrack.study and its figure
+SPEED_SWEEP_CODE = package_files("dynamics/resonance.py", "study/speed_sweep.py", "plotting/study_figures.py")
+ALIAS_CHECK_CODE = package_files("study/alias_check.py", "plotting/study_figures.py")
+FOLLOWUP_CODE = package_files("study/followup.py", "plotting/study_figures.py")
 
 FIGURE_NAMES = [
     "stress_histories",
@@ -66,11 +78,9 @@ def run_model(wildcards):
     return MODELS[wildcards.run]
 
 
-# ---- opt-in targets: speed sweep (speed.smk) and follow-up (followup.smk) ----------------------------
-# package files of the opt-in targets (Snakemake does not see edits to the imported package)
-BEYOND_CODE = package_files("dynamics/resonance.py", "plotting/study_figures.py")
-SPEED_RUNS = study.speed_runs(config)  # run id "{point}_{kmh}" -> {point, speed_kmh}
-_SPEED_STUDY_POINTS = [p for p in config["speed_sweep"]["points"] if p != "centre"]
+# ---- opt-in targets: speed sweep (speed_sweep.smk), alias check (alias_check.smk), follow-up (followup.smk)
+SPEED_RUNS = sweep_study.speed_runs(config)  # run id "{point}_{kmh}" -> {point, speed_kmh}
+SPEED_STUDY_POINTS = [p for p in config["speed_sweep"]["points"] if p != "centre"]
 
 
 def speed_point_levels(point):
@@ -84,11 +94,11 @@ def speed_point_levels(point):
 
 def speed_run_model(wildcards):
     meta = SPEED_RUNS[wildcards.run]
-    return study.speed_point_model(config, speed_point_levels(meta["point"]), meta["speed_kmh"])
+    return sweep_study.speed_point_model(config, speed_point_levels(meta["point"]), meta["speed_kmh"])
 
 
 def speed_run_files(wildcards):
-    if _SPEED_STUDY_POINTS:
+    if SPEED_STUDY_POINTS:
         checkpoints.speed_points.get()  # the study first; then the runs' models are known
     return {run: f"results/speed/runs/{run}.nc" for run in SPEED_RUNS}
 
@@ -101,8 +111,19 @@ def followup_table():
 
 def followup_model(wildcards):
     row = followup_table().loc[wildcards.run]
-    return study.model_at(config, {f: float(row[f]) for f in config["factors"]})
+    return study_models.model_at(config, {f: float(row[f]) for f in config["factors"]})
 
 
 def followup_run_files(wildcards):
     return [f"results/followup/runs/{run}.nc" for run in followup_table().index]
+
+
+FULL_DESIGN = alias_study.full_design(config)
+FULL_SOURCES = alias_study.full_run_sources(FULL_DESIGN, DESIGN, config["alias_check"]["reuse_study_runs"])
+FULL_FILES = {
+    run: f"results/runs/{src}.nc" if src else f"results/full/runs/{run}.nc" for run, src in FULL_SOURCES.items()
+}
+
+
+def full_run_model(wildcards):
+    return study_models.model_at(config, FULL_DESIGN.coded.loc[wildcards.run].to_dict())

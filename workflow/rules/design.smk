@@ -7,7 +7,7 @@ rule design:
     log:
         "logs/design.log",
     params:
-        design=lambda w: study._plain(config["design"]),
-        factors=lambda w: study._plain(config["factors"]),
+        design=lambda w: plain(config["design"]),
+        factors=lambda w: plain(config["factors"]),
     script:
         "../scripts/design.py"

@@ -34,6 +34,6 @@ rule receptance:
     log:
         "logs/receptance.log",
     params:
-        model=lambda w: study.model_at(config, {}),
+        model=lambda w: study_models.model_at(config, {}),
     script:
         "../scripts/receptance.py"

@@ -10,8 +10,8 @@ rule figures:
     log:
         "logs/figures.log",
     params:
-        design=lambda w: study._plain(config["design"]),
-        factors=lambda w: study._plain(config["factors"]),
-        analysis=lambda w: study._plain(config["analysis"]),
+        design=lambda w: plain(config["design"]),
+        factors=lambda w: plain(config["factors"]),
+        analysis=lambda w: plain(config["analysis"]),
     script:
         "../scripts/figures.py"

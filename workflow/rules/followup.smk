@@ -7,7 +7,7 @@
 
 _FU = config["followup"]
 if _FU["factors"] != "auto":
-    study.followup_factors(config)  # letters checked when the workflow is read
+    followup_study.followup_factors(config)  # letters checked when the workflow is read
 _FU_INPUT = {}
 if _FU["factors"] == "auto":
     _FU_INPUT["effects"] = "results/effects.csv"
@@ -23,8 +23,8 @@ checkpoint followup_design:
     log:
         "logs/followup/design.log",
     params:
-        factors=lambda w: study._plain(config["factors"]),
-        followup=lambda w: study._plain(config["followup"]),
+        factors=lambda w: plain(config["factors"]),
+        followup=lambda w: plain(config["followup"]),
     script:
         "../scripts/followup_design.py"
 
@@ -45,7 +45,7 @@ rule followup_fit:
     input:
         design="results/followup/design.csv",
         runs=followup_run_files,
-        code=ANALYSIS_CODE + BEYOND_CODE,
+        code=ANALYSIS_CODE + FOLLOWUP_CODE,
     output:
         coefficients=report(
             "results/followup/quadratic.csv", category="Beyond the paper", caption="../report/followup.rst"
@@ -58,9 +58,9 @@ rule followup_fit:
     log:
         "logs/followup/fit.log",
     params:
-        factors=lambda w: study._plain(config["factors"]),
-        analysis=lambda w: study._plain(config["analysis"]),
-        followup=lambda w: study._plain(config["followup"]),
+        factors=lambda w: plain(config["factors"]),
+        analysis=lambda w: plain(config["analysis"]),
+        followup=lambda w: plain(config["followup"]),
     script:
         "../scripts/followup_fit.py"
 

@@ -44,22 +44,6 @@ properties:
         low: {type: [number, string], description: "low (-1) level in the key's SI unit, or a rail name"}
         high: {type: [number, string], description: "high (+1) level in the key's SI unit, or a rail name"}
         source: {type: string, description: one-line source of the levels, default: ""}
-  load_case:
-    type: object
-    description: the moving wheel
-    additionalProperties: false
-    default: {}
-    properties:
-      wheel_mass: {type: number, exclusiveMinimum: 0, description: "unsprung wheel mass M_a [kg]", default: 1925.0}
-      static_load: {type: number, exclusiveMinimum: 0, description: "static wheel load F0 [N]", default: 99000.0}
-      speed_kmh: {type: number, exclusiveMinimum: 0, description: "wheel speed [km/h]", default: 100.0}
-      contact: {enum: [hertz, linear, rigid], description: "contact law (rigid needs an Euler-Bernoulli rail)", default: hertz}
-      hertz_constant: {type: number, exclusiveMinimum: 0, description: "Hertz constant C_H [N/m^1.5]", default: 9.0e+10}
-      contact_stiffness: {type: number, exclusiveMinimum: 0, description: "linear contact stiffness [N/m]", default: 1.2e+9}
-      vehicle:
-        type: [object, "null"]
-        description: "null: the single wheel above (the paper's); else the model's vehicle section (wheels with offsets, optional bogie; docs/vehicle.md), the wheel data above as every wheel's default"
-        default: null
   base_model:
     type: object
     description: "all other model keys (track, solver, evaluation), validated by railtrack itself; `railtrack describe` lists them with units and defaults"
@@ -98,7 +82,7 @@ properties:
         default: [centre]
       constant_step_length:
         type: boolean
-        description: "scale solver.time_step and evaluation.output_time_step by load_case.speed_kmh / speed (the study's distance per step at every speed)"
+        description: "scale solver.time_step and evaluation.output_time_step by base_model.wheel.speed / speed (the study's distance per step at every speed)"
         default: true
       max_time_step:
         type: number

@@ -2,20 +2,24 @@
 
 import pandas as pd
 
-from railtrack.plotting import study_figures as plots_beyond
-from railtrack.study import design_study as study
+from railtrack.io.atomic import log_to
+from railtrack.io.tables import write_csv
+from railtrack.model.responses import MAIN_RESPONSES
+from railtrack.plotting import study_figures
+from railtrack.study.alias_check import alias_check_tables, full_design
+from railtrack.study.models import build_design
 
-study.log_to(snakemake.log[0])
+log_to(snakemake.log[0])
 config = {"design": snakemake.params.design, "factors": snakemake.params.factors, "analysis": snakemake.params.analysis}
-design = study.build_design(config)
-full = study.full_design(config)
+design = build_design(config)
+full = full_design(config)
 responses = pd.read_csv(snakemake.input.responses, index_col="run")
-out = study.alias_check_tables(config, design, full, responses)
-study.write_csv(out["comparison"], snakemake.output.table, index=False)
-study.write_csv(out["effects"], snakemake.output.effects)
-study.write_csv(out["members"], snakemake.output.members, index=False)
-names = [r for r in study.STRESS_RESPONSES + ["contact_force"] if r in set(out["comparison"].response)]
-plots_beyond.alias_check(out["comparison"], out["members"], snakemake.output.figure, names)
+out = alias_check_tables(config, design, full, responses)
+write_csv(out["comparison"], snakemake.output.table, index=False)
+write_csv(out["effects"], snakemake.output.effects)
+write_csv(out["members"], snakemake.output.members, index=False)
+names = [r for r in MAIN_RESPONSES if r in set(out["comparison"].response)]
+study_figures.alias_check(out["comparison"], out["members"], snakemake.output.figure, names)
 c = out["comparison"]
 print("largest |identity error|:", c.identity_error.abs().max())
 print(

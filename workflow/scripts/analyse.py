@@ -2,17 +2,20 @@
 
 import pandas as pd
 
-from railtrack.study import design_study as study
+from railtrack.io.atomic import log_to
+from railtrack.io.tables import dump_json, write_csv
+from railtrack.study.design_study import analyse_study
+from railtrack.study.models import build_design
 
-study.log_to(snakemake.log[0])
+log_to(snakemake.log[0])
 config = {"design": snakemake.params.design, "factors": snakemake.params.factors, "analysis": snakemake.params.analysis}
-design = study.build_design(config)
+design = build_design(config)
 responses = pd.read_csv(snakemake.input.responses, index_col="run")
-out = study.analyse_study(config, design, responses)
-study.write_csv(out["effects"], snakemake.output.effects, index=False)
-study.write_csv(out["curvature"], snakemake.output.curvature, index=False)
-study.write_csv(out["empirical"], snakemake.output.empirical, index=False)
-study.write_csv(out["predicted_vs_simulated"], snakemake.output.predicted, index=False)
-study.write_csv(out["optimum"], snakemake.output.optimum, index=False)
-study.dump_json(out["functions"], snakemake.output.functions)
+out = analyse_study(config, design, responses)
+write_csv(out["effects"], snakemake.output.effects, index=False)
+write_csv(out["curvature"], snakemake.output.curvature, index=False)
+write_csv(out["empirical"], snakemake.output.empirical, index=False)
+write_csv(out["predicted_vs_simulated"], snakemake.output.predicted, index=False)
+write_csv(out["optimum"], snakemake.output.optimum, index=False)
+dump_json(out["functions"], snakemake.output.functions)
 print(out["curvature"].to_string())

@@ -3,15 +3,16 @@
 import pandas as pd
 
 from railtrack.dynamics.interaction import simulate
+from railtrack.io.atomic import log_to
 from railtrack.io.modelfile import dump_model
 from railtrack.io.netcdf import to_dataset, write_atomic
-from railtrack.study import design_study as study
+from railtrack.study.models import model_at, optimum_point
 
-study.log_to(snakemake.log[0])
-config = snakemake.config
+log_to(snakemake.log[0])
+config = {"factors": snakemake.params.factors, "base_model": snakemake.params.base_model}
 optimum = pd.read_csv(snakemake.input.optimum)
-point = study.optimum_point(optimum, "max_normalised", list(config["factors"]))
-model = study.model_at(config, point)
+point = optimum_point(optimum, "max_normalised", list(config["factors"]))
+model = model_at(config, point)
 write_atomic(to_dataset(simulate(model)), snakemake.output.nc)
 dump_model(model, snakemake.output.model)
 print(point)

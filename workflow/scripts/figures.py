@@ -5,15 +5,17 @@ from pathlib import Path
 import pandas as pd
 import xarray as xr
 
+from railtrack.io.atomic import log_to
+from railtrack.model.responses import STRESSES
 from railtrack.plotting import figures as plots
-from railtrack.study import design_study as study
+from railtrack.study.models import build_design
 
-study.log_to(snakemake.log[0])
+log_to(snakemake.log[0])
 config = {"design": snakemake.params.design, "factors": snakemake.params.factors, "analysis": snakemake.params.analysis}
-design = study.build_design(config)
+design = build_design(config)
 responses = pd.read_csv(snakemake.input.responses, index_col="run")
 effects = pd.read_csv(snakemake.input.effects)
-names = [r for r in study.STRESS_RESPONSES if r in responses]
+names = [r for r in STRESSES if r in responses]
 out = {Path(p).stem: p for p in snakemake.output}
 coded = design.coded.loc[design.factorial_runs]
 if snakemake.input.centre:

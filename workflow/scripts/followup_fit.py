@@ -2,23 +2,26 @@
 
 import pandas as pd
 
-from railtrack.plotting import study_figures as plots_beyond
-from railtrack.study import design_study as study
+from railtrack.io.atomic import log_to
+from railtrack.io.tables import dump_json, write_csv
+from railtrack.plotting import study_figures
+from railtrack.study.design_study import read_responses
+from railtrack.study.followup import fit_followup
 
-study.log_to(snakemake.log[0])
+log_to(snakemake.log[0])
 config = {
     "factors": snakemake.params.factors,
     "analysis": snakemake.params.analysis,
     "followup": snakemake.params.followup,
 }
 table = pd.read_csv(snakemake.input.design, index_col="run")
-responses = study.read_responses(snakemake.input.runs)
-out = study.fit_followup(config, table, responses)
-study.write_csv(responses, snakemake.output.responses)
-study.write_csv(out["coefficients"], snakemake.output.coefficients, index=False)
-study.write_csv(out["predicted_vs_simulated"], snakemake.output.predicted, index=False)
-study.write_csv(out["optimum"], snakemake.output.optimum, index=False)
-study.dump_json(out["functions"], snakemake.output.functions)
-plots_beyond.followup(table, out["predicted_vs_simulated"], out["functions"], out["optimum"], snakemake.output.figure)
+responses = read_responses(snakemake.input.runs)
+out = fit_followup(config, table, responses)
+write_csv(responses, snakemake.output.responses)
+write_csv(out["coefficients"], snakemake.output.coefficients, index=False)
+write_csv(out["predicted_vs_simulated"], snakemake.output.predicted, index=False)
+write_csv(out["optimum"], snakemake.output.optimum, index=False)
+dump_json(out["functions"], snakemake.output.functions)
+study_figures.followup(table, out["predicted_vs_simulated"], out["functions"], out["optimum"], snakemake.output.figure)
 print(out["coefficients"].to_string())
 print(out["optimum"].to_string())

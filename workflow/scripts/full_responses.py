@@ -2,10 +2,12 @@
 
 import pandas as pd
 
-from railtrack.study import design_study as study
+from railtrack.io.atomic import log_to
+from railtrack.io.tables import write_csv
+from railtrack.study.design_study import read_responses
 
-study.log_to(snakemake.log[0])
-rows = [study.read_responses([p]) for p in snakemake.input]
+log_to(snakemake.log[0])
+rows = [read_responses([p]) for p in snakemake.input]
 table = pd.concat(rows)
 table.index = pd.Index(list(snakemake.params.runs), name="run")  # a reused file carries the study's run id
-study.write_csv(table, snakemake.output[0])
+write_csv(table, snakemake.output[0])

@@ -2,11 +2,10 @@
 
 from pathlib import Path
 
-from railtrack.io.atomic import write_text
-from railtrack.study import design_study as study
+from railtrack.io.atomic import log_to, write_text
 from railtrack.study.report import markdown_to_html
 
-study.log_to(snakemake.log[0])
+log_to(snakemake.log[0])
 write_text(
     markdown_to_html(Path(snakemake.input[0]).read_text(encoding="utf-8"), title=snakemake.params.title),
     snakemake.output[0],

@@ -2,15 +2,18 @@
 
 import pandas as pd
 
-from railtrack.study import design_study as study
+from railtrack.io.atomic import log_to
+from railtrack.io.tables import write_csv
+from railtrack.model.responses import STRESSES
+from railtrack.study.design_study import read_responses
 
-study.log_to(snakemake.log[0])
+log_to(snakemake.log[0])
 optimum = pd.read_csv(snakemake.input.optimum)
 if snakemake.input.confirmation:
-    sim = study.read_responses([snakemake.input.confirmation]).iloc[0]
-    for r in study.STRESS_RESPONSES:
+    sim = read_responses([snakemake.input.confirmation]).iloc[0]
+    for r in STRESSES:
         col = f"predicted_{r}"
         if col in optimum:
             optimum[f"simulated_{r}"] = [sim[r] if c == "max_normalised" else float("nan") for c in optimum.criterion]
-study.write_csv(optimum, snakemake.output[0], index=False)
+write_csv(optimum, snakemake.output[0], index=False)
 print(optimum.to_string())

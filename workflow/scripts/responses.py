@@ -1,6 +1,8 @@
 """Maxima of every run in one table."""
 
-from railtrack.study import design_study as study
+from railtrack.io.atomic import log_to
+from railtrack.io.tables import write_csv
+from railtrack.study.design_study import read_responses
 
-study.log_to(snakemake.log[0])
-study.write_csv(study.read_responses(snakemake.input), snakemake.output[0])
+log_to(snakemake.log[0])
+write_csv(read_responses(snakemake.input), snakemake.output[0])

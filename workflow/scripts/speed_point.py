@@ -2,15 +2,18 @@
 
 import pandas as pd
 
-from railtrack.study import design_study as study
+from railtrack.io.atomic import log_to
+from railtrack.io.tables import dump_json, plain
+from railtrack.study.models import build_design
+from railtrack.study.speed_sweep import study_point
 
-study.log_to(snakemake.log[0])
-design = study.build_design({"design": snakemake.params.design, "factors": snakemake.params.factors})
+log_to(snakemake.log[0])
+design = build_design({"design": snakemake.params.design, "factors": snakemake.params.factors})
 points = {}
 if "best" in snakemake.input.keys():
-    points["best"] = study.study_point("best", design, optimum=pd.read_csv(snakemake.input.best))
+    points["best"] = study_point("best", design, optimum=pd.read_csv(snakemake.input.best))
 if "worst" in snakemake.input.keys():
     responses = pd.read_csv(snakemake.input.worst, index_col="run")
-    points["worst"] = study.study_point("worst", design, responses=responses)
-study.dump_json(study._plain(points), snakemake.output[0])
+    points["worst"] = study_point("worst", design, responses=responses)
+dump_json(plain(points), snakemake.output[0])
 print(points)

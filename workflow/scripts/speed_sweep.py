@@ -4,10 +4,12 @@ import pandas as pd
 
 from railtrack.dynamics.resonance import wheel_track_resonance
 from railtrack.io.modelfile import load_model
-from railtrack.plotting import study_figures as plots_beyond
-from railtrack.study import design_study as study
+from railtrack.io.atomic import log_to
+from railtrack.io.tables import write_csv
+from railtrack.plotting import study_figures
+from railtrack.study.speed_sweep import speed_sweep_table
 
-study.log_to(snakemake.log[0])
+log_to(snakemake.log[0])
 runs = snakemake.params.runs
 paths = {run: snakemake.input[run] for run in runs}
 resonances = {}
@@ -15,10 +17,10 @@ for point in dict.fromkeys(m["point"] for m in runs.values()):
     first = next(r for r, m in runs.items() if m["point"] == point)
     model = load_model(str(paths[first]).removesuffix(".nc") + ".yaml")  # the run's own model file
     resonances[point] = wheel_track_resonance(model)
-table = study.speed_sweep_table(runs, paths, resonances)
+table = speed_sweep_table(runs, paths, resonances)
 res = pd.DataFrame([{"point": p, **r} for p, r in resonances.items()])
-study.write_csv(table, snakemake.output.table, index=False)
-study.write_csv(res, snakemake.output.resonance, index=False)
-plots_beyond.speed_sweep(table, res, snakemake.output.figure)
+write_csv(table, snakemake.output.table, index=False)
+write_csv(res, snakemake.output.resonance, index=False)
+study_figures.speed_sweep(table, res, snakemake.output.figure)
 print(res.to_string())
 print(table.to_string())

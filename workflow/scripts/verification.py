@@ -2,10 +2,11 @@
 
 import pandas as pd
 
-from railtrack.study import design_study as study
+from railtrack.io.atomic import log_to
+from railtrack.io.tables import write_csv
 from railtrack.study.report import verification_summary
 
-study.log_to(snakemake.log[0])
+log_to(snakemake.log[0])
 inp = snakemake.input
 table = verification_summary(
     pd.read_csv(inp.responses, index_col="run"),
@@ -15,5 +16,5 @@ table = verification_summary(
     pd.read_csv(inp.optimum),
     required_resolution=snakemake.params.resolution,
 )
-study.write_csv(table, snakemake.output[0], index=False)
+write_csv(table, snakemake.output[0], index=False)
 print(table.to_string())

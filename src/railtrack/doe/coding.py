@@ -1,7 +1,10 @@
 """Linear conversion between coded (-1..+1) and physical factor values.
 
-``x_coded = (x - centre) / half_range`` with ``centre = (low + high) / 2`` and
-``half_range = (high - low) / 2``, so low -> -1, high -> +1, centre -> 0.
+``x = low + (x_coded + 1) / 2 (high - low)`` and its inverse
+``x_coded = 2 (x - low) / (high - low) - 1``, so low <-> -1, high <-> +1, centre <-> 0;
+the coded level -1 gives ``low`` exactly. :func:`physical_level` and :func:`coded_level` are
+the scalar forms (the study's factor levels use them), :func:`to_physical` and
+:func:`to_coded` apply them to tables.
 """
 
 from __future__ import annotations
@@ -12,7 +15,17 @@ import pandas as pd
 
 from .errors import DesignError
 
-__all__ = ["to_physical", "to_coded"]
+__all__ = ["physical_level", "coded_level", "to_physical", "to_coded"]
+
+
+def physical_level(coded, low, high):
+    """Physical value at a coded level: ``low + (coded + 1) / 2 (high - low)``."""
+    return low + (coded + 1.0) / 2.0 * (high - low)
+
+
+def coded_level(x, low, high):
+    """Coded level of a physical value (inverse of :func:`physical_level`)."""
+    return 2.0 * (x - low) / (high - low) - 1.0
 
 
 def _check(levels: Mapping[str, tuple[float, float]]) -> dict[str, tuple[float, float]]:
@@ -64,9 +77,9 @@ def to_physical(coded, levels: Mapping[str, tuple[float, float]]):
     Returns
     -------
     Same type as ``coded``
-        ``centre + half_range * x``.
+        :func:`physical_level` of each value.
     """
-    return _apply(coded, levels, lambda x, lo, hi: (lo + hi) / 2 + (hi - lo) / 2 * x)
+    return _apply(coded, levels, physical_level)
 
 
 def to_coded(physical, levels: Mapping[str, tuple[float, float]]):
@@ -82,6 +95,6 @@ def to_coded(physical, levels: Mapping[str, tuple[float, float]]):
     Returns
     -------
     Same type as ``physical``
-        ``(x - centre) / half_range``.
+        :func:`coded_level` of each value.
     """
-    return _apply(physical, levels, lambda x, lo, hi: (x - (lo + hi) / 2) / ((hi - lo) / 2))
+    return _apply(physical, levels, coded_level)

@@ -1,4 +1,4 @@
-"""Speed sweep: models at other wheel speeds and the wheel-track resonance they pass.
+"""The wheel-track resonance a moving wheel passes (the physics of the speed sweep).
 
 On a smooth rail the only excitation of the moving wheel is the periodic support of
 the rail: the track receptance under the wheel varies with the position between
@@ -13,68 +13,17 @@ coupled receptance at a point load,
 ``alpha`` the FE point receptance of the rail (over a sleeper or at midspan, in the
 middle of the evaluated zone) plus the contact flexibility linearised at the static
 load (Hertz: ``k = 1.5 C_H^(2/3) F_0^(1/3)``). Its peak ``f_res`` gives the critical
-speed ``v = f_res S`` where the sleeper-passing frequency hits it.
-
-Time step: the exponential integrator propagates the track modes exactly, so the step
-only has to resolve the variation of the contact force along the rail; a sweep keeps
-the distance travelled per step (and per stored sample) of the study's own runs,
-``dt(v) = dt_study v_study / v``, capped at ``max_time_step`` so that the contact
-dynamics are still resolved at low speed (check in the report of the sweep).
+speed ``v = f_res S`` where the sleeper-passing frequency hits it. The sweep's models
+at other speeds are made in :mod:`railtrack.study.speed_sweep`.
 """
 
 from __future__ import annotations
-
-import copy
 
 import numpy as np
 
 from railtrack.model.parameters import validate_model
 
-__all__ = ["speed_label", "speed_model", "contact_stiffness", "coupled_receptance", "wheel_track_resonance"]
-
-
-def speed_label(kmh: float) -> str:
-    """File-name label of a speed: ``10 -> "10"``, ``62.5 -> "62p5"``."""
-    text = f"{float(kmh):g}"
-    if "e" in text:
-        raise ValueError(f"speed {kmh!r} km/h cannot be labelled")
-    return text.replace(".", "p")
-
-
-def speed_model(
-    model: dict, kmh: float, reference_kmh: float, constant_step_length: bool = True, max_time_step: float = 5.0e-4
-) -> dict:
-    """The model at another wheel speed.
-
-    Parameters
-    ----------
-    model : dict
-        Validated model (at the reference speed).
-    kmh : float
-        New speed [km/h].
-    reference_kmh : float
-        Speed the model's ``solver.time_step`` and ``evaluation.output_time_step`` were chosen for.
-    constant_step_length : bool, optional
-        Scale both steps by ``reference_kmh / kmh`` (same distance per step), the solver
-        step capped at ``max_time_step``; otherwise keep them.
-    max_time_step : float, optional
-        Largest solver time step [s] at low speed.
-
-    Returns
-    -------
-    dict
-        A new validated model.
-    """
-    if not kmh > 0:
-        raise ValueError(f"speed must be positive, got {kmh!r} km/h")
-    m = copy.deepcopy(model)
-    m["wheel"]["speed"] = float(kmh) / 3.6
-    if constant_step_length:
-        scale = float(reference_kmh) / float(kmh)
-        dt = min(float(max_time_step), m["solver"]["time_step"] * scale)
-        m["solver"]["time_step"] = dt
-        m["evaluation"]["output_time_step"] = max(dt, m["evaluation"]["output_time_step"] * scale)
-    return validate_model(m)
+__all__ = ["contact_stiffness", "coupled_receptance", "wheel_track_resonance"]
 
 
 def contact_stiffness(wheel: dict) -> float:

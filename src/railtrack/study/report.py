@@ -14,7 +14,7 @@ import re
 import numpy as np
 import pandas as pd
 
-from railtrack.study.design_study import STRESS_RESPONSES
+from railtrack.model.responses import STRESSES
 
 ROMAN = {"III": 3, "IV": 4, "V": 5, "VI": 6, "VII": 7, "VIII": 8}
 
@@ -48,7 +48,7 @@ def verification_summary(
         required_resolution is None or res >= required_resolution,
         f"{items.get('design', '')}: main effects are clear of 2fis from resolution IV on",
     )
-    stresses = [r for r in STRESS_RESPONSES if r in responses]
+    stresses = [r for r in STRESSES if r in responses]
     values = responses[stresses].to_numpy(float)
     good = int((np.isfinite(values) & (values > 0)).all(axis=1).sum())
     add(

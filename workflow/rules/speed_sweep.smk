@@ -4,21 +4,21 @@
 # from the config; `best` and `worst` come from the study's results through the checkpoint
 # speed_point, so asking for them runs the study first.
 
-# The runs (SPEED_RUNS) and the input functions are in common.smk.
+# The runs (SPEED_RUNS, SPEED_STUDY_POINTS) and the input functions are in common.smk.
 _SPEED_STUDY_INPUT = {"best": "results/optimum.csv", "worst": "results/responses.csv"}
 
 
 checkpoint speed_points:
     """Coded levels of the best and/or worst point of the study."""
     input:
-        **{p: _SPEED_STUDY_INPUT[p] for p in _SPEED_STUDY_POINTS},
+        **{p: _SPEED_STUDY_INPUT[p] for p in SPEED_STUDY_POINTS},
     output:
         "results/speed/points.json",
     log:
         "logs/speed/points.log",
     params:
-        design=lambda w: study._plain(config["design"]),
-        factors=lambda w: study._plain(config["factors"]),
+        design=lambda w: plain(config["design"]),
+        factors=lambda w: plain(config["factors"]),
     script:
         "../scripts/speed_point.py"
 
@@ -38,7 +38,7 @@ use rule simulate as simulate_speed with:
 rule speed_sweep_table:
     input:
         unpack(speed_run_files),
-        code=SOLVER_CODE + BEYOND_CODE,
+        code=SOLVER_CODE + SPEED_SWEEP_CODE,
     output:
         table=report("results/speed/sweep.csv", category="Beyond the paper", caption="../report/speed_sweep.rst"),
         figure=report("results/speed/sweep.png", category="Beyond the paper", caption="../report/speed_sweep.rst"),
@@ -46,7 +46,7 @@ rule speed_sweep_table:
     log:
         "logs/speed/sweep.log",
     params:
-        runs=lambda w: study._plain(SPEED_RUNS),
+        runs=lambda w: plain(SPEED_RUNS),
     script:
         "../scripts/speed_sweep.py"
 

@@ -1,0 +1,154 @@
+"""From a study configuration to one validated model per run.
+
+A study configuration (``config/config.yaml``) names the factors with their model key and
+physical levels, the design (generators and centre points) and a base model for every other
+model key (the wheel and the vehicle included). This module checks the configuration,
+builds the design and turns each run's coded levels into a validated, repr-stable model:
+the ``params`` of the Snakemake solver jobs (``workflow/rules/common.smk``).
+"""
+
+from __future__ import annotations
+
+import copy
+
+import pandas as pd
+
+from railtrack.doe import FactorialDesign
+from railtrack.doe.coding import physical_level
+from railtrack.errors import ModelError
+from railtrack.io.tables import plain
+from railtrack.model.parameters import set_value, spec_leaf, validate_model
+from railtrack.model.sections import rail_section
+
+#: the factor key whose levels are rail names (interpolated between two sections off the levels)
+RAIL_KEY = "track.rail.section"
+
+#: where the keys of the former ``load_case`` section of a study config live now
+LOAD_CASE_KEYS = {
+    "wheel_mass": "base_model.wheel.mass [kg]",
+    "static_load": "base_model.wheel.static_load [N]",
+    "speed_kmh": "base_model.wheel.speed [m/s] (100 km/h = 27.77777777777778 m/s)",
+    "contact": "base_model.wheel.contact",
+    "hertz_constant": "base_model.wheel.hertz_constant [N/m^1.5]",
+    "contact_stiffness": "base_model.wheel.contact_stiffness [N/m]",
+    "vehicle": "base_model.vehicle",
+}
+
+
+def check_config_file(path) -> None:
+    """Read a study config file strictly: a repeated key (e.g. a factor letter) is an error.
+
+    Snakemake's own YAML loader silently keeps the last of repeated keys.
+    """
+    from railtrack.io.modelfile import read_yaml
+
+    read_yaml(path, "config file")
+
+
+def check_config_sections(config: dict) -> None:
+    """Refuse the retired ``load_case`` section, saying where each of its keys went."""
+    if "load_case" in config:
+        lc = config["load_case"] if isinstance(config["load_case"], dict) else {}
+        moved = "; ".join(f"load_case.{k} -> {LOAD_CASE_KEYS.get(k, 'base_model.wheel.' + k)}" for k in lc) or (
+            "; ".join(f"load_case.{k} -> {v}" for k, v in LOAD_CASE_KEYS.items())
+        )
+        raise ModelError(
+            f"load_case = {config['load_case']!r}: the study config has no load_case section any more; "
+            f"the wheel and the vehicle are part of base_model: {moved}"
+        )
+
+
+def check_factors(factors: dict) -> None:
+    """Each factor: a model key of its own, two distinct levels valid for that key."""
+    keys = {}
+    for letter, f in factors.items():
+        key = f.get("key") if isinstance(f, dict) else None
+        if key in keys:
+            raise ModelError(
+                f"factors.{letter}.key = {key!r} is also the key of factor {keys[key]}: the later factor would "
+                f"overwrite the earlier one and its effect would come out exactly 0; give each factor its own key"
+            )
+        keys[key] = letter
+    for letter, f in factors.items():
+        where = f"factors.{letter}"
+        key = f.get("key")
+        try:
+            leaf = spec_leaf(key)
+        except (KeyError, TypeError, AttributeError):
+            raise ModelError(f"{where}.key = {key!r} is not a model key (see `railtrack describe`)") from None
+        if key == RAIL_KEY:
+            for lv in ("low", "high"):
+                rail_section(f[lv])
+        elif leaf.kind != "number":
+            raise ModelError(f"{where}.key = {key!r} is not a numeric model key or {RAIL_KEY}")
+        else:
+            for lv in ("low", "high"):
+                validate_model(set_value({}, key, f[lv]))  # reuses the key's own range check
+        if f["low"] == f["high"]:
+            raise ModelError(f"{where}: low and high level are both {f['low']!r}; a factor needs two levels")
+
+
+def build_design(config: dict) -> FactorialDesign:
+    """The study design from ``config['design']`` (generators, centre points, resolution).
+
+    ``design.fold_over`` (``"full"`` or factor letter(s)) runs the fold-over of that
+    design instead: its runs r01.. first (the same models), then the mirror-image runs.
+    """
+    d = config["design"]
+    letters = list(config["factors"])
+    design = FactorialDesign.from_generators(
+        letters, d["generators"], center_points=d["center_points"], resolution=d.get("resolution")
+    )
+    fold = d.get("fold_over")
+    if fold:
+        design = design.fold_over(None if fold == "full" else fold)
+    return design
+
+
+def factor_value(factor: dict, coded: float):
+    """Model value of a factor at a coded level (linear between low and high; rails interpolated)."""
+    low, high = factor["low"], factor["high"]
+    if factor["key"] == RAIL_KEY:
+        if coded == -1:
+            return low
+        if coded == 1:
+            return high
+        return {"between": [low, high], "fraction": float((coded + 1.0) / 2.0)}
+    return float(physical_level(coded, low, high))
+
+
+def physical_value(factor: dict, coded: float) -> float:
+    """A number for tables: the level itself, or the rail cross-section area [m^2]."""
+    if factor["key"] == RAIL_KEY:
+        return float(physical_level(coded, rail_section(factor["low"]).area, rail_section(factor["high"]).area))
+    return factor_value(factor, coded)
+
+
+def base_model(config: dict) -> dict:
+    """The base model of the study: a copy of ``config['base_model']`` (wheel and vehicle included)."""
+    check_config_sections(config)
+    return copy.deepcopy(config.get("base_model") or {})
+
+
+def model_at(config: dict, coded: dict) -> dict:
+    """Validated model at a coded point ``{letter: x}`` (factors not named stay at 0)."""
+    m = base_model(config)
+    for letter, f in config["factors"].items():
+        m = set_value(m, f["key"], factor_value(f, float(coded.get(letter, 0.0))))
+    m = validate_model(m)
+    from railtrack.dynamics.guards import check_load_ramp
+
+    check_load_ramp(m)  # before any job runs: the wheel path of every run of the study
+    return plain(m)
+
+
+def run_models(config: dict, design: FactorialDesign | None = None) -> dict:
+    """One plain (repr-stable) validated model per run id."""
+    design = design or build_design(config)
+    return {run: model_at(config, row.to_dict()) for run, row in design.coded.iterrows()}
+
+
+def optimum_point(optimum: pd.DataFrame, criterion: str, letters) -> dict:
+    """Coded levels of one row (``criterion``) of an optimum table (``optimum.csv``)."""
+    row = optimum.set_index("criterion").loc[criterion]
+    return {k: float(row[k]) for k in letters}
