@@ -311,7 +311,7 @@ def test_best_levels_box_can_be_interior():
     # box: min_x max(1 + A, 1 - A + 0.5 B) -> B = -1, A = -0.25, value 0.75
     assert box.loc["max_normalised", "objective"] == pytest.approx(0.75)
     assert box.loc["max_normalised", "A"] == pytest.approx(-0.25)
-    assert "linear programme" in box.loc["max_normalised", "method"]
+    assert "grid" in box.loc["max_normalised", "method"]
     # each response alone: the box optimum of a multilinear function is a vertex
     assert box.loc["u", "objective"] == vert.loc["u", "objective"] == pytest.approx(0.0)
     with pytest.raises(ValueError, match="positive"):
@@ -321,7 +321,7 @@ def test_best_levels_box_can_be_interior():
     fns = {"u": f1, "w": f3}
     v3 = best_levels(fns, criterion="max_normalised", normalise_by={"u": 1, "w": 1})
     b3 = best_levels(fns, criterion="max_normalised", normalise_by={"u": 1, "w": 1}, region="box")
-    assert "SLSQP" in b3.loc["max_normalised", "method"]
+    assert "local polish" in b3.loc["max_normalised", "method"]
     assert b3.loc["max_normalised", "objective"] < v3.loc["max_normalised", "objective"]
     x = b3.loc["max_normalised", ["A", "B"]].to_dict()
     assert b3.loc["max_normalised", "objective"] == pytest.approx(max(f1(x), f3(x)))

@@ -3,8 +3,8 @@
 import pandas as pd
 
 from railtrack.dynamics.resonance import wheel_track_resonance
-from railtrack.io.modelfile import load_model
 from railtrack.io.atomic import log_to
+from railtrack.io.modelfile import load_model
 from railtrack.io.tables import write_csv
 from railtrack.plotting import study_figures
 from railtrack.study.speed_sweep import speed_sweep_table

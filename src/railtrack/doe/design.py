@@ -260,11 +260,6 @@ class FactorialDesign:
         return len(self._gens)
 
     @property
-    def n_total(self) -> int:
-        """Factorial runs plus centre runs."""
-        return self.n_runs + self.center_points
-
-    @property
     def matrix(self) -> np.ndarray:
         """Read-only ``n_runs x k`` ±1 matrix of the factorial runs."""
         return self._matrix

@@ -10,7 +10,6 @@ first-listed 2fi, here ``x_A x_B``) unless another representative is chosen.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from typing import Mapping
 
@@ -72,11 +71,6 @@ class EmpiricalFunction:
         """Factors appearing in a term with non-zero coefficient."""
         used = {c for t, rep in self.representatives.items() if self.coefficients[t] != 0 for c in rep}
         return [f for f in self.factors if f in used]
-
-    @property
-    def has_interactions(self) -> bool:
-        """True if any term is a product of two or more factors."""
-        return any(len(r) > 1 and self.coefficients[t] != 0 for t, r in self.representatives.items())
 
     def _frame(self, point) -> tuple[pd.DataFrame, bool]:
         if isinstance(point, pd.DataFrame):
@@ -228,10 +222,6 @@ class EmpiricalFunction:
             "units": "coded",
             "note": self.note,
         }
-
-    def to_json(self) -> str:
-        """:meth:`to_dict` as a JSON string."""
-        return json.dumps(self.to_dict())
 
     @classmethod
     def from_dict(cls, data: Mapping) -> "EmpiricalFunction":

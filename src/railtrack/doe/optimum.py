@@ -5,8 +5,9 @@ and products of distinct factors), so over the box ``[-1, 1]^k`` each of them
 attains its minimum at a vertex: enumerating the ``2^k`` level combinations is
 exact.  The *maximum* of several such functions (the combined criterion) is
 not multilinear and may have its minimum inside the box; for ``region="box"``
-that case is solved as a linear programme when every function is linear, and
-by a local optimiser started from the best vertices otherwise.
+that case goes to the one box optimiser of the package,
+:func:`railtrack.doe.response_surface.optimise` (a grid that contains every
+vertex, then a bounded local polish: never worse than the best vertex).
 """
 
 from __future__ import annotations
@@ -34,15 +35,6 @@ def _free(functions: list[EmpiricalFunction], factors: list[str]) -> str:
     for f in functions:
         used |= set(f.used_factors)
     return "".join(f for f in factors if f not in used)
-
-
-def _linear_parts(fn: EmpiricalFunction, factors: list[str]) -> tuple[float, np.ndarray]:
-    b = np.zeros(len(factors))
-    for t, c in fn.coefficients.items():
-        rep = fn.representatives[t]
-        if len(rep) == 1:
-            b[factors.index(rep)] += c
-    return fn.intercept, b
 
 
 def best_levels(
@@ -142,7 +134,7 @@ def best_levels(
         free = _free(fns, factors)
         method = "vertex enumeration"
         if region == "box":
-            x_best, c_best, method = _box_minimax(fns, nv, factors, V, C, x_best, c_best)
+            x_best, c_best, method = _box_minimax(functions, norm, factors, x_best, c_best)
             for f in free:  # arbitrary levels: keep the vertex tie-break value
                 x_best[factors.index(f)] = V[i][factors.index(f)]
         rows.append(row("max_normalised", x_best, c_best, method, free))
@@ -153,57 +145,20 @@ def best_levels(
     return df
 
 
-def _box_minimax(fns, nv, factors, V, C, x0, c0):
-    """Minimise max_i f_i(x)/n_i over [-1, 1]^k."""
+def _box_minimax(functions, norm, factors, x0, c0):
+    """Minimise ``max_i f_i(x) / n_i`` over ``[-1, 1]^k`` with the box optimiser of the follow-up.
+
+    The grid has at least two points per factor (the vertices), as many as keep it under
+    about 5 million points (odd, so that the centre is on it, up to 21).
+    """
+    from .response_surface import optimise
+
     k = len(factors)
-    if not any(f.has_interactions for f in fns):
-        # LP: variables (x, t); minimise t s.t. (a_i + b_i.x)/n_i - t <= 0
-        A, b = [], []
-        for f, n in zip(fns, nv):
-            a0, bl = _linear_parts(f, factors)
-            A.append(np.append(bl / n, -1.0))
-            b.append(-a0 / n)
-        c = np.zeros(k + 1)
-        c[-1] = 1.0
-        from scipy import optimize  # lazy: scipy.stats/optimize cost ~1 s to import
-
-        res = optimize.linprog(
-            c, A_ub=np.array(A), b_ub=np.array(b), bounds=[(-1, 1)] * k + [(None, None)], method="highs"
-        )
-        if res.success and res.x[-1] <= c0:
-            x = np.clip(res.x[:k], -1, 1)
-            val = max(float(f.predict_array(x[None, :])[0]) / n for f, n in zip(fns, nv))
-            return x, val, "linear programme (exact: all functions linear)"
-        return x0, c0, "vertex enumeration (LP did not improve)"
-    # non-convex: SLSQP on the epigraph form from the centre and the best vertices
-    best_x, best_c = x0, c0
-
-    def cons(z):
-        x, t = z[:k], z[k]
-        return np.array([t - float(f.predict_array(x[None, :])[0]) / n for f, n in zip(fns, nv)])
-
-    starts = [np.zeros(k)] + [V[i] for i in np.argsort(C, kind="stable")[:5]]
-    for s in starts:
-        t0 = max(float(f.predict_array(s[None, :])[0]) / n for f, n in zip(fns, nv))
-        from scipy import optimize  # lazy: scipy.stats/optimize cost ~1 s to import
-
-        res = optimize.minimize(
-            lambda z: z[k],
-            np.append(s, t0),
-            method="SLSQP",
-            bounds=[(-1, 1)] * k + [(None, None)],
-            constraints=[{"type": "ineq", "fun": cons}],
-            options={"maxiter": 200, "ftol": 1e-12},
-        )
-        x = np.clip(res.x[:k], -1, 1)
-        val = max(float(f.predict_array(x[None, :])[0]) / n for f, n in zip(fns, nv))
-        if val < best_c - 1e-12:
-            best_x, best_c = x, val
-    return (
-        best_x,
-        best_c,
-        (
-            "SLSQP from the centre and the best vertices (local optimum: the "
-            "maximum of multilinear functions is not multilinear)"
-        ),
-    )
+    grid = max(2, min(21, int((5_000_000) ** (1.0 / k) + 1e-9)))
+    if grid > 2 and grid % 2 == 0:
+        grid -= 1
+    row = optimise(functions, factors, criterion="max_normalised", normalise_by=norm, grid=grid).loc["max_normalised"]
+    if row["objective"] > c0:  # cannot happen (the grid holds every vertex): keep the vertex then
+        return x0, c0, "vertex enumeration (the box search did not improve)"
+    x = np.array([float(row[f]) for f in factors])
+    return x, float(row["objective"]), f"{row['method']} (railtrack.doe.optimise)"
