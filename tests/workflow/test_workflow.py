@@ -6,6 +6,7 @@ Runs ``snakemake -s <repo>/Snakefile --configfile config/test/smoke.yaml --direc
 
 from __future__ import annotations
 
+import importlib.util
 import re
 import shutil
 import subprocess
@@ -16,16 +17,17 @@ import pandas as pd
 import pytest
 import xarray as xr
 import yaml
+from snakemake_jobs import run_snakemake
 
 REPO = Path(__file__).resolve().parents[2]
 SMOKE = REPO / "config" / "test" / "smoke.yaml"
 
-pytestmark = pytest.mark.skipif(shutil.which("snakemake") is None, reason="snakemake not installed")
+pytestmark = pytest.mark.skipif(importlib.util.find_spec("snakemake") is None, reason="snakemake not installed")
 
 
 def snakemake(workdir, *args, configfile=SMOKE):
+    """``snakemake`` on the smoke study (or ``configfile``); ``result.jobs``: the job counts Snakemake planned."""
     cmd = [
-        "snakemake",
         "-s",
         str(REPO / "Snakefile"),
         "-c2",
@@ -35,20 +37,7 @@ def snakemake(workdir, *args, configfile=SMOKE):
         str(configfile),
         *args,
     ]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=600)
-
-
-def job_counts(output: str) -> dict:
-    """Parse the 'Job stats' table of a (dry-)run."""
-    counts = {}
-    m = re.search(r"Job stats:\n.*?\n-+\s+-+\n(.*?)\n\s*\n", output, re.S)
-    if not m:
-        return counts
-    for line in m.group(1).splitlines():
-        parts = line.split()
-        if len(parts) == 2 and parts[1].isdigit():
-            counts[parts[0]] = int(parts[1])
-    return counts
+    return run_snakemake(cmd)
 
 
 @pytest.fixture(scope="module")
@@ -131,7 +120,7 @@ def test_one_factor_level_reruns_only_its_runs(smoke_study, tmp_path):
     changed.write_text(yaml.safe_dump(cfg))
     res = snakemake(smoke_study, "-n", configfile=changed)
     assert res.returncode == 0, res.stderr[-2000:]
-    counts = job_counts(res.stdout + res.stderr)
+    counts = res.jobs
     assert counts.get("simulate") == 9, counts
     assert counts.get("analyse") == 1 and counts.get("responses") == 1
 

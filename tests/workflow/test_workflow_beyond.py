@@ -6,17 +6,17 @@ Runs ``snakemake -s <repo>/Snakefile --configfile config/test/smoke.yaml <extra.
 
 from __future__ import annotations
 
+import importlib.util
 import json
-import shutil
-import subprocess
 
 import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from test_workflow import REPO, SMOKE, job_counts
+from snakemake_jobs import run_snakemake
+from test_workflow import REPO, SMOKE
 
-pytestmark = pytest.mark.skipif(shutil.which("snakemake") is None, reason="snakemake not installed")
+pytestmark = pytest.mark.skipif(importlib.util.find_spec("snakemake") is None, reason="snakemake not installed")
 
 BEYOND = {
     "speed_sweep": {"speeds_kmh": [30, 70, 120], "points": ["centre"]},
@@ -26,11 +26,11 @@ BEYOND = {
 
 
 def run(workdir, extra, *targets, options=()):
-    """``snakemake`` on the smoke config with ``extra`` merged on top (a second --configfile)."""
+    """``snakemake`` on the smoke config with ``extra`` merged on top (a second --configfile);
+    ``result.jobs``: the job counts Snakemake planned."""
     extra_file = workdir.parent / "extra.yaml"
     extra_file.write_text(yaml.safe_dump(extra or {}))
     cmd = [
-        "snakemake",
         "-s",
         str(REPO / "Snakefile"),
         "-c2",
@@ -43,7 +43,7 @@ def run(workdir, extra, *targets, options=()):
         "--",
         *targets,
     ]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    return run_snakemake(cmd)
 
 
 @pytest.fixture(scope="module")
@@ -99,7 +99,7 @@ def test_opt_in_targets_rerun_nothing_and_leave_the_default_study_alone(beyond):
     assert res.returncode == 0 and "Nothing to be done" in res.stdout + res.stderr
     # the default target is still the paper's study: nothing of the opt-in targets in it
     res = run(beyond, BEYOND, options=["-n"])
-    counts = job_counts(res.stdout + res.stderr)
+    counts = res.jobs
     assert counts.get("simulate") == 17 and "simulate_speed" not in counts and "simulate_full" not in counts
     assert "followup_fit" not in counts
 
@@ -108,12 +108,12 @@ def test_alias_check_dry_run_runs_the_full_factorial_reusing_the_design(tmp_path
     (tmp_path / "work").mkdir()
     res = run(tmp_path / "work", {}, "alias_check", options=["-n"])
     assert res.returncode == 0, res.stderr[-2000:]
-    counts = job_counts(res.stdout + res.stderr)
+    counts = res.jobs
     # 2^8 = 256 points: the 16 of the smoke design from results/runs, 240 new ones
     assert counts.get("simulate") == 16 and counts.get("simulate_full") == 240
     assert counts.get("full_responses") == 1 and counts.get("alias_check_tables") == 1
     res = run(tmp_path / "work", {"alias_check": {"reuse_study_runs": False}}, "alias_check", options=["-n"])
-    counts = job_counts(res.stdout + res.stderr)
+    counts = res.jobs
     assert counts.get("simulate_full") == 256 and "simulate" not in counts
 
 
@@ -126,7 +126,7 @@ def test_fold_over_option_doubles_the_design(tmp_path):
             options=["-n"],
         )
         assert res.returncode == 0, res.stderr[-2000:]
-        counts = job_counts(res.stdout + res.stderr)
+        counts = res.jobs
         assert counts.get("simulate") == 32 + 1, (fold, counts)  # 16 runs + their mirror images + centre
     res = run(tmp_path / "work", {"design": {"fold_over": "Z"}}, options=["-n"])
     assert res.returncode != 0 and "Z" in res.stdout + res.stderr
@@ -141,6 +141,6 @@ def test_speed_sweep_best_and_worst_points_run_the_study_first(tmp_path):
         options=["-n"],
     )
     assert res.returncode == 0, res.stderr[-2000:]
-    counts = job_counts(res.stdout + res.stderr)
+    counts = res.jobs
     # the study (16 + 1 runs and its optimum with the confirmation run), then the checkpoint of both points
     assert counts.get("simulate") == 17 and counts.get("confirm") == 1 and counts.get("speed_points") == 1

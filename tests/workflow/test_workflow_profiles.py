@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from snakemake_jobs import run_snakemake
 
 REPO = Path(__file__).resolve().parents[2]
 SMOKE = REPO / "config" / "test" / "smoke.yaml"
@@ -27,9 +28,10 @@ pytestmark = pytest.mark.skipif(SNAKEMAKE is None, reason="snakemake not install
 
 
 def plain(workdir, *args, timeout=600):
-    """`snakemake` as a user types it in the working directory: no -c, no --unlock, no --rerun-incomplete."""
-    cmd = [SNAKEMAKE, "-s", str(REPO / "Snakefile"), *args, "--configfile", str(SMOKE)]  # it takes nargs=+
-    return subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout)
+    """`snakemake` as a user types it in the working directory: no -c, no --unlock, no --rerun-incomplete;
+    ``result.jobs``: the job counts Snakemake planned."""
+    cmd = ["-s", str(REPO / "Snakefile"), *args, "--configfile", str(SMOKE)]  # it takes nargs=+
+    return run_snakemake(cmd, cwd=workdir, timeout=timeout)
 
 
 RUN_TARGETS = [f"results/runs/r{i:02d}.nc" for i in range(1, 7)]
@@ -83,8 +85,7 @@ def test_study_resumes_after_ctrl_c_and_after_sigkill_with_a_plain_rerun(tmp_pat
     assert "Using workflow specific profile" in res.stderr and "profiles/default" in res.stderr
     assert "removed the lock left by a killed snakemake run" in res.stderr
     assert all((tmp_path / t).is_file() for t in RUN_TARGETS)
-    n_jobs = int(next(line.split()[1] for line in res.stderr.splitlines() if line.startswith("total ")))
-    assert n_jobs == len(RUN_TARGETS) - done, res.stderr  # the finished runs are kept, the rest rerun
+    assert res.jobs["total"] == len(RUN_TARGETS) - done, res.jobs  # the finished runs are kept, the rest rerun
     assert not list(locks.glob("*.lock"))
 
 

@@ -100,7 +100,9 @@ def speed_run_model(wildcards):
 def speed_run_files(wildcards):
     if SPEED_STUDY_POINTS:
         checkpoints.speed_points.get()  # the study first; then the runs' models are known
-    return {run: f"results/speed/runs/{run}.nc" for run in SPEED_RUNS}
+    files = {run: f"results/speed/runs/{run}.nc" for run in SPEED_RUNS}
+    files.update({f"{run}_model": f"results/speed/runs/{run}.yaml" for run in SPEED_RUNS})  # each run's model
+    return files
 
 
 def followup_table():

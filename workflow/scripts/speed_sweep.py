@@ -15,7 +15,7 @@ paths = {run: snakemake.input[run] for run in runs}
 resonances = {}
 for point in dict.fromkeys(m["point"] for m in runs.values()):
     first = next(r for r, m in runs.items() if m["point"] == point)
-    model = load_model(str(paths[first]).removesuffix(".nc") + ".yaml")  # the run's own model file
+    model = load_model(snakemake.input[f"{first}_model"])  # the model file of the point's first run
     resonances[point] = wheel_track_resonance(model)
 table = speed_sweep_table(runs, paths, resonances)
 res = pd.DataFrame([{"point": p, **r} for p, r in resonances.items()])
