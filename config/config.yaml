@@ -52,7 +52,7 @@ analysis:
 speed_sweep:                # snakemake -c2 speed_sweep -> results/speed/sweep.csv, sweep.png
   speeds_kmh: [10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 110, 120, 130, 140, 150, 160]
   points: [centre]          # centre | best | worst (best/worst run the study first)
-  constant_step_length: true  # time step x (speed_kmh / speed): the study's distance per step
+  constant_step_length: true  # time step x (base_model.wheel.speed / speed): the study's distance per step
   max_time_step: 5.0e-4     # s, cap of the scaled step at low speed (converged: see README)
 alias_check:                # snakemake -c2 alias_check -> results/alias_check/alias_check.csv, .png (2^8 = 256 runs)
   reuse_study_runs: true    # the design's own runs stand in for the full-factorial points they share
