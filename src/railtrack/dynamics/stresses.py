@@ -10,11 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-STRESSES = {
-    "sigma_rail_seat": ("sleeper", "sigma_A: sleeper bottom fibre at the rail seat"),
-    "sigma_sleeper_centre": ("sleeper", "sigma_B: sleeper top fibre at the centre"),
-    "sigma_rail": ("bay", "sigma_C: rail foot midway between sleepers"),
-}
+from railtrack.model.responses import MAIN_RESPONSES, RESPONSES, STRESSES
 
 
 def zone_sections(model):
@@ -61,10 +57,11 @@ def zone_histories(result):
     """Stress histories of the zone: ``{name: (section numbers, array (n_t, n_sections))}``."""
     sleepers, bays, _ = zone(result)
     out = {}
-    for name, (kind, _) in STRESSES.items():
+    for name in STRESSES:
         arr = getattr(result, name)
         if arr is None:
             continue
+        kind = RESPONSES[name].dimension
         idx = sleepers if kind == "sleeper" else bays
         out[name] = (idx, arr[:, section_columns(result, kind, idx)])
     return out
@@ -82,7 +79,7 @@ def maxima(result) -> dict:
     out = {}
     for name, (idx, arr) in zone_histories(result).items():
         k, j = np.unravel_index(np.argmax(arr), arr.shape)
-        static = result.static[name][:, section_columns(result, STRESSES[name][0], idx)].max(axis=0)
+        static = result.static[name][:, section_columns(result, RESPONSES[name].dimension, idx)].max(axis=0)
         out[name] = {
             "value": float(arr[k, j]),
             "section": int(idx[j]),
@@ -105,9 +102,6 @@ def maxima(result) -> dict:
         }
     out["min_contact_force"] = {"value": float(result.contact_force[in_zone].min())}
     return out
-
-
-STEADY_RESPONSES = ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "contact_force")
 
 
 def section_maxima(result) -> dict:
@@ -145,7 +139,7 @@ def steadiness(result) -> dict:
     tol = result.model["evaluation"]["steady_tolerance"]
     out, flags = {}, []
     for name, (idx, m) in section_maxima(result).items():
-        if name not in STEADY_RESPONSES:
+        if name not in MAIN_RESPONSES:
             continue
         top = m.max()
         half = len(m) // 2

@@ -18,10 +18,11 @@ from pathlib import Path
 import numpy as np
 
 from railtrack import __version__
-from railtrack.dynamics.stresses import STRESSES, maxima, section_columns, zone, zone_histories
+from railtrack.dynamics.stresses import maxima, section_columns, zone, zone_histories
 from railtrack.errors import ModelError
 from railtrack.io.atomic import atomic_path
 from railtrack.model.parameters import flatten, spec_leaf
+from railtrack.model.responses import RESPONSES
 
 
 def _attr(value):
@@ -89,6 +90,12 @@ def to_dataset(result):
     return ds
 
 
+def _history_attrs(name):
+    """``units`` and ``long_name`` of the history of response ``name`` (from the registry)."""
+    r = RESPONSES[name]
+    return {"units": r.unit, "long_name": r.long_name}
+
+
 def run_variables(result):
     """The run's variables as plain arrays: ``coords``, ``data`` (name -> (dims, values, attrs)) and
     the global attributes (see :func:`to_dataset`)."""
@@ -114,20 +121,20 @@ def run_variables(result):
             result.wheel_position[sl],
             {"units": "m", "long_name": "wheel position along the rail from the clamped end"},
         ),
-        "wheel_displacement": (
+        RESPONSES["wheel_displacement"].variable: (
             ("time",),
             result.wheel_displacement[sl],
-            {"units": "m", "long_name": "vertical wheel displacement, downwards positive"},
+            _history_attrs("wheel_displacement"),
         ),
         "rail_displacement": (
             ("time",),
             result.rail_displacement[sl],
             {"units": "m", "long_name": "rail deflection under the wheel, downwards positive"},
         ),
-        "contact_force": (
+        RESPONSES["contact_force"].variable: (
             ("time",),
             result.contact_force[sl],
-            {"units": "N", "long_name": "wheel-rail contact force, compression positive"},
+            _history_attrs("contact_force"),
         ),
         "static_wheel_displacement": (
             ("time",),
@@ -161,40 +168,43 @@ def run_variables(result):
         ),
     }
     for name, (idx, arr) in zone_histories(result).items():
-        dim, long_name = STRESSES[name]
+        r = RESPONSES[name]
+        dim, v = r.dimension, r.variable
         static = result.static[name][:, section_columns(result, dim, idx)].max(axis=0)
-        data[name] = (("time", dim), arr[sl], {"units": "Pa", "long_name": long_name + ", tension positive"})
-        data[f"static_{name}"] = (
+        data[v] = (("time", dim), arr[sl], {"units": r.unit, "long_name": r.long_name + ", tension positive"})
+        data[f"static_{v}"] = (
             (dim,),
             static,
-            {"units": "Pa", "long_name": f"largest static {name} under F0 anywhere on the wheel path"},
+            {"units": r.unit, "long_name": f"largest static {v} under F0 anywhere on the wheel path"},
         )
-        data[f"{name}_normalised"] = (
+        data[f"{v}_normalised"] = (
             ("time", dim),
             arr[sl] / static,
-            {"units": "1", "long_name": f"{name} / static_{name}"},
+            {"units": "1", "long_name": f"{v} / static_{v}"},
         )
         m = mx[name]
-        data[f"max_{name}"] = (
+        data[r.maximum] = (
             (),
             m["value"],
             {
-                "units": "Pa",
-                "long_name": f"maximum of {name} over time and the evaluated zone",
+                "units": r.unit,
+                "long_name": f"maximum of {v} over time and the evaluated zone",
                 dim: m["section"],
                 "time": m["time"],
                 "wheel_position": m["position"],
                 "normalised": m["normalised"],
             },
         )
-    for name, unit in (("contact_force", "N"), ("wheel_displacement", "m")):
-        m = mx[name]
-        data[f"max_{name}"] = (
+    for r in RESPONSES.values():
+        if r.is_stress:
+            continue
+        m = mx[r.name]
+        data[r.maximum] = (
             (),
             m["value"],
             {
-                "units": unit,
-                "long_name": f"maximum {name} with the wheel in the evaluated zone",
+                "units": r.unit,
+                "long_name": f"maximum {r.variable} with the wheel in the evaluated zone",
                 "time": m["time"],
                 "wheel_position": m["position"],
                 "normalised": m["normalised"],

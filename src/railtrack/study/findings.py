@@ -16,14 +16,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-RESPONSE_LABELS = {
-    "sigma_rail_seat": ("σA", 1e-6, "MPa"),
-    "sigma_sleeper_centre": ("σB", 1e-6, "MPa"),
-    "sigma_rail": ("σC", 1e-6, "MPa"),
-    "contact_force": ("F", 1e-3, "kN"),
-    "wheel_displacement": ("x_a", 1e3, "mm"),
-}
-MAIN_RESPONSES = ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "contact_force")
+from railtrack.model.responses import MAIN_RESPONSES, RESPONSES, STRESSES
 
 
 def read_study(directory) -> dict:
@@ -51,8 +44,7 @@ def centre_runs(design: pd.DataFrame) -> list:
 
 
 def _fmt(value, response):
-    _, scale, _ = RESPONSE_LABELS[response]
-    return f"{value * scale:.4g}" if np.isfinite(value) else "–"
+    return f"{RESPONSES[response].display(value):.4g}" if np.isfinite(value) else "–"
 
 
 def centre_maxima(study: dict) -> pd.DataFrame:
@@ -113,15 +105,15 @@ def study_findings(directory, paper_directory=None, title="What the default stud
         _md_table(
             ["response", "maximum", "unit", "section"],
             [
-                [RESPONSE_LABELS[r][0], _fmt(v, r), RESPONSE_LABELS[r][2], s]
+                [RESPONSES[r].symbol, _fmt(v, r), RESPONSES[r].display_unit, s]
                 for r, v, s in cm[["response", "value", "section"]].itertuples(index=False)
             ],
         )
     )
     factorial = [r for r in resp.index if r not in centre_runs(st["design"]) and r in st["design"].index]
     spans = [
-        f"{RESPONSE_LABELS[r][0]} {_fmt(resp.loc[factorial, r].min(), r)}–{_fmt(resp.loc[factorial, r].max(), r)} "
-        f"{RESPONSE_LABELS[r][2]}"
+        f"{RESPONSES[r].symbol} {_fmt(resp.loc[factorial, r].min(), r)}–{_fmt(resp.loc[factorial, r].max(), r)} "
+        f"{RESPONSES[r].display_unit}"
         for r in MAIN_RESPONSES
         if r in resp
     ]
@@ -130,9 +122,9 @@ def study_findings(directory, paper_directory=None, title="What the default stud
     lines += ["## Largest effects (low → high level)", ""]
     rows = []
     for r, g in largest_effects(st).groupby("response", sort=False):
-        if r not in RESPONSE_LABELS:
+        if r not in RESPONSES:
             continue
-        lab, scale, unit = RESPONSE_LABELS[r]
+        lab, scale, unit = RESPONSES[r].symbol, RESPONSES[r].scale, RESPONSES[r].display_unit
         for t in g.itertuples(index=False):
             rows.append(
                 [
@@ -154,7 +146,7 @@ def study_findings(directory, paper_directory=None, title="What the default stud
         _md_table(
             ["response"] + cols,
             [
-                [RESPONSE_LABELS.get(row["response"], (row["response"],))[0]]
+                [RESPONSES[row["response"]].symbol if row["response"] in RESPONSES else row["response"]]
                 + [f"{row[c]:.4g}" if isinstance(row[c], float) else row[c] for c in cols]
                 for _, row in cu.iterrows()
             ],
@@ -169,11 +161,13 @@ def study_findings(directory, paper_directory=None, title="What the default stud
         for _, row in op.iterrows():
             levels = " ".join(f"{k}{'+' if row[k] > 0 else '−' if row[k] < 0 else '0'}" for k in letters if k in row)
             vals = []
-            for r in ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail"):
+            for r in STRESSES:
                 p, s_ = row.get(f"predicted_{r}", np.nan), row.get(f"simulated_{r}", np.nan)
                 vals.append(f"{_fmt(p, r)} / {_fmt(s_, r)}")
             rows.append([row["criterion"], levels] + vals)
-        lines += [_md_table(["criterion", "levels", "σA pred. / run [MPa]", "σB", "σC"], rows), ""]
+        first = RESPONSES[STRESSES[0]]
+        header = [f"{first.symbol} pred. / run [{first.display_unit}]"] + [RESPONSES[r].symbol for r in STRESSES[1:]]
+        lines += [_md_table(["criterion", "levels"] + header, rows), ""]
 
     lines += ["## Steadiness of the zone maxima (start-up transient, end effects)", ""]
     if "steady" in resp:
@@ -208,7 +202,7 @@ def paper_comparison(
     cd, cp = centre_maxima(default).set_index("response"), centre_maxima(paper).set_index("response")
     rows = [
         [
-            RESPONSE_LABELS[r][0] + f" [{RESPONSE_LABELS[r][2]}]",
+            f"{RESPONSES[r].symbol} [{RESPONSES[r].display_unit}]",
             _fmt(cd.loc[r, "value"], r),
             _fmt(cp.loc[r, "value"], r),
             f"{100 * (cp.loc[r, 'value'] / cd.loc[r, 'value'] - 1):+.2f} %",
@@ -222,7 +216,7 @@ def paper_comparison(
     for r in MAIN_RESPONSES:
         if r not in ed or r not in ep:
             continue
-        lab, scale, unit = RESPONSE_LABELS[r]
+        lab, scale, unit = RESPONSES[r].symbol, RESPONSES[r].scale, RESPONSES[r].display_unit
         for k in ed.index:
             rows.append([lab, k, f"{ed.loc[k, r] * scale:+.4g}", f"{ep.loc[k, r] * scale:+.4g}", unit])
     lines += [
