@@ -142,7 +142,7 @@ def main(argv=None) -> int:
         if args.command == "plot":
             import xarray as xr
 
-            from railtrack.plotting import figures as plots
+            from railtrack.plotting import histories
 
             try:
                 with xr.open_dataset(args.run) as ds:
@@ -151,9 +151,9 @@ def main(argv=None) -> int:
                 raise ModelError(f"cannot read run file {args.run}: {exc}") from None
             _make_parent(args.output)
             {
-                "contact": plots.contact_force_history,
-                "stresses": plots.stress_histories,
-                "wheel": plots.wheel_histories,
+                "contact": histories.contact_force_history,
+                "stresses": histories.stress_histories,
+                "wheel": histories.wheel_histories,
             }[args.kind](ds, args.output)
             return 0
         import warnings

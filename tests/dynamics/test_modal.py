@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 import scipy.sparse.linalg as sla
 
-from railtrack.dynamics.modal import dense_eigenvalues, direct_receptance, modal_analysis, state_matrices
+from railtrack.dynamics.modal import dense_eigenvalues, modal_analysis, state_matrices
 from railtrack.track.assembly import TrackModel
+from railtrack.track.receptance import receptance as direct_receptance
 
 CENTRE_POINT = {"rail": {"section": {"between": ["R65", "R75"], "fraction": 0.5}}}
 

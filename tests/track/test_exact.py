@@ -16,7 +16,7 @@ from railtrack.track.exact import (
     fe_receptance,
     member_stiffness,
     pinned_pinned_frequency,
-    plot_receptance_comparison,
+    receptance_comparison,
     solve_eigen,
     wavenumbers,
 )
@@ -308,10 +308,17 @@ def test_exact_modes_default_start():
     assert np.all(np.diff(modes.frequencies) > 0)
 
 
-def test_plot_receptance_comparison(tmp_path):
-    out = plot_receptance_comparison(
-        {"track": {"n_bays": 6}}, tmp_path / "rec.png", f_max=3000, n_freq=60, meshes=((2, 1), (4, 2))
-    )
-    assert (tmp_path / "rec.png").stat().st_size > 10_000
+def test_receptance_comparison():
+    out = receptance_comparison({"track": {"n_bays": 6}}, f_max=3000, n_freq=60, meshes=((2, 1), (4, 2)))
     assert out["exact"].shape == (60, 2) and len(out["fe"]) == 2
     assert 500 < out["f_pp"] < 1500
+    # the two load points solved together give each point's own FE receptance
+    for c, x in enumerate(out["points"]):
+        H = fe_receptance(
+            out["track"].model, 2 * np.pi * out["frequency"], x, elements_per_bay=4, elements_per_segment=2
+        )
+        np.testing.assert_allclose(out["fe"][(4, 2)][:, c], H, rtol=1e-12)
+    # the FE mesh converges to the exact receptance at the low frequencies
+    low = out["frequency"] < 500
+    err = {m: np.max(np.abs(H[low] - out["exact"][low]) / np.abs(out["exact"][low])) for m, H in out["fe"].items()}
+    assert err[(4, 2)] < err[(2, 1)] < 0.05

@@ -47,7 +47,7 @@ def package_files(*parts):
 # the solver: the model specification, the track, the dynamics, the NetCDF writer and the BLAS threads
 SOLVER_CODE = package_files("model", "track", "dynamics", "io/netcdf.py", "runtime/threads.py")
 ANALYSIS_CODE = package_files("doe", "study/design_study.py")
-PLOT_CODE = package_files("plotting/figures.py")
+PLOT_CODE = package_files("plotting/style.py", "plotting/histories.py", "plotting/effects.py")
 
 FIGURE_NAMES = [
     "stress_histories",
@@ -68,7 +68,7 @@ def run_model(wildcards):
 
 # ---- opt-in targets: speed sweep (speed.smk) and follow-up (followup.smk) ----------------------------
 # package files of the opt-in targets (Snakemake does not see edits to the imported package)
-BEYOND_CODE = package_files("dynamics/resonance.py", "plotting/study_figures.py")
+BEYOND_CODE = package_files("dynamics/resonance.py", "plotting/style.py", "plotting/speed.py", "plotting/alias_check.py", "plotting/followup.py")
 SPEED_RUNS = study.speed_runs(config)  # run id "{point}_{kmh}" -> {point, speed_kmh}
 _SPEED_STUDY_POINTS = [p for p in config["speed_sweep"]["points"] if p != "centre"]
 

@@ -2,7 +2,7 @@
 
 import pandas as pd
 
-from railtrack.plotting import study_figures as plots_beyond
+from railtrack.plotting.alias_check import alias_check
 from railtrack.study import design_study as study
 
 study.log_to(snakemake.log[0])
@@ -15,7 +15,7 @@ study.write_csv(out["comparison"], snakemake.output.table, index=False)
 study.write_csv(out["effects"], snakemake.output.effects)
 study.write_csv(out["members"], snakemake.output.members, index=False)
 names = [r for r in study.STRESS_RESPONSES + ["contact_force"] if r in set(out["comparison"].response)]
-plots_beyond.alias_check(out["comparison"], out["members"], snakemake.output.figure, names)
+alias_check(out["comparison"], out["members"], snakemake.output.figure, names)
 c = out["comparison"]
 print("largest |identity error|:", c.identity_error.abs().max())
 print(

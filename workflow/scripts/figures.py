@@ -5,7 +5,8 @@ from pathlib import Path
 import pandas as pd
 import xarray as xr
 
-from railtrack.plotting import figures as plots
+from railtrack.plotting.effects import half_normal, interaction, main_effects, predicted_vs_simulated
+from railtrack.plotting.histories import stress_histories, wheel_histories
 from railtrack.study import design_study as study
 
 study.log_to(snakemake.log[0])
@@ -19,11 +20,11 @@ coded = design.coded.loc[design.factorial_runs]
 if snakemake.input.centre:
     with xr.open_dataset(snakemake.input.centre) as ds:
         ds.load()
-    plots.stress_histories(ds, out["stress_histories"])
-    plots.wheel_histories(ds, out["wheel_histories"])
+    stress_histories(ds, out["stress_histories"])
+    wheel_histories(ds, out["wheel_histories"])
 factor_names = {k: v["name"] for k, v in config["factors"].items()}
-plots.main_effects(coded, responses, names + ["contact_force"], out["main_effects"], factor_names)
-plots.half_normal(effects, names, out["half_normal"])
+main_effects(coded, responses, names + ["contact_force"], out["main_effects"], factor_names)
+half_normal(effects, names, out["half_normal"])
 chains = effects[
     (effects.kind == "2fi chain") & effects.term.str.contains("=") & (effects.response == "sigma_sleeper_centre")
 ]
@@ -32,5 +33,5 @@ top = (
     if len(chains)
     else effects[effects.kind == "2fi chain"].sort_values("abs_effect").iloc[-1]
 )
-plots.interaction(coded, responses, top.response, top.term, out["interaction"])
-plots.predicted_vs_simulated(pd.read_csv(snakemake.input.predicted), out["predicted_vs_simulated"])
+interaction(coded, responses, top.response, top.term, out["interaction"])
+predicted_vs_simulated(pd.read_csv(snakemake.input.predicted), out["predicted_vs_simulated"])

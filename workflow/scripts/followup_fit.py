@@ -2,7 +2,7 @@
 
 import pandas as pd
 
-from railtrack.plotting import study_figures as plots_beyond
+from railtrack.plotting.followup import followup
 from railtrack.study import design_study as study
 
 study.log_to(snakemake.log[0])
@@ -19,6 +19,6 @@ study.write_csv(out["coefficients"], snakemake.output.coefficients, index=False)
 study.write_csv(out["predicted_vs_simulated"], snakemake.output.predicted, index=False)
 study.write_csv(out["optimum"], snakemake.output.optimum, index=False)
 study.dump_json(out["functions"], snakemake.output.functions)
-plots_beyond.followup(table, out["predicted_vs_simulated"], out["functions"], out["optimum"], snakemake.output.figure)
+followup(table, out["predicted_vs_simulated"], out["functions"], out["optimum"], snakemake.output.figure)
 print(out["coefficients"].to_string())
 print(out["optimum"].to_string())

@@ -4,11 +4,11 @@ from railtrack.dynamics.interaction import simulate
 from railtrack.io.atomic import log_to
 from railtrack.io.modelfile import load_model
 from railtrack.io.netcdf import to_dataset, write_atomic
-from railtrack.plotting import figures as plots
+from railtrack.plotting.histories import contact_force_history
 
 log_to(snakemake.log[0])
 result = simulate(load_model(snakemake.input.model))
 ds = to_dataset(result)
 write_atomic(ds, snakemake.output.nc)
-plots.contact_force_history(ds, snakemake.output.png)
+contact_force_history(ds, snakemake.output.png)
 print("loss of contact at", result.info["contact_loss_intervals"])

@@ -4,7 +4,7 @@ import pandas as pd
 
 from railtrack.dynamics.resonance import wheel_track_resonance
 from railtrack.io.modelfile import load_model
-from railtrack.plotting import study_figures as plots_beyond
+from railtrack.plotting.speed import speed_sweep
 from railtrack.study import design_study as study
 
 study.log_to(snakemake.log[0])
@@ -19,6 +19,6 @@ table = study.speed_sweep_table(runs, paths, resonances)
 res = pd.DataFrame([{"point": p, **r} for p, r in resonances.items()])
 study.write_csv(table, snakemake.output.table, index=False)
 study.write_csv(res, snakemake.output.resonance, index=False)
-plots_beyond.speed_sweep(table, res, snakemake.output.figure)
+speed_sweep(table, res, snakemake.output.figure)
 print(res.to_string())
 print(table.to_string())

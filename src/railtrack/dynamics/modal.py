@@ -261,13 +261,3 @@ def dense_eigenvalues(track):
     mu = la.eigvals(la.solve(B.toarray(), A.toarray()))
     lam = -1.0 / mu
     return lam[np.argsort(np.abs(lam))]
-
-
-def direct_receptance(track, omega, f, rows=None):
-    """Frequency response (K + i omega C - omega^2 M)^-1 f at angular frequencies omega."""
-    out = []
-    for wk in np.atleast_1d(omega):
-        D = (track.K + 1j * wk * track.C - wk**2 * track.M).tocsc()
-        u = sla.spsolve(D, f.astype(complex))
-        out.append(u if rows is None else u[rows])
-    return np.array(out)

@@ -96,15 +96,15 @@ def coupled_receptance(model: dict, x: float, frequencies) -> tuple[np.ndarray, 
         ``N^T H(omega) N`` of the FE track at ``x`` (no contact), and
         ``(alpha + 1/k_c) / (1 - M_a omega^2 (alpha + 1/k_c))``.
     """
-    from railtrack.dynamics.modal import direct_receptance
     from railtrack.track.assembly import TrackModel
+    from railtrack.track.receptance import receptance
 
     model = validate_model(model)
     track = TrackModel(model)
     f = np.asarray(frequencies, dtype=float)
     omega = 2 * np.pi * f
     N = track.load_vector(x)
-    alpha = direct_receptance(track, omega, N) @ N
+    alpha = receptance(track, omega, N) @ N
     w = model["wheel"]
     a = alpha + 1.0 / contact_stiffness(w)
     return alpha, a / (1.0 - w["mass"] * omega**2 * a)

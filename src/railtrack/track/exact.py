@@ -16,7 +16,8 @@ parameters) and uses it to verify the finite-element model:
 * :func:`solve_eigen` / :func:`exact_modes` -- the complex eigenvalues of eq. (3) by
   Newton's method on ``[E(s) x = 0, e_k^T x = 1]`` started from the FE modes, with the
   normalisation ``a_n = x_n^T E'(s_n) x_n`` of the non-linear problem;
-* :func:`plot_receptance_comparison` -- exact vs FE receptance figure.
+* :func:`fe_receptance` / :func:`receptance_comparison` -- the FE receptance at rail
+  positions and the exact-vs-FE comparison (drawn by :mod:`railtrack.plotting.receptance`).
 
 Conventions are those of the FE model: ``w`` positive downwards, ``psi`` the section
 rotation, time factor ``e^{st}`` with the Laplace variable ``s`` (``s = i omega`` for
@@ -65,6 +66,7 @@ from railtrack.dynamics.modal import EigenvalueProperties
 from railtrack.errors import ModelError
 from railtrack.model.parameters import validate_model
 from railtrack.track.assembly import rigid_sleeper_properties, sleeper_element_properties, sleeper_stations
+from railtrack.track.receptance import receptance
 
 __all__ = [
     "wavenumbers",
@@ -76,7 +78,7 @@ __all__ = [
     "solve_eigen",
     "exact_modes",
     "fe_receptance",
-    "plot_receptance_comparison",
+    "receptance_comparison",
 ]
 
 #: |lambda| L below which the transfer-matrix (matrix exponential) form is used.
@@ -884,7 +886,7 @@ def _fe_rail_row(fe, p):
 
 
 def fe_receptance(model, omega, x, x_response=None, elements_per_bay=None, elements_per_segment=None):
-    """FE rail receptance (K + i omega C - omega^2 M)^-1 at rail nodes, for comparison.
+    """FE rail receptance (:func:`railtrack.track.receptance.receptance`) at rail nodes, for comparison.
 
     Parameters
     ----------
@@ -907,23 +909,8 @@ def fe_receptance(model, omega, x, x_response=None, elements_per_bay=None, eleme
     fe = TrackModel(_with_mesh(model, elements_per_bay, elements_per_segment))
     xr = x if x_response is None else x_response
     rows = [_fe_rail_row(fe, p) for p in np.atleast_1d(xr)]
-    f = fe.load_vector(x).astype(complex)
-    H = np.array([sla.splu((fe.K + 1j * w * fe.C - w**2 * fe.M).tocsc()).solve(f)[rows] for w in np.atleast_1d(omega)])
+    H = receptance(fe, omega, fe.load_vector(x), rows)
     return H[:, 0] if np.ndim(xr) == 0 else H
-
-
-def _fe_point_receptances(model, omega, points, mesh):
-    """Point receptances of several rail nodes, one factorisation per frequency."""
-    from railtrack.track.assembly import TrackModel
-
-    fe = TrackModel(_with_mesh(model, *mesh))
-    rows = [_fe_rail_row(fe, p) for p in points]
-    F = np.stack([fe.load_vector(p) for p in points], axis=1).astype(complex)
-    out = np.empty((len(omega), len(points)), complex)
-    for k, w in enumerate(omega):
-        U = sla.splu((fe.K + 1j * w * fe.C - w**2 * fe.M).tocsc()).solve(F)
-        out[k] = U[rows, np.arange(len(points))]
-    return out
 
 
 def _exact_point_receptances(ex, omega, points):
@@ -934,22 +921,16 @@ def _exact_point_receptances(ex, omega, points):
     return np.array([ex.solve(1j * w, F)[dofs, np.arange(len(points))] for w in omega])
 
 
-def plot_receptance_comparison(
-    track_model_dict, path, f_max=3000.0, n_freq=600, meshes=((4, 2), (16, 8)), sleeper=None, f_min=5.0
-):
-    """Figure: |rail receptance| exact (eq. 2) vs FE for two mesh densities, 0 to f_max.
+def receptance_comparison(model, f_max=3000.0, n_freq=600, meshes=((4, 2), (16, 8)), sleeper=None, f_min=5.0):
+    """Rail point receptances, exact (eq. 2) and FE for several mesh densities, 0 to f_max.
 
     Two points near the middle of the track: over sleeper ``sleeper`` (1-based; default
-    the middle one) and midway between it and the next. The Timoshenko (or Euler, per
-    the rail theory) pinned-pinned frequency is marked. The lower panels show the
-    relative difference |H_FE - H_exact| / |H_exact|.
+    the middle one) and midway between it and the next.
 
     Parameters
     ----------
-    track_model_dict : dict
+    model : dict
         Model mapping (see :mod:`railtrack.model.parameters`).
-    path : str or path-like
-        Output PNG file.
     f_max, f_min : float
         Frequency range [Hz].
     n_freq : int
@@ -961,14 +942,13 @@ def plot_receptance_comparison(
     Returns
     -------
     dict
-        ``frequency``, ``exact`` (n_freq, 2), ``fe`` {mesh: (n_freq, 2)}, ``f_pp``.
+        ``frequency`` [Hz], ``exact`` (n_freq, 2) and ``fe`` {mesh: (n_freq, 2)} receptances [m/N],
+        ``f_pp`` (pinned-pinned frequency [Hz]), ``points`` [m], ``sleeper`` and ``track`` (the
+        :class:`ExactTrack`).
     """
-    import matplotlib
+    from railtrack.track.assembly import TrackModel
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    ex = ExactTrack(track_model_dict)
+    ex = ExactTrack(model)
     n, S = ex.n_bays, ex.spacing
     j = sleeper if sleeper is not None else max(1, n // 2)
     if not 1 <= j < n:
@@ -976,35 +956,18 @@ def plot_receptance_comparison(
     points = (j * S, (j + 0.5) * S)
     f = np.linspace(f_min, f_max, n_freq)
     w = 2 * np.pi * f
-    H_ex = _exact_point_receptances(ex, w, points)
-    H_fe = {tuple(m): _fe_point_receptances(ex.model, w, points, m) for m in meshes}
-    f_pp = ex.pinned_pinned_frequency
-    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True, gridspec_kw={"height_ratios": [3, 1.4]})
-    styles = ["--", ":", "-."]
-    for c, (p, label) in enumerate(
-        zip(points, (f"over sleeper {j} (x = {points[0]:.3g} m)", f"midspan (x = {points[1]:.3g} m)"))
-    ):
-        ax, axd = axes[0, c], axes[1, c]
-        ax.semilogy(f, abs(H_ex[:, c]), "k-", lw=1.6, label="exact dynamic stiffness")
-        for i, (m, H) in enumerate(H_fe.items()):
-            ax.semilogy(f, abs(H[:, c]), styles[i % 3], lw=1.2, label=f"FE {m[0]} el./bay, {m[1]} el./segment")
-            axd.semilogy(f, abs(H[:, c] - H_ex[:, c]) / abs(H_ex[:, c]), styles[i % 3], lw=1.0)
-        for a_ in (ax, axd):
-            a_.axvline(f_pp, color="tab:red", lw=0.8, alpha=0.7)
-        ax.text(f_pp, ax.get_ylim()[1], f" pinned-pinned {f_pp:.0f} Hz", color="tab:red", va="top", fontsize=8)
-        ax.set_title(label, fontsize=10)
-        ax.set_ylabel("|receptance| [m/N]")
-        axd.set_ylabel("rel. difference")
-        axd.set_xlabel("frequency [Hz]")
-        ax.grid(True, which="both", alpha=0.3)
-        axd.grid(True, which="both", alpha=0.3)
-    axes[0, 0].legend(fontsize=8, loc="lower left")
-    r = ex.params["rail"]
-    fig.suptitle(
-        f"Rail receptance, {n} bays, S = {S:g} m, {ex.rail.name} ({r['theory']}), pad {ex.params['pad']['stiffness']:.3g} N/m",
-        fontsize=11,
-    )
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
-    return {"frequency": f, "exact": H_ex, "fe": H_fe, "f_pp": f_pp, "points": points}
+    H_fe = {}
+    for m in meshes:
+        fe = TrackModel(_with_mesh(ex.model, *m))
+        loads = np.stack([fe.load_vector(p) for p in points], axis=1)
+        H = receptance(fe, w, loads, [_fe_rail_row(fe, p) for p in points])
+        H_fe[tuple(m)] = H[:, np.arange(len(points)), np.arange(len(points))]
+    return {
+        "frequency": f,
+        "exact": _exact_point_receptances(ex, w, points),
+        "fe": H_fe,
+        "f_pp": ex.pinned_pinned_frequency,
+        "points": points,
+        "sleeper": j,
+        "track": ex,
+    }
