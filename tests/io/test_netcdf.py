@@ -1,4 +1,4 @@
-"""NetCDF output (content, atomic write) and the command line (simulate, check, bad input)."""
+"""NetCDF output of a run: variables, units, maxima, model and info attributes, atomic writes, CF conventions."""
 
 from __future__ import annotations
 
@@ -14,10 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
-import yaml
 
 import railtrack
-from railtrack import cli
 from railtrack.dynamics.interaction import simulate
 from railtrack.dynamics.stresses import maxima
 from railtrack.errors import ModelError
@@ -63,11 +61,6 @@ def test_vehicle_file_has_per_wheel_histories_and_the_single_wheel_layout(vehicl
     F = ds.max_vehicle_contact_force.values
     assert F[0] > 0.9 * 99e3 and 0.9 * 80e3 < F[1] < 0.9 * 99e3  # each wheel carries about its own load
     assert "vehicle_wheel_position" not in small_run[1]
-
-
-def write_yaml(path, data):
-    path.write_text(yaml.safe_dump(data, sort_keys=False))
-    return path
 
 
 # --------------------------------------------------------------------- dataset content
@@ -225,102 +218,6 @@ def test_write_atomic_failure_leaves_no_file(small_run, tmp_path, monkeypatch):
     with pytest.raises(OSError):
         write_atomic(ds, tmp_path / "new.nc")
     assert os.listdir(tmp_path) == []
-
-
-# --------------------------------------------------------------------- command line
-def test_cli_simulate_small_model(tmp_path, capsys):
-    model = write_yaml(tmp_path / "small.yaml", SMALL)
-    out = tmp_path / "out" / "small.nc"
-    code = cli.main(["simulate", str(model), "-o", str(out), "--set", "solver.n_modes=25", "--set", "wheel.speed=20.0"])
-    assert code == 0
-    printed = capsys.readouterr().out
-    assert "contact_force" in printed and "sigma_rail_seat" in printed and str(out) in printed
-    with xr.open_dataset(out, engine="netcdf4") as ds:
-        ds.load()
-    assert model_of(ds)["solver"]["n_modes"] == 25
-    assert model_of(ds)["wheel"]["speed"] == 20.0
-    assert ds.attrs["info_n_mode_pairs"] == 25
-    assert 0.9e5 < float(ds["max_contact_force"]) < 1.2e5  # ~F0 = 99 kN at 72 km/h
-    assert sorted(os.listdir(out.parent)) == ["small.nc"]
-
-
-def test_cli_check_entry_point(tmp_path):
-    """The installed console entry point: ``check`` prints the model with defaults filled in."""
-    model = write_yaml(tmp_path / "small.yaml", SMALL)
-    p = subprocess.run([sys.executable, "-m", "railtrack.cli", "check", str(model)], capture_output=True, text=True)
-    assert p.returncode == 0, p.stderr
-    full = yaml.safe_load(p.stdout)
-    assert full["track"]["pad"]["stiffness"] == 1.5e8
-    assert full["wheel"]["mass"] == 1925.0  # a default filled in
-    bad = write_yaml(tmp_path / "bad.yaml", {"track": {"pad": {"stiffness": -1.0}}})
-    p = subprocess.run([sys.executable, "-m", "railtrack.cli", "check", str(bad)], capture_output=True, text=True)
-    assert p.returncode == 2 and "track.pad.stiffness" in p.stderr
-
-
-BAD_MODELS = {
-    "unknown key": ({"track": {"pad": {"stifness": 2e8}}}, "track.pad.stifness"),
-    "unknown section": ({"trak": {"n_bays": 12}}, "trak"),
-    "negative stiffness": ({"track": {"pad": {"stiffness": -2e8}}}, "track.pad.stiffness"),
-    "string for number": ({"wheel": {"speed": "fast"}}, "wheel.speed"),
-    "quoted number": (None, "track.ballast.stiffness_end"),  # a quoted "6.0e7" stays a string
-    "unknown rail": ({"track": {"rail": {"section": "R99"}}}, "track.rail.section"),
-    "bad rail mix": (
-        {"track": {"rail": {"section": {"between": ["R65", "R99"], "fraction": 0.5}}}},
-        "track.rail.section",
-    ),
-    "bad choice": ({"solver": {"method": "euler"}}, "solver.method"),
-}
-
-
-@pytest.mark.parametrize("case", list(BAD_MODELS))
-def test_cli_bad_model_file(case, tmp_path, capsys):
-    data, key = BAD_MODELS[case]
-    path = tmp_path / "bad.yaml"
-    if data is None:
-        path.write_text("track:\n  ballast:\n    stiffness_end: '6.0e7'\n")
-    else:
-        write_yaml(path, data)
-    out = tmp_path / "out.nc"
-    code = cli.main(["simulate", str(path), "-o", str(out)])
-    err = capsys.readouterr().err
-    assert code == 2
-    assert key in err, err
-    assert "railtrack: error:" in err and "Traceback" not in err
-    assert not out.exists()
-
-
-def test_cli_missing_model_file(tmp_path, capsys):
-    missing = tmp_path / "nope.yaml"
-    code = cli.main(["simulate", str(missing), "-o", str(tmp_path / "out.nc")])
-    err = capsys.readouterr().err
-    assert code == 2
-    assert str(missing) in err and "does not exist" in err
-
-
-@pytest.mark.parametrize(
-    "setting, key",
-    [
-        ("track.pad.stiffness=-5", "track.pad.stiffness"),
-        ("wheel.sped=20", "wheel.sped"),
-        ("wheel.speed=fast", "wheel.speed"),
-        ("solver.n_modes=2.5", "solver.n_modes"),
-        ("track.rail.section=R99", "track.rail.section"),
-    ],
-)
-def test_cli_bad_set_override(setting, key, tmp_path, capsys):
-    model = write_yaml(tmp_path / "small.yaml", SMALL)
-    out = tmp_path / "out.nc"
-    code = cli.main(["simulate", str(model), "-o", str(out), "--set", setting])
-    err = capsys.readouterr().err
-    assert code == 2
-    assert key in err, err
-    assert not out.exists()
-
-
-def test_cli_set_without_equals(tmp_path, capsys):
-    model = write_yaml(tmp_path / "small.yaml", SMALL)
-    assert cli.main(["simulate", str(model), "-o", str(tmp_path / "o.nc"), "--set", "wheel.speed"]) == 2
-    assert "KEY=VALUE" in capsys.readouterr().err
 
 
 # --------------------------------------------------------------------- CF conventions
