@@ -55,11 +55,11 @@ def package_files(*parts):
 SOLVER_CODE = package_files("model", "track", "dynamics", "io/netcdf.py", "runtime/threads.py")
 # the design study: the design, the analysis and the tables (study/models.py makes the runs' models)
 ANALYSIS_CODE = package_files("doe", "study/models.py", "study/design_study.py", "io/tables.py")
-PLOT_CODE = package_files("plotting/figures.py")
+PLOT_CODE = package_files("plotting/style.py", "plotting/histories.py", "plotting/effects.py")
 # the opt-in targets, each its own module of railtrack.study and its figure
-SPEED_SWEEP_CODE = package_files("dynamics/resonance.py", "study/speed_sweep.py", "plotting/study_figures.py")
-ALIAS_CHECK_CODE = package_files("study/alias_check.py", "plotting/study_figures.py")
-FOLLOWUP_CODE = package_files("study/followup.py", "plotting/study_figures.py")
+SPEED_SWEEP_CODE = package_files("dynamics/resonance.py", "study/speed_sweep.py", "plotting/style.py", "plotting/speed.py")
+ALIAS_CHECK_CODE = package_files("study/alias_check.py", "plotting/style.py", "plotting/alias_check.py")
+FOLLOWUP_CODE = package_files("study/followup.py", "plotting/style.py", "plotting/followup.py")
 
 FIGURE_NAMES = [
     "stress_histories",

@@ -5,7 +5,7 @@ import pandas as pd
 from railtrack.io.atomic import log_to
 from railtrack.io.tables import write_csv
 from railtrack.model.responses import MAIN_RESPONSES
-from railtrack.plotting import study_figures
+from railtrack.plotting.alias_check import alias_check
 from railtrack.study.alias_check import alias_check_tables, full_design
 from railtrack.study.models import build_design
 
@@ -19,7 +19,7 @@ write_csv(out["comparison"], snakemake.output.table, index=False)
 write_csv(out["effects"], snakemake.output.effects)
 write_csv(out["members"], snakemake.output.members, index=False)
 names = [r for r in MAIN_RESPONSES if r in set(out["comparison"].response)]
-study_figures.alias_check(out["comparison"], out["members"], snakemake.output.figure, names)
+alias_check(out["comparison"], out["members"], snakemake.output.figure, names)
 c = out["comparison"]
 print("largest |identity error|:", c.identity_error.abs().max())
 print(

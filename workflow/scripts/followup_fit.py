@@ -4,7 +4,7 @@ import pandas as pd
 
 from railtrack.io.atomic import log_to
 from railtrack.io.tables import dump_json, write_csv
-from railtrack.plotting import study_figures
+from railtrack.plotting.followup import followup
 from railtrack.study.design_study import read_responses
 from railtrack.study.followup import fit_followup
 
@@ -22,6 +22,6 @@ write_csv(out["coefficients"], snakemake.output.coefficients, index=False)
 write_csv(out["predicted_vs_simulated"], snakemake.output.predicted, index=False)
 write_csv(out["optimum"], snakemake.output.optimum, index=False)
 dump_json(out["functions"], snakemake.output.functions)
-study_figures.followup(table, out["predicted_vs_simulated"], out["functions"], out["optimum"], snakemake.output.figure)
+followup(table, out["predicted_vs_simulated"], out["functions"], out["optimum"], snakemake.output.figure)
 print(out["coefficients"].to_string())
 print(out["optimum"].to_string())

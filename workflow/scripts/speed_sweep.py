@@ -6,7 +6,7 @@ from railtrack.dynamics.resonance import wheel_track_resonance
 from railtrack.io.atomic import log_to
 from railtrack.io.modelfile import load_model
 from railtrack.io.tables import write_csv
-from railtrack.plotting import study_figures
+from railtrack.plotting.speed import speed_sweep
 from railtrack.study.speed_sweep import speed_sweep_table
 
 log_to(snakemake.log[0])
@@ -21,6 +21,6 @@ table = speed_sweep_table(runs, paths, resonances)
 res = pd.DataFrame([{"point": p, **r} for p, r in resonances.items()])
 write_csv(table, snakemake.output.table, index=False)
 write_csv(res, snakemake.output.resonance, index=False)
-study_figures.speed_sweep(table, res, snakemake.output.figure)
+speed_sweep(table, res, snakemake.output.figure)
 print(res.to_string())
 print(table.to_string())
