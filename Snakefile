@@ -20,7 +20,7 @@ include: "workflow/rules/design.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analyse.smk"
 include: "workflow/rules/figures.smk"
-# opt-in targets beyond the paper (README "Beyond the paper"): speed_sweep, alias_check, followup
+# opt-in targets beyond the paper (docs/workflow.md "Beyond the paper"): speed_sweep, alias_check, followup
 include: "workflow/rules/speed.smk"
 include: "workflow/rules/alias_check.smk"
 include: "workflow/rules/followup.smk"

@@ -1,6 +1,6 @@
 # The paper's study: eight track factors at two levels, 2^(8-3) resolution IV design plus one
 # centre run, under one wheel of a 2M62 locomotive at 100 km/h. SI units; sources in
-# docs/track-data.md. Every key is described in workflow/schemas/config.schema.yaml.
+# docs/data-sources.md. Every key is described in workflow/schemas/config.schema.yaml.
 
 design:
   generators: ["F=ABC", "G=ABD", "H=BCDE"]   # Montgomery's 2^(8-3)_IV (minimum aberration 8-3.1)
@@ -48,12 +48,12 @@ analysis:
   empirical_terms: significant
   confirm: true             # run the best combination through the solver
 
-# ---- opt-in targets beyond the paper (README "Beyond the paper"); `snakemake -c2` alone ignores them
+# ---- opt-in targets beyond the paper (docs/workflow.md "Beyond the paper"); `snakemake -c2` alone ignores them
 speed_sweep:                # snakemake -c2 speed_sweep -> results/speed/sweep.csv, sweep.png
   speeds_kmh: [10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 110, 120, 130, 140, 150, 160]
   points: [centre]          # centre | best | worst (best/worst run the study first)
   constant_step_length: true  # time step x (speed_kmh / speed): the study's distance per step
-  max_time_step: 5.0e-4     # s, cap of the scaled step at low speed (converged: see README)
+  max_time_step: 5.0e-4     # s, cap of the scaled step at low speed (converged: see docs/workflow.md)
 alias_check:                # snakemake -c2 alias_check -> results/alias_check/alias_check.csv, .png (2^8 = 256 runs)
   reuse_study_runs: true    # the design's own runs stand in for the full-factorial points they share
 followup:                   # snakemake -c2 followup -> results/followup/ (quadratic model, optimum)

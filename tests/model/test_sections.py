@@ -26,7 +26,7 @@ PRIMARY = [f.name for f in fields(RailSection) if f.name != "name"]
 
 
 def test_catalogue_names_and_values_match_track_data():
-    """track-data.md table: mass, A, I, height and the derived W_foot, W_head (to the table's
+    """docs/data-sources.md table: mass, A, I, height and the derived W_foot, W_head (to the table's
     3 significant figures: 0.5 %; R75's W_head 432 cm^3 is quoted as unverified -> 1 %)."""
     assert rail_names() == ["R65", "R75", "UIC60"]
     r65, r75 = rail_section("R65"), rail_section("R75")

@@ -1,4 +1,4 @@
-# Section catalogue. SI units: kg/m, m^2, m^4, m. Sources in docs/track-data.md.
+# Section catalogue. SI units: kg/m, m^2, m^4, m. Sources in docs/data-sources.md.
 rails:
   R65:
     mass_per_length: 64.72        # kg/m
@@ -13,7 +13,7 @@ rails:
     second_moment: 4490.0e-8
     height: 0.192
     neutral_axis_to_foot: 0.088
-    source: "GOST 16210-77 (A, I, W as quoted in track-data.md, not verified from the standard)"
+    source: "GOST 16210-77 (A, I, W as quoted in docs/data-sources.md, not verified from the standard)"
   UIC60:
     mass_per_length: 60.21
     area: 76.70e-4
