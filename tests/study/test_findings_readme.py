@@ -1,5 +1,8 @@
-"""The README's findings block is the generated findings page, copied by a command, never typed by hand."""
+"""The findings in docs/findings.md are the generated findings page, copied by a command, never typed by hand;
+the README carries no findings of its own."""
 
+import re
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -26,14 +29,38 @@ def test_malformed_blocks_are_refused(readme):
         readme_with_findings(readme, PAGE)
 
 
-def test_command_writes_the_readme(tmp_path):
-    readme, page = tmp_path / "README.md", tmp_path / "findings.md"
-    readme.write_text(f"x\n{README_BEGIN}\n{README_END}\n")
+def test_command_writes_the_page(tmp_path):
+    readme, page = tmp_path / "findings_copy.md", tmp_path / "findings.md"
+    readme.write_text(f"# Findings\n{README_BEGIN}\n{README_END}\n")
     page.write_text(PAGE)
     assert main([str(readme), str(page)]) == 0
-    assert "| σA | 2.8 |" in readme.read_text()
+    out = readme.read_text()
+    assert "| σA | 2.8 |" in out and "\n## What the default study finds\n" in out  # demoted one level
+    assert main([str(readme), str(page), "--demote", "3"]) == 0
+    assert "\n#### What the default study finds\n" in readme.read_text()
 
 
-def test_the_project_readme_has_one_generated_block():
-    text = (Path(__file__).parents[2] / "README.md").read_text()
+ROOT = Path(__file__).parents[2]
+
+
+def test_the_committed_findings_page_has_one_generated_block_and_its_provenance():
+    text = (ROOT / "docs" / "findings.md").read_text()
     assert text.count(README_BEGIN) == 1 and text.count(README_END) == 1
+    head, block = text.split(README_BEGIN)
+    assert "python -m railtrack.study.findings docs/findings.md" in head and "snakemake -c2" in head
+    generated = block.split(README_END)[0]
+    assert "| response |" in generated and "σA" in generated  # the block holds the generated tables
+    commit = re.search(r"generated at commit ([0-9a-f]{7,40})\b", head)
+    assert commit, "docs/findings.md must name the commit its results came from"
+    if (ROOT / ".git").exists():
+        known = subprocess.run(
+            ["git", "-C", str(ROOT), "cat-file", "-e", commit.group(1) + "^{commit}"], capture_output=True
+        )
+        assert known.returncode == 0, f"commit {commit.group(1)} is not in the repository's history"
+
+
+def test_the_readme_carries_no_findings_and_links_the_page():
+    text = (ROOT / "README.md").read_text()
+    assert README_BEGIN not in text and README_END not in text
+    assert "(docs/findings.md)" in text
+    assert not re.search(r"\d\s*(MPa|kN)\b", text), "numbers of results belong in a generated page"

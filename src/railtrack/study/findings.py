@@ -250,7 +250,8 @@ def write_findings(directory, out_path, paper_directory=None, bogie_directory=No
 
 
 README_BEGIN = (
-    "<!-- findings:begin: generated from results/findings.md by `python -m railtrack.study.findings README.md` -->"
+    "<!-- findings:begin: generated from results/findings.md"
+    " by `python -m railtrack.study.findings docs/findings.md` -->"
 )
 README_END = "<!-- findings:end -->"
 
@@ -278,7 +279,8 @@ def readme_with_findings(readme: str, findings_text: str, demote: int = 1) -> st
 
 
 def main(argv=None) -> int:
-    """``python -m railtrack.study.findings README.md [results/findings.md]``: copy the findings page into the README."""
+    """``python -m railtrack.study.findings docs/findings.md [results/findings.md]``: copy the findings page into a
+    page that holds the findings markers (the committed docs/findings.md)."""
     import argparse
 
     from railtrack.io.atomic import write_text
@@ -286,8 +288,9 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m railtrack.study.findings", description=main.__doc__)
     p.add_argument("readme")
     p.add_argument("findings", nargs="?", default="results/findings.md")
+    p.add_argument("--demote", type=int, default=1, help="heading levels added to the findings page (default 1)")
     args = p.parse_args(argv)
-    text = readme_with_findings(Path(args.readme).read_text(), Path(args.findings).read_text(), demote=3)
+    text = readme_with_findings(Path(args.readme).read_text(), Path(args.findings).read_text(), demote=args.demote)
     write_text(text, args.readme)
     return 0
 
