@@ -56,6 +56,7 @@ r = simulate(m)
 mx = maxima(r)
 out = {k: v for k, v in r.info.items() if isinstance(v, (int, float))}
 out["import_time"] = t_import
+out["process_cpu"] = time.process_time()
 out["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 out["maxima"] = {k: v["value"] for k, v in mx.items()}
 out["travel"] = float(r.wheel_position[-1] - r.wheel_position[0])
@@ -163,6 +164,14 @@ def startup(args):
     wall, cpu, printed = cli_wall(DEFAULT_MODEL, env, args.repeat)
     inside = [line for line in printed.splitlines() if line.startswith("solve time")]
     print(f"  process wall {wall:.2f} s, CPU {cpu:.2f} s; last run: {inside[0] if inside else ''}")
+    r = best([run_child({"model": str(DEFAULT_MODEL)}, env) for _ in range(args.repeat)])
+    phases = ("modal", "flexibility", "precompute", "solve", "stress", "static")
+    print(
+        f"  one-run child ({r['n_dof']} DOF, {r['n_mode_pairs']:g} mode pairs, {r['n_steps']} steps): "
+        f"imports {r['import_time']:.2f} s, solver {r['total_time']:.2f} s ("
+        + ", ".join(f"{p} {r.get(p + '_time', 0.0):.2f}" for p in phases)
+        + f"), process CPU {r['process_cpu']:.2f} s, load {os.getloadavg()[0]:.1f}"
+    )
     with tempfile.TemporaryDirectory() as tmp:
         p = subprocess.run(
             [

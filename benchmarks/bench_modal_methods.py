@@ -1,0 +1,183 @@
+"""Benchmark: three ways to get every complex mode of a long track below a fixed frequency.
+
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_modal_methods.py [--bays 25 50 100] [--max-frequency 200]
+        [--window 40] [--methods arpack sliced arnoldi]
+
+Centre-point track of n bays (wheel path 2..n-3), every damped mode with |lambda|/2pi <= f_max.
+Prints, per track length, the CPU time (process time: the machine is shared) of
+
+arpack   railtrack's method (``modal_analysis(track, max_frequency=f)``): one shift-invert
+         ARPACK run at shift 0 on the real first-order pencil, sized by the undamped count;
+sliced   spectrum slicing: complex shift-invert windows (sparse complex LU of
+         sigma^2 M + sigma C + K), each giving the ``--window`` eigenvalues nearest its shift;
+         the windows are placed until their discs (radius: distance to the farthest of the
+         window's eigenvalues, within which every eigenvalue is found) cover the quarter disc
+         |lambda| <= 2 pi f_max, Re <= 0, Im >= 0 (checked on a quadtree of squares, each square
+         inside one disc); duplicates between windows merged by eigenvalue and eigenvector;
+arnoldi  one Arnoldi run without restarts (shift 0, real, two-pass classical Gram-Schmidt in
+         BLAS-2), Krylov dimension 2.2 x the wanted eigenvalue count;
+
+and how far each method's eigenvalues are from ARPACK's (largest relative distance to the
+nearest, both directions, so a missed or spurious mode shows as a large figure).
+A prototype kept in this benchmark only: it measures the candidates before choosing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+import numpy as np
+import scipy.linalg as la
+import scipy.sparse.linalg as sla
+
+from railtrack.dynamics.modal import modal_analysis, undamped_mode_count
+from railtrack.io.modelfile import load_model
+from railtrack.model.parameters import set_value
+from railtrack.track.assembly import TrackModel
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def track_of(n_bays):
+    model = load_model(os.path.join(ROOT, "config", "models", "centre_point.yaml"))
+    c = n_bays // 2
+    for key, value in {
+        "track.n_bays": n_bays,
+        "wheel.entry_bay": 2,
+        "wheel.exit_bay": n_bays - 3,
+        "evaluation.first_sleeper": c - 5,
+        "evaluation.last_sleeper": c + 5,
+    }.items():
+        model = set_value(model, key, value)
+    return TrackModel(model)
+
+
+def window(track, sigma, k, v0):
+    """The k eigenvalues of lambda^2 M + lambda C + K nearest the complex shift sigma, with u-parts."""
+    M, C, K = track.M, track.C, track.K
+    n = M.shape[0]
+    lu = sla.splu((K + sigma * C + sigma**2 * M).tocsc().astype(complex))
+
+    def matvec(v):  # (sigma A + B)^-1 A v of the first-order pencil, through one N x N solve
+        v1, v2 = v[:n], v[n:]
+        x1 = lu.solve(C @ v1 + M @ (v2 + sigma * v1))
+        return np.concatenate([x1, sigma * x1 - v1])
+
+    op = sla.LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=complex)
+    theta, vec = sla.eigs(op, k=k, which="LM", tol=0.0, ncv=min(2 * n, 2 * k + 20), v0=v0)
+    return sigma - 1.0 / theta, vec[:n]
+
+
+def sliced(track, radius, k_window):
+    """Every eigenvalue in the quarter disc |lambda| <= radius, Re <= 0, Im >= 0; number of windows."""
+    n = track.n_dof
+    v0 = np.random.default_rng(2 * n).standard_normal(2 * n).astype(complex)
+    discs, lams, vecs, quality = [], [], [], []
+    stack = [(-radius, 0.0, radius)]  # squares (x0, y0, side)
+    while stack:
+        x0, y0, s = stack.pop()
+        if (x0 + s) ** 2 + y0**2 > radius**2:  # nearest point of the square outside the disc
+            continue
+        corners = np.array([x0 + 1j * y0, x0 + s + 1j * y0, x0 + 1j * (y0 + s), x0 + s + 1j * (y0 + s)])
+        centre = x0 + s / 2 + 1j * (y0 + s / 2)
+        if any(np.abs(corners - sig).max() <= r for sig, r in discs):
+            continue
+        if s > 1e-6 * radius and any(abs(centre - sig) <= r + s / np.sqrt(2) for sig, r in discs):
+            h = s / 2
+            stack += [(x0 + h, y0 + h, h), (x0, y0 + h, h), (x0 + h, y0, h), (x0, y0, h)]
+            continue
+        lam, vec = window(track, centre, min(k_window, 2 * n - 2), v0)
+        dist = np.abs(lam - centre)
+        discs.append((centre, dist.max()))
+        lams.append(lam)
+        vecs.append(vec)
+        quality.append(dist / dist.max())
+        stack.append((x0, y0, s))
+    lam, vec, q = np.concatenate(lams), np.concatenate(vecs, axis=1), np.concatenate(quality)
+    keep = (lam.imag >= -1e-9 * np.abs(lam)) & (np.abs(lam) <= radius)
+    lam, vec, q = lam[keep], vec[:, keep], q[keep]
+    unit = vec / np.linalg.norm(vec, axis=0)
+    accepted = []
+    for i in np.lexsort((q, np.abs(lam))):
+        same = [
+            j
+            for j in accepted
+            if abs(lam[j] - lam[i]) <= 1e-6 * abs(lam[i]) and abs(np.vdot(unit[:, j], unit[:, i])) > 0.99
+        ]
+        if not same:
+            accepted.append(i)
+    return lam[accepted], len(discs), sum(len(x) for x in lams)
+
+
+def arnoldi(track, radius, m):
+    """Ritz values of one m-step shift-invert Arnoldi run (no restart), those with |lambda| <= radius."""
+    n = track.n_dof
+    M, C, lu = track.M, track.C, track.K_factor
+    V = np.empty((2 * n, m + 1), order="F")
+    H = np.zeros((m + 1, m))
+    v = np.random.default_rng(2 * n).standard_normal(2 * n)
+    V[:, 0] = v / np.linalg.norm(v)
+    for j in range(m):
+        w = np.concatenate([lu.solve(C @ V[:n, j] + M @ V[n:, j]), -V[:n, j]])
+        Vj = V[:, : j + 1]
+        h = Vj.T @ w
+        w -= Vj @ h
+        h2 = Vj.T @ w
+        w -= Vj @ h2
+        H[: j + 1, j] = h + h2
+        H[j + 1, j] = np.linalg.norm(w)
+        V[:, j + 1] = w / H[j + 1, j]
+    lam = -1.0 / la.eigvals(H[:m, :m])
+    lam = lam[(np.abs(lam) <= radius) & (lam.imag >= -1e-9 * np.abs(lam))]
+    return lam
+
+
+def distance(a, b):
+    """Largest relative distance from any eigenvalue of one set to the nearest of the other."""
+    if len(a) == 0 or len(b) == 0:
+        return np.inf
+    d1 = max(np.min(np.abs(b - x)) / abs(x) for x in a)
+    d2 = max(np.min(np.abs(a - x)) / abs(x) for x in b)
+    return max(d1, d2)
+
+
+def cpu(fn):
+    t0 = time.process_time()
+    out = fn()
+    return time.process_time() - t0, out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--bays", type=int, nargs="+", default=[25, 50, 100])
+    ap.add_argument("--max-frequency", type=float, default=200.0)
+    ap.add_argument("--window", type=int, default=40, help="eigenvalues per slicing window")
+    ap.add_argument("--methods", nargs="+", default=["arpack", "sliced", "arnoldi"])
+    args = ap.parse_args(argv)
+    f = args.max_frequency
+    R = 2 * np.pi * f
+    print(
+        f"== complex modes below {f:g} Hz, centre-point track, CPU seconds (process time), "
+        f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}, load {os.getloadavg()[0]:.1f}"
+    )
+    for nb in args.bays:
+        tr = track_of(nb)
+        t_a, basis = cpu(lambda: modal_analysis(tr, n_modes=None, max_frequency=f))
+        ref = basis.lam
+        line = f"{nb:4d} bays, {tr.n_dof:5d} DOF, {len(ref):4d} modes (count {undamped_mode_count(tr, f)}):"
+        if "arpack" in args.methods:
+            line += f"  arpack {t_a:7.2f} s"
+        if "sliced" in args.methods:
+            t_s, (lam, n_win, n_eig) = cpu(lambda: sliced(tr, R, args.window))
+            line += f"  sliced {t_s:7.2f} s ({n_win} windows, {n_eig} eigenvalues, diff {distance(lam, ref):.1e})"
+        if "arnoldi" in args.methods:
+            m = min(2 * tr.n_dof - 1, int(2.2 * 2 * len(ref)))
+            t_k, lam = cpu(lambda: arnoldi(tr, R, m))
+            line += f"  arnoldi m={m} {t_k:7.2f} s (diff {distance(lam, ref):.1e})"
+        print(line, flush=True)
+
+
+if __name__ == "__main__":
+    main()
