@@ -15,7 +15,8 @@ threads   the CLI on the default model with railtrack's own BLAS limit (default)
           behaviour); ``--busy N`` runs N spinning processes meanwhile (a busy machine).
 startup   ``python -X importtime`` of the simulate path: what is imported and how long it takes.
 scaling   n_bays 25..200 at a fixed mode band (solver.max_frequency), wheel path bays 2..n-3,
-          an 11-sleeper zone in the middle: phase times, time per metre of wheel travel, peak memory.
+          an 11-sleeper zone in the middle, quasi-steady start (solver.start: moving): phase
+          times, time per metre of wheel travel, peak memory.
 peer      benchmarks/models/peer_uic60.yaml: modal and direct solver processes at the default
           time step and at 2e-4 s, their wall times, inside times and maxima.
 """
@@ -243,6 +244,7 @@ def scaling(args):
                 "evaluation.first_sleeper": c - 5,
                 "evaluation.last_sleeper": c + 5,
                 "solver.max_frequency": args.max_frequency,
+                "solver.start": "moving",  # no load ramp: the default's 16-bay ramp does not fit 25 bays
             },
         }
         r = best([run_child(spec, {"OPENBLAS_NUM_THREADS": "1"}) for _ in range(args.repeat)])
