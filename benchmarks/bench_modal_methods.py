@@ -20,6 +20,10 @@ arnoldi  one Arnoldi run without restarts (shift 0, real, two-pass classical Gra
 and how far each method's eigenvalues are from ARPACK's (largest relative distance to the
 nearest, both directions, so a missed or spurious mode shows as a large figure).
 A prototype kept in this benchmark only: it measures the candidates before choosing.
+
+``--default-krylov [NCV ...]`` instead times ARPACK for the default model's own mode count
+(config/models/centre_point.yaml, solver.n_modes) at several Krylov space sizes and prints how its
+time splits between the Arnoldi iteration (dnaupd), the final Ritz vectors (dneupd) and the solves.
 """
 
 from __future__ import annotations
@@ -134,6 +138,44 @@ def arnoldi(track, radius, m):
     return lam
 
 
+def default_krylov(ncvs, repeat=3):
+    """ARPACK for the default model's n_modes with several Krylov sizes; profile split of the default size."""
+    import cProfile
+    import pstats
+
+    model = load_model(os.path.join(ROOT, "config", "models", "centre_point.yaml"))
+    tr = TrackModel(model)
+    n, M, C, lu = tr.n_dof, tr.M, tr.C, tr.K_factor
+    k = 2 * model["solver"]["n_modes"] + 4
+    count = [0]
+
+    def matvec(v):
+        count[0] += 1
+        return np.concatenate([lu.solve(C @ v[:n] + M @ v[n:]), -v[:n]])
+
+    op = sla.LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=float)
+    v0 = np.random.default_rng(2 * n).standard_normal(2 * n)
+    print(f"== default model: {n} DOF, {model['solver']['n_modes']} mode pairs, k = {k}, CPU best of {repeat}")
+    for ncv in ncvs:
+        best = np.inf
+        for _ in range(repeat):
+            count[0] = 0
+            t, _ = cpu(lambda: sla.eigs(op, k=k, which="LM", tol=0.0, ncv=min(2 * n, ncv), v0=v0))
+            best = min(best, t)
+        print(f"  Krylov space {ncv:4d}: {best:6.2f} s, {count[0]} operator applications")
+    prof = cProfile.Profile()
+    prof.runcall(sla.eigs, op, k=k, which="LM", tol=0.0, ncv=k + 80, v0=v0)
+    stats = pstats.Stats(prof).stats
+    total = sum(v[2] for v in stats.values())
+    for name in ("dnaupd_wrap", "dneupd_wrap", "solve"):
+        own = sum(
+            v[2]
+            for key, v in stats.items()
+            if key[2] == f"<method '{name}' of 'SuperLU' objects>" or (name.endswith("_wrap") and name in key[2])
+        )
+        print(f"  share of {name:12s} in the k + 80 run: {own / total:5.1%}")
+
+
 def distance(a, b):
     """Largest relative distance from any eigenvalue of one set to the nearest of the other."""
     if len(a) == 0 or len(b) == 0:
@@ -155,7 +197,13 @@ def main(argv=None):
     ap.add_argument("--max-frequency", type=float, default=200.0)
     ap.add_argument("--window", type=int, default=40, help="eigenvalues per slicing window")
     ap.add_argument("--methods", nargs="+", default=["arpack", "sliced", "arnoldi"])
+    ap.add_argument(
+        "--default-krylov", type=int, nargs="*", help="time the default model's ARPACK at these Krylov sizes"
+    )
     args = ap.parse_args(argv)
+    if args.default_krylov is not None:
+        default_krylov(args.default_krylov or [276, 316, 356, 400, 472])
+        return
     f = args.max_frequency
     R = 2 * np.pi * f
     print(
