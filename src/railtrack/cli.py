@@ -14,51 +14,6 @@ from railtrack.errors import ModelError
 from railtrack.runtime.threads import limit_blas_at_start
 
 
-def describe_rows(spec=None, prefix=""):
-    """One dict per model key: key, unit, choices, default (JSON-ready) and meaning."""
-    from railtrack.model.parameters import MODEL_SPEC, Param
-
-    rows = []
-    for name, sub in (MODEL_SPEC if spec is None else spec).items():
-        key = f"{prefix}.{name}" if prefix else name
-        if isinstance(sub, Param):
-            default = sub.default if sub.kind != "segments" else "(five segments)"
-            rows.append(
-                {
-                    "key": key,
-                    "unit": sub.unit or "",
-                    "choices": list(sub.choices or []),
-                    "default": default,
-                    "doc": sub.doc,
-                }
-            )
-        else:
-            rows.extend(describe_rows(sub, key))
-    return rows
-
-
-def _describe(fmt: str) -> str:
-    rows = describe_rows()
-    if fmt == "json":
-        import json
-
-        return json.dumps(rows, indent=1, default=str) + "\n"
-    if fmt == "markdown":
-        cell = lambda text: str(text).replace("|", "\\|")  # noqa: E731
-        lines = ["| key | unit | default | allowed | meaning |", "|---|---|---|---|---|"]
-        lines += [
-            f"| `{r['key']}` | {cell(r['unit'])} | `{r['default']!r}` | {cell(', '.join(r['choices']))} | {cell(r['doc'])} |"
-            for r in rows
-        ]
-        return "\n".join(lines) + "\n"
-    out = []
-    for r in rows:
-        unit = f" [{r['unit']}]" if r["unit"] else ""
-        choices = f" one of {', '.join(r['choices'])};" if r["choices"] else ""
-        out.append(f"{r['key']}{unit}:{choices} default {r['default']!r}\n    {r['doc']}\n")
-    return "".join(out)
-
-
 def _parse_set(items):
     from railtrack.io.modelfile import parse_yaml
 
@@ -124,9 +79,9 @@ def main(argv=None) -> int:
     d = sub.add_parser("describe", help="list every model key with unit, default and meaning")
     d.add_argument(
         "--format",
-        choices=("text", "markdown", "json"),
+        choices=("text", "markdown", "json", "schema"),
         default="text",
-        help="text (default), a markdown table for docs, or JSON for tools",
+        help="text (default), a markdown table for docs, JSON for tools, or the JSON schema of a model file (YAML)",
     )
     g = sub.add_parser("plot", help="figure of a run: contact force and irregularity (or the paper's Fig. 2 stresses)")
     g.add_argument("run", help="NetCDF file written by `railtrack simulate`")
@@ -136,7 +91,9 @@ def main(argv=None) -> int:
     try:
         limit_blas_at_start()
         if args.command == "describe":
-            sys.stdout.write(_describe(args.format))
+            from railtrack.model import spec
+
+            sys.stdout.write(spec.schema_yaml() if args.format == "schema" else spec.describe(args.format))
             sys.stdout.flush()
             return 0
         if args.command == "plot":

@@ -61,8 +61,8 @@ properties:
         description: "null: the single wheel above (the paper's); else the model's vehicle section (wheels with offsets, optional bogie; docs/vehicle.md), the wheel data above as every wheel's default"
         default: null
   base_model:
-    type: object
-    description: "all other model keys (track, solver, evaluation), validated by railtrack itself; `railtrack describe` lists them with units and defaults"
+    $ref: model.schema.yaml
+    description: "all other model keys (track, solver, evaluation): the model schema generated from railtrack's model specification (docs/model-keys.md; `railtrack describe`)"
     default: {}
   analysis:
     type: object
