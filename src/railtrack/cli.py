@@ -31,9 +31,9 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
 
 
 def _load(args):
-    from railtrack.io.modelfile import load_model
+    from railtrack.io.modelfile import read_model
 
-    return load_model(args.model, _parse_set(args.set))
+    return read_model(args.model, _parse_set(args.set))
 
 
 def _make_parent(path) -> None:
@@ -119,16 +119,16 @@ def main(argv=None) -> int:
         from railtrack.io.atomic import check_output_path
 
         warnings.showwarning = _show_warning
-        model = _load(args)  # all --set overrides first, then one validation
+        model = _load(args)  # all --set overrides first, then one validation: the typed model
         if args.command == "check":
             result = simulate(model, steps=1)  # the same checks as simulate, and one time step
-            print(yaml.safe_dump(model, sort_keys=False), end="")
+            print(yaml.safe_dump(model.to_dict(), sort_keys=False), end="")
             print(
                 f"# checked: {result.info['n_dof']} DOFs, {result.info.get('n_mode_pairs', 'no')} mode pairs, "
                 f"{result.info['n_steps']} time steps of {result.info['time_step']:.3g} s, one of them run"
             )
             return 0
-        inputs = [args.model, model["irregularity"]["file"] if model["irregularity"]["kind"] == "profile" else None]
+        inputs = [args.model, model.irregularity.file if model.irregularity.kind == "profile" else None]
         check_output_path(args.output, inputs)  # before the solve, not after it
         from railtrack.dynamics.stresses import maxima
         from railtrack.io.netcdf import write_run

@@ -79,9 +79,9 @@ def centre_point():
 def test_centre_point_model_is_the_papers(centre_point):
     result, _ = centre_point(method="direct")
     m = result.model
-    assert m["track"]["n_bays"] == 36 and m["track"]["rail"]["theory"] == "timoshenko"
-    assert m["wheel"]["speed"] == pytest.approx(100 / 3.6)
-    assert m["wheel"]["contact"] == "hertz"
+    assert m.track.n_bays == 36 and m.track.rail.theory == "timoshenko"
+    assert m.wheel.speed == pytest.approx(100 / 3.6)
+    assert m.wheel.contact == "hertz"
     assert result.info["n_steps"] == 9720  # 27 bays (2 .. 29) of 0.5 m at 100 km/h, dt = 5e-5 s
 
 
@@ -93,7 +93,7 @@ def test_modal_vs_direct_centre_point(centre_point):
     """
     direct, md = centre_point(method="direct")
     modal, mm = centre_point()
-    assert modal.info["n_mode_pairs"] == 116 and modal.model["solver"]["residual"]
+    assert modal.info["n_mode_pairs"] == 116 and modal.model.solver.residual
     for key in MAXIMA_KEYS:
         assert rel_dev(mm[key]["value"], md[key]["value"]) < 0.005, key
     # every section's maximum, not only the zone's: in the steady moving-load response all sections
@@ -106,7 +106,7 @@ def test_modal_vs_direct_centre_point(centre_point):
     assert direct.info["contact_loss_steps"] == 0 and modal.info["contact_loss_steps"] == 0
     # and the histories, not only the maxima: contact force within 1 % of F0 at every step
     _, _, in_zone = zone(direct)
-    F0 = direct.model["wheel"]["static_load"]
+    F0 = direct.model.wheel.static_load
     assert np.abs(modal.contact_force - direct.contact_force)[in_zone].max() < 0.01 * F0
 
 
@@ -178,7 +178,7 @@ def test_quasi_static_limit(method):
     r = simulate(model(solver__method=method, **SLOW))
     mx = maxima(r)
     _, _, in_zone = zone(r)
-    F0 = r.model["wheel"]["static_load"]
+    F0 = r.model.wheel.static_load
     for key in STRESS_KEYS:
         assert mx[key]["normalised"] == pytest.approx(1.0, abs=2e-3), key
         # the whole history follows the static influence line (5e-3 of its peak)
@@ -274,7 +274,7 @@ def sleeper_passing(theory, spacing, speed, method="modal"):
 def test_comparison_mode_sleeper_passing_frequency(theory, spacing, kmh):
     v = kmh / 3.6
     r, F, f, P = sleeper_passing(theory, spacing, v)
-    F0 = r.model["wheel"]["static_load"]
+    F0 = r.model.wheel.static_load
     fs = v / spacing
     assert r.sigma_rail_seat is None  # rigid sleepers carry no bending stress
     # the spectral peak (above 10 Hz) lies at v/S: the 10-bay window resolves 10 % of v/S,
@@ -339,7 +339,7 @@ def bouncing():
 def test_hertz_loss_and_recovery_of_contact(bouncing, method):
     r = bouncing[method]
     F, x_a, w = r.contact_force, r.wheel_displacement, r.rail_displacement
-    w_ = r.model["wheel"]
+    w_ = r.model.wheel
     lost = F <= 0.0
     episodes = loss_intervals(r)
     assert r.info["contact_loss_steps"] == np.count_nonzero(lost) > 0
@@ -353,14 +353,14 @@ def test_hertz_loss_and_recovery_of_contact(bouncing, method):
     assert r.info["contact_loss_intervals"] == [(x[a], x[b]) for a, b in episodes]
     # the kinematics: in contact the approach is the Hertz deformation, in flight a gap opens
     approach = x_a - w
-    assert np.allclose(approach[~lost], (F[~lost] / w_["hertz_constant"]) ** (2 / 3), rtol=0, atol=1e-12)
+    assert np.allclose(approach[~lost], (F[~lost] / w_.hertz_constant) ** (2 / 3), rtol=0, atol=1e-12)
     assert np.all(approach[lost] < 0.0)
     # in flight the wheel falls freely: x_a'' = F0 / M_a (trapezoidal rule exact for constant acceleration)
     h = r.info["time_step"]
     acc = np.diff(x_a, 2) / h**2
     flying = lost[:-2] & lost[1:-1] & lost[2:]
     assert flying.sum() > 100
-    assert np.allclose(acc[flying], w_["static_load"] / w_["mass"], rtol=1e-6)
+    assert np.allclose(acc[flying], w_.static_load / w_.mass, rtol=1e-6)
 
 
 def test_loss_of_contact_modal_agrees_with_direct(bouncing):
@@ -441,6 +441,6 @@ def test_only_the_zone_sections_are_recovered_and_match_the_whole_track_operator
     # the static influence lines of the zone against the whole-track operators on K^-1 f
     tr = r.track
     k = len(r.time) // 2
-    u = tr.K_factor.solve(tr.load_vector(r.wheel_position[k], r.model["wheel"]["static_load"]))
+    u = tr.K_factor.solve(tr.load_vector(r.wheel_position[k], r.model.wheel.static_load))
     full = tr.sigma_rail_seat(u)
     np.testing.assert_allclose(r.static["sigma_rail_seat"][k], full[sleepers - 1], rtol=1e-10)

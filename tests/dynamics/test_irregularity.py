@@ -10,6 +10,7 @@ from railtrack.dynamics.interaction import simulate
 from railtrack.dynamics.irregularity import rail_profile, random_profile, spectrum, wheel_flat
 from railtrack.errors import ModelError
 from railtrack.model.parameters import validate_model
+from railtrack.model.typed import parse_model
 
 SHORT = {
     "track": {"n_bays": 12, "rail": {"section": "R65", "elements_per_bay": 2}, "sleeper": {"elements_per_segment": 1}},
@@ -38,7 +39,7 @@ def test_random_profile_variance_is_the_band_integral_of_the_spectrum():
 
 
 def test_wheel_flat_depth_and_period():
-    m = validate_model({"wheel": {"radius": 0.5, "flat_length": 0.08, "flat_start": 1.0}})
+    m = parse_model({"wheel": {"radius": 0.5, "flat_length": 0.08, "flat_start": 1.0}})
     circumference = 2 * np.pi * 0.5
     s = np.array([1.0 + 0.04, 1.0 + 0.04 + circumference, 1.0 + 0.2])
     e = wheel_flat(m, s)
@@ -62,7 +63,7 @@ def test_quasi_static_wheel_follows_a_long_dip():
 
 def test_profile_file_reproduces_the_generated_dip(tmp_path):
     dip = {"kind": "sinusoidal", "amplitude": 0.5e-3, "wavelength": 1.0, "start": 2.5}
-    m = validate_model(with_(SHORT, irregularity=dip))
+    m = parse_model(with_(SHORT, irregularity=dip))
     x = np.linspace(0, 6.0, 6001)
     f = tmp_path / "profile.csv"
     np.savetxt(f, np.column_stack([x, rail_profile(m, x)]), delimiter=",", header="x_m,dip_m")

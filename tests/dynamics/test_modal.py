@@ -207,7 +207,7 @@ def test_pinned_pinned_frequency_of_rail_on_stiff_supports(theory):
     The three lowest modes crowd at the edge (measured within +1.9 % / +0.9 %)."""
     tr = _stiff_support_track(theory)
     r = tr.rail
-    E, G = tr.params["rail"]["youngs_modulus"], tr.params["rail"]["shear_modulus"]
+    E, G = tr.params.rail.youngs_modulus, tr.params.rail.shear_modulus
     if theory == "timoshenko":
         f_ref = timoshenko_pinned_pinned(E, G, 0.4, r.density, r.area, r.second_moment, 0.6)
     else:

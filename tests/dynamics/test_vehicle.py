@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import warnings
 
 import numpy as np
@@ -12,6 +11,7 @@ from railtrack.dynamics.contact import ContactLaw
 from railtrack.dynamics.interaction import PathFlexibility, WheelPath, simulate, static_references, zone_operators
 from railtrack.errors import ModelError
 from railtrack.model.parameters import validate_model
+from railtrack.model.typed import parse_model
 from railtrack.track.assembly import TrackModel
 
 BOGIE = [{"offset": 0.0}, {"offset": 2.1}, {"offset": 4.2}]  # M62: three axles 2.1 m apart
@@ -68,16 +68,16 @@ def test_walking_speed_maxima_are_the_superposed_static_influence_lines():
     m["wheel"]["speed"] = 1.0
     res = _run(m)
     # independent reference: single-wheel static influence lines (interaction.static_references), shifted and summed
-    full = validate_model(m)
+    full = parse_model(m)
     track = TrackModel(full)
     ops, sections = zone_operators(track, full)
     total = {}
     for wh in BOGIE:
-        mw = copy.deepcopy(full)
+        mw = full.to_dict()
         mw["vehicle"]["wheels"] = None
         mw["wheel"]["entry_bay"] -= wh["offset"] / 0.5
         mw["wheel"]["exit_bay"] -= wh["offset"] / 0.5
-        path = WheelPath(track, mw)
+        path = WheelPath(track, parse_model(mw))
         ref = static_references(
             track, path, ContactLaw("hertz", hertz_constant=9e10), 99e3, PathFlexibility(track, path, ops, sections)
         )
@@ -129,7 +129,7 @@ def test_bogie_frequencies_match_the_hand_calculation():
 
     bogie = {"enabled": True, "frame_mass": 3000.0, "frame_pitch_inertia": 9000.0}
     bogie.update(primary_stiffness=1.5e6, primary_damping=15e3)
-    m = validate_model({**_model(BOGIE), "vehicle": {"wheels": BOGIE, "bogie": bogie}})
+    m = parse_model({**_model(BOGIE), "vehicle": {"wheels": BOGIE, "bogie": bogie}})
     gear = RunningGear(m, VehiclePath(TrackModel(m), m), 1e-4)
     k, c, n = 1.5e6, 15e3, 3
     assert gear.info["bogie_bounce_frequency"] == pytest.approx(np.sqrt(n * k / 3000.0) / (2 * np.pi), rel=1e-12)

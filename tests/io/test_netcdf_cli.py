@@ -139,7 +139,7 @@ def test_dataset_attributes_hold_model_and_version(small_run):
     assert a["Conventions"].startswith("CF-")
     assert all(re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", k) for k in a), [k for k in a if "." in k]
     model = model_of(ds)
-    assert model == result.model  # the whole model, nested, exactly as run
+    assert model == result.model.to_dict()  # the whole model, nested, exactly as run
     assert model["track"]["pad"]["stiffness"] == 1.5e8 and model["track"]["n_bays"] == 12
     assert model["solver"]["residual"] is True and model["solver"]["max_frequency"] is None
     units = json.loads(a["railtrack_model_units"])
@@ -183,7 +183,7 @@ def test_write_atomic_roundtrip(small_run, tmp_path):
     assert back["sigma_rail_seat"].attrs["units"] == "Pa"
     assert float(back["max_sigma_rail"]) == float(ds["max_sigma_rail"])
     assert back.attrs["railtrack_version"] == railtrack.__version__
-    assert model_of(back) == result.model  # exact round trip through the file
+    assert model_of(back) == result.model.to_dict()  # exact round trip through the file
     assert info_of(back) == json.loads(json.dumps(result.info))
     assert ds["in_contact"].dtype == back["in_contact"].dtype
 

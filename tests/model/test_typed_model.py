@@ -169,3 +169,27 @@ def test_importing_the_model_package_stays_cheap():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_the_physics_does_not_validate_a_parsed_model_again(monkeypatch):
+    """simulate / simulate_vehicle parse a mapping once; given a Model, nothing below validates."""
+    from railtrack.dynamics.interaction import simulate
+    from railtrack.model import typed
+    from railtrack.track.assembly import TrackModel
+
+    model = parse_model(
+        {
+            "track": {"n_bays": 8},
+            "wheel": {"entry_bay": 0.5, "exit_bay": 7.5},
+            "solver": {"start": "rest", "n_modes": 20, "time_step": 2e-4},
+            "evaluation": {"first_sleeper": 3, "last_sleeper": 6},
+        }
+    )
+    calls = []
+    monkeypatch.setattr(typed, "validate_model", lambda d: calls.append(d) or validate_model(d))
+    TrackModel(model)
+    result = simulate(model, steps=3)
+    assert calls == []
+    assert result.model is model
+    simulate(model.to_dict(), steps=3)
+    assert len(calls) == 1  # a mapping: parsed once, at the edge

@@ -136,7 +136,7 @@ def test_trackmodel_long_sleeper_vs_timoshenko_winkler(short_model):
     u = sla.spsolve(tr.K.tocsc(), tr.load_vector(tr.sleeper_positions[0], P))
     w_seat = u[tr.seat_dofs[0]]
     w_rail = u[tr.rail_w_dofs[tr.rail_seat_nodes[0]]]
-    p_pad = tr.params["pad"]["stiffness"] * (w_rail - w_seat)
+    p_pad = tr.params.pad.stiffness * (w_rail - w_seat)
     assert 0.05 * P < p_pad < P
     EI, kGA, _ = _sleeper_section()
     seg = tr.segments[2]
@@ -232,12 +232,12 @@ def test_vertical_equilibrium_of_track(short_model):
             },
         )
     )
-    b = tr.params["ballast"]
+    b = tr.params.ballast
     half = sum(s.length for s in tr.segments)
-    cp = tr.params["sleeper"]["centre_portion"]
-    k_s = b["stiffness_centre"] * cp + b["stiffness_end"] * (half - cp)
+    cp = tr.params.sleeper.centre_portion
+    k_s = b.stiffness_centre * cp + b.stiffness_end * (half - cp)
     factors = np.ones(tr.n_bays)
-    factors[-1] = b["end_sleeper_stiffness_factor"]
+    factors[-1] = b.end_sleeper_stiffness_factor
     for x in (0.0, 1.3, 4.75, tr.rail_x[-1]):
         u, _ = _static(tr, x)
         assert np.sum(k_s * factors * u[tr.seat_dofs]) == pytest.approx(P, rel=1e-9)

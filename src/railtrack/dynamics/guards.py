@@ -194,7 +194,7 @@ def check_modal_step(solver) -> dict:
     unstable coupled model or an unstable step of the exponential integrator.
     """
     mb, path, model = solver.basis, solver.path, solver.model
-    w, s = model["wheel"], model["solver"]
+    w, s = model.wheel, model.solver
     k = contact_stiffness(w)
     steps = _probe_steps(path, solver.track.spacing)
     f_top = float(mb.frequencies.max())
@@ -205,11 +205,11 @@ def check_modal_step(solver) -> dict:
     flex = max(float((c[j] @ (-g[j] / mb.lam)).real + solver.g_res[j]) for j in steps)
     check_static_flexibility(solver, steps, g, c, info)
     check_deflection(
-        model, (flex + (0.0 if math.isinf(k) else 1.0 / k)) * w["static_load"], solver.track.rail.height, info
+        model, (flex + (0.0 if math.isinf(k) else 1.0 / k)) * w.static_load, solver.track.rail.height, info
     )
     growth, f_res, unstable = [], 0.0, 0
     for j in samples:
-        mu = coupled_eigenvalues(mb.lam, g[j], c[j], solver.g_res[j], w["mass"], k)
+        mu = coupled_eigenvalues(mb.lam, g[j], c[j], solver.g_res[j], w.mass, k)
         mu = mu[np.abs(mu) > 0]
         light = -mu.real / np.abs(mu) < MAX_RESONANCE_DAMPING
         growth.append(float(mu.real.max()))
@@ -223,8 +223,8 @@ def check_modal_step(solver) -> dict:
     reason = (
         f"the wheel on the modal track is unstable {where} "
         f"(an eigenvalue of the coupled model grows at up to {max(growth):.3g} 1/s): the resonance of wheel.mass = "
-        f"{w['mass']:g} kg on the contact ({k:.3g} N/m at F0, {f_wc:.4g} Hz) is too close to or beyond the kept "
-        f"modes (up to {f_top:.4g} Hz, solver.n_modes = {s['n_modes']}), where the track is only its static "
+        f"{w.mass:g} kg on the contact ({k:.3g} N/m at F0, {f_wc:.4g} Hz) is too close to or beyond the kept "
+        f"modes (up to {f_top:.4g} Hz, solver.n_modes = {s.n_modes}), where the track is only its static "
         f"residual flexibility"
     )
     advice = "raise solver.n_modes (or solver.max_frequency) or use solver.method = direct"
@@ -234,12 +234,12 @@ def check_modal_step(solver) -> dict:
         _warn(
             f"{reason}; the growth is local, the results may still hold: compare with solver.method = direct or {advice}"
         )
-    if s["integrator"] == "exponential":
+    if s.integrator == "exponential":
         accel = solver.accel_form
 
         def radius(h, j):
-            a = (vec[j][2][0], w["mass"]) if accel else None
-            return spectral_radius(exponential_step_matrix(mb.lam, g[j], c[j], solver.g_res[j], w["mass"], k, h, a))
+            a = (vec[j][2][0], w.mass) if accel else None
+            return spectral_radius(exponential_step_matrix(mb.lam, g[j], c[j], solver.g_res[j], w.mass, k, h, a))
 
         h = path.dt
         rho = max(radius(h, j) for j in steps)
@@ -252,9 +252,9 @@ def check_modal_step(solver) -> dict:
                     f"exponential step amplifies by 1 + {rho - 1:.2g} at any step; {advice}"
                 )
             raise NumericalGuardError(
-                f"solver.time_step = {s['time_step']:g} s is beyond the stability limit {limit:.3g} s of the modal "
+                f"solver.time_step = {s.time_step:g} s is beyond the stability limit {limit:.3g} s of the modal "
                 f"exponential integrator for this contact (stiffness {k:.3g} N/m linearised at F0), wheel mass "
-                f"{w['mass']:g} kg and {mb.n_pairs:g} mode pairs: one step amplifies by 1 + {rho - 1:.2g}; use "
+                f"{w.mass:g} kg and {mb.n_pairs:g} mode pairs: one step amplifies by 1 + {rho - 1:.2g}; use "
                 f"solver.time_step <= {0.9 * limit:.3g} s (or solver.method = direct)"
             )
     check_mode_band(model, path, info, f_top, flex + (0.0 if math.isinf(k) else 1.0 / k), k)
@@ -266,7 +266,7 @@ def check_path(model, path) -> dict:
 
     (The direct solver, Newmark average acceleration, is unconditionally stable: these are its only step limits.)
     """
-    k = contact_stiffness(model["wheel"])
+    k = contact_stiffness(model.wheel)
     info = {"guard_contact_stiffness": k}
     check_load_ramp(model)
     check_step_accuracy(model, path, k, info)
@@ -279,27 +279,27 @@ def check_load_ramp(model):
     Checked for every run rather than in the model validation: a track model that is only
     assembled (statics, modes, receptance) has no wheel path to ramp along.
     """
-    w, e = model["wheel"], model["evaluation"]
-    sv = model["solver"]
-    if sv["start"] == "ramp" and w["entry_bay"] + sv["ramp_length"] > e["first_sleeper"] - 1:
+    w, e = model.wheel, model.evaluation
+    sv = model.solver
+    if sv.start == "ramp" and w.entry_bay + sv.ramp_length > e.first_sleeper - 1:
         raise ModelError(
-            f"solver.ramp_length = {sv['ramp_length']:g} bays: the wheel load ramp from wheel.entry_bay = {w['entry_bay']:g} "
-            f"must end before the evaluated zone (evaluation.first_sleeper = {e['first_sleeper']}, i.e. by bay "
-            f"{e['first_sleeper'] - 1}), or the zone sees a partly applied load; shorten the ramp, move the zone, "
+            f"solver.ramp_length = {sv.ramp_length:g} bays: the wheel load ramp from wheel.entry_bay = {w.entry_bay:g} "
+            f"must end before the evaluated zone (evaluation.first_sleeper = {e.first_sleeper}, i.e. by bay "
+            f"{e.first_sleeper - 1}), or the zone sees a partly applied load; shorten the ramp, move the zone, "
             f"lengthen the track (track.n_bays) or use solver.start = moving or rest"
         )
 
 
 def wheel_contact_resonance(model, k) -> float:
     """Resonance [Hz] of the wheel mass on the contact stiffness k against a rigid rail (0: rigid contact)."""
-    return 0.0 if math.isinf(k) else math.sqrt(k / model["wheel"]["mass"]) / (2 * math.pi)
+    return 0.0 if math.isinf(k) else math.sqrt(k / model.wheel.mass) / (2 * math.pi)
 
 
 def check_step_accuracy(model, path, k, info):
     """Steps per period of the wheel-on-contact resonance and per irregularity wavelength; travel per step."""
     h, v = path.dt, path.speed
-    s = model["solver"]
-    lsoda = s["method"] == "modal" and s["integrator"] == "lsoda"  # LSODA picks its own steps
+    s = model.solver
+    lsoda = s.method == "modal" and s.integrator == "lsoda"  # LSODA picks its own steps
     f_wc = wheel_contact_resonance(model, k)
     info["guard_wheel_contact_resonance"] = f_wc
     if f_wc > 0:
@@ -308,7 +308,7 @@ def check_step_accuracy(model, path, k, info):
         advice = f"use solver.time_step <= {1.0 / (MIN_STEPS_PER_PERIOD * f_wc):.3g} s"
         if not lsoda and n_per < MIN_STEPS_PER_PERIOD:
             _warn(
-                f"solver.time_step = {s['time_step']:g} s gives {n_per:.3g} steps per period of the wheel-on-contact "
+                f"solver.time_step = {s.time_step:g} s gives {n_per:.3g} steps per period of the wheel-on-contact "
                 f"resonance ({f_wc:.4g} Hz); below {MIN_STEPS_PER_PERIOD:g} its period is off by more than 5 % and "
                 f"the contact force by up to several per cent: {advice}"
             )
@@ -318,37 +318,37 @@ def check_step_accuracy(model, path, k, info):
         info["guard_steps_per_irregularity_wavelength"] = n_wl
         if n_wl < MIN_STEPS_PER_WAVELENGTH:
             _warn(
-                f"solver.time_step = {s['time_step']:g} s: the shortest irregularity wavelength {wl:g} m passes in "
+                f"solver.time_step = {s.time_step:g} s: the shortest irregularity wavelength {wl:g} m passes in "
                 f"{n_wl:.3g} steps at wheel.speed = {v:g} m/s (at least {MIN_STEPS_PER_WAVELENGTH:g} needed)"
             )
-    S = model["track"]["sleeper_spacing"]
-    le = S / model["track"]["rail"]["elements_per_bay"]
+    S = model.track.sleeper_spacing
+    le = S / model.track.rail.elements_per_bay
     travel = v * h / le
     info["guard_travel_per_rail_element"] = travel
     advice = f"use solver.time_step <= {MAX_TRAVEL_PER_ELEMENT[1] * le / v:.3g} s"
     if travel > MAX_TRAVEL_PER_ELEMENT[0]:
         raise NumericalGuardError(
-            f"solver.time_step = {s['time_step']:g} s at wheel.speed = {v:g} m/s moves the wheel {v * h:.3g} m per "
+            f"solver.time_step = {s.time_step:g} s at wheel.speed = {v:g} m/s moves the wheel {v * h:.3g} m per "
             f"step, {travel:.3g} rail elements ({le:.3g} m each, sleeper spacing {S:g} m); at most "
             f"{MAX_TRAVEL_PER_ELEMENT[0]:g} resolves the pad passages: {advice}"
         )
     if travel > MAX_TRAVEL_PER_ELEMENT[1]:
         _warn(
-            f"solver.time_step = {s['time_step']:g} s at wheel.speed = {v:g} m/s moves the wheel {travel:.2g} rail "
+            f"solver.time_step = {s.time_step:g} s at wheel.speed = {v:g} m/s moves the wheel {travel:.2g} rail "
             f"elements per step (at most {MAX_TRAVEL_PER_ELEMENT[1]:g} keeps sigma_C within 1 %): {advice}"
         )
 
 
 def shortest_irregularity_wavelength(model):
     """Shortest wavelength [m] of the rail irregularity or wheel flat, None for a smooth wheel and rail."""
-    irr, w = model["irregularity"], model["wheel"]
+    irr, w = model.irregularity, model.wheel
     out = []
-    if irr["kind"] == "sinusoidal" and irr["amplitude"] > 0:
-        out.append(irr["wavelength"])
-    if irr["kind"] == "random":
-        out.append(irr["min_wavelength"])
-    if w["flat_length"] > 0:
-        out.append(w["flat_length"])
+    if irr.kind == "sinusoidal" and irr.amplitude > 0:
+        out.append(irr.wavelength)
+    if irr.kind == "random":
+        out.append(irr.min_wavelength)
+    if w.flat_length > 0:
+        out.append(w.flat_length)
     return min(out) if out else None
 
 
@@ -357,9 +357,9 @@ def check_mode_band(model, path, info, f_top, x_static, k):
 
     ``x_static``: static flexibility [m/N] of track and contact under the wheel.
     """
-    w = model["wheel"]
-    f_wheel_track = math.sqrt(1.0 / (x_static * w["mass"])) / (2 * math.pi)
-    f_pass = path.speed / model["track"]["sleeper_spacing"]
+    w = model.wheel
+    f_wheel_track = math.sqrt(1.0 / (x_static * w.mass)) / (2 * math.pi)
+    f_pass = path.speed / model.track.sleeper_spacing
     info["guard_wheel_track_resonance"] = f_wheel_track
     info["guard_sleeper_passing_frequency"] = f_pass
     info["guard_mode_band_ratio"] = ratio = f_top / max(f_wheel_track, f_pass)
@@ -368,12 +368,12 @@ def check_mode_band(model, path, info, f_top, x_static, k):
             f"the kept modes reach {f_top:.4g} Hz, only {ratio:.2g} times the larger of the wheel-on-track resonance "
             f"({f_wheel_track:.4g} Hz) and the sleeper-passing frequency v/S ({f_pass:.4g} Hz); at least "
             f"{MIN_MODE_BAND_RATIO:g} times is needed for the maxima to be within a few per cent: raise solver.n_modes "
-            f"(now {model['solver']['n_modes']}) or set solver.max_frequency >= {MIN_MODE_BAND_RATIO * max(f_wheel_track, f_pass):.4g}"
+            f"(now {model.solver.n_modes}) or set solver.max_frequency >= {MIN_MODE_BAND_RATIO * max(f_wheel_track, f_pass):.4g}"
         )
     f_wc = wheel_contact_resonance(model, k)
     if f_wc > f_top:
         _warn(
-            f"the resonance of wheel.mass = {w['mass']:g} kg on the contact ({f_wc:.4g} Hz) lies above the kept modes "
+            f"the resonance of wheel.mass = {w.mass:g} kg on the contact ({f_wc:.4g} Hz) lies above the kept modes "
             f"(up to {f_top:.4g} Hz), where the track is only its static residual flexibility: raise solver.n_modes "
             f"or solver.max_frequency above {f_wc:.4g} Hz"
         )
@@ -403,8 +403,8 @@ def check_finite(result):
             raise NumericalGuardError(
                 f"{where}{name} is not finite (NaN or inf) from step {k} (t = {result.time[k]:.6g} s, wheel at "
                 f"x = {result.wheel_position[k]:.4g} m): the time integration diverged or an input overflowed "
-                f"(solver.time_step = {result.model['solver']['time_step']:g} s, solver.method = "
-                f"{result.model['solver']['method']})"
+                f"(solver.time_step = {result.model.solver.time_step:g} s, solver.method = "
+                f"{result.model.solver.method})"
             )
 
 
@@ -415,8 +415,8 @@ def check_deflection(model, x_max, height, info):
         raise NumericalGuardError(
             f"the static wheel displacement reaches {x_max:.3g} m, more than {MAX_DEFLECTION_PER_RAIL_HEIGHT:g} x the "
             f"rail height ({height:g} m): the linear small-deflection track model does not hold there; check "
-            f"track.sleeper_spacing = {model['track']['sleeper_spacing']:g} m, the pad and ballast stiffnesses and "
-            f"wheel.static_load = {model['wheel']['static_load']:g} N"
+            f"track.sleeper_spacing = {model.track.sleeper_spacing:g} m, the pad and ballast stiffnesses and "
+            f"wheel.static_load = {model.wheel.static_load:g} N"
         )
 
 

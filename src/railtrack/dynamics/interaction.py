@@ -42,7 +42,7 @@ solvers with the residual terms follows it: the contact force drops by that much
 every sleeper, as with the Hertz spring. The acceleration form of eq. 6 (rigid contact
 without the residual terms) cannot, because it misses the jump of v N' u at each node;
 the direct solver's Newmark rule leaves the constraint force oscillating from step to
-step after each kink. Both are refused for a Timoshenko rail (parameters.validate_model).
+step after each kink. Both are refused for a Timoshenko rail (railtrack.model.parameters.validate_model).
 """
 
 from __future__ import annotations
@@ -60,7 +60,7 @@ from railtrack.dynamics.contact import ContactLaw
 from railtrack.dynamics.irregularity import contact_irregularity
 from railtrack.dynamics.modal import modal_analysis
 from railtrack.dynamics.stresses import zone_sections
-from railtrack.model.parameters import validate_model
+from railtrack.model.typed import Model, parse_model
 from railtrack.runtime.progress import Progress
 from railtrack.runtime.threads import with_limited_blas
 from railtrack.track.assembly import TrackModel, combine_rail_sides, unit_columns
@@ -75,7 +75,7 @@ class InteractionResult:
     :mod:`railtrack.dynamics.stresses` see every step; ``static[sigma_*]`` the same columns.
     """
 
-    model: dict
+    model: Model
     track: TrackModel
     time: np.ndarray
     wheel_position: np.ndarray
@@ -109,13 +109,13 @@ class InteractionResult:
 class WheelPath:
     """Time grid, wheel positions and interpolation vectors along the run."""
 
-    def __init__(self, track: TrackModel, model: dict):
-        w, s = model["wheel"], model["solver"]
+    def __init__(self, track: TrackModel, model: Model):
+        w, s = model.wheel, model.solver
         S = track.spacing
-        self.x_start, self.x_end = w["entry_bay"] * S, w["exit_bay"] * S
-        self.speed = w["speed"]
+        self.x_start, self.x_end = w.entry_bay * S, w.exit_bay * S
+        self.speed = w.speed
         duration = (self.x_end - self.x_start) / self.speed
-        n = max(1, int(math.ceil(duration / s["time_step"] - 1e-9)))
+        n = max(1, int(math.ceil(duration / s.time_step - 1e-9)))
         self.dt = duration / n
         self.time = np.arange(n + 1) * self.dt
         self.x = np.minimum(self.x_start + self.speed * self.time, self.x_end)
@@ -124,7 +124,7 @@ class WheelPath:
         self.g_elem = element_flexibility(track, self.x)
         self.model = model
         self.r = self.irregularity(self.x)
-        self.load_factor = load_ramp(self.x - self.x_start, s["ramp_length"] * S if s["start"] == "ramp" else 0.0)
+        self.load_factor = load_ramp(self.x - self.x_start, s.ramp_length * S if s.start == "ramp" else 0.0)
 
     def irregularity(self, x):
         """Rail dip plus wheel radius loss at the contact [m] (railtrack.dynamics.irregularity)."""
@@ -266,13 +266,14 @@ def static_references(track: TrackModel, path: WheelPath, contact: ContactLaw, F
 
 
 @with_limited_blas
-def simulate(model: dict, steps: int | None = None) -> InteractionResult:
+def simulate(model: Model | dict, steps: int | None = None) -> InteractionResult:
     """Run one wheel passage over one track model.
 
     Parameters
     ----------
-    model : dict
-        Model mapping (``railtrack.model.parameters``), validated here.
+    model : Model or mapping
+        A parsed :class:`~railtrack.model.typed.Model`, or a model mapping
+        (``railtrack.model.parameters``), parsed and validated here, once.
     steps : int, optional
         Integrate only the first ``steps`` time steps (``railtrack check``); every guard
         before the run still looks at the whole path.
@@ -281,16 +282,16 @@ def simulate(model: dict, steps: int | None = None) -> InteractionResult:
     -------
     InteractionResult
     """
-    model = validate_model(model)
-    if model["vehicle"]["wheels"] is not None:
+    model = parse_model(model)
+    if model.vehicle.wheels is not None:
         from railtrack.dynamics.vehicle import simulate_vehicle
 
         return simulate_vehicle(model, steps)
     t0 = _time.perf_counter()
     track = TrackModel(model)
     path = WheelPath(track, model)
-    w = model["wheel"]
-    contact = ContactLaw(w["contact"], w["contact_stiffness"], w["hertz_constant"])
+    w = model.wheel
+    contact = ContactLaw(w.contact, w.contact_stiffness, w.hertz_constant)
     info = {
         "assembly_time": _time.perf_counter() - t0,
         "n_dof": track.n_dof,
@@ -301,7 +302,7 @@ def simulate(model: dict, steps: int | None = None) -> InteractionResult:
     ops, sections = zone_operators(track, model)
     flex = PathFlexibility(track, path, ops, sections)
     info["flexibility_time"] = _time.perf_counter() - t1
-    method = model["solver"]["method"]
+    method = model.solver.method
     info.update(guards.check_path(model, path))  # step vs contact, irregularity, rail mesh
     if method == "modal":
         solver = _ModalSolver(track, path, model, contact, info, ops, flex)
@@ -313,10 +314,10 @@ def simulate(model: dict, steps: int | None = None) -> InteractionResult:
     res = solver.run()
     res.sections = sections
     t1 = _time.perf_counter()
-    res.static = static_references(track, path, contact, w["static_load"], flex)
+    res.static = static_references(track, path, contact, w.static_load, flex)
     info["static_time"] = _time.perf_counter() - t1
-    if method == "modal" and not model["solver"]["residual"]:
-        _warn_truncation_bias(res, solver.truncated_static_stresses(w["static_load"]))
+    if method == "modal" and not model.solver.residual:
+        _warn_truncation_bias(res, solver.truncated_static_stresses(w.static_load))
     info["total_time"] = _time.perf_counter() - t0
     info["contact_loss_steps"] = int(np.count_nonzero(res.contact_lost))
     info["contact_loss_intervals"] = res.contact_loss_intervals()
@@ -339,7 +340,7 @@ def check_run(res, shortened: bool = False):
     if not info["steady"]:
         warnings.warn(
             f"zone maxima not steady ({info['steady_flags']}): a start-up transient or end effect exceeds "
-            f"evaluation.steady_tolerance = {res.model['evaluation']['steady_tolerance']:g} of the maximum; lengthen "
+            f"evaluation.steady_tolerance = {res.model.evaluation.steady_tolerance:g} of the maximum; lengthen "
             "solver.ramp_length / the run-in or move the evaluated zone away from the ends",
             guards.RailtrackAccuracyWarning,
             stacklevel=3,
@@ -431,9 +432,9 @@ def contact_vectors(basis, path, k0, k1, P=None):
 
 def track_modes(track, model, info):
     """The modal basis of ``solver.n_modes`` / ``solver.max_frequency``, its cost and band in ``info``."""
-    s = model["solver"]
+    s = model.solver
     t = _time.perf_counter()
-    mb = modal_analysis(track, n_modes=s["n_modes"], max_frequency=s["max_frequency"])
+    mb = modal_analysis(track, n_modes=s.n_modes, max_frequency=s.max_frequency)
     info["modal_time"] = _time.perf_counter() - t
     info["n_mode_pairs"] = mb.n_pairs
     info["max_mode_frequency"] = float(mb.frequencies.max())
@@ -459,11 +460,11 @@ class _ModalSolver:
     def __init__(self, track, path, model, contact, info, ops, flex):
         self.track, self.path, self.model, self.contact, self.info = track, path, model, contact, info
         self.ops, self.flex = ops, flex
-        s = model["solver"]
+        s = model.solver
         self.basis = mb = track_modes(track, model, info)
         t = _time.perf_counter()
         self.chunk = max(64, self.CHUNK_BYTES // (16 * len(mb.lam)))
-        self.residual = s["residual"]
+        self.residual = s.residual
         if self.residual:
             self.G_blocks, GDT = flex.residual(mb)
             self.g_res = flex.point(self.G_blocks) + path.g_elem
@@ -496,18 +497,18 @@ class _ModalSolver:
         return g, c, v * v * cd2 + 2 * v * cd1 * mb.lam + c * mb.lam**2
 
     def run(self):
-        s = self.model["solver"]
+        s = self.model.solver
         n = len(self.path)
         self.x_a, self.F, self.w_rail = np.empty(n), np.empty(n), np.empty(n)
         self.sig = {name: np.empty((n, op.D.shape[0])) for name, op in self.ops.items()}
         self.info["stress_time"] = 0.0
         t = _time.perf_counter()
-        if s["integrator"] == "exponential":
+        if s.integrator == "exponential":
             self._exponential()
         else:
             self._lsoda()
         self.info["solve_time"] = _time.perf_counter() - t - self.info["stress_time"]
-        self.info["integrator"] = s["integrator"]
+        self.info["integrator"] = s.integrator
         return _result(
             self.track, self.path, self.model, self.x_a, self.w_rail, self.F, self.sig, self.info, self.flex.side
         )
@@ -536,7 +537,7 @@ class _ModalSolver:
         F0 = F0 * self.path.load_factor[0]
         z0 = -g[0] * F0 / lam  # static equilibrium of every mode
         v0 = 0.0
-        if self.model["solver"]["start"] == "moving" and len(g) > 1:
+        if self.model.solver.start == "moving" and len(g) > 1:
             z0 = z0 - (g[1] - g[0]) / dt * F0 / lam**2
             x_stat = [(c[k] @ (-g[k] * F0 / lam)).real + g_res[k] * F0 + r[k] for k in (0, 1)]
             v0 = (x_stat[1] - x_stat[0]) / dt
@@ -544,13 +545,13 @@ class _ModalSolver:
         return z0, x0, v0
 
     def _exponential(self):
-        mb, path, w = self.basis, self.path, self.model["wheel"]
+        mb, path, w = self.basis, self.path, self.model.wheel
         h = path.dt
         lam = mb.lam
         E = np.exp(lam * h)
         I0 = (E - 1.0) / lam
         I1 = (E - 1.0 - lam * h) / (lam * lam * h)
-        F0, Ma = w["static_load"], w["mass"]
+        F0, Ma = w.static_load, w.mass
         load = F0 * path.load_factor
         wheel = _Wheel(Ma, load, h)
         n = len(path)
@@ -597,12 +598,12 @@ class _ModalSolver:
         tick.close()
 
     def _lsoda(self):
-        mb, path, track, w = self.basis, self.path, self.track, self.model["wheel"]
-        s = self.model["solver"]
+        mb, path, track, w = self.basis, self.path, self.track, self.model.wheel
+        s = self.model.solver
         lam, a, weight, phi = mb.lam, mb.a, mb.weight, mb.phi
-        m, F0, v = w["mass"], w["static_load"], path.speed
+        m, F0, v = w.mass, w.static_load, path.speed
         r = len(lam)
-        ramp = s["ramp_length"] * track.spacing if s["start"] == "ramp" else 0.0
+        ramp = s.ramp_length * track.spacing if s.start == "ramp" else 0.0
         accel_form = self.accel_form
 
         def force(t, xa, z):
@@ -636,12 +637,12 @@ class _ModalSolver:
 
         z0, x0, v0 = self._initial(F0)
         y0 = np.concatenate([[x0, v0], z0.real, z0.imag])
-        atol = np.full(len(y0), s["atol"])
-        atol[1] = s["atol"] * 100.0  # velocity
+        atol = np.full(len(y0), s.atol)
+        atol[1] = s.atol * 100.0  # velocity
         from scipy.integrate import solve_ivp  # lazy: 0.2 s of every job's start-up otherwise
 
         sol = solve_ivp(
-            rhs, (path.time[0], path.time[-1]), y0, method="LSODA", t_eval=path.time, rtol=s["rtol"], atol=atol
+            rhs, (path.time[0], path.time[-1]), y0, method="LSODA", t_eval=path.time, rtol=s.rtol, atol=atol
         )
         tick.close()
         if not sol.success:
@@ -700,7 +701,7 @@ class _DirectSolver:
         self.ops, self.flex = ops, flex
 
     def run(self):
-        track, path, w = self.track, self.path, self.model["wheel"]
+        track, path, w = self.track, self.path, self.model.wheel
         t = _time.perf_counter()
         h = path.dt
         a0, a1 = 4.0 / h**2, 2.0 / h
@@ -709,16 +710,16 @@ class _DirectSolver:
         # dynamic flexibility on the DOFs of the element under the wheel, formed as the wheel enters it
         elem_dofs, step_elem = self.flex.elem_dofs, self.flex.step_elem
         e_now, Qe = -1, None
-        load = w["static_load"] * path.load_factor
+        load = w.static_load * path.load_factor
         F0 = load[0]  # 0 with solver.start = ramp
-        wheel = _Wheel(w["mass"], load, h)
+        wheel = _Wheel(w.mass, load, h)
         n = len(path)
         dofs_all, N_all = path.dofs, path.N
         u = track.K_factor.solve(track.load_vector(path.x[0], F0))
         v = np.zeros_like(u)
         acc = np.zeros_like(u)
         xv = 0.0
-        if self.model["solver"]["start"] == "moving":
+        if self.model.solver.start == "moving":
             # quasi-steady start (see _ModalSolver._initial): u = u_s - K^-1 C u_s', u' = u_s',
             # which leaves M u'' = 0 consistent
             u_next = track.K_factor.solve(track.load_vector(path.x[1], F0))
@@ -763,7 +764,7 @@ class _DirectSolver:
                 vel_star = v + 0.5 * h * (acc + acc_star)
                 L_star = vs * vs * d2N @ u_star[d] + 2 * vs * dN @ vel_star[d] + N @ acc_star[d]
                 L_F = vs * vs * d2N @ q[d] + vs * h * a0 * dN @ q[d] + a0 * N @ q[d]
-                f_new = (load[k + 1] - w["mass"] * L_star) / (1.0 + w["mass"] * L_F)
+                f_new = (load[k + 1] - w.mass * L_star) / (1.0 + w.mass * L_F)
             else:
                 x_pred = wheel.predict(k, x, xv, f)
                 f_new = self.contact.solve(

@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from railtrack.errors import ModelError
+from railtrack.model.typed import Model
 
 #: one-sided vertical track-profile spectra S(Omega) = A Omega_c^2 / ((Omega^2 + Omega_r^2)(Omega^2 + Omega_c^2))
 #: [m^2/(rad/m)], Omega in rad/m (German high-speed spectra, as used by Zhai et al. 2004)
@@ -45,22 +46,22 @@ def random_profile(name: str, x, min_wavelength: float, max_wavelength: float, s
     return np.cos(np.multiply.outer(np.asarray(x, dtype=float), mid) + phase) @ amp
 
 
-def rail_profile(model: dict, x):
-    """Rail-top dip z(x) [m] (downwards positive) of ``model['irregularity']`` at positions x."""
-    irr = model["irregularity"]
+def rail_profile(model: Model, x):
+    """Rail-top dip z(x) [m] (downwards positive) of ``model.irregularity`` at positions x."""
+    irr = model.irregularity
     x = np.asarray(x, dtype=float)
-    kind = irr["kind"]
+    kind = irr.kind
     if kind == "none":
         return np.zeros_like(x)
     if kind == "sinusoidal":
         # whole wavelengths of a (1 - cos) dip starting at `start`, so the profile is smooth at both ends
-        s = x - irr["start"]
-        inside = (s >= 0) & (s <= irr["wavelength"] * irr["n_wavelengths"])
-        return np.where(inside, 0.5 * irr["amplitude"] * (1 - np.cos(2 * np.pi * s / irr["wavelength"])), 0.0)
+        s = x - irr.start
+        inside = (s >= 0) & (s <= irr.wavelength * irr.n_wavelengths)
+        return np.where(inside, 0.5 * irr.amplitude * (1 - np.cos(2 * np.pi * s / irr.wavelength)), 0.0)
     if kind == "random":
-        return random_profile(irr["spectrum"], x, irr["min_wavelength"], irr["max_wavelength"], irr["seed"])
+        return random_profile(irr.spectrum, x, irr.min_wavelength, irr.max_wavelength, irr.seed)
     if kind == "profile":
-        data = load_profile(irr["file"])
+        data = load_profile(irr.file)
         return np.interp(x, data[:, 0], data[:, 1], left=0.0, right=0.0)
     raise AssertionError(kind)
 
@@ -102,23 +103,23 @@ def load_profile(path):
     return data
 
 
-def wheel_flat(model: dict, rolled):
+def wheel_flat(model: Model, rolled):
     """Loss of wheel radius e(s) [m] of a rounded flat at rolled distance s.
 
     A flat of length l on a wheel of radius R has the depth d = l^2 / (16 R); worn
     (rounded) it is e = d/2 (1 - cos(2 pi u / l)) over the flat, u the distance from its
     start, repeating once per wheel circumference.
     """
-    w = model["wheel"]
-    l = w["flat_length"]
+    w = model.wheel
+    l = w.flat_length
     if l == 0:
         return np.zeros_like(np.asarray(rolled, dtype=float))
-    R = w["radius"]
+    R = w.radius
     depth = l * l / (16.0 * R)
-    u = np.mod(np.asarray(rolled, dtype=float) - w["flat_start"], 2 * np.pi * R)
+    u = np.mod(np.asarray(rolled, dtype=float) - w.flat_start, 2 * np.pi * R)
     return np.where(u <= l, 0.5 * depth * (1 - np.cos(2 * np.pi * u / l)), 0.0)
 
 
-def contact_irregularity(model: dict, x, x_start: float):
+def contact_irregularity(model: Model, x, x_start: float):
     """r(t) = rail dip at the wheel + wheel radius loss at the contact [m]."""
     return rail_profile(model, x) + wheel_flat(model, np.asarray(x) - x_start)

@@ -29,6 +29,7 @@ import copy
 import numpy as np
 
 from railtrack.model.parameters import validate_model
+from railtrack.model.typed import Model, Wheel, parse_model
 
 __all__ = ["speed_label", "speed_model", "contact_stiffness", "coupled_receptance", "wheel_track_resonance"]
 
@@ -77,17 +78,17 @@ def speed_model(
     return validate_model(m)
 
 
-def contact_stiffness(wheel: dict) -> float:
+def contact_stiffness(wheel: Wheel) -> float:
     """Contact stiffness [N/m] linearised at the static load (``inf`` for the rigid contact)."""
-    kind = wheel["contact"]
+    kind = wheel.contact
     if kind == "hertz":
-        return 1.5 * wheel["hertz_constant"] ** (2.0 / 3.0) * wheel["static_load"] ** (1.0 / 3.0)
+        return 1.5 * wheel.hertz_constant ** (2.0 / 3.0) * wheel.static_load ** (1.0 / 3.0)
     if kind == "linear":
-        return float(wheel["contact_stiffness"])
+        return float(wheel.contact_stiffness)
     return float("inf")
 
 
-def coupled_receptance(model: dict, x: float, frequencies) -> tuple[np.ndarray, np.ndarray]:
+def coupled_receptance(model: Model | dict, x: float, frequencies) -> tuple[np.ndarray, np.ndarray]:
     """Rail point receptance at ``x`` and the coupled wheel-track receptance [m/N].
 
     Returns
@@ -99,15 +100,15 @@ def coupled_receptance(model: dict, x: float, frequencies) -> tuple[np.ndarray, 
     from railtrack.dynamics.modal import direct_receptance
     from railtrack.track.assembly import TrackModel
 
-    model = validate_model(model)
+    model = parse_model(model)
     track = TrackModel(model)
     f = np.asarray(frequencies, dtype=float)
     omega = 2 * np.pi * f
     N = track.load_vector(x)
     alpha = direct_receptance(track, omega, N) @ N
-    w = model["wheel"]
+    w = model.wheel
     a = alpha + 1.0 / contact_stiffness(w)
-    return alpha, a / (1.0 - w["mass"] * omega**2 * a)
+    return alpha, a / (1.0 - w.mass * omega**2 * a)
 
 
 def _peak(model, x, f_min, f_max, df):
@@ -121,17 +122,17 @@ def _peak(model, x, f_min, f_max, df):
     return float(fine[j]), float(np.abs(Hf[j])), float(np.abs(H[0]))
 
 
-def wheel_track_resonance(model: dict, f_min: float = 2.0, f_max: float = 400.0, df: float = 1.0) -> dict:
+def wheel_track_resonance(model: Model | dict, f_min: float = 2.0, f_max: float = 400.0, df: float = 1.0) -> dict:
     """Peak of the coupled wheel-track receptance over a sleeper and at midspan.
 
     The positions are the middle sleeper of the evaluated zone and the midspan of the
     bay after it. Returns frequencies [Hz], peak and quasi-static coupled receptances
     [m/N], the sleeper spacing [m] and the critical speeds ``f_res S`` [km/h].
     """
-    model = validate_model(model)
-    e = model["evaluation"]
-    S = model["track"]["sleeper_spacing"]
-    j = (e["first_sleeper"] + e["last_sleeper"]) // 2
+    model = parse_model(model)
+    e = model.evaluation
+    S = model.track.sleeper_spacing
+    j = (e.first_sleeper + e.last_sleeper) // 2
     out = {"sleeper_spacing": float(S)}
     for name, x in (("sleeper", j * S), ("midspan", (j + 0.5) * S)):
         f_res, peak, static = _peak(model, x, f_min, f_max, df)

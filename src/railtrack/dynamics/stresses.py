@@ -18,14 +18,14 @@ STRESSES = {
 
 
 def zone_sections(model):
-    """Sleeper numbers and bay numbers of the evaluated zone of a (validated) model.
+    """Sleeper numbers and bay numbers of the evaluated zone of a parsed model (:class:`railtrack.model.typed.Model`).
 
     Sleeper j stands at x = j S; bay j lies between sleepers j-1 and j (sleeper 0 being
     the clamped rail end).
     """
-    e = model["evaluation"]
-    return np.arange(e["first_sleeper"], e["last_sleeper"] + 1), np.arange(
-        e["first_sleeper"] + 1, e["last_sleeper"] + 1
+    e = model.evaluation
+    return np.arange(e.first_sleeper, e.last_sleeper + 1), np.arange(
+        e.first_sleeper + 1, e.last_sleeper + 1
     )
 
 
@@ -49,11 +49,11 @@ def zone(result):
 
     The time mask keeps the steps with the wheel inside the zone (see :func:`zone_sections`).
     """
-    e = result.model["evaluation"]
+    e = result.model.evaluation
     S = result.track.spacing
     sleepers, bays = zone_sections(result.model)
     x = result.wheel_position
-    in_zone = (x >= (e["first_sleeper"]) * S - 1e-12) & (x <= e["last_sleeper"] * S + 1e-12)
+    in_zone = (x >= (e.first_sleeper) * S - 1e-12) & (x <= e.last_sleeper * S + 1e-12)
     return sleepers, bays, in_zone
 
 
@@ -92,7 +92,7 @@ def maxima(result) -> dict:
             "normalised": float(arr[k, j] / static[j]),
         }
     _, _, in_zone = zone(result)
-    for name, static in (("contact_force", result.model["wheel"]["static_load"]), ("wheel_displacement", None)):
+    for name, static in (("contact_force", result.model.wheel.static_load), ("wheel_displacement", None)):
         arr = getattr(result, name)
         k = np.flatnonzero(in_zone)[np.argmax(arr[in_zone])]
         ref = static if static is not None else result.static["wheel_displacement"][k]
@@ -142,7 +142,7 @@ def steadiness(result) -> dict:
     ``steady`` (bool), ``steady_flags`` (comma-separated), ``steady_<name>_half_difference``,
     ``steady_<name>_edge_excess``.
     """
-    tol = result.model["evaluation"]["steady_tolerance"]
+    tol = result.model.evaluation.steady_tolerance
     out, flags = {}, []
     for name, (idx, m) in section_maxima(result).items():
         if name not in STEADY_RESPONSES:

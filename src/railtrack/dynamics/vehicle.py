@@ -26,7 +26,6 @@ One wheel (no ``vehicle.wheels``) runs the single-wheel solvers of
 
 from __future__ import annotations
 
-import copy
 import time as _time
 
 import numpy as np
@@ -45,24 +44,27 @@ from railtrack.dynamics.interaction import (
     zone_operators,
 )
 from railtrack.errors import ModelError
-from railtrack.model.parameters import vehicle_wheels
+from railtrack.model.typed import Model, model_from_validated, parse_model
 from railtrack.runtime.progress import Progress
 from railtrack.runtime.threads import with_limited_blas
 from railtrack.track.assembly import TrackModel, combine_rail_sides, unit_columns
 
 
-def wheel_models(model: dict) -> list[dict]:
-    """One single-wheel model per wheel of the vehicle: the wheel section with its offset's path and data."""
-    S = model["track"]["sleeper_spacing"]
+def wheel_models(model: Model) -> list[Model]:
+    """One single-wheel model per wheel of the vehicle: the wheel section with its offset's path and data.
+
+    Derived from the validated model (each wheel passed the vehicle checks), so not validated again.
+    """
+    S = model.track.sleeper_spacing
     out = []
-    for wh in vehicle_wheels(model):
-        m = copy.deepcopy(model)
+    for wh in model.wheels:
+        m = model.to_dict()
         w = m["wheel"]
-        w.update({k: v for k, v in wh.items() if k != "offset"})
-        w["entry_bay"] -= wh["offset"] / S
-        w["exit_bay"] -= wh["offset"] / S
+        w.update({k: getattr(wh, k) for k in ("mass", "static_load", "radius", "flat_length", "flat_start")})
+        w["entry_bay"] -= wh.offset / S
+        w["exit_bay"] -= wh.offset / S
         m["vehicle"]["wheels"] = None
-        out.append(m)
+        out.append(model_from_validated(m))
     return out
 
 
@@ -123,28 +125,28 @@ class RunningGear:
     def __init__(self, model, vp, h):
         n = len(vp.mass)
         self.n, self.h, self.load = n, h, vp.load
-        b = model["vehicle"]["bogie"]
-        self.bogie = b["enabled"]
+        b = model.vehicle.bogie
+        self.bogie = b.enabled
         nq = n + 2 if self.bogie else n
         M, C, K = np.zeros((nq, nq)), np.zeros((nq, nq)), np.zeros((nq, nq))
         M[:n, :n] = np.diag(vp.mass)
         self.info = {}
         if self.bogie:
-            offsets = np.array([wh["offset"] for wh in vehicle_wheels(model)])
-            centre = offsets.mean() if b["centre"] is None else b["centre"]
+            offsets = np.array([wh.offset for wh in model.wheels])
+            centre = offsets.mean() if b.centre is None else b.centre
             a = self.arm = offsets - centre
-            M[n, n], M[n + 1, n + 1] = b["frame_mass"], b["frame_pitch_inertia"]
+            M[n, n], M[n + 1, n + 1] = b.frame_mass, b.frame_pitch_inertia
             T = np.zeros((n, nq))  # spring elongation y_i - x_i = T q
             T[:, :n] = -np.eye(n)
             T[:, n], T[:, n + 1] = 1.0, a
-            K += b["primary_stiffness"] * T.T @ T
-            C += b["primary_damping"] * T.T @ T
+            K += b.primary_stiffness * T.T @ T
+            C += b.primary_damping * T.T @ T
             self.info.update(frame_frequencies(M, K, C, n))
-            carried = vp.static_load.sum() - GRAVITY * (vp.mass.sum() + b["frame_mass"])
+            carried = vp.static_load.sum() - GRAVITY * (vp.mass.sum() + b.frame_mass)
             if carried <= 0.0:
                 raise ModelError(
                     f"vehicle.bogie: the static wheel loads ({vp.static_load.sum():g} N) do not carry the wheels' and "
-                    f"the frame's weight ({GRAVITY * (vp.mass.sum() + b['frame_mass']):g} N): raise static_load"
+                    f"the frame's weight ({GRAVITY * (vp.mass.sum() + b.frame_mass):g} N): raise static_load"
                 )
             self.info["bogie_body_share"] = float(carried)  # N on this rail: the body's static share
         self.M, self.C, self.K = M, C, K
@@ -220,8 +222,8 @@ class VehiclePath:
         self.x = np.stack([p.x for p in self.paths], axis=1)  # (n_t, n_w)
         self.r = np.stack([p.r for p in self.paths], axis=1)
         self.load_factor = p0.load_factor  # the same in time for every wheel
-        self.mass = np.array([m["wheel"]["mass"] for m in self.models])
-        self.static_load = np.array([m["wheel"]["static_load"] for m in self.models])
+        self.mass = np.array([m.wheel.mass for m in self.models])
+        self.static_load = np.array([m.wheel.static_load for m in self.models])
         self.g_elem = np.stack([p.g_elem for p in self.paths], axis=1)
 
     @property
@@ -241,12 +243,12 @@ class _VehicleModal:
     def __init__(self, track, vpath, model, contact, info, ops, flexes):
         self.track, self.vpath, self.model, self.contact, self.info = track, vpath, model, contact, info
         self.ops, self.flexes = ops, flexes
-        s = model["solver"]
+        s = model.solver
         self.basis = mb = track_modes(track, model, info)
         t = _time.perf_counter()
         nw, n = len(vpath.paths), len(vpath)
         self.chunk = max(64, self.CHUNK_BYTES // (16 * len(mb.lam) * nw))
-        self.residual = s["residual"]
+        self.residual = s.residual
         # G[k, i, j]: static flexibility between contact points i and j beyond the kept modes' response
         G = np.zeros((n, nw, nw))
         self.stress_residual = {name: 0.0 for name in ops}
@@ -337,7 +339,7 @@ class _VehicleModal:
         g, c = self.vectors(0, min(2, len(vp)))
         z0 = -(F @ g[0]) / lam
         v0 = np.zeros(len(F))
-        if self.model["solver"]["start"] == "moving" and len(g) > 1:
+        if self.model.solver.start == "moving" and len(g) > 1:
             z0 = z0 - (F @ (g[1] - g[0])) / dt / lam**2
             x_stat = [(c[k] @ (-(F @ g[k]) / lam)).real + self.G[k] @ F + vp.r[k] for k in (0, 1)]
             v0 = (x_stat[1] - x_stat[0]) / dt
@@ -391,7 +393,7 @@ class _VehicleDirect:
         v = np.zeros_like(u)
         acc = np.zeros_like(u)
         xv = np.zeros(nw)
-        if self.model["solver"]["start"] == "moving":
+        if self.model.solver.start == "moving":
             u_next = static_u(1, F0)
             x_stat = [under(k, uk) + vp.g_elem[k] * F0 + vp.r[k] for k, uk in ((0, u), (1, u_next))]
             xv = (x_stat[1] - x_stat[0]) / h
@@ -475,7 +477,7 @@ def _vehicle_result(track, vp, model, x_a, w_rail, F, sig, info):
         "rail_displacement": w_rail,
         "contact_force": F,
         "irregularity": vp.r,
-        "offset": np.array([wh["offset"] for wh in vehicle_wheels(model)]),
+        "offset": np.array([wh.offset for wh in model.wheels]),
         "static_load": vp.static_load,
         "mass": vp.mass,
     }
@@ -535,18 +537,20 @@ def check_wheel_steps(solver) -> dict:
 
 
 @with_limited_blas
-def simulate_vehicle(model: dict, steps: int | None = None) -> InteractionResult:
-    """Run a vehicle of several wheels (``vehicle.wheels``) over one validated track model.
+def simulate_vehicle(model: Model | dict, steps: int | None = None) -> InteractionResult:
+    """Run a vehicle of several wheels (``vehicle.wheels``) over one track model (a parsed
+    :class:`~railtrack.model.typed.Model`, or a mapping parsed and validated here, once).
 
     The result's 1-D wheel histories are the first listed wheel's; ``result.vehicle`` holds
     every wheel's, (n_t, n_wheels); the stresses and their static references are those of
     all wheels together.
     """
+    model = parse_model(model)
     t0 = _time.perf_counter()
     track = TrackModel(model)
     vp = VehiclePath(track, model)
-    w = model["wheel"]
-    contact = ContactLaw(w["contact"], w["contact_stiffness"], w["hertz_constant"])
+    w = model.wheel
+    contact = ContactLaw(w.contact, w.contact_stiffness, w.hertz_constant)
     info = {
         "assembly_time": _time.perf_counter() - t0,
         "n_dof": track.n_dof,
@@ -562,7 +566,7 @@ def simulate_vehicle(model: dict, steps: int | None = None) -> InteractionResult
     info["flexibility_time"] = _time.perf_counter() - t1
     for m, p in zip(vp.models, vp.paths):  # every wheel's step against its contact, irregularity, rail mesh
         info.update(guards.check_path(m, p))
-    if model["solver"]["method"] == "modal":
+    if model.solver.method == "modal":
         solver = _VehicleModal(track, vp, model, contact, info, ops, flexes)
         info.update(check_wheel_steps(solver))  # every wheel's step stability and mode band, as a single wheel
     else:

@@ -17,7 +17,8 @@ import yaml
 
 from railtrack.errors import ModelError
 from railtrack.io.atomic import write_text
-from railtrack.model.parameters import set_value, validate_model
+from railtrack.model.parameters import set_value
+from railtrack.model.typed import Model, parse_model
 
 #: largest model or config file read [bytes]; real model files are a few kB
 MAX_BYTES = 1_000_000
@@ -123,8 +124,9 @@ def read_yaml(path, what: str = "file"):
     return parse_yaml(text, label)
 
 
-def load_model(path, overrides=()) -> dict:
-    """Read a YAML model file, apply ``overrides`` [(dotted key, value), ...], then validate once.
+def read_model(path, overrides=()) -> Model:
+    """Read a YAML model file, apply ``overrides`` [(dotted key, value), ...], then parse and validate
+    it once into the typed :class:`~railtrack.model.typed.Model`.
 
     An empty file (or one holding only comments) is refused: write ``{}`` to run the
     default model on purpose. Errors name the file and the key.
@@ -135,9 +137,14 @@ def load_model(path, overrides=()) -> dict:
     for key, value in overrides:
         data = set_value(data, key, value)
     try:
-        return validate_model(data)
+        return parse_model(data)
     except ModelError as exc:
         raise ModelError(f"{path}: {exc}") from None
+
+
+def load_model(path, overrides=()) -> dict:
+    """:func:`read_model` as the complete plain mapping (defaults filled; see :func:`railtrack.model.parameters.validate_model`)."""
+    return read_model(path, overrides).to_dict()
 
 
 def dump_model(model: dict, path) -> Path:

@@ -92,7 +92,7 @@ def to_dataset(result):
 def run_variables(result):
     """The run's variables as plain arrays: ``coords``, ``data`` (name -> (dims, values, attrs)) and
     the global attributes (see :func:`to_dataset`)."""
-    model = result.model
+    model = result.model.to_dict()  # the plain mapping (railtrack.model.typed.Model.to_dict)
     dt = result.info["time_step"]
     stride = max(1, int(round(model["evaluation"]["output_time_step"] / dt)))
     sl = slice(None, None, stride)
@@ -259,9 +259,9 @@ def _vehicle_variables(result, sl, coords, data):
     )
     data["wheel_static_load"] = (("wheel",), veh["static_load"], {"units": "N", "long_name": "static wheel load"})
     data["wheel_mass"] = (("wheel",), veh["mass"], {"units": "kg", "long_name": "unsprung wheel mass"})
-    ev, S = result.model["evaluation"], result.model["track"]["sleeper_spacing"]
+    ev, S = result.model.evaluation, result.model.track.sleeper_spacing
     x = veh["wheel_position"]
-    inside = (x >= (ev["first_sleeper"] - 1) * S) & (x <= ev["last_sleeper"] * S)
+    inside = (x >= (ev.first_sleeper - 1) * S) & (x <= ev.last_sleeper * S)
     F = np.where(inside, veh["contact_force"], -np.inf).max(axis=0)
     data["max_vehicle_contact_force"] = (
         ("wheel",),

@@ -1,10 +1,14 @@
 """Every physical input and solver setting of one track model, with unit, default and check.
 
-A model is a nested mapping with the sections ``track``, ``wheel``, ``solver`` and
-``evaluation`` (the layout of the YAML model files in ``config/models/``).
-:func:`validate_model` fills defaults and rejects bad input with a message that names
-the key, the value and what is allowed. :data:`MODEL_SPEC` is the single source of the
-keys: it also documents them (``railtrack describe``) and lands in NetCDF attributes.
+A model file is a nested mapping with the sections ``track``, ``wheel``, ``vehicle``,
+``irregularity``, ``solver`` and ``evaluation`` (the layout of the YAML model files in
+``config/models/``). :func:`validate_model` fills defaults and rejects bad input with a
+message that names the key, the value and what is allowed;
+:func:`railtrack.model.typed.parse_model` turns the result into the typed, immutable
+:class:`~railtrack.model.typed.Model` the physics reads. :data:`MODEL_SPEC` is the single
+source of the keys (unit, default, allowed range, meaning): :mod:`railtrack.model.spec`
+generates ``railtrack describe``, the JSON schema of a model and the docs table of the
+keys from it, and its units land in NetCDF attributes.
 """
 
 from __future__ import annotations

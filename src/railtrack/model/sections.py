@@ -269,8 +269,9 @@ def scale_segments(segments, target_mean_area: float, rule: str = "height"):
     return scaled, fb
 
 
-def sleeper_segments(track_params: dict):
-    """The model's half-sleeper segments scaled to ``track.sleeper.mean_area`` by
-    ``track.sleeper.area_scaling``, and the width ratio (see :func:`scale_segments`)."""
-    s = track_params["sleeper"]
-    return scale_segments(tuple(SleeperSegment.from_spec(g) for g in s["segments"]), s["mean_area"], s["area_scaling"])
+def sleeper_segments(track):
+    """The half-sleeper segments of a typed track (:class:`railtrack.model.typed.Track`) scaled to
+    ``track.sleeper.mean_area`` by ``track.sleeper.area_scaling``, and the width ratio (see
+    :func:`scale_segments`)."""
+    s = track.sleeper
+    return scale_segments(s.segments, s.mean_area, s.area_scaling)

@@ -126,7 +126,9 @@ def _leaf_schema(p: Param) -> dict:
     elif p.kind == "wheels":
         wheel = MODEL_SPEC["wheel"]
         props = {"offset": {"type": "number", "minimum": 0}}
-        props.update({k: _leaf_schema(wheel[k]) for k in ("mass", "static_load", "radius", "flat_length", "flat_start")})
+        props.update(
+            {k: _leaf_schema(wheel[k]) for k in ("mass", "static_load", "radius", "flat_length", "flat_start")}
+        )
         for v in props.values():
             v.pop("description", None)
         s = {
@@ -150,7 +152,13 @@ def _section_schema(spec: dict, description: str) -> dict:
         name: _leaf_schema(sub) if isinstance(sub, Param) else _section_schema(sub, f"the {name} keys")
         for name, sub in spec.items()
     }
-    return {"type": "object", "description": description, "additionalProperties": False, "default": {}, "properties": props}
+    return {
+        "type": "object",
+        "description": description,
+        "additionalProperties": False,
+        "default": {},
+        "properties": props,
+    }
 
 
 def json_schema() -> dict:

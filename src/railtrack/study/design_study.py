@@ -152,11 +152,12 @@ def model_at(config: dict, coded: dict) -> dict:
     m = base_model(config)
     for letter, f in config["factors"].items():
         m = set_value(m, f["key"], factor_value(f, float(coded.get(letter, 0.0))))
-    m = validate_model(m)
     from railtrack.dynamics.guards import check_load_ramp
+    from railtrack.model.typed import parse_model
 
-    check_load_ramp(m)  # before any job runs: the wheel path of every run of the study
-    return _plain(m)
+    model = parse_model(m)
+    check_load_ramp(model)  # before any job runs: the wheel path of every run of the study
+    return _plain(model.to_dict())
 
 
 def run_models(config: dict, design: FactorialDesign | None = None) -> dict:

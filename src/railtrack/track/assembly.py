@@ -20,8 +20,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from railtrack.errors import ModelError
-from railtrack.model.parameters import validate_model
-from railtrack.model.sections import RailSection, SleeperSegment, rail_from_spec, sleeper_segments
+from railtrack.model.sections import RailSection, SleeperSegment, sleeper_segments
+from railtrack.model.typed import Model, Track, parse_model
 from railtrack.track.beam import element_matrices, shape_functions, shear_parameter
 
 
@@ -51,8 +51,9 @@ class TrackModel:
 
     Parameters
     ----------
-    model : dict
-        A model mapping (see :mod:`railtrack.model.parameters`); validated here. Only the
+    model : Model or mapping
+        A parsed :class:`~railtrack.model.typed.Model` (used as it is), or a model mapping,
+        parsed and validated here (see :mod:`railtrack.model.parameters`). Only the
         ``track`` section is used.
 
     Attributes
@@ -71,13 +72,13 @@ class TrackModel:
         element left and right of the midspan node (pick the side not carrying the wheel).
     """
 
-    def __init__(self, model: dict):
-        self.model = validate_model(model)
-        t = self.model["track"]
+    def __init__(self, model: Model | dict):
+        self.model = parse_model(model)
+        t = self.model.track
         self.params = t
-        self.n_bays = t["n_bays"]
-        self.spacing = t["sleeper_spacing"]
-        self.rail: RailSection = rail_from_spec(t["rail"]["section"])
+        self.n_bays = t.n_bays
+        self.spacing = t.sleeper_spacing
+        self.rail: RailSection = t.rail.section
         self.segments: tuple[SleeperSegment, ...] = sleeper_segments(t)[0]
         self._rows, self._cols = [], []
         self._vals = {"M": [], "C": [], "K": []}
@@ -93,16 +94,16 @@ class TrackModel:
 
     def _build(self):
         t = self.params
-        r = t["rail"]
-        epb = r["elements_per_bay"]
+        r = t.rail
+        epb = r.elements_per_bay
         n = self.n_bays
         self.rail_element_length = le = self.spacing / epb
         n_rail_nodes = n * epb + 1
         self.rail_x = np.arange(n_rail_nodes) * le
-        E, G, kappa = r["youngs_modulus"], r["shear_modulus"], r["shear_coefficient"]
+        E, G, kappa = r.youngs_modulus, r.shear_modulus, r.shear_coefficient
         rail = self.rail
         self.rail_EI = E * rail.second_moment
-        timo = r["theory"] == "timoshenko"
+        timo = r.theory == "timoshenko"
         self.rail_kGA = kappa * G * rail.area if timo else np.inf
         rhoI = rail.density * rail.second_moment if timo else 0.0
         Kr, Mr, _, _ = element_matrices(le, self.rail_EI, self.rail_kGA, rail.mass_per_length, rhoI)
@@ -115,29 +116,29 @@ class TrackModel:
         n_full = 2 * n_rail_nodes
         fixed = []
         for end, node in (("left_end", 0), ("right_end", n_rail_nodes - 1)):
-            if r[end] == "clamped":
+            if getattr(r, end) == "clamped":
                 fixed += [2 * node, 2 * node + 1]
-            elif r[end] == "pinned":
+            elif getattr(r, end) == "pinned":
                 fixed += [2 * node]
         self.rail_seat_nodes = np.arange(1, n + 1) * epb
         self.rail_mid_nodes = np.arange(n) * epb + epb // 2
 
-        s, b = t["sleeper"], t["ballast"]
-        self.sleeper_model = s["model"]
-        pad_k, pad_c = t["pad"]["stiffness"], t["pad"]["damping"]
+        s, b = t.sleeper, t.ballast
+        self.sleeper_model = s.model
+        pad_k, pad_c = t.pad.stiffness, t.pad.damping
         seat_dofs = []
         sleeper_elements = []  # (sleeper, element, dofs, K_b + K_f, C_f, segment) for stress rows
         self.sleeper_y = None
-        if s["model"] == "beam":
-            y = sleeper_stations(t, self.segments, s["elements_per_segment"])
+        if s.model == "beam":
+            y = sleeper_stations(t, self.segments, s.elements_per_segment)
             self.sleeper_y = y
             el_props = sleeper_element_properties(t, self.segments, y)
             n_sn = len(y)
-            self.seat_node = int(np.argmin(abs(y - s["rail_seat"])))
+            self.seat_node = int(np.argmin(abs(y - s.rail_seat)))
             for j in range(n):
                 base = n_full
                 n_full += 2 * n_sn
-                factor = b["end_sleeper_stiffness_factor"] if j == n - 1 else 1.0
+                factor = b.end_sleeper_stiffness_factor if j == n - 1 else 1.0
                 fixed.append(base + 1)  # symmetry at the sleeper centre: no rotation
                 for e, (L, EI, kGA, rA, rI, kf, cf, seg) in enumerate(el_props):
                     d = [base + 2 * e, base + 2 * e + 1, base + 2 * e + 2, base + 2 * e + 3]
@@ -152,7 +153,7 @@ class TrackModel:
             m_s, k_s, c_s = rigid_sleeper_properties(t, self.segments)
             self.sleeper_mass = m_s
             for j in range(n):
-                factor = b["end_sleeper_stiffness_factor"] if j == n - 1 else 1.0
+                factor = b.end_sleeper_stiffness_factor if j == n - 1 else 1.0
                 d = [n_full]
                 n_full += 1
                 self._add("M", d, np.array([[m_s]]))
@@ -161,14 +162,14 @@ class TrackModel:
                 seat_dofs.append(d[0])
         self.pad_on_rail_element = {}  # rail element -> [(dofs incl. seat, K block, C block)] of distributed pads
         for j in range(n):
-            if t["pad"]["model"] == "point":
+            if t.pad.model == "point":
                 d = [2 * self.rail_seat_nodes[j], seat_dofs[j]]
                 spring = np.array([[1.0, -1.0], [-1.0, 1.0]])
                 self._add("K", d, pad_k * spring)
                 self._add("C", d, pad_c * spring)
                 continue
             for e, d, block in distributed_pad_blocks(
-                self.rail_x, self.rail_seat_nodes[j] * le, t["pad"]["width"], self.rail_phi
+                self.rail_x, self.rail_seat_nodes[j] * le, t.pad.width, self.rail_phi
             ):
                 d = d + [seat_dofs[j]]
                 self._add("K", d, pad_k * block)
@@ -362,21 +363,21 @@ def _segment_edges(segments):
     return np.round(np.concatenate([[0.0], np.cumsum([g.length for g in segments])]), 12)
 
 
-def sleeper_stations(track_params: dict, segments, per_interval: int):
+def sleeper_stations(track: Track, segments, per_interval: int):
     """Node positions y [m] along the half sleeper.
 
     The breakpoints are the segment boundaries, the centre-portion edge and the rail
     seat; each interval between them is divided into ``per_interval`` equal elements.
     """
-    s = track_params["sleeper"]
-    points = np.unique(np.round(np.concatenate([_segment_edges(segments), [s["rail_seat"], s["centre_portion"]]]), 12))
+    s = track.sleeper
+    points = np.unique(np.round(np.concatenate([_segment_edges(segments), [s.rail_seat, s.centre_portion]]), 12))
     y = [points[0]]
     for a, b in zip(points[:-1], points[1:]):
         y.extend(np.linspace(a, b, per_interval + 1)[1:])
     return np.array(y)
 
 
-def ballast_width_factor(track_params: dict) -> float:
+def ballast_width_factor(track: Track) -> float:
     """Factor on the per-metre bed stiffness and damping for the scaled sleeper width.
 
     The ballast keys are per metre of the reference segments. A bed of modulus k0 [N/m^3]
@@ -384,12 +385,12 @@ def ballast_width_factor(track_params: dict) -> float:
     changes the widths by a ratio r, ``follows_sleeper_width`` scales the bed by r; 1 when
     the widths do not change or the bed is held fixed.
     """
-    if not track_params["ballast"]["follows_sleeper_width"]:
+    if not track.ballast.follows_sleeper_width:
         return 1.0
-    return sleeper_segments(track_params)[1]
+    return sleeper_segments(track)[1]
 
 
-def sleeper_element_properties(track_params: dict, segments, y):
+def sleeper_element_properties(track: Track, segments, y):
     """Beam properties of the half-sleeper elements between the stations ``y`` [m].
 
     Returns a list of (L, EI, kappa G A, rho A, rho I, k_bed, c_bed, segment) per element:
@@ -397,45 +398,45 @@ def sleeper_element_properties(track_params: dict, segments, y):
     Timoshenko shear with G = E / (2 (1 + nu)), and the ballast bed k_centre inside the
     centre portion, k_end outside, c_ball throughout, times :func:`ballast_width_factor`.
     """
-    s, b = track_params["sleeper"], track_params["ballast"]
-    Es = s["youngs_modulus"]
-    Gs = Es / (2.0 * (1.0 + s["poisson_ratio"]))
-    rho = s["density"]
-    bed = ballast_width_factor(track_params)
+    s, b = track.sleeper, track.ballast
+    Es = s.youngs_modulus
+    Gs = Es / (2.0 * (1.0 + s.poisson_ratio))
+    rho = s.density
+    bed = ballast_width_factor(track)
     edges = _segment_edges(segments)
     out = []
     for y0, y1 in zip(y[:-1], y[1:]):
         ymid = 0.5 * (y0 + y1)
         seg = segments[int(np.searchsorted(edges, ymid)) - 1]
-        k_bed = b["stiffness_centre"] if ymid < s["centre_portion"] else b["stiffness_end"]
+        k_bed = b.stiffness_centre if ymid < s.centre_portion else b.stiffness_end
         out.append(
             (
                 y1 - y0,
                 Es * seg.second_moment,
-                s["shear_coefficient"] * Gs * seg.area,
+                s.shear_coefficient * Gs * seg.area,
                 rho * seg.area,
                 rho * seg.second_moment,
                 bed * k_bed,
-                bed * b["damping"],
+                bed * b.damping,
                 seg,
             )
         )
     return out
 
 
-def rigid_sleeper_properties(track_params: dict, segments):
+def rigid_sleeper_properties(track: Track, segments):
     """Mass [kg], ballast stiffness [N/m] and damping [N s/m] of a rigid half sleeper.
 
     Defaults: the beam sleeper's mass and the integrals of the bed stiffness and damping
     (times :func:`ballast_width_factor`); explicit ``rigid_*`` values are used as given.
     """
-    s, b = track_params["sleeper"], track_params["ballast"]
+    s, b = track.sleeper, track.ballast
     half = sum(g.length for g in segments)
-    cp = s["centre_portion"]
-    bed = ballast_width_factor(track_params)
-    m_s = s["rigid_mass"] or s["density"] * sum(g.area * g.length for g in segments)
-    k_s = b["rigid_stiffness"] or bed * (b["stiffness_centre"] * cp + b["stiffness_end"] * (half - cp))
-    c_s = b["rigid_damping"] if b["rigid_damping"] is not None else bed * b["damping"] * half
+    cp = s.centre_portion
+    bed = ballast_width_factor(track)
+    m_s = s.rigid_mass or s.density * sum(g.area * g.length for g in segments)
+    k_s = b.rigid_stiffness or bed * (b.stiffness_centre * cp + b.stiffness_end * (half - cp))
+    c_s = b.rigid_damping if b.rigid_damping is not None else bed * b.damping * half
     return m_s, k_s, c_s
 
 

@@ -63,7 +63,7 @@ import scipy.sparse.linalg as sla
 
 from railtrack.dynamics.modal import EigenvalueProperties
 from railtrack.errors import ModelError
-from railtrack.model.parameters import validate_model
+from railtrack.model.typed import Model, parse_model
 from railtrack.track.assembly import rigid_sleeper_properties, sleeper_element_properties, sleeper_stations
 
 __all__ = [
@@ -455,28 +455,30 @@ class ExactStructure:
 
 
 # ---------------------------------------------------------------------------------- the track
-def _complete_model(model):
-    """Validated model; a track-only mapping gets wheel/evaluation settings fitting its n_bays."""
+def _complete_model(model) -> Model:
+    """Parsed model; a track-only mapping gets wheel/evaluation settings fitting its n_bays."""
     from railtrack.track.assembly import TrackModel
 
     if isinstance(model, TrackModel):
         return model.model
+    if isinstance(model, Model):
+        return model
     model = copy.deepcopy(model) if model is not None else {}
     n = (model.get("track") or {}).get("n_bays", 25)
     if isinstance(n, int) and "wheel" not in model and "evaluation" not in model and n < 22:
         model["wheel"] = {"entry_bay": 0.0, "exit_bay": float(n)}
         model["evaluation"] = {"first_sleeper": 1, "last_sleeper": n}
-    return validate_model(model)
+    return parse_model(model)
 
 
 def _with_mesh(model, elements_per_bay=None, elements_per_segment=None):
-    """Copy of a (validated) model with another FE mesh density."""
-    m = copy.deepcopy(_complete_model(model))
+    """The (parsed) model with another FE mesh density."""
+    values = {}
     if elements_per_bay is not None:
-        m["track"]["rail"]["elements_per_bay"] = int(elements_per_bay)
+        values["track.rail.elements_per_bay"] = int(elements_per_bay)
     if elements_per_segment is not None:
-        m["track"]["sleeper"]["elements_per_segment"] = int(elements_per_segment)
-    return m
+        values["track.sleeper.elements_per_segment"] = int(elements_per_segment)
+    return _complete_model(model).with_values(values)
 
 
 class ExactTrack(ExactStructure):
@@ -495,7 +497,7 @@ class ExactTrack(ExactStructure):
 
     Parameters
     ----------
-    model : dict or TrackModel
+    model : Model, mapping or TrackModel
         Model mapping (only ``track`` is used; a track-only mapping of a short track is
         completed with matching wheel/evaluation settings) or an FE track model.
     rail_points : sequence of float
@@ -514,24 +516,24 @@ class ExactTrack(ExactStructure):
     """
 
     def __init__(self, model, rail_points=()):
-        from railtrack.model.sections import rail_from_spec, sleeper_segments
+        from railtrack.model.sections import sleeper_segments
 
         self.model = _complete_model(model)
-        t = self.params = self.model["track"]
-        n = self.n_bays = t["n_bays"]
-        S = self.spacing = t["sleeper_spacing"]
-        r = t["rail"]
-        self.rail = rail = rail_from_spec(r["section"])
-        if t["pad"]["model"] != "point":
+        t = self.params = self.model.track
+        n = self.n_bays = t.n_bays
+        S = self.spacing = t.sleeper_spacing
+        r = t.rail
+        self.rail = rail = r.section
+        if t.pad.model != "point":
             raise ModelError(
-                f"the exact dynamic-stiffness track supports track.pad.model = point only, got {t['pad']['model']!r}: "
+                f"the exact dynamic-stiffness track supports track.pad.model = point only, got {t.pad.model!r}: "
                 "a distributed pad couples the rail members to the moving rail seat, which its members do not model; "
                 "use the finite-element TrackModel (fe_receptance) for distributed pads"
             )
         self.segments = sleeper_segments(t)[0]
-        timo = r["theory"] == "timoshenko"
-        self.rail_EI = r["youngs_modulus"] * rail.second_moment
-        self.rail_kGA = r["shear_coefficient"] * r["shear_modulus"] * rail.area if timo else np.inf
+        timo = r.theory == "timoshenko"
+        self.rail_EI = r.youngs_modulus * rail.second_moment
+        self.rail_kGA = r.shear_coefficient * r.shear_modulus * rail.area if timo else np.inf
         self.rail_rhoA = rail.mass_per_length
         self.rail_rhoI = rail.density * rail.second_moment if timo else 0.0
         xs = np.concatenate([np.arange(2 * n + 1) * 0.5 * S, np.asarray(rail_points, float).ravel()])
@@ -540,9 +542,9 @@ class ExactTrack(ExactStructure):
         x = np.unique(np.round(xs, 12))
         self.rail_x = x = x[np.concatenate([[True], np.diff(x) > 1e-9])]
         nr = len(x)
-        s_, b = t["sleeper"], t["ballast"]
-        self.sleeper_model = s_["model"]
-        if s_["model"] == "beam":
+        s_, b = t.sleeper, t.ballast
+        self.sleeper_model = s_.model
+        if s_.model == "beam":
             self.sleeper_y = y = sleeper_stations(t, self.segments, 1)
             n_sn = len(y)
             n_full = 2 * nr + n * 2 * n_sn
@@ -554,18 +556,18 @@ class ExactTrack(ExactStructure):
         for i in range(nr - 1):
             self.add_member([2 * i, 2 * i + 1, 2 * i + 2, 2 * i + 3], x[i + 1] - x[i], EI, kGA, rhoA, rhoI)
         for end, node in (("left_end", 0), ("right_end", nr - 1)):
-            if r[end] == "clamped":
+            if getattr(r, end) == "clamped":
                 self.fix([2 * node, 2 * node + 1])
-            elif r[end] == "pinned":
+            elif getattr(r, end) == "pinned":
                 self.fix([2 * node])
         self.rail_seat_nodes = np.array([self._node_at(j * S) for j in range(1, n + 1)])
         seat_full = []
-        if s_["model"] == "beam":
-            self.seat_node = int(np.argmin(abs(y - s_["rail_seat"])))
+        if s_.model == "beam":
+            self.seat_node = int(np.argmin(abs(y - s_.rail_seat)))
             props = sleeper_element_properties(t, self.segments, y)
             for j in range(n):
                 base = 2 * nr + j * 2 * n_sn
-                factor = b["end_sleeper_stiffness_factor"] if j == n - 1 else 1.0
+                factor = b.end_sleeper_stiffness_factor if j == n - 1 else 1.0
                 self.fix(base + 1)
                 for e, (L, EIs, kGAs, rA, rI, kf, cf, _W) in enumerate(props):
                     self.add_member(
@@ -582,17 +584,17 @@ class ExactTrack(ExactStructure):
         else:
             m_s, k_s, c_s = rigid_sleeper_properties(t, self.segments)
             for j in range(n):
-                factor = b["end_sleeper_stiffness_factor"] if j == n - 1 else 1.0
+                factor = b.end_sleeper_stiffness_factor if j == n - 1 else 1.0
                 d = 2 * nr + j
                 self.add_discrete([d], [[1.0]], k=k_s * factor, c=c_s, m=m_s)
                 seat_full.append(d)
-        pad = t["pad"]
+        pad = t.pad
         for j in range(n):
             self.add_discrete(
                 [2 * self.rail_seat_nodes[j], seat_full[j]],
                 [[1.0, -1.0], [-1.0, 1.0]],
-                k=pad["stiffness"],
-                c=pad["damping"],
+                k=pad.stiffness,
+                c=pad.damping,
             )
         self.finalise()
         self._seat_full = np.array(seat_full)
@@ -812,7 +814,7 @@ def exact_modes(model, n_modes=20, start=None, fe_mesh=(8, 4), tol=1e-12, maxit=
 
     Parameters
     ----------
-    model : dict, TrackModel or ExactTrack
+    model : Model, mapping, TrackModel or ExactTrack
     n_modes : int
         Number of FE mode pairs to start from.
     start : ModalBasis, optional
@@ -878,7 +880,7 @@ def _fe_rail_row(fe, p):
     k = int(np.argmin(abs(fe.rail_x - p)))
     if abs(fe.rail_x[k] - p) > 1e-9:
         raise ModelError(
-            f"x = {p} m is not a rail node of the FE mesh ({fe.params['rail']['elements_per_bay']} elements per bay)"
+            f"x = {p} m is not a rail node of the FE mesh ({fe.params.rail.elements_per_bay} elements per bay)"
         )
     return fe.rail_w_dofs[k]
 
@@ -888,7 +890,7 @@ def fe_receptance(model, omega, x, x_response=None, elements_per_bay=None, eleme
 
     Parameters
     ----------
-    model : dict or TrackModel
+    model : Model, mapping or TrackModel
     omega : array_like
         Angular frequencies [rad/s].
     x : float
@@ -999,9 +1001,9 @@ def plot_receptance_comparison(
         ax.grid(True, which="both", alpha=0.3)
         axd.grid(True, which="both", alpha=0.3)
     axes[0, 0].legend(fontsize=8, loc="lower left")
-    r = ex.params["rail"]
+    r = ex.params.rail
     fig.suptitle(
-        f"Rail receptance, {n} bays, S = {S:g} m, {ex.rail.name} ({r['theory']}), pad {ex.params['pad']['stiffness']:.3g} N/m",
+        f"Rail receptance, {n} bays, S = {S:g} m, {ex.rail.name} ({r.theory}), pad {ex.params.pad.stiffness:.3g} N/m",
         fontsize=11,
     )
     fig.tight_layout()
