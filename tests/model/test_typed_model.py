@@ -193,3 +193,12 @@ def test_the_physics_does_not_validate_a_parsed_model_again(monkeypatch):
     assert result.model is model
     simulate(model.to_dict(), steps=3)
     assert len(calls) == 1  # a mapping: parsed once, at the edge
+
+
+def test_describe_schema_prints_the_generated_schema(capsys):
+    from railtrack import cli
+
+    assert cli.main(["describe", "--format", "schema"]) == 0
+    out = capsys.readouterr().out
+    assert out == (ROOT / spec.SCHEMA_FILE).read_text(encoding="utf-8")
+    assert yaml.safe_load(out)["properties"]["wheel"]["properties"]["speed"]["maximum"] == 200.0
