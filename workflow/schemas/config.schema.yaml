@@ -45,8 +45,8 @@ properties:
         high: {type: [number, string], description: "high (+1) level in the key's SI unit, or a rail name"}
         source: {type: string, description: one-line source of the levels, default: ""}
   base_model:
-    type: object
-    description: "all other model keys (track, solver, evaluation), validated by railtrack itself; `railtrack describe` lists them with units and defaults"
+    $ref: model.schema.yaml
+    description: "all other model keys (track, solver, evaluation): the model schema generated from railtrack's model specification (docs/model-keys.md; `railtrack describe`)"
     default: {}
   analysis:
     type: object

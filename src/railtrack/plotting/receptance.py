@@ -48,10 +48,10 @@ def plot_receptance_comparison(
         ax.grid(True, which="both", alpha=0.3)
         axd.grid(True, which="both", alpha=0.3)
     axes[0, 0].legend(fontsize=8, loc="lower left")
-    r = ex.params["rail"]
+    r = ex.params.rail
     fig.suptitle(
-        f"Rail receptance, {ex.n_bays} bays, S = {ex.spacing:g} m, {ex.rail.name} ({r['theory']}), "
-        f"pad {ex.params['pad']['stiffness']:.3g} N/m",
+        f"Rail receptance, {ex.n_bays} bays, S = {ex.spacing:g} m, {ex.rail.name} ({r.theory}), "
+        f"pad {ex.params.pad.stiffness:.3g} N/m",
         fontsize=11,
     )
     save(fig, path, dpi=130)
