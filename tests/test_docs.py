@@ -105,9 +105,7 @@ SKIP_DIRS = {"results", "logs", "build", "dist", "__pycache__"}
 
 # Files of other parts of the project that still carry such a reference; each is to be fixed, and this
 # list shrinks with it (an entry that no longer offends fails the test, so the list cannot go stale).
-KNOWN_OFFENDERS = {
-    "tests/dynamics/test_interaction.py",  # docstring of test_modal_vs_direct_centre_point: "Issue 3"
-}
+KNOWN_OFFENDERS: set[str] = set()
 
 
 def _project_files():

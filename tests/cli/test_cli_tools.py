@@ -129,7 +129,7 @@ class Block(importlib.abc.MetaPathFinder):
         if name == "snakemake" or name.startswith("snakemake."):
             raise ImportError("snakemake is not installed (blocked by the test)")
 sys.meta_path.insert(0, Block())
-import railtrack.doe, railtrack.track.exact, railtrack.io.netcdf, railtrack.plotting.histories, railtrack.plotting.effects, railtrack.plotting.receptance, railtrack.dynamics.resonance, railtrack.study.design_study, railtrack.study.speed_sweep, railtrack.study.alias_check, railtrack.study.followup
+import railtrack.doe, railtrack.dynamics.exact, railtrack.io.netcdf, railtrack.plotting.histories, railtrack.plotting.effects, railtrack.plotting.receptance, railtrack.dynamics.resonance, railtrack.study.design_study, railtrack.study.speed_sweep, railtrack.study.alias_check, railtrack.study.followup
 from railtrack import cli
 sys.exit(cli.main(sys.argv[1:]))
 """

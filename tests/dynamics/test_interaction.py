@@ -86,7 +86,7 @@ def test_centre_point_model_is_the_papers(centre_point):
 
 
 def test_modal_vs_direct_centre_point(centre_point):
-    """Issue 3: maxima of sigma_A, sigma_B, sigma_C and the contact force agree within 0.5 %.
+    """Maxima of sigma_A, sigma_B, sigma_C and the contact force agree within 0.5 %.
 
     The modal run is the model file as it stands (116 mode pairs with the residual
     terms). Measured: F 0.03 %, sigma_A 0.21 %, sigma_B 0.08 %, sigma_C 0.01 %.
@@ -295,7 +295,7 @@ def test_comparison_mode_sleeper_passing_frequency(theory, spacing, kmh):
 
 
 def test_comparison_mode_shear_and_direct_solver():
-    """Timoshenko rail ripples more than Euler-Bernoulli (numerics.md: ~15 % on the peak
+    """Timoshenko rail ripples more than Euler-Bernoulli (~15 % on the peak
     from sleeper passing); the direct solver reproduces the modal ripple."""
     v = 100 / 3.6
     _, F_eb, _, _ = sleeper_passing("euler-bernoulli", 0.6, v)

@@ -191,7 +191,7 @@ def _lowest_modes(tr, k=10):
 
 
 def test_pinned_pinned_formula_reproduces_reference():
-    """verification.md: UIC60, S = 0.6 m, kappa = 0.4: ~1068 Hz Timoshenko, 1423 Hz Euler
+    """docs/verification.md: UIC60, S = 0.6 m, kappa = 0.4: ~1068 Hz Timoshenko, 1423 Hz Euler
     (the reference's Euler value uses a slightly different I: 0.5 % allowed)."""
     f_t = timoshenko_pinned_pinned(2.1e11, 8.1e10, 0.4, 60.21 / 76.7e-4, 76.7e-4, 3040e-8, 0.6)
     f_e = np.pi / (2 * 0.6**2) * np.sqrt(2.1e11 * 3040e-8 / 60.21)

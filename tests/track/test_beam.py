@@ -187,7 +187,7 @@ def test_simply_supported_midspan_load_with_shear():
 
 def test_simply_supported_timoshenko_frequency():
     """Consistent mass incl. rotary inertia: the lowest frequency of a pinned 0.6 m rail span with
-    12 elements matches the lower root of the Timoshenko frequency equation (verification.md).
+    12 elements matches the lower root of the Timoshenko frequency equation (docs/verification.md).
     The consistent IIE mass converges as L_e^2 here (+1.0 % with 4, +0.27 % with 8, +0.11 % with
     12 elements per span): 0.3 % tolerance; the Euler value lies 33 % higher."""
     n_el, S = 12, 0.6

@@ -29,7 +29,7 @@ def timoshenko_winkler(EI, kGA, k, P=P):
     """w0, M0 under a point load on an infinite Timoshenko beam on a Winkler bed (static).
 
     For x >= 0, w = Re(A e^{lam x}), psi = Re(A r e^{lam x}) with the decaying root of
-    lam^4 - (k/kGA) lam^2 + k/EI = 0 and r = lam - k/(kGA lam) (verification.md, omega = 0
+    lam^4 - (k/kGA) lam^2 + k/EI = 0 and r = lam - k/(kGA lam) (docs/verification.md, omega = 0
     with rho A omega^2 -> -k). Conditions: psi(0) = 0 (symmetry), k * int_0^inf w dx = P/2.
     """
     if np.isfinite(kGA):
@@ -88,7 +88,7 @@ K_BED = MODEL_SPEC["track"]["ballast"]["stiffness_end"].default  # 6e7 N/m per m
 @pytest.mark.parametrize("n_el", [200, 400])  # element 0.15 m and 0.075 m (beta L_e = 0.19, 0.10)
 def test_long_sleeper_beam_euler_vs_hetenyi(n_el):
     """30 m free-free beam (12 pi/beta): the ends are e^-19 away from the load.
-    The issue asks for <= 1 %; the Hermite element is far better (measured 6e-6 and 4e-7),
+    1 % would do; the Hermite element is far better (measured 6e-6 and 4e-7),
     so 1e-3 is used: a wrong foundation matrix or element factor fails it by orders of magnitude."""
     EI, _, _ = _sleeper_section()
     w0, m0 = _winkler_beam(30.0, n_el, EI, np.inf, K_BED)

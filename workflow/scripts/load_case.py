@@ -2,12 +2,12 @@
 
 from railtrack.dynamics.interaction import simulate
 from railtrack.io.atomic import log_to
-from railtrack.io.modelfile import load_model
+from railtrack.io.modelfile import read_model
 from railtrack.io.netcdf import to_dataset, write_atomic
 from railtrack.plotting.histories import contact_force_history
 
 log_to(snakemake.log[0])
-result = simulate(load_model(snakemake.input.model))
+result = simulate(read_model(snakemake.input.model))
 ds = to_dataset(result)
 write_atomic(ds, snakemake.output.nc)
 contact_force_history(ds, snakemake.output.png)

@@ -20,9 +20,7 @@ def zone_sections(model):
     the clamped rail end).
     """
     e = model.evaluation
-    return np.arange(e.first_sleeper, e.last_sleeper + 1), np.arange(
-        e.first_sleeper + 1, e.last_sleeper + 1
-    )
+    return np.arange(e.first_sleeper, e.last_sleeper + 1), np.arange(e.first_sleeper + 1, e.last_sleeper + 1)
 
 
 def section_columns(result, kind, sections):

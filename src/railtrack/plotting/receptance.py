@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 
+from railtrack.dynamics.exact import receptance_comparison
 from railtrack.plotting.style import save
-from railtrack.track.exact import receptance_comparison
 
 
 def plot_receptance_comparison(
@@ -17,12 +17,12 @@ def plot_receptance_comparison(
     the middle one) and midway between it and the next. The Timoshenko (or Euler, per
     the rail theory) pinned-pinned frequency is marked. The lower panels show the
     relative difference |H_FE - H_exact| / |H_exact|. The arguments are those of
-    :func:`railtrack.track.exact.receptance_comparison`; ``path`` is the output PNG.
+    :func:`railtrack.dynamics.exact.receptance_comparison`; ``path`` is the output PNG.
 
     Returns
     -------
     dict
-        The receptances drawn (see :func:`railtrack.track.exact.receptance_comparison`).
+        The receptances drawn (see :func:`railtrack.dynamics.exact.receptance_comparison`).
     """
     out = receptance_comparison(track_model_dict, f_max, n_freq, meshes, sleeper, f_min)
     f, H_ex, H_fe, f_pp, points, j, ex = (

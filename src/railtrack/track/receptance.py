@@ -3,7 +3,7 @@
 ``H(omega) F = (K + i omega C - omega^2 M)^-1 F`` with the track's sparse mass, damping and
 stiffness matrices (time factor ``e^{i omega t}``, ``w`` positive downwards). The modal
 expansion (:meth:`railtrack.dynamics.modal.ModalBasis.receptance`), the exact dynamic-stiffness
-comparison (:func:`railtrack.track.exact.fe_receptance`) and the coupled wheel-track
+comparison (:func:`railtrack.dynamics.exact.fe_receptance`) and the coupled wheel-track
 receptance (:func:`railtrack.dynamics.resonance.coupled_receptance`) are checked against or
 built on this function.
 """

@@ -264,7 +264,7 @@ def member_stiffness(s, length, EI, kGA, rhoA, rhoI, k_f=0.0, c_f=0.0):
 
 
 def pinned_pinned_frequency(spacing, EI, kGA, rhoA, rhoI):
-    """Pinned-pinned frequency of a rail span S [Hz] (``verification.md``).
+    """Pinned-pinned frequency of a rail span S [Hz] (``docs/verification.md``).
 
     Euler-Bernoulli (``kGA = inf``, ``rhoI = 0``): ``f = pi/(2 S^2) sqrt(EI/m)``;
     Timoshenko: the lower root omega^2 of

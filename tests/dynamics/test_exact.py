@@ -3,12 +3,8 @@
 import numpy as np
 import pytest
 
-import railtrack.track.exact as exact_mod
-from railtrack.dynamics.modal import modal_analysis
-from railtrack.errors import ModelError
-from railtrack.track.assembly import TrackModel
-from railtrack.track.beam import closed_form_stiffness
-from railtrack.track.exact import (
+import railtrack.dynamics.exact as exact_mod
+from railtrack.dynamics.exact import (
     ExactStructure,
     ExactTrack,
     _with_mesh,
@@ -20,6 +16,10 @@ from railtrack.track.exact import (
     solve_eigen,
     wavenumbers,
 )
+from railtrack.dynamics.modal import modal_analysis
+from railtrack.errors import ModelError
+from railtrack.track.assembly import TrackModel
+from railtrack.track.beam import closed_form_stiffness
 
 # UIC60-like rail and a sleeper-like member
 EI, KGA, RHOA, RHOI = 6.4e6, 2.5e8, 60.0, 7850 * 3.04e-5
@@ -151,7 +151,7 @@ def test_simply_supported_member_natural_frequencies(theory):
 
 
 def test_pinned_pinned_reference_values():
-    # verification.md: UIC60, S = 0.6 m: 1423 Hz Euler, about 1068 Hz Timoshenko with kappa = 0.4
+    # docs/verification.md: UIC60, S = 0.6 m: 1423 Hz Euler, about 1068 Hz Timoshenko with kappa = 0.4
     tr = ExactTrack({"track": {"n_bays": 5, "sleeper_spacing": 0.6, "rail": {"section": "UIC60"}}})
     assert tr.pinned_pinned_frequency == pytest.approx(1068, rel=0.02)
     f_e = pinned_pinned_frequency(0.6, tr.rail_EI, np.inf, tr.rail_rhoA, 0.0)
@@ -160,7 +160,7 @@ def test_pinned_pinned_reference_values():
 
 @pytest.mark.parametrize("f", [0.0, 80.0, 300.0, 1000.0, 3000.0])
 def test_infinite_beam_receptance_limit(f):
-    """Euler rail on a continuous viscoelastic support: alpha = -(1+i)/(4 EI kappa^3) (verification.md)."""
+    """Euler rail on a continuous viscoelastic support: alpha = -(1+i)/(4 EI kappa^3) (docs/verification.md)."""
     k, c, L = 1.0e8, 1.0e5, 200.0
     st = ExactStructure(6)
     st.add_member([0, 1, 2, 3], L, EI, np.inf, RHOA, 0.0, k, c)
