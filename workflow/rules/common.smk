@@ -57,7 +57,9 @@ SOLVER_CODE = package_files("model", "track", "dynamics", "io/netcdf.py", "runti
 ANALYSIS_CODE = package_files("doe", "study/models.py", "study/design_study.py", "io/tables.py")
 PLOT_CODE = package_files("plotting/style.py", "plotting/histories.py", "plotting/effects.py")
 # the opt-in targets, each its own module of railtrack.study and its figure
-SPEED_SWEEP_CODE = package_files("dynamics/resonance.py", "study/speed_sweep.py", "plotting/style.py", "plotting/speed.py")
+SPEED_SWEEP_CODE = package_files(
+    "dynamics/resonance.py", "study/speed_sweep.py", "plotting/style.py", "plotting/speed.py"
+)
 ALIAS_CHECK_CODE = package_files("study/alias_check.py", "plotting/style.py", "plotting/alias_check.py")
 FOLLOWUP_CODE = package_files("study/followup.py", "plotting/style.py", "plotting/followup.py")
 

@@ -28,7 +28,9 @@ rule load_cases:
 
 rule receptance:
     input:
-        code=package_files("track", "dynamics/exact.py", "dynamics/modal.py", "plotting/style.py", "plotting/receptance.py"),
+        code=package_files(
+            "track", "dynamics/exact.py", "dynamics/modal.py", "plotting/style.py", "plotting/receptance.py"
+        ),
     output:
         report("results/figures/receptance.png", category="Track", caption="../report/receptance.rst"),
     log:
