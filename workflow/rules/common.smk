@@ -30,7 +30,7 @@ onstart:
 
 for _configfile in workflow.configfiles:  # Snakemake's loader keeps the last of repeated keys: refuse them
     study_models.check_config_file(_configfile)
-study_models.check_config_sections(config)  # a retired section (load_case): say where its keys went
+study_models.check_config_sections(config)  # load_case retired; base_model by the model validator
 validate(config, "../schemas/config.schema.yaml")
 study_models.check_factors(config["factors"])
 DESIGN = study_models.build_design(config)

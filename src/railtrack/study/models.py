@@ -46,7 +46,12 @@ def check_config_file(path) -> None:
 
 
 def check_config_sections(config: dict) -> None:
-    """Refuse the retired ``load_case`` section, saying where each of its keys went."""
+    """Check what the JSON schema would report less clearly, before it runs.
+
+    Refuses the retired ``load_case`` section, saying where each of its keys went, and checks
+    ``base_model`` with the model validator, so that a bad model key gets railtrack's message
+    (the key, the value and what is allowed) instead of a dump of the schema.
+    """
     if "load_case" in config:
         lc = config["load_case"] if isinstance(config["load_case"], dict) else {}
         moved = "; ".join(f"load_case.{k} -> {LOAD_CASE_KEYS.get(k, 'base_model.wheel.' + k)}" for k in lc) or (
@@ -56,6 +61,12 @@ def check_config_sections(config: dict) -> None:
             f"load_case = {config['load_case']!r}: the study config has no load_case section any more; "
             f"the wheel and the vehicle are part of base_model: {moved}"
         )
+    base = config.get("base_model")
+    if isinstance(base, dict):
+        try:
+            validate_model(base)
+        except ModelError as e:
+            raise ModelError(f"base_model: {e}") from None
 
 
 def check_factors(factors: dict) -> None:
