@@ -26,21 +26,14 @@ factors:
   H: {name: c_ball, key: track.ballast.damping, low: 2.5e+4, high: 1.0e+5,
       source: "47-59 kN s/m per half sleeper spread over 1.35 m, bracketed; N s/m per m"}
 
-base_model:                 # the model of every run before the factors are set (see `railtrack describe`), SI units
-  wheel:                    # the moving wheel: one wheel of a 2M62 locomotive at 100 km/h (several
-                            # wheels and a bogie: a vehicle section, see config/bogie.yaml and docs/vehicle.md)
-    mass: 1925.0            # kg, half the unsprung mass of a 2M62 wheel-set
-    static_load: 9.9e+4     # N, static wheel load F0 (half the 198 kN axle load)
-    speed: 27.77777777777778  # m/s, 100 km/h (exactly 100 / 3.6)
-    contact: hertz
-    hertz_constant: 9.0e+10   # N/m^1.5
-    contact_stiffness: 1.2e+9 # N/m, used when contact: linear
-  track:
-    n_bays: 36              # load ramp of 16 bays from bay 2, zone sleepers 20-27, free end 9 bays beyond
-    rail: {theory: timoshenko, elements_per_bay: 4}
-    sleeper: {model: beam, elements_per_segment: 2}
-  solver: {method: modal, n_modes: 116, residual: true, integrator: exponential, time_step: 5.0e-5}
-  evaluation: {first_sleeper: 20, last_sleeper: 27, output_time_step: 2.0e-4}
+base_model:                 # the model of every run before the factors are set, SI units. Every key left
+                            # out takes its model default, which exists once, in the model specification
+                            # (`railtrack describe`, docs/model-keys.md): one wheel of a 2M62 locomotive
+                            # (wheel.*) at 100 km/h with Hertz contact, the 36-bay track (load ramp of 16
+                            # bays from bay 2, zone sleepers 20-27), the Sh1 sleeper, the exponential
+                            # modal integrator. Several wheels and a bogie: a vehicle section
+                            # (config/bogie.yaml, docs/vehicle.md).
+  solver: {n_modes: 116}    # the 36-bay track's modes up to about 590 Hz
 
 analysis:
   responses: [sigma_rail_seat, sigma_sleeper_centre, sigma_rail, contact_force, wheel_displacement]

@@ -188,8 +188,8 @@ def test_rigid_timoshenko_without_residual_or_direct_is_refused():
 
 def _with_config(wheel_contact, residual):
     cfg = copy.deepcopy(CONFIG)
-    cfg["base_model"]["wheel"]["contact"] = wheel_contact
-    cfg["base_model"]["solver"]["residual"] = residual
+    cfg["base_model"].setdefault("wheel", {})["contact"] = wheel_contact
+    cfg["base_model"].setdefault("solver", {})["residual"] = residual
     return cfg
 
 

@@ -157,7 +157,7 @@ def test_snakemake_validate_resolves_the_model_schema_and_leaves_base_model_alon
     before = copy.deepcopy(config["base_model"])
     validate(config, str(ROOT / "workflow" / "schemas" / "config.schema.yaml"))
     assert config["base_model"] == before  # the study's models do not change
-    config["base_model"]["track"]["pad"] = {"stiffnes": 1.0}
+    config["base_model"].setdefault("track", {})["pad"] = {"stiffnes": 1.0}
     with pytest.raises(Exception, match="stiffnes"):
         validate(config, str(ROOT / "workflow" / "schemas" / "config.schema.yaml"))
 

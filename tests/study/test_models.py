@@ -18,7 +18,7 @@ CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
 
 
 def test_the_base_model_carries_the_wheel_once_at_100_kmh():
-    wheel = models.base_model(CONFIG)["wheel"]
+    wheel = models.model_at(CONFIG, {})["wheel"]  # the model defaults: the config restates none of them
     assert wheel["speed"] == 100.0 / 3.6  # exactly the float of 100 km/h in m/s
     assert wheel["speed"] * 3.6 == 100.0
     assert (wheel["mass"], wheel["static_load"], wheel["contact"]) == (1925.0, 9.9e4, "hertz")

@@ -46,7 +46,7 @@ properties:
         source: {type: string, description: one-line source of the levels, default: ""}
   base_model:
     $ref: model.schema.yaml
-    description: "all other model keys (track, solver, evaluation): the model schema generated from railtrack's model specification (docs/model-keys.md; `railtrack describe`)"
+    description: "the model of every run before the factors set their keys (wheel, vehicle, track, irregularity, solver, evaluation; SI units): the model schema generated from railtrack's model specification (docs/model-keys.md; `railtrack describe`)"
     default: {}
   analysis:
     type: object
