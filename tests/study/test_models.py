@@ -68,3 +68,12 @@ def test_speed_model_keeps_the_distance_per_step_and_caps_the_step():
     assert slow["solver"]["time_step"] == 2.0e-4  # 20 x the study's 5e-5 s capped
     kept = speed_model(base, 50.0, constant_step_length=False)
     assert kept["solver"]["time_step"] == dt0
+
+
+def test_the_order_of_the_factors_in_the_config_does_not_change_the_runs():
+    """A --configfile overriding one factor moves it to the front of config['factors'] (Snakemake's merge)."""
+    moved = copy.deepcopy(CONFIG)
+    moved["factors"] = {"D": moved["factors"]["D"], **{k: v for k, v in moved["factors"].items() if k != "D"}}
+    assert list(moved["factors"])[0] == "D"
+    assert models.build_design(moved).coded.equals(models.build_design(CONFIG).coded)
+    assert models.run_models(moved) == models.run_models(CONFIG)

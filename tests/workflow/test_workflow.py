@@ -125,6 +125,28 @@ def test_one_factor_level_reruns_only_its_runs(smoke_study, tmp_path):
     assert counts.get("analyse") == 1 and counts.get("responses") == 1
 
 
+def test_a_configfile_overriding_one_factor_reruns_only_its_runs(smoke_study, tmp_path):
+    """Only the changed level in the extra --configfile: Snakemake's merge moves factor D to the front of
+    the factors, which must not reorder the design (the runs would get other factors' levels)."""
+    partial = tmp_path / "partial.yaml"
+    partial.write_text(yaml.safe_dump({"factors": {"D": {"high": 2.5e8}}}))
+    res = run_snakemake(
+        [
+            "-s",
+            str(REPO / "Snakefile"),
+            "-c2",
+            "--directory",
+            str(smoke_study),
+            "--configfile",
+            str(SMOKE),
+            str(partial),
+            "-n",
+        ]
+    )
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert res.jobs.get("simulate") == 9, res.jobs  # 8 of the 16 runs at D high, and the centre run
+
+
 @pytest.mark.parametrize(
     "patch, message",
     [

@@ -11,11 +11,12 @@ from __future__ import annotations
 import pandas as pd
 
 from railtrack.doe import FactorialDesign, analyse
+from railtrack.study.models import factor_letters
 
 
 def full_design(config: dict) -> FactorialDesign:
     """The full two-level factorial over the study's factors (2^8 = 256 runs)."""
-    return FactorialDesign.full(list(config["factors"]))
+    return FactorialDesign.full(factor_letters(config))
 
 
 def full_run_sources(full: FactorialDesign, design: FactorialDesign, reuse: bool = True) -> dict:

@@ -10,14 +10,14 @@ from __future__ import annotations
 import pandas as pd
 
 from railtrack.model.responses import STRESSES
-from railtrack.study.models import optimum_point
+from railtrack.study.models import factor_letters, optimum_point
 
 
 def followup_factors(config: dict, effects: pd.DataFrame | None = None) -> list[str]:
     """Factors of the follow-up: the configured list, or the ``n_factors`` largest
     ``max over the stresses of |main effect| / factorial mean`` (``auto``)."""
     fu = config["followup"]
-    letters = list(config["factors"])
+    letters = factor_letters(config)
     if fu["factors"] != "auto":
         bad = [f for f in fu["factors"] if f not in letters]
         if bad or len(set(fu["factors"])) != len(fu["factors"]):
@@ -46,7 +46,7 @@ def followup_table(config: dict, factors: list[str], optimum: pd.DataFrame | Non
     from railtrack.doe import central_composite, three_level
 
     fu = config["followup"]
-    letters = list(config["factors"])
+    letters = factor_letters(config)
     if fu["kind"] == "ccd":
         d = central_composite(factors, alpha=1.0, center_points=fu["center_points"])
     else:
@@ -74,7 +74,7 @@ def fit_followup(config: dict, table: pd.DataFrame, responses: pd.DataFrame) -> 
     """
     from railtrack.doe import canonical_analysis, fit_quadratic, optimise
 
-    letters = list(config["factors"])
+    letters = factor_letters(config)
     factors = list(table["factors"].iloc[0])
     others = {f: float(table[f].iloc[0]) for f in letters if f not in factors}
     names = [r for r in config["analysis"]["responses"] if r in responses]

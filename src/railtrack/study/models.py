@@ -99,6 +99,16 @@ def check_factors(factors: dict) -> None:
             raise ModelError(f"{where}: low and high level are both {f['low']!r}; a factor needs two levels")
 
 
+def factor_letters(config: dict) -> list[str]:
+    """The factors' letters in design order: alphabetical, whatever order the config lists them in.
+
+    Snakemake's merge of a ``--configfile`` moves an overridden factor to the front of
+    ``config['factors']``, and the rules hand the factors to their scripts with sorted keys: one
+    fixed order keeps the run models, the design table and the analysis on the same columns.
+    """
+    return sorted(config["factors"])
+
+
 def build_design(config: dict) -> FactorialDesign:
     """The study design from ``config['design']`` (generators, centre points, resolution).
 
@@ -106,7 +116,7 @@ def build_design(config: dict) -> FactorialDesign:
     design instead: its runs r01.. first (the same models), then the mirror-image runs.
     """
     d = config["design"]
-    letters = list(config["factors"])
+    letters = factor_letters(config)
     design = FactorialDesign.from_generators(
         letters, d["generators"], center_points=d["center_points"], resolution=d.get("resolution")
     )
