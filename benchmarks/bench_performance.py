@@ -293,13 +293,16 @@ def peer(args):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", nargs="*", default=["all"], choices=["all", "threads", "startup", "scaling", "peer"])
+    kinds = ["all", "threads", "startup", "scaling", "peer"]
+    ap.add_argument("what", nargs="*", help=f"what to measure: {', '.join(kinds)} (default: all)")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--bays", type=int, nargs="+", default=[25, 50, 100, 200])
     ap.add_argument("--max-frequency", type=float, default=200.0)
     ap.add_argument("--busy", type=int, default=1, help="spinning processes during the thread benchmark")
     args = ap.parse_args(argv)
-    what = ["threads", "startup", "peer", "scaling"] if "all" in args.what else args.what
+    if set(args.what) - set(kinds):  # not argparse choices: Python 3.11 rejects an empty list against them
+        ap.error(f"what: {', '.join(sorted(set(args.what) - set(kinds)))} is not one of {', '.join(kinds)}")
+    what = ["threads", "startup", "peer", "scaling"] if not args.what or "all" in args.what else args.what
     import railtrack
 
     print(f"railtrack {railtrack.__version__}, Python {sys.version.split()[0]}, {os.cpu_count()} cores")

@@ -123,8 +123,9 @@ def main(argv=None) -> int:
         if args.command == "check":
             result = simulate(model, steps=1)  # the same checks as simulate, and one time step
             print(yaml.safe_dump(model.to_dict(), sort_keys=False), end="")
+            pairs = result.info.get("n_mode_pairs")
             print(
-                f"# checked: {result.info['n_dof']} DOFs, {result.info.get('n_mode_pairs', 'no')} mode pairs, "
+                f"# checked: {result.info['n_dof']} DOFs, {'no' if pairs is None else f'{pairs:g}'} mode pairs, "
                 f"{result.info['n_steps']} time steps of {result.info['time_step']:.3g} s, one of them run"
             )
             return 0

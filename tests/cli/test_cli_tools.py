@@ -47,9 +47,14 @@ def test_describe_formats_list_every_key(capsys):
     md = capsys.readouterr().out.splitlines()
     assert md[0].startswith("| key | unit |") and len(md) == 2 + len(rows)
     assert all(line.count(" | ") == 4 for line in md[2:])  # a '|' in a meaning is escaped
+    from railtrack.model.spec import keys_markdown
+
+    assert "\n".join(md) in keys_markdown()  # the docs table of model keys, row for row
     assert cli.main(["describe"]) == 0
     text = capsys.readouterr().out
-    assert text.startswith("track.n_bays [1]: default 36\n") and text.count("\n    ") == len(rows)
+    assert text.startswith("track.n_bays [1]: default 36; allowed: whole number; >= 2\n")
+    assert text.count("\n    ") == len(rows)
+    assert "track.pad.stiffness [N/m]: default 200000000; allowed: > 0\n" in text
 
 
 def test_describe_into_a_closed_pipe_has_no_traceback():

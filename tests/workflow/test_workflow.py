@@ -150,8 +150,8 @@ def test_a_configfile_overriding_one_factor_reruns_only_its_runs(smoke_study, tm
 @pytest.mark.parametrize(
     "patch, message",
     [
-        ({"factors": {"D": {"low": -1.0e8}}}, "track.pad.stiffness"),
-        ({"factors": {"C": {"high": "R99"}}}, "unknown rail 'R99'"),
+        ({"factors": {"D": {"low": -1.0e8}}}, "factors.D.low = -100000000.0: track.pad.stiffness must be > 0"),
+        ({"factors": {"C": {"high": "R99"}}}, "factors.C.high = 'R99': unknown rail 'R99'"),
         ({"base_model": {"wheel": {"speed": "fast"}}}, "wheel.speed"),
         ({"load_case": {"speed_kmh": 100.0}}, "load_case.speed_kmh -> base_model.wheel.speed [m/s]"),
         ({"base_model": {"track": {"n_baays": 25}}}, "n_baays"),
@@ -177,6 +177,7 @@ def test_bad_config_stops_with_the_key(tmp_path, patch, message):
     res = snakemake(tmp_path / "work", "-n", configfile=bad)
     assert res.returncode != 0
     assert message in res.stdout + res.stderr
+    assert "Traceback" not in res.stdout + res.stderr and "File \"" not in res.stdout + res.stderr
     assert not (tmp_path / "work" / "results").exists()
 
 

@@ -7,6 +7,8 @@ from pathlib import Path
 from snakemake.utils import validate
 
 import railtrack
+from railtrack.doe.errors import DesignError
+from railtrack.errors import ModelError
 from railtrack.io.tables import plain
 from railtrack.runtime import snakemake_locks
 from railtrack.study import alias_check as alias_study
@@ -28,15 +30,18 @@ onstart:
     snakemake_locks.claim()  # this process holds the lock now
 
 
-for _configfile in workflow.configfiles:  # Snakemake's loader keeps the last of repeated keys: refuse them
-    study_models.check_config_file(_configfile)
-study_models.check_config_sections(config)  # load_case retired; base_model by the model validator
-validate(config, "../schemas/config.schema.yaml")
-# a --configfile that overrides one factor moves it to the front: keep the design order (A, B, ...)
-config["factors"] = {letter: config["factors"][letter] for letter in study_models.factor_letters(config)}
-study_models.check_factors(config["factors"])
-DESIGN = study_models.build_design(config)
-MODELS = study_models.run_models(config, DESIGN)  # plain, repr-stable dicts: one per run
+try:  # a bad config stops with railtrack's message (the key, the value, what is allowed), no traceback
+    for _configfile in workflow.configfiles:  # Snakemake's loader keeps the last of repeated keys: refuse them
+        study_models.check_config_file(_configfile)
+    study_models.check_config_sections(config)  # load_case retired; base_model by the model validator
+    validate(config, "../schemas/config.schema.yaml")
+    # a --configfile that overrides one factor moves it to the front: keep the design order (A, B, ...)
+    config["factors"] = {letter: config["factors"][letter] for letter in study_models.factor_letters(config)}
+    study_models.check_factors(config["factors"])
+    DESIGN = study_models.build_design(config)
+    MODELS = study_models.run_models(config, DESIGN)  # plain, repr-stable dicts: one per run
+except (ModelError, DesignError) as _error:
+    sys.exit(f"railtrack: config error: {_error}")
 RUNS = list(MODELS)
 CENTRE_RUN = DESIGN.centre_runs[0] if DESIGN.centre_runs else None
 

@@ -102,11 +102,19 @@ def variables_markdown() -> str:
 
 
 def main(argv=None) -> int:
-    """Write the page to the path given (default: standard output)."""
-    argv = sys.argv[1:] if argv is None else argv
+    """``python -m railtrack.io.variables [OUTPUT]``: write the page to OUTPUT (default: standard output)."""
+    import argparse
+
+    ap = argparse.ArgumentParser(
+        prog="python -m railtrack.io.variables",
+        description="The table of the NetCDF variables railtrack writes (docs/netcdf-variables.md), from "
+        "three small runs written and read back.",
+    )
+    ap.add_argument("output", nargs="?", help="markdown file to write (default: standard output)")
+    args = ap.parse_args(argv)
     text = variables_markdown()
-    if argv:
-        Path(argv[0]).write_text(text, encoding="utf-8")
+    if args.output:
+        Path(args.output).write_text(text, encoding="utf-8")
     else:
         sys.stdout.write(text)
     return 0

@@ -489,6 +489,14 @@ MODEL_SPEC: dict = {
 }
 
 
+def _reads_as_float(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
 def _check_leaf(key: str, p: Param, value):
     if value is None:
         if p.nullable:
@@ -498,7 +506,7 @@ def _check_leaf(key: str, p: Param, value):
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             hint = (
                 " (write exponents with a sign, e.g. 4.0e+6: YAML reads 4.0e6 as a string)"
-                if isinstance(value, str)
+                if isinstance(value, str) and _reads_as_float(value)
                 else ""
             )
             raise ModelError(f"{key} must be a number [{p.unit}], got {value!r}{hint}")

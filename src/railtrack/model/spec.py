@@ -41,6 +41,7 @@ def describe_rows() -> list[dict]:
             "key": key,
             "unit": p.unit or "",
             "choices": list(p.choices or []),
+            "allowed": allowed(p),
             "default": p.default if p.kind != "segments" else "(five segments)",
             "doc": p.doc,
         }
@@ -58,18 +59,25 @@ def describe(fmt: str = "text") -> str:
     if fmt == "json":
         return json.dumps(rows, indent=1, default=str) + "\n"
     if fmt == "markdown":
-        lines = ["| key | unit | default | allowed | meaning |", "|---|---|---|---|---|"]
-        lines += [
-            f"| `{r['key']}` | {_cell(r['unit'])} | `{r['default']!r}` | {_cell(', '.join(r['choices']))} | {_cell(r['doc'])} |"
-            for r in rows
-        ]
-        return "\n".join(lines) + "\n"
+        return "\n".join(key_table()) + "\n"
     out = []
-    for r in rows:
-        unit = f" [{r['unit']}]" if r["unit"] else ""
-        choices = f" one of {', '.join(r['choices'])};" if r["choices"] else ""
-        out.append(f"{r['key']}{unit}:{choices} default {r['default']!r}\n    {r['doc']}\n")
+    for key, p in leaves():
+        unit = f" [{p.unit}]" if p.unit else ""
+        out.append(f"{key}{unit}: default {_default(p)}; allowed: {allowed(p) or 'any'}\n    {p.doc}\n")
     return "".join(out)
+
+
+def _default(p: Param) -> str:
+    return "five Sh1 segments" if p.kind == "segments" else _literal(p.default)
+
+
+def key_table() -> list[str]:
+    """The markdown table of every model key (``railtrack describe --format markdown``, docs/model-keys.md)."""
+    lines = ["| key | unit | default | allowed | meaning |", "|---|---|---|---|---|"]
+    lines += [
+        f"| `{key}` | {_cell(p.unit)} | `{_default(p)}` | {_cell(allowed(p))} | {_cell(p.doc)} |" for key, p in leaves()
+    ]
+    return lines
 
 
 def allowed(p: Param) -> str:
@@ -193,12 +201,8 @@ def keys_markdown() -> str:
         "validates `base_model` against the JSON schema generated from the same specification",
         "(`workflow/schemas/model.schema.yaml`).",
         "",
-        "| key | unit | default | allowed | meaning |",
-        "|---|---|---|---|---|",
+        *key_table(),
     ]
-    for key, p in leaves():
-        default = "five Sh1 segments" if p.kind == "segments" else _literal(p.default)
-        lines.append(f"| `{key}` | {_cell(p.unit)} | `{default}` | {_cell(allowed(p))} | {_cell(p.doc)} |")
     return "\n".join(lines) + "\n"
 
 

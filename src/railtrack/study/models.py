@@ -87,14 +87,16 @@ def check_factors(factors: dict) -> None:
             leaf = spec_leaf(key)
         except (KeyError, TypeError, AttributeError):
             raise ModelError(f"{where}.key = {key!r} is not a model key (see `railtrack describe`)") from None
-        if key == RAIL_KEY:
-            for lv in ("low", "high"):
-                rail_section(f[lv])
-        elif leaf.kind != "number":
+        if key != RAIL_KEY and leaf.kind != "number":
             raise ModelError(f"{where}.key = {key!r} is not a numeric model key or {RAIL_KEY}")
-        else:
-            for lv in ("low", "high"):
-                validate_model(set_value({}, key, f[lv]))  # reuses the key's own range check
+        for lv in ("low", "high"):
+            try:
+                if key == RAIL_KEY:
+                    rail_section(f[lv])
+                else:
+                    validate_model(set_value({}, key, f[lv]))  # reuses the key's own range check
+            except ModelError as e:
+                raise ModelError(f"{where}.{lv} = {f[lv]!r}: {e}") from None
         if f["low"] == f["high"]:
             raise ModelError(f"{where}: low and high level are both {f['low']!r}; a factor needs two levels")
 
