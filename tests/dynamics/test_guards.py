@@ -31,7 +31,8 @@ CENTRE = Path(__file__).parents[2] / "config" / "models" / "centre_point.yaml"
 
 @pytest.fixture(scope="module")
 def stiff_centre():
-    """The centre-point track (25 bays, 80 mode pairs) with a stiff linear contact, 1e10 N/m."""
+    """The centre-point track (config/models/centre_point.yaml: 36 bays, 116 mode pairs) with a stiff linear
+    contact, 1e10 N/m."""
     from railtrack.io.modelfile import load_model
 
     return _with(load_model(CENTRE), wheel__contact="linear", wheel__contact_stiffness=1.0e10)
@@ -57,9 +58,9 @@ def _unguarded(monkeypatch, model):
 
 @pytest.mark.parametrize("factor", [0.9, 0.97, 1.03, 1.1, 1.3])
 def test_stability_limit_sweep(factor, stiff_centre, stiff_limit, monkeypatch):
-    """Inside the derived limit the guard passes and the run stays at ~1.07 F0; just beyond it the guard refuses.
-    Unguarded, 1.1 and 1.3 times the limit diverge (contact force > 1e6 F0): the limit is real and the guard at
-    most 10 % conservative (at 1.03 times the growth is local to a few wheel positions and dies out)."""
+    """Inside the derived limit (8.0e-4 s) the guard passes and the run stays at ~1.03 F0; beyond it the guard
+    refuses. Unguarded, 1.03, 1.1 and 1.3 times the limit all diverge (contact force > 1e6 F0): the limit is
+    real and the guard at most 3 % conservative."""
     assert 5e-4 < stiff_limit < 1e-3
     model = _with(stiff_centre, solver__time_step=factor * stiff_limit)
     F0 = 99.0e3
@@ -72,7 +73,7 @@ def test_stability_limit_sweep(factor, stiff_centre, stiff_limit, monkeypatch):
         return
     with pytest.raises(guards.NumericalGuardError, match="stability limit"):
         simulate(model)
-    if factor > 1.05:
+    if factor > 1:
         F = np.abs(_unguarded(monkeypatch, model).contact_force)
         assert not (F.max() < 1e6 * F0), F.max()  # diverged (or NaN)
 

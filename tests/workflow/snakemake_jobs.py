@@ -37,6 +37,17 @@ main()
 """
 
 
+REPO = Path(__file__).resolve().parents[2]
+SMOKE = REPO / "config" / "test" / "smoke.yaml"
+
+
+def study(workdir, *configfiles, options=(), targets=()) -> subprocess.CompletedProcess:
+    """The repository's workflow at -c2 in ``workdir`` with ``configfiles`` (default: the smoke study)
+    merged on top of config/config.yaml; ``result.jobs`` as in :func:`run_snakemake`."""
+    cmd = ["-s", REPO / "Snakefile", "-c2", "--directory", workdir, *options, "--configfile", *(configfiles or [SMOKE])]
+    return run_snakemake([*cmd, "--", *targets] if targets else cmd)
+
+
 def run_snakemake(args, cwd=None, timeout=600) -> subprocess.CompletedProcess:
     """``snakemake *args`` with this Python; the result carries ``jobs``: rule -> job count, and ``total``."""
     with tempfile.TemporaryDirectory() as tmp:

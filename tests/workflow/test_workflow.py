@@ -10,34 +10,20 @@ import importlib.util
 import re
 import shutil
 import subprocess
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 import xarray as xr
 import yaml
-from snakemake_jobs import run_snakemake
-
-REPO = Path(__file__).resolve().parents[2]
-SMOKE = REPO / "config" / "test" / "smoke.yaml"
+from snakemake_jobs import REPO, SMOKE, study
 
 pytestmark = pytest.mark.skipif(importlib.util.find_spec("snakemake") is None, reason="snakemake not installed")
 
 
 def snakemake(workdir, *args, configfile=SMOKE):
     """``snakemake`` on the smoke study (or ``configfile``); ``result.jobs``: the job counts Snakemake planned."""
-    cmd = [
-        "-s",
-        str(REPO / "Snakefile"),
-        "-c2",
-        "--directory",
-        str(workdir),
-        "--configfile",
-        str(configfile),
-        *args,
-    ]
-    return run_snakemake(cmd)
+    return study(workdir, configfile, options=args)
 
 
 @pytest.fixture(scope="module")
@@ -130,19 +116,7 @@ def test_a_configfile_overriding_one_factor_reruns_only_its_runs(smoke_study, tm
     the factors, which must not reorder the design (the runs would get other factors' levels)."""
     partial = tmp_path / "partial.yaml"
     partial.write_text(yaml.safe_dump({"factors": {"D": {"high": 2.5e8}}}))
-    res = run_snakemake(
-        [
-            "-s",
-            str(REPO / "Snakefile"),
-            "-c2",
-            "--directory",
-            str(smoke_study),
-            "--configfile",
-            str(SMOKE),
-            str(partial),
-            "-n",
-        ]
-    )
+    res = study(smoke_study, SMOKE, partial, options=["-n"])
     assert res.returncode == 0, res.stderr[-2000:]
     assert res.jobs.get("simulate") == 9, res.jobs  # 8 of the 16 runs at D high, and the centre run
 
@@ -177,7 +151,7 @@ def test_bad_config_stops_with_the_key(tmp_path, patch, message):
     res = snakemake(tmp_path / "work", "-n", configfile=bad)
     assert res.returncode != 0
     assert message in res.stdout + res.stderr
-    assert "Traceback" not in res.stdout + res.stderr and "File \"" not in res.stdout + res.stderr
+    assert "Traceback" not in res.stdout + res.stderr and 'File "' not in res.stdout + res.stderr
     assert not (tmp_path / "work" / "results").exists()
 
 

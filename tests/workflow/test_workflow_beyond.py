@@ -13,8 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from snakemake_jobs import run_snakemake
-from test_workflow import REPO, SMOKE
+from snakemake_jobs import SMOKE, study
 
 pytestmark = pytest.mark.skipif(importlib.util.find_spec("snakemake") is None, reason="snakemake not installed")
 
@@ -30,20 +29,7 @@ def run(workdir, extra, *targets, options=()):
     ``result.jobs``: the job counts Snakemake planned."""
     extra_file = workdir.parent / "extra.yaml"
     extra_file.write_text(yaml.safe_dump(extra or {}))
-    cmd = [
-        "-s",
-        str(REPO / "Snakefile"),
-        "-c2",
-        "--directory",
-        str(workdir),
-        *options,
-        "--configfile",
-        str(SMOKE),
-        str(extra_file),
-        "--",
-        *targets,
-    ]
-    return run_snakemake(cmd)
+    return study(workdir, SMOKE, extra_file, options=options, targets=targets)
 
 
 @pytest.fixture(scope="module")
