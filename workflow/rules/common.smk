@@ -1,4 +1,4 @@
-# Helpers and constants shared by the rules (the other rule files define none used elsewhere):
+# Helpers and constants shared by the rules (no other rule file defines any that is used elsewhere);
 # config validation, the design, one model per run, the code inputs of each stage and the input
 # functions of the opt-in targets.
 import sys
