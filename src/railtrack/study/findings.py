@@ -243,33 +243,33 @@ def write_findings(directory, out_path, paper_directory=None, bogie_directory=No
     return text
 
 
-README_BEGIN = (
+FINDINGS_BEGIN = (
     "<!-- findings:begin: generated from results/findings.md"
     " by `python -m railtrack.study.findings docs/findings.md` -->"
 )
-README_END = "<!-- findings:end -->"
+FINDINGS_END = "<!-- findings:end -->"
 
 
-def readme_with_findings(readme: str, findings_text: str, demote: int = 1) -> str:
-    """``readme`` with the block between :data:`README_BEGIN` and :data:`README_END` replaced by the findings.
+def page_with_findings(page: str, findings_text: str, demote: int = 1) -> str:
+    """``page`` with the block between :data:`FINDINGS_BEGIN` and :data:`FINDINGS_END` replaced by the findings.
 
-    The findings' headings are demoted by ``demote`` levels to sit under the README's own section.
+    The findings' headings are demoted by ``demote`` levels to sit under the page's own section.
 
     Raises
     ------
     ValueError
-        If the README does not hold each marker exactly once, in order.
+        If the page does not hold each marker exactly once, in order.
     """
     if (
-        readme.count(README_BEGIN) != 1
-        or readme.count(README_END) != 1
-        or readme.index(README_BEGIN) > readme.index(README_END)
+        page.count(FINDINGS_BEGIN) != 1
+        or page.count(FINDINGS_END) != 1
+        or page.index(FINDINGS_BEGIN) > page.index(FINDINGS_END)
     ):
-        raise ValueError(f"the README must hold {README_BEGIN!r} and then {README_END!r}, once each")
+        raise ValueError(f"the page must hold {FINDINGS_BEGIN!r} and then {FINDINGS_END!r}, once each")
     lines = [("#" * demote + line) if line.startswith("#") else line for line in findings_text.strip().splitlines()]
-    head, rest = readme.split(README_BEGIN)
-    _, tail = rest.split(README_END)
-    return head + README_BEGIN + "\n" + "\n".join(lines) + "\n" + README_END + tail
+    head, rest = page.split(FINDINGS_BEGIN)
+    _, tail = rest.split(FINDINGS_END)
+    return head + FINDINGS_BEGIN + "\n" + "\n".join(lines) + "\n" + FINDINGS_END + tail
 
 
 def main(argv=None) -> int:
@@ -280,12 +280,12 @@ def main(argv=None) -> int:
     from railtrack.io.atomic import write_text
 
     p = argparse.ArgumentParser(prog="python -m railtrack.study.findings", description=main.__doc__)
-    p.add_argument("readme")
+    p.add_argument("page", help="markdown page holding the findings markers (docs/findings.md)")
     p.add_argument("findings", nargs="?", default="results/findings.md")
     p.add_argument("--demote", type=int, default=1, help="heading levels added to the findings page (default 1)")
     args = p.parse_args(argv)
-    text = readme_with_findings(Path(args.readme).read_text(), Path(args.findings).read_text(), demote=args.demote)
-    write_text(text, args.readme)
+    text = page_with_findings(Path(args.page).read_text(), Path(args.findings).read_text(), demote=args.demote)
+    write_text(text, args.page)
     return 0
 
 
