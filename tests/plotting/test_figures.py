@@ -122,7 +122,7 @@ def test_followup_figure(tmp_path):
     pvs = pd.DataFrame(
         {"run": table.index, "kind": table["kind"], "response": "sigma_rail", "simulated": y, "predicted": fit.fitted}
     )
-    followup.followup(table, pvs, functions, pd.DataFrame(), tmp_path / "followup.png")
+    followup.followup(table, pvs, functions, tmp_path / "followup.png")
     assert_png(tmp_path / "followup.png")
 
 

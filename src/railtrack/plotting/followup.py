@@ -9,7 +9,7 @@ import pandas as pd
 from railtrack.plotting.style import save
 
 
-def followup(table: pd.DataFrame, pvs: pd.DataFrame, functions: dict, optimum: pd.DataFrame, path):
+def followup(table: pd.DataFrame, pvs: pd.DataFrame, functions: dict, path):
     """Top: predicted vs simulated; bottom: slices of each surface through the follow-up centre."""
     names = list(functions)
     factors = next(iter(functions.values()))["factors"]
