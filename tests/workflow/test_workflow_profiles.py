@@ -38,14 +38,15 @@ RUN_TARGETS = [f"results/runs/r{i:02d}.nc" for i in range(1, 7)]
 
 
 def _finished(workdir):
-    """Runs that Snakemake has recorded as finished: metadata written, no incomplete marker."""
+    """Runs that Snakemake has recorded as finished: for both outputs of the run (the NetCDF file and the
+    model file; Snakemake finalises them one after the other) metadata written and no incomplete marker."""
     meta = workdir / ".snakemake"
-    out = []
-    for target in RUN_TARGETS:
-        key = base64.b64encode(target.encode()).decode()
-        if (meta / "metadata" / key).is_file() and not (meta / "incomplete" / key).exists():
-            out.append(target)
-    return out
+
+    def recorded(path):
+        key = base64.b64encode(path.encode()).decode()
+        return (meta / "metadata" / key).is_file() and not (meta / "incomplete" / key).exists()
+
+    return [t for t in RUN_TARGETS if recorded(t) and recorded(t.removesuffix(".nc") + ".yaml")]
 
 
 def _interrupt_midway(workdir, sig):
