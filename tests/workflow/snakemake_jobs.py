@@ -41,20 +41,22 @@ REPO = Path(__file__).resolve().parents[2]
 SMOKE = REPO / "config" / "test" / "smoke.yaml"
 
 
-def study(workdir, *configfiles, options=(), targets=()) -> subprocess.CompletedProcess:
+def study(workdir, *configfiles, options=(), targets=(), env=None) -> subprocess.CompletedProcess:
     """The repository's workflow at -c2 in ``workdir`` with ``configfiles`` (default: the smoke study)
     merged on top of config/config.yaml; ``result.jobs`` as in :func:`run_snakemake`."""
     cmd = ["-s", REPO / "Snakefile", "-c2", "--directory", workdir, *options, "--configfile", *(configfiles or [SMOKE])]
-    return run_snakemake([*cmd, "--", *targets] if targets else cmd)
+    return run_snakemake([*cmd, "--", *targets] if targets else cmd, env=env)
 
 
-def run_snakemake(args, cwd=None, timeout=600) -> subprocess.CompletedProcess:
-    """``snakemake *args`` with this Python; the result carries ``jobs``: rule -> job count, and ``total``."""
+def run_snakemake(args, cwd=None, timeout=600, env=None) -> subprocess.CompletedProcess:
+    """``snakemake *args`` with this Python (and ``env``, default this process's environment); the result
+    carries ``jobs``: rule -> job count, and ``total``."""
     with tempfile.TemporaryDirectory() as tmp:
         stats = Path(tmp) / "jobs.json"
         res = subprocess.run(
             [sys.executable, "-c", DRIVER, str(stats), *map(str, args)],
             cwd=cwd,
+            env=env,
             capture_output=True,
             text=True,
             timeout=timeout,

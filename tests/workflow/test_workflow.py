@@ -7,6 +7,7 @@ Runs ``snakemake -s <repo>/Snakefile --configfile config/test/smoke.yaml --direc
 from __future__ import annotations
 
 import importlib.util
+import os
 import re
 import shutil
 import subprocess
@@ -109,6 +110,18 @@ def test_one_factor_level_reruns_only_its_runs(smoke_study, tmp_path):
     counts = res.jobs
     assert counts.get("simulate") == 9, counts
     assert counts.get("analyse") == 1 and counts.get("responses") == 1
+
+
+def test_the_workflow_runs_the_railtrack_of_its_own_checkout(tmp_path):
+    """Another railtrack first on the path (an older install, another checkout) is not used: not when the
+    workflow is read, and not by a job script (the design job runs for real)."""
+    shadow = tmp_path / "shadow" / "railtrack"
+    shadow.mkdir(parents=True)
+    (shadow / "__init__.py").write_text('raise ImportError("the railtrack of another checkout was imported")\n')
+    env = {**os.environ, "PYTHONPATH": str(shadow.parent)}
+    res = study(tmp_path / "work", targets=["results/design/design.csv"], env=env)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert res.jobs.get("design") == 1 and (tmp_path / "work" / "results" / "design" / "design.csv").is_file()
 
 
 def test_a_configfile_overriding_one_factor_reruns_only_its_runs(smoke_study, tmp_path):

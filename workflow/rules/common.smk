@@ -1,10 +1,18 @@
 # Helpers and constants shared by the rules (no other rule file defines any that is used elsewhere);
 # config validation, the design, one model per run, the code inputs of each stage and the input
 # functions of the opt-in targets.
+import os
 import sys
 from pathlib import Path
 
 from snakemake.utils import validate
+
+# The workflow runs the railtrack of its own checkout (src/), whichever railtrack is installed, if any
+# (another checkout, an older release, none); the job scripts, separate processes, get it by PYTHONPATH.
+_SRC = str(Path(workflow.basedir) / "src")
+sys.path.insert(0, _SRC)
+if _SRC not in os.environ.get("PYTHONPATH", "").split(os.pathsep):
+    os.environ["PYTHONPATH"] = os.pathsep.join(p for p in (_SRC, os.environ.get("PYTHONPATH")) if p)
 
 import railtrack
 from railtrack.doe.errors import DesignError
