@@ -43,8 +43,6 @@ try:  # a bad config stops with railtrack's message (the key, the value, what is
         study_models.check_config_file(_configfile)
     study_models.check_config_sections(config)  # load_case retired; base_model by the model validator
     validate(config, "../schemas/config.schema.yaml")
-    # a --configfile that overrides one factor moves it to the front: keep the design order (A, B, ...)
-    config["factors"] = {letter: config["factors"][letter] for letter in study_models.factor_letters(config)}
     study_models.check_factors(config["factors"])
     DESIGN = study_models.build_design(config)
     MODELS = study_models.run_models(config, DESIGN)  # plain, repr-stable dicts: one per run

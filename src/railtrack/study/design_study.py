@@ -18,14 +18,15 @@ import pandas as pd
 from railtrack.doe import FactorialDesign, analyse, best_levels
 from railtrack.model.parameters import spec_leaf
 from railtrack.model.responses import RESPONSES, STRESSES
-from railtrack.study.models import RAIL_KEY, factor_value, physical_value
+from railtrack.study.models import RAIL_KEY, factor_letters, factor_value, physical_value
 
 
 def design_table(config: dict, design: FactorialDesign) -> pd.DataFrame:
     """Run id, coded A..H and physical values side by side (``design.csv``)."""
     coded = design.coded
     out = coded.copy()
-    for letter, f in config["factors"].items():
+    for letter in factor_letters(config):
+        f = config["factors"][letter]
         unit = "m^2" if f["key"] == RAIL_KEY else spec_leaf(f["key"]).unit
         col = f"{f['name']} [{unit}]"
         out[col] = [physical_value(f, x) for x in coded[letter]]
