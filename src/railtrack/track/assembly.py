@@ -86,11 +86,28 @@ class TrackModel:
 
     # ------------------------------------------------------------------ assembly
     def _add(self, which, dofs, mat):
-        dofs = np.asarray(dofs)
-        self._rows.append(np.repeat(dofs, len(dofs)))
-        self._cols.append(np.tile(dofs, len(dofs)))
+        """Append blocks to the COO triplets: ``mat[b]`` on ``dofs[b]`` of matrix ``which[b]`` ("M", "C", "K").
+
+        ``dofs`` (n_blocks, m) or (m,), ``mat`` (n_blocks, m, m) or (m, m), ``which`` one key or one per
+        block. The entries keep the order of one block after the other (with zeros in the other two
+        matrices), so duplicates are summed in the same order whether the blocks come one by one or
+        stacked.
+        """
+        dofs = np.asarray(dofs).reshape(-1, np.shape(dofs)[-1])
+        nb, m = dofs.shape
+        mat = np.broadcast_to(mat, (nb, m, m)).reshape(nb, m * m)
+        which = np.broadcast_to(np.asarray(which), (nb,))
+        self._rows.append(np.repeat(dofs, m, axis=1).ravel())
+        self._cols.append(np.tile(dofs, (1, m)).ravel())
         for key in self._vals:
-            self._vals[key].append(mat.ravel() if key == which else np.zeros(mat.size))
+            self._vals[key].append(np.where((which == key)[:, None], mat, 0.0).ravel())
+
+    @staticmethod
+    def _element_matrices(cache, *args):
+        """element_matrices, computed once per distinct set of properties (sleepers repeat theirs)."""
+        if args not in cache:
+            cache[args] = element_matrices(*args)
+        return cache[args]
 
     def _build(self):
         t = self.params
@@ -109,10 +126,8 @@ class TrackModel:
         Kr, Mr, _, _ = element_matrices(le, self.rail_EI, self.rail_kGA, rail.mass_per_length, rhoI)
         self.rail_element_stiffness = Kr
         self.rail_phi = shear_parameter(self.rail_EI, self.rail_kGA, le)
-        for e in range(n_rail_nodes - 1):
-            d = [2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3]
-            self._add("K", d, Kr)
-            self._add("M", d, Mr)
+        d = 2 * np.arange(n_rail_nodes - 1)[:, None] + np.arange(4)
+        self._add(["K", "M"] * (n_rail_nodes - 1), np.repeat(d, 2, axis=0), np.tile([Kr, Mr], (n_rail_nodes - 1, 1, 1)))
         n_full = 2 * n_rail_nodes
         fixed = []
         for end, node in (("left_end", 0), ("right_end", n_rail_nodes - 1)):
@@ -135,18 +150,19 @@ class TrackModel:
             el_props = sleeper_element_properties(t, self.segments, y)
             n_sn = len(y)
             self.seat_node = int(np.argmin(abs(y - s.rail_seat)))
+            cache = {}
+            local = 2 * np.arange(len(el_props))[:, None] + np.arange(4)  # element DOFs from the sleeper's first
             for j in range(n):
                 base = n_full
                 n_full += 2 * n_sn
                 factor = b.end_sleeper_stiffness_factor if j == n - 1 else 1.0
                 fixed.append(base + 1)  # symmetry at the sleeper centre: no rotation
+                blocks = []  # per element: K, M, C
                 for e, (L, EI, kGA, rA, rI, kf, cf, seg) in enumerate(el_props):
-                    d = [base + 2 * e, base + 2 * e + 1, base + 2 * e + 2, base + 2 * e + 3]
-                    Kb, Ms, Kf, Cf = element_matrices(L, EI, kGA, rA, rI, kf * factor, cf)
-                    self._add("K", d, Kb + Kf)
-                    self._add("M", d, Ms)
-                    self._add("C", d, Cf)
-                    sleeper_elements.append((j, e, d, Kb + Kf, Cf, seg))
+                    Kb, Ms, Kf, Cf = self._element_matrices(cache, L, EI, kGA, rA, rI, kf * factor, cf)
+                    blocks += [Kb + Kf, Ms, Cf]
+                    sleeper_elements.append((j, e, list(base + local[e]), blocks[-3], Cf, seg))
+                self._add(["K", "M", "C"] * len(el_props), np.repeat(base + local, 3, axis=0), np.array(blocks))
                 seat_dofs.append(base + 2 * self.seat_node)
             self.sleeper_mass = sum(p[3] * p[0] for p in el_props)
         else:
@@ -161,13 +177,11 @@ class TrackModel:
                 self._add("C", d, np.array([[c_s]]))
                 seat_dofs.append(d[0])
         self.pad_on_rail_element = {}  # rail element -> [(dofs incl. seat, K block, C block)] of distributed pads
-        for j in range(n):
-            if t.pad.model == "point":
-                d = [2 * self.rail_seat_nodes[j], seat_dofs[j]]
-                spring = np.array([[1.0, -1.0], [-1.0, 1.0]])
-                self._add("K", d, pad_k * spring)
-                self._add("C", d, pad_c * spring)
-                continue
+        if t.pad.model == "point":
+            d = np.repeat(np.column_stack([2 * self.rail_seat_nodes, seat_dofs]), 2, axis=0)
+            spring = np.array([[1.0, -1.0], [-1.0, 1.0]])
+            self._add(["K", "C"] * n, d, np.tile([pad_k * spring, pad_c * spring], (n, 1, 1)))
+        for j in range(n if t.pad.model != "point" else 0):
             for e, d, block in distributed_pad_blocks(
                 self.rail_x, self.rail_seat_nodes[j] * le, t.pad.width, self.rail_phi
             ):
