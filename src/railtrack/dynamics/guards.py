@@ -162,6 +162,157 @@ def coupled_eigenvalues(lam, g, c, g_res, mass, k_contact):
     return np.linalg.eigvals(A)
 
 
+# ------------------------------------------------------------------ structured eigenvalues (secular equation)
+#: an approximate root is accepted when the disc that certainly holds a root has at most this radius, relative to |root|
+SECULAR_RTOL = 1e-10
+
+
+def secular_roots(poles, residues, b1, b2, tol=1e-12, max_iter=30):
+    """Roots of ``1 + sum_k [a_k / (s - p_k) + conj(a_k) / (s - conj(p_k))] + b1 / s + b2 / s^2 = 0``, certified.
+
+    The eigenvalues of a diagonal-plus-rank-one matrix with conjugate pairs of poles (the kept modes) and a
+    double pole at 0 (the wheel): for each of ``B`` problems (rows of ``residues``) the 2 (K + 1) roots, by the
+    Aberth-Ehrlich iteration on the monic polynomial ``P(s) = s^2 prod_k (s - p_k)(s - conj p_k) f(s)`` with its
+    conjugate symmetry (one approximation per pair), started from the first-order root beside each pole and the
+    quadratic of the double pole. O(K^2) per iteration instead of the O(K^3) of a dense eigen-solution.
+
+    Every root is certified by the inclusion theorem for simultaneous approximations z_i of the n roots of a
+    monic polynomial (Braess & Hadeler 1973): the discs ``|s - z_i| <= n |P(z_i)| / prod_{j != i} |z_i - z_j|``
+    hold every root, and k of them disjoint from the rest hold exactly k. With |P(z_i)| bounded from above
+    including the rounding of f, disjoint discs of radius <= ``SECULAR_RTOL |z_i|`` locate each root, none
+    missed.
+
+    Parameters
+    ----------
+    poles : ndarray, complex, shape (K,)
+        One pole of each conjugate pair.
+    residues : ndarray, complex, shape (B, K)
+        a_k of each problem.
+    b1, b2 : float or ndarray, shape (B,)
+        Real coefficients of the double pole at 0.
+
+    Returns
+    -------
+    roots : ndarray, complex, shape (B, K + 1)
+        One root of each conjugate pair (the others are their conjugates).
+    ok : ndarray of bool, shape (B,)
+        Problems whose roots are certified; the others (e.g. a pair of real roots, which the symmetric
+        iteration cannot reach, or discs that overlap) need another method.
+    """
+    p = np.asarray(poles, complex)
+    a = np.atleast_2d(np.asarray(residues, complex))
+    B, K = a.shape
+    b1 = np.broadcast_to(np.asarray(b1, float), (B,))
+    b2 = np.broadcast_to(np.asarray(b2, float), (B,))
+    pp = np.concatenate([p, p.conj()])
+    aa = np.concatenate([a, a.conj()], axis=1)  # (B, 2K)
+    z = np.empty((B, K + 1), complex)
+    # first-order root beside pole k: s = p_k - a_k / (1 + the rest of f at p_k)
+    gap = p[:, None] - pp[None, :]
+    gap[np.arange(K), np.arange(K)] = np.inf
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        rest = 1.0 + (aa[:, None, :] / gap[None]).sum(-1) + b1[:, None] / p + b2[:, None] / p**2
+        z[:, :K] = p - a / rest
+        # the pair from the double pole: R0 s^2 + b1 s + b2 = 0, R0 the regular part of f at 0
+        R0 = 1.0 - (aa / pp).sum(1).real
+        disc = b1 * b1 - 4.0 * R0 * b2
+        z[:, K] = (-b1 + 1j * np.sqrt(np.abs(disc))) / (2.0 * R0)
+    ok = (disc < 0) & np.isfinite(z).all(1)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for b in np.flatnonzero(ok):  # one problem at a time: its (K, 2K) arrays stay in the cache
+            ok[b] = _aberth(z[b], pp, aa[b], b1[b], b2[b], tol, max_iter) and _certified(z[b], pp, aa[b], b1[b], b2[b])
+    return z, ok
+
+
+def _aberth(z, pp, aa, b1, b2, tol, max_iter):
+    """Aberth-Ehrlich iteration in place on the approximations z (one per conjugate pair); True if converged."""
+    active = np.arange(len(z))
+    for _ in range(max_iter):
+        zi = z[active]
+        R = 1.0 / (zi[:, None] - pp[None, :])
+        q = 1.0 / zi
+        f = 1.0 + R @ aa + (b1 + b2 * q) * q
+        df = -((R * R) @ aa) - (b1 + 2.0 * b2 * q) * q * q
+        Z = zi[:, None] - np.concatenate([z, z.conj()])[None, :]
+        Z[np.arange(len(active)), active] = np.inf  # not itself
+        step = 1.0 / (df / f + 2.0 * q + R.sum(1) - (1.0 / Z).sum(1))
+        step[f == 0] = 0.0
+        z[active] = zi - step
+        active = active[~(np.abs(step) <= tol * np.abs(zi))]  # NaN stays active (and fails)
+        if not len(active):
+            return True
+    return False
+
+
+def _certified(z, pp, aa, b1, b2):
+    """Inclusion discs of :func:`secular_roots` (one per approximation and its conjugate): disjoint and small."""
+    m = len(z)
+    n = 2 * m
+    R = 1.0 / (z[:, None] - pp[None, :])
+    T = R * aa
+    q = 1.0 / z
+    f = 1.0 + T.sum(1) + (b1 + b2 * q) * q
+    size = 1.0 + np.abs(T).sum(1) + np.abs(b1 * q) + np.abs(b2 * q * q)
+    f_bound = np.abs(f) + 4.0 * n * np.finfo(float).eps * size  # |f| plus its rounding
+    dist = np.abs(z[:, None] - np.concatenate([z, z.conj()])[None, :])  # (m, n)
+    dist[np.arange(m), np.arange(m)] = 1.0
+    # log |P(z_i)| - log prod_{j != i} |z_i - z_j|, P = s^2 prod (s - p) f
+    log_ratio = -np.log(np.abs(R)).sum(1) + 2.0 * np.log(np.abs(z)) - np.log(dist).sum(1)
+    radius = 1.01 * n * f_bound * np.exp(log_ratio)
+    dist[np.arange(m), np.arange(m)] = np.inf
+    disjoint = (dist > radius[:, None] + np.concatenate([radius, radius])[None, :]).all()
+    return bool(disjoint and (radius <= SECULAR_RTOL * np.abs(z)).all())
+
+
+def _with_conjugates(z):
+    return np.concatenate([z, z.conj()])
+
+
+def coupled_eigenvalues_along(lam, G, C, g_res, mass, k_contact):
+    """:func:`coupled_eigenvalues` at several wheel positions (rows of G, C; g_res per position).
+
+    Structured: the eigenvalues are the roots of the secular equation compliance + 1/(M s^2) + H(s) = 0,
+    H(s) = sum_k [c_k g_k / (2 (s - lam_k)) + conj] the modal receptance under the wheel
+    (:func:`secular_roots`, divided by the compliance). A position whose roots are not certified, and the rigid
+    contact on the bare modes, get the dense eigenvalues.
+    """
+    compliance = (0.0 if math.isinf(k_contact) else 1.0 / k_contact) + np.asarray(g_res, float)
+    out = [None] * len(compliance)
+    soft = np.flatnonzero(compliance > 0.0)
+    if len(soft):
+        cs = compliance[soft]
+        z, ok = secular_roots(lam, C[soft] * G[soft] / (2.0 * cs[:, None]), 0.0, 1.0 / (mass * cs))
+        for i, j in enumerate(soft):
+            if ok[i]:
+                out[j] = _with_conjugates(z[i])
+    for j, mu in enumerate(out):
+        if mu is None:
+            out[j] = coupled_eigenvalues(lam, G[j], C[j], g_res[j], mass, k_contact)
+    return out
+
+
+def step_spectral_radii(lam, G, C, g_res, mass, k_contact, h):
+    """Spectral radius of :func:`exponential_step_matrix` at several wheel positions (displacement form).
+
+    Its eigenvalues are 0 and the roots mu = 1 + nu of the secular equation (derived from the step: the force
+    grows as mu per step, z = (a0 + a1 mu) F / (mu - E))
+    ``den + (h^2 / M) (1/nu + 1/nu^2) + sum_k [q_k / (nu - e_k) + conj] = 0``, ``e_k = E_k - 1``,
+    ``q_k = c_k (a0_k + E_k a1_k) / 2``, ``den`` the denominator of the step's force equation
+    (:func:`secular_roots` in nu, which keeps the poles near 1 apart at small steps). Positions whose roots are
+    not certified get the dense eigenvalues.
+    """
+    E, W0, W1 = _exponential_weights(lam, h)
+    a0, a1 = W0 * G, W1 * G
+    compliance = 0.0 if math.isinf(k_contact) else 1.0 / k_contact
+    den = h * h / (4.0 * mass) + (C * a1).sum(1).real + np.asarray(g_res, float) + compliance
+    b = h * h / (mass * den)
+    nu, ok = secular_roots(np.expm1(lam * h), C * (a0 + E * a1) / (2.0 * den[:, None]), b, b)
+    rho = np.abs(1.0 + nu).max(1)
+    for j in np.flatnonzero(~ok):
+        rho[j] = spectral_radius(exponential_step_matrix(lam, G[j], C[j], g_res[j], mass, k_contact, h))
+    return rho
+
+
 def _probe_steps(path, spacing, n_probe=3):
     """Steps with the wheel at a few positions across one sleeper bay in the middle of its path."""
     targets = 0.5 * (path.x[0] + path.x[-1]) + np.linspace(0.0, spacing, n_probe, endpoint=False)
@@ -208,8 +359,8 @@ def check_modal_step(solver) -> dict:
         model, (flex + (0.0 if math.isinf(k) else 1.0 / k)) * w.static_load, solver.track.rail.height, info
     )
     growth, f_res, unstable = [], 0.0, 0
-    for j in samples:
-        mu = coupled_eigenvalues(mb.lam, g[j], c[j], solver.g_res[j], w.mass, k)
+    G, C = np.array([g[j] for j in samples]), np.array([c[j] for j in samples])
+    for mu in coupled_eigenvalues_along(mb.lam, G, C, solver.g_res[samples], w.mass, k):
         mu = mu[np.abs(mu) > 0]
         light = -mu.real / np.abs(mu) < MAX_RESONANCE_DAMPING
         growth.append(float(mu.real.max()))
@@ -238,11 +389,17 @@ def check_modal_step(solver) -> dict:
         accel = solver.accel_form
 
         def radius(h, j):
-            a = (vec[j][2][0], w.mass) if accel else None
+            if not accel:  # structured (step_spectral_radii); the acceleration form is rare: dense
+                return float(step_spectral_radii(mb.lam, g[j][None], c[j][None], solver.g_res[[j]], w.mass, k, h)[0])
+            a = (vec[j][2][0], w.mass)
             return spectral_radius(exponential_step_matrix(mb.lam, g[j], c[j], solver.g_res[j], w.mass, k, h, a))
 
         h = path.dt
-        rho = max(radius(h, j) for j in steps)
+        if accel:
+            rho = max(radius(h, j) for j in steps)
+        else:
+            G, C = np.array([g[j] for j in steps]), np.array([c[j] for j in steps])
+            rho = float(step_spectral_radii(mb.lam, G, C, solver.g_res[steps], w.mass, k, h).max())
         info["guard_step_amplification"] = rho
         if rho > 1.0 + STABILITY_TOLERANCE:
             limit = min(stability_limit(lambda hh, j=j: radius(hh, j), h) for j in steps)
