@@ -172,9 +172,10 @@ def secular_roots(poles, residues, b1, b2, tol=1e-12, max_iter=30):
 
     The eigenvalues of a diagonal-plus-rank-one matrix with conjugate pairs of poles (the kept modes) and a
     double pole at 0 (the wheel): for each of ``B`` problems (rows of ``residues``) the 2 (K + 1) roots, by the
-    Aberth-Ehrlich iteration on the monic polynomial ``P(s) = s^2 prod_k (s - p_k)(s - conj p_k) f(s)`` with its
-    conjugate symmetry (one approximation per pair), started from the first-order root beside each pole and the
-    quadratic of the double pole. O(K^2) per iteration instead of the O(K^3) of a dense eigen-solution.
+    Aberth-Ehrlich iteration on the monic polynomial ``P(s) = s^2 prod_k (s - p_k)(s - conj p_k) f(s)``,
+    started from the first-order root beside each pole and the quadratic of the double pole, first with its
+    conjugate symmetry (one approximation per pair), then, where that fails (real roots), with every root
+    on its own. O(K^2) per iteration instead of the O(K^3) of a dense eigen-solution.
 
     Every root is certified by the inclusion theorem for simultaneous approximations z_i of the n roots of a
     monic polynomial (Braess & Hadeler 1973): the discs ``|s - z_i| <= n |P(z_i)| / prod_{j != i} |z_i - z_j|``
@@ -193,11 +194,10 @@ def secular_roots(poles, residues, b1, b2, tol=1e-12, max_iter=30):
 
     Returns
     -------
-    roots : ndarray, complex, shape (B, K + 1)
-        One root of each conjugate pair (the others are their conjugates).
+    roots : ndarray, complex, shape (B, 2 K + 2)
     ok : ndarray of bool, shape (B,)
-        Problems whose roots are certified; the others (e.g. a pair of real roots, which the symmetric
-        iteration cannot reach, or discs that overlap) need another method.
+        Problems whose roots are certified; the others (iteration not converged, overlapping or large discs)
+        need another method.
     """
     p = np.asarray(poles, complex)
     a = np.atleast_2d(np.asarray(residues, complex))
@@ -207,25 +207,37 @@ def secular_roots(poles, residues, b1, b2, tol=1e-12, max_iter=30):
     pp = np.concatenate([p, p.conj()])
     aa = np.concatenate([a, a.conj()], axis=1)  # (B, 2K)
     z = np.empty((B, K + 1), complex)
-    # first-order root beside pole k: s = p_k - a_k / (1 + the rest of f at p_k)
-    gap = p[:, None] - pp[None, :]
-    gap[np.arange(K), np.arange(K)] = np.inf
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # first-order root beside pole k: s = p_k - a_k / (1 + the rest of f at p_k)
+        gap = p[:, None] - pp[None, :]
+        gap[np.arange(K), np.arange(K)] = np.inf
         rest = 1.0 + (aa[:, None, :] / gap[None]).sum(-1) + b1[:, None] / p + b2[:, None] / p**2
         z[:, :K] = p - a / rest
         # the pair from the double pole: R0 s^2 + b1 s + b2 = 0, R0 the regular part of f at 0
         R0 = 1.0 - (aa / pp).sum(1).real
-        disc = b1 * b1 - 4.0 * R0 * b2
-        z[:, K] = (-b1 + 1j * np.sqrt(np.abs(disc))) / (2.0 * R0)
-    ok = (disc < 0) & np.isfinite(z).all(1)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for b in np.flatnonzero(ok):  # one problem at a time: its (K, 2K) arrays stay in the cache
-            ok[b] = _aberth(z[b], pp, aa[b], b1[b], b2[b], tol, max_iter) and _certified(z[b], pp, aa[b], b1[b], b2[b])
-    return z, ok
+        z[:, K] = (-b1 + np.sqrt((b1 * b1 - 4.0 * R0 * b2).astype(complex))) / (2.0 * R0)
+        roots = np.concatenate([z, z.conj()], axis=1)
+        ok = np.zeros(B, bool)
+        for b in range(B):  # one problem at a time: its (K, 2K) arrays stay in the cache
+            if not np.isfinite(z[b]).all():
+                continue
+            args = pp, aa[b], b1[b], b2[b]
+            if _aberth(z[b], *args, tol, max_iter, mirror=True) and _certified(z[b], *args, mirror=True):
+                roots[b], ok[b] = np.concatenate([z[b], z[b].conj()]), True
+                continue
+            # real roots (or a stalled pair): every root on its own, from the symmetric start nudged apart
+            zb = roots[b] * (1.0 + 1e-7 * np.exp(1j * np.arange(2 * K + 2)))
+            if _aberth(zb, *args, tol, 2 * max_iter, mirror=False) and _certified(zb, *args, mirror=False):
+                roots[b], ok[b] = zb, True
+    return roots, ok
 
 
-def _aberth(z, pp, aa, b1, b2, tol, max_iter):
-    """Aberth-Ehrlich iteration in place on the approximations z (one per conjugate pair); True if converged."""
+def _approximations(z, mirror):
+    return np.concatenate([z, z.conj()]) if mirror else z
+
+
+def _aberth(z, pp, aa, b1, b2, tol, max_iter, mirror):
+    """Aberth-Ehrlich iteration in place on the approximations z (``mirror``: with their conjugates); converged?"""
     active = np.arange(len(z))
     for _ in range(max_iter):
         zi = z[active]
@@ -233,7 +245,7 @@ def _aberth(z, pp, aa, b1, b2, tol, max_iter):
         q = 1.0 / zi
         f = 1.0 + R @ aa + (b1 + b2 * q) * q
         df = -((R * R) @ aa) - (b1 + 2.0 * b2 * q) * q * q
-        Z = zi[:, None] - np.concatenate([z, z.conj()])[None, :]
+        Z = zi[:, None] - _approximations(z, mirror)[None, :]
         Z[np.arange(len(active)), active] = np.inf  # not itself
         step = 1.0 / (df / f + 2.0 * q + R.sum(1) - (1.0 / Z).sum(1))
         step[f == 0] = 0.0
@@ -244,28 +256,25 @@ def _aberth(z, pp, aa, b1, b2, tol, max_iter):
     return False
 
 
-def _certified(z, pp, aa, b1, b2):
-    """Inclusion discs of :func:`secular_roots` (one per approximation and its conjugate): disjoint and small."""
+def _certified(z, pp, aa, b1, b2, mirror):
+    """Inclusion discs of :func:`secular_roots` around the approximations: disjoint and small."""
     m = len(z)
-    n = 2 * m
+    allz = _approximations(z, mirror)
+    n = len(allz)
     R = 1.0 / (z[:, None] - pp[None, :])
     T = R * aa
     q = 1.0 / z
     f = 1.0 + T.sum(1) + (b1 + b2 * q) * q
     size = 1.0 + np.abs(T).sum(1) + np.abs(b1 * q) + np.abs(b2 * q * q)
     f_bound = np.abs(f) + 4.0 * n * np.finfo(float).eps * size  # |f| plus its rounding
-    dist = np.abs(z[:, None] - np.concatenate([z, z.conj()])[None, :])  # (m, n)
+    dist = np.abs(z[:, None] - allz[None, :])  # (m, n)
     dist[np.arange(m), np.arange(m)] = 1.0
     # log |P(z_i)| - log prod_{j != i} |z_i - z_j|, P = s^2 prod (s - p) f
     log_ratio = -np.log(np.abs(R)).sum(1) + 2.0 * np.log(np.abs(z)) - np.log(dist).sum(1)
     radius = 1.01 * n * f_bound * np.exp(log_ratio)
     dist[np.arange(m), np.arange(m)] = np.inf
-    disjoint = (dist > radius[:, None] + np.concatenate([radius, radius])[None, :]).all()
+    disjoint = (dist > radius[:, None] + _approximations(radius, mirror)[None, :]).all()
     return bool(disjoint and (radius <= SECULAR_RTOL * np.abs(z)).all())
-
-
-def _with_conjugates(z):
-    return np.concatenate([z, z.conj()])
 
 
 def coupled_eigenvalues_along(lam, G, C, g_res, mass, k_contact):
@@ -284,7 +293,7 @@ def coupled_eigenvalues_along(lam, G, C, g_res, mass, k_contact):
         z, ok = secular_roots(lam, C[soft] * G[soft] / (2.0 * cs[:, None]), 0.0, 1.0 / (mass * cs))
         for i, j in enumerate(soft):
             if ok[i]:
-                out[j] = _with_conjugates(z[i])
+                out[j] = z[i]
     for j, mu in enumerate(out):
         if mu is None:
             out[j] = coupled_eigenvalues(lam, G[j], C[j], g_res[j], mass, k_contact)
