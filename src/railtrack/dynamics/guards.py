@@ -239,15 +239,17 @@ def _approximations(z, mirror):
 def _aberth(z, pp, aa, b1, b2, tol, max_iter, mirror):
     """Aberth-Ehrlich iteration in place on the approximations z (``mirror``: with their conjugates); converged?"""
     active = np.arange(len(z))
+    a1 = np.stack([aa, np.ones_like(aa)], axis=1)  # f and sum_k 1/(s - p_k) in one product
     for _ in range(max_iter):
         zi = z[active]
-        R = 1.0 / (zi[:, None] - pp[None, :])
+        R = np.reciprocal(zi[:, None] - pp[None, :])
         q = 1.0 / zi
-        f = 1.0 + R @ aa + (b1 + b2 * q) * q
+        Ra = R @ a1
+        f = 1.0 + Ra[:, 0] + (b1 + b2 * q) * q
         df = -((R * R) @ aa) - (b1 + 2.0 * b2 * q) * q * q
         Z = zi[:, None] - _approximations(z, mirror)[None, :]
         Z[np.arange(len(active)), active] = np.inf  # not itself
-        step = 1.0 / (df / f + 2.0 * q + R.sum(1) - (1.0 / Z).sum(1))
+        step = 1.0 / (df / f + 2.0 * q + Ra[:, 1] - np.reciprocal(Z).sum(1))
         step[f == 0] = 0.0
         z[active] = zi - step
         active = active[~(np.abs(step) <= tol * np.abs(zi))]  # NaN stays active (and fails)
