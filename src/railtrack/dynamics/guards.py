@@ -163,8 +163,10 @@ def coupled_eigenvalues(lam, g, c, g_res, mass, k_contact):
 
 
 # ------------------------------------------------------------------ structured eigenvalues (secular equation)
-#: an approximate root is accepted when the disc that certainly holds a root has at most this radius, relative to |root|
-SECULAR_RTOL = 1e-10
+#: an approximate root is accepted when the disc that certainly holds it has at most this radius, relative to
+#: |root| (a bound: n times the rounding of f times the product of distance ratios; the roots themselves agree
+#: with dense eigenvalues to ~1e-13)
+SECULAR_RTOL = 1e-8
 
 
 def secular_roots(poles, residues, b1, b2, tol=1e-12, max_iter=30):
