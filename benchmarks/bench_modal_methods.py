@@ -16,6 +16,10 @@ sliced   spectrum slicing: complex shift-invert windows (sparse complex LU of
          inside one disc); duplicates between windows merged by eigenvalue and eigenvector;
 arnoldi  one Arnoldi run without restarts (shift 0, real, two-pass classical Gram-Schmidt in
          BLAS-2), Krylov dimension 2.2 x the wanted eigenvalue count;
+undamped Rayleigh-Ritz of the damped problem on undamped modes (symmetric shift-invert Lanczos,
+         ``--undamped`` times as many as the wanted pairs) plus their static damping correction
+         K^-1 C phi (modal truncation augmentation), one dense eigen-solution of the projected
+         first-order pencil: an approximation, whose error the benchmark prints;
 
 and how far each method's eigenvalues are from ARPACK's (largest relative distance to the
 nearest, both directions, so a missed or spurious mode shows as a large figure).
@@ -138,6 +142,20 @@ def arnoldi(track, radius, m):
     return lam
 
 
+def undamped(track, radius, n_pairs, factor):
+    """Damped eigenvalues |lambda| <= radius from the undamped basis plus its damping correction."""
+    M, C, K, lu = track.M, track.C, track.K, track.K_factor
+    n_u = min(track.n_dof - 2, int(factor * n_pairs))
+    _, phi = sla.eigsh(K, k=n_u, M=M, sigma=0.0, which="LM", v0=np.ones(track.n_dof))
+    V, _ = la.qr(np.hstack([phi, lu.solve(C @ phi)]), mode="economic")
+    Mr, Cr, Kr = (V.T @ (X @ V) for X in (M, C, K))
+    m = V.shape[1]
+    Mi = la.cho_factor(Mr)
+    A = np.block([[np.zeros((m, m)), np.eye(m)], [-la.cho_solve(Mi, Kr), -la.cho_solve(Mi, Cr)]])
+    lam = la.eigvals(A)
+    return lam[(np.abs(lam) <= radius) & (lam.imag >= -1e-9 * np.abs(lam))]
+
+
 def default_krylov(ncvs, repeat=3):
     """ARPACK for the default model's n_modes with several Krylov sizes; profile split of the default size."""
     import cProfile
@@ -196,7 +214,8 @@ def main(argv=None):
     ap.add_argument("--bays", type=int, nargs="+", default=[25, 50, 100])
     ap.add_argument("--max-frequency", type=float, default=200.0)
     ap.add_argument("--window", type=int, default=40, help="eigenvalues per slicing window")
-    ap.add_argument("--methods", nargs="+", default=["arpack", "sliced", "arnoldi"])
+    ap.add_argument("--methods", nargs="+", default=["arpack", "sliced", "arnoldi", "undamped"])
+    ap.add_argument("--undamped", type=float, default=1.3, help="undamped modes per wanted pair (undamped)")
     ap.add_argument(
         "--default-krylov", type=int, nargs="*", help="time the default model's ARPACK at these Krylov sizes"
     )
@@ -224,6 +243,9 @@ def main(argv=None):
             m = min(2 * tr.n_dof - 1, int(2.2 * 2 * len(ref)))
             t_k, lam = cpu(lambda: arnoldi(tr, R, m))
             line += f"  arnoldi m={m} {t_k:7.2f} s (diff {distance(lam, ref):.1e})"
+        if "undamped" in args.methods:
+            t_u, lam = cpu(lambda: undamped(tr, R, len(ref), args.undamped))
+            line += f"  undamped {t_u:7.2f} s (diff {distance(lam, ref):.1e})"
         print(line, flush=True)
 
 

@@ -434,7 +434,7 @@ def track_modes(track, model, info):
     """The modal basis of ``solver.n_modes`` / ``solver.max_frequency``, its cost and band in ``info``."""
     s = model.solver
     t = _time.perf_counter()
-    mb = modal_analysis(track, n_modes=s.n_modes, max_frequency=s.max_frequency)
+    mb = modal_analysis(track, n_modes=s.n_modes, max_frequency=s.max_frequency, method=s.eigensolver, info=info)
     info["modal_time"] = _time.perf_counter() - t
     info["n_mode_pairs"] = mb.n_pairs
     info["max_mode_frequency"] = float(mb.frequencies.max())

@@ -7,7 +7,10 @@ normalisation constants a_n = psi_n^T A psi_n and b_n = psi_n^T B psi_n = -lambd
 decouple the equations into a_n z_n' + b_n z_n = phi_n^T f (paper eq. 4).
 
 The lowest modes come from sparse shift-invert Arnoldi (ARPACK) on B^-1 A, which needs
-only a factorisation of K, because B^-1 A [v1; v2] = [K^-1 (C v1 + M v2); -v1].
+only a factorisation of K, because B^-1 A [v1; v2] = [K^-1 (C v1 + M v2); -v1]; or, on
+request (``eigensolver="reduced"``), from a Rayleigh-Ritz projection of the damped problem
+on undamped modes and their static damping correction: an approximation whose normwise
+backward error is computed for every kept mode and bounded.
 Modes come in complex-conjugate pairs (underdamped) or as real eigenvalues
 (overdamped); one representative of each pair is kept with weight 2, real modes with
 weight 1, so u = sum_n weight_n Re(phi_n z_n).
@@ -15,6 +18,7 @@ weight 1, so u = sum_n weight_n Re(phi_n z_n).
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -29,6 +33,14 @@ from railtrack.track.assembly import unit_columns
 DENSE_MAX_DOF = 1500
 """Largest track (DOFs) whose modes may come from a dense eigen-solution of B^-1 A: that forms
 two dense 2N x 2N matrices (2 x 72 MB at this size), so longer tracks always use ARPACK."""
+
+
+REDUCED_TOLERANCE = 1e-5
+"""Largest normwise backward error of a mode from the reduced eigensolver (measured: the relative
+eigenvalue error is about the backward error, 9e-6 against 9e-6 on 50 and 100 bays)."""
+
+REDUCED_FACTORS = (1.1, 1.3, 1.6)
+"""Undamped modes per wanted mode pair, tried in turn until every kept mode meets the tolerance."""
 
 
 def state_matrices(M, C, K):
@@ -49,6 +61,31 @@ def _representatives(lam, vec, tol=1e-9):
     vec[:, real[keep]] = vec[:, real[keep]].real
     weight = np.where(real[keep], 1.0, 2.0)
     return lam, vec, weight
+
+
+def _select(lam, phi, n_modes, max_frequency, n):
+    """The kept modes, smallest |lambda| first: one of each conjugate pair (weight 2) and the real
+    ones (weight 1), up to ``max_frequency`` [Hz] or ``n_modes`` pairs (``None``: all) of an
+    ``n``-DOF track; ``phi``: eigenvectors (or their coordinates), a column each."""
+    order = np.argsort(np.abs(lam))
+    lam, phi, weight = _representatives(lam[order], phi[:, order])
+    if max_frequency is not None:
+        keep = np.abs(lam) / (2 * np.pi) <= max_frequency
+        if not keep.any():
+            raise ModelError(
+                f"solver.max_frequency = {max_frequency} Hz is below the lowest track mode ({np.abs(lam[0]) / 2 / np.pi:.1f} Hz)"
+            )
+    elif n_modes is None:
+        keep = np.ones(len(lam), bool)
+    else:
+        if n_modes > n:
+            raise ModelError(f"solver.n_modes = {n_modes} exceeds the {n} mode pairs of a {n}-DOF track")
+        cum = np.cumsum(weight) / 2.0
+        keep = cum <= n_modes + 1e-9
+        first_out = np.argmin(keep)
+        if not keep.all() and weight[first_out] == 1 and cum[first_out] - 0.5 <= n_modes:
+            keep[first_out] = True  # do not split a pair of real (overdamped) eigenvalues
+    return lam[keep], phi[:, keep], weight[keep]
 
 
 def _pair_count(weight):
@@ -163,9 +200,42 @@ def undamped_mode_count(track, frequency: float) -> int:
     return int(np.count_nonzero(lu.U.diagonal() < 0.0))
 
 
+def backward_errors(track, lam, phi):
+    """Normwise backward errors of eigenpairs of ``lam^2 M + lam C + K`` (1-norms).
+
+    eta = |(lam^2 M + lam C + K) phi| / ((|lam|^2 |M| + |lam| |C| + |K|) |phi|): the smallest
+    relative change of M, C and K that makes (lam, phi) exact (Tisseur, Linear Algebra Appl.
+    309, 2000). Round-off gives ~1e-15; the eigenvalue error is about eta times its condition.
+    """
+    M, C, K = track.M, track.C, track.K
+    norm = [abs(X).sum(axis=0).max() for X in (M, C, K)]
+    r = (M @ phi) * lam**2 + (C @ phi) * lam + K @ phi
+    scale = (np.abs(lam) ** 2 * norm[0] + np.abs(lam) * norm[1] + norm[2]) * np.abs(phi).sum(axis=0)
+    return np.abs(r).sum(axis=0) / scale
+
+
+def _reduced_modes(track, n_undamped, n_modes, max_frequency):
+    """The kept modes (as :func:`_select`) of the damped problem projected on ``n_undamped``
+    undamped modes and K^-1 C of them (modal truncation augmentation)."""
+    M, C, K, K_factor = track.M, track.C, track.K, track.K_factor
+    _, phi = sla.eigsh(K, k=n_undamped, M=M, sigma=0.0, which="LM", v0=np.ones(track.n_dof))
+    V, _ = la.qr(np.hstack([phi, K_factor.solve(C @ phi)]), mode="economic")
+    Mr, Cr, Kr = (V.T @ (X @ V) for X in (M, C, K))
+    m = V.shape[1]
+    Mr = la.cho_factor(Mr)
+    lam, Y = la.eig(np.block([[np.zeros((m, m)), np.eye(m)], [-la.cho_solve(Mr, Kr), -la.cho_solve(Mr, Cr)]]))
+    lam, Y, weight = _select(lam, Y[:m], n_modes, max_frequency, track.n_dof)
+    return lam, V @ Y, weight
+
+
 @with_limited_blas
 def modal_analysis(
-    track, n_modes: int | None = 150, max_frequency: float | None = None, tol: float = 0.0, method: str = "arpack"
+    track,
+    n_modes: int | None = 150,
+    max_frequency: float | None = None,
+    tol: float = 0.0,
+    method: str = "arpack",
+    info: dict | None = None,
 ) -> ModalBasis:
     """Lowest complex modes of a :class:`~railtrack.track.assembly.TrackModel` (paper eq. 3).
 
@@ -180,9 +250,15 @@ def modal_analysis(
         Keep instead every mode with |lambda| / 2 pi <= max_frequency [Hz].
     tol : float
         ARPACK tolerance (0: machine precision).
-    method : {"arpack", "dense"}
-        Sparse shift-invert Arnoldi on B^-1 A (default), or a dense eigen-solution of
-        B^-1 A (small models and verification only: O(N^3)).
+    method : {"arpack", "reduced", "dense"}
+        Sparse shift-invert Arnoldi on B^-1 A (default, exact to round-off); Rayleigh-Ritz on
+        undamped modes plus their damping correction (``solver.eigensolver = reduced``: long
+        tracks, backward error of every kept mode <= :data:`REDUCED_TOLERANCE`, else a larger
+        basis, else ARPACK with a warning); or a dense eigen-solution of B^-1 A (small models
+        and verification only: O(N^3)).
+    info : dict, optional
+        Receives ``modal_backward_error`` (the largest over the kept modes) and, for
+        ``reduced``, ``modal_undamped_modes`` (the size of the undamped basis used).
 
     Returns
     -------
@@ -200,6 +276,26 @@ def modal_analysis(
         mu, vec = la.eig(matvec(np.eye(2 * n)))
         return -1.0 / mu, vec
 
+    eta = None
+    if method == "reduced":
+        if n_modes is None and max_frequency is None:
+            raise ModelError("the reduced eigensolver needs solver.n_modes or solver.max_frequency")
+        want = n_modes if max_frequency is None else undamped_mode_count(track, 1.05 * max_frequency)
+        for factor in REDUCED_FACTORS:
+            n_undamped = min(n - 2, int(np.ceil(factor * want)) + 4)
+            lam, phi, weight = _reduced_modes(track, n_undamped, n_modes, max_frequency)
+            eta = float(backward_errors(track, lam, phi).max())
+            if eta <= REDUCED_TOLERANCE or n_undamped == n - 2:
+                break
+        if info is not None:
+            info["modal_undamped_modes"] = n_undamped
+        if eta > REDUCED_TOLERANCE:
+            warnings.warn(
+                f"solver.eigensolver = reduced: {n_undamped} undamped modes leave a backward error of {eta:.2g} "
+                f"(more than {REDUCED_TOLERANCE:g}) in the kept modes; the modes come from ARPACK instead",
+                stacklevel=2,
+            )
+            method, eta = "arpack", None
     if method == "dense":
         lam, vec = dense()
     elif method == "arpack":
@@ -227,28 +323,12 @@ def modal_analysis(
             if want > 2 * n // 3 and n <= DENSE_MAX_DOF:  # Arnoldi on most of the spectrum is slower than a dense solve
                 lam, vec = dense()
                 break
-    else:
-        raise ModelError(f"modal method must be 'arpack' or 'dense', got {method!r}")
-    order = np.argsort(np.abs(lam))
-    lam, phi = lam[order], vec[:n, order]
-    lam, phi, weight = _representatives(lam, phi)
-    if max_frequency is not None:
-        keep = np.abs(lam) / (2 * np.pi) <= max_frequency
-        if not keep.any():
-            raise ModelError(
-                f"solver.max_frequency = {max_frequency} Hz is below the lowest track mode ({np.abs(lam[0]) / 2 / np.pi:.1f} Hz)"
-            )
-    elif n_modes is None:
-        keep = np.ones(len(lam), bool)
-    else:
-        if n_modes > n:
-            raise ModelError(f"solver.n_modes = {n_modes} exceeds the {n} mode pairs of a {n}-DOF track")
-        cum = np.cumsum(weight) / 2.0
-        keep = cum <= n_modes + 1e-9
-        first_out = np.argmin(keep)
-        if not keep.all() and weight[first_out] == 1 and cum[first_out] - 0.5 <= n_modes:
-            keep[first_out] = True  # do not split a pair of real (overdamped) eigenvalues
-    lam, phi, weight = lam[keep], phi[:, keep], weight[keep]
+    elif method != "reduced":
+        raise ModelError(f"modal method must be 'arpack', 'reduced' or 'dense', got {method!r}")
+    if method != "reduced":
+        lam, phi, weight = _select(lam, vec[:n], n_modes, max_frequency, n)
+    if info is not None:
+        info["modal_backward_error"] = float(backward_errors(track, lam, phi).max()) if eta is None else eta
     idx = np.argmax(np.abs(phi), axis=0)
     phi = phi / phi[idx, np.arange(phi.shape[1])]
     a = np.einsum("ij,ij->j", phi, C @ phi) + 2 * lam * np.einsum("ij,ij->j", phi, M @ phi)

@@ -168,6 +168,7 @@ class Solver:
     method: str
     n_modes: int
     max_frequency: float | None
+    eigensolver: str
     residual: bool
     integrator: str
     start: str
