@@ -1,7 +1,7 @@
 """Wall times, start-up, scaling with the track length, memory, BLAS threads and the peer case.
 
     python benchmarks/bench_performance.py [all|threads|startup|scaling|peer] [--repeat 3]
-        [--bays 25 50 100 200] [--max-frequency 200] [--busy 1]
+        [--bays 25 50 100 200] [--max-frequency 200] [--eigensolver arpack|reduced] [--busy 1]
 
 Every figure is the best (minimum) of ``--repeat`` runs: the machine is shared and the
 minimum is the least disturbed. Each run is a fresh process (``railtrack simulate`` or a
@@ -217,6 +217,7 @@ def startup(args):
 def scaling(args):
     print(
         f"== scaling: centre-point track, n_bays {args.bays}, max_frequency {args.max_frequency} Hz, "
+        f"eigensolver {args.eigensolver}, "
         f"OPENBLAS_NUM_THREADS=1, best of {args.repeat}"
     )
     cols = (
@@ -245,6 +246,7 @@ def scaling(args):
                 "evaluation.last_sleeper": c + 5,
                 "solver.max_frequency": args.max_frequency,
                 "solver.start": "moving",  # no load ramp: the default's 16-bay ramp does not fit 25 bays
+                "solver.eigensolver": args.eigensolver,
             },
         }
         r = best([run_child(spec, {"OPENBLAS_NUM_THREADS": "1"}) for _ in range(args.repeat)])
@@ -298,6 +300,7 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--bays", type=int, nargs="+", default=[25, 50, 100, 200])
     ap.add_argument("--max-frequency", type=float, default=200.0)
+    ap.add_argument("--eigensolver", default="arpack", help="solver.eigensolver of the scaling runs")
     ap.add_argument("--busy", type=int, default=1, help="spinning processes during the thread benchmark")
     args = ap.parse_args(argv)
     if set(args.what) - set(kinds):  # not argparse choices: Python 3.11 rejects an empty list against them
