@@ -48,11 +48,13 @@ step after each kink. Both are refused for a Timoshenko rail (railtrack.model.pa
 from __future__ import annotations
 
 import math
+import operator
 import time as _time
 import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from railtrack.dynamics import guards
@@ -386,6 +388,20 @@ class _Wheel:
         acc, acc_new = (self.load[k] - F) / self.m, (self.load[k + 1] - F_new) / self.m
         return x + self.h * v + 0.25 * self.h**2 * (acc + acc_new), v + 0.5 * self.h * (acc + acc_new)
 
+    @staticmethod
+    def block_kernels(n):
+        """The trapezoidal rule over n steps at once, from (x_b, v_b) at step b.
+
+        With a_j = (load_j - F_j) / M_a for j = b..b+n:
+        x_(b+1+i) = x_b + (i+1) h v_b + h^2/4 sum_l T[i, l] a_(b+l) and
+        v_(b+1+i) = v_b + h/2 sum_l V[i, l] a_(b+l), i = 0..n-1: ``update`` applied i+1 times
+        (T = 2i+1, 4(i+1-l), 1 and V = 1, 2, 1 for l = 0, 1..i, i+1; zero beyond).
+        """
+        i, l = np.arange(n)[:, None], np.arange(n + 1)[None, :]
+        T = np.where(l == 0, 2 * i + 1, np.where(l <= i, 4 * (i + 1 - l), (l == i + 1).astype(int)))
+        V = np.where((l == 0) | (l == i + 1), 1, np.where(l <= i, 2, 0))
+        return T.astype(float), V.astype(float)
+
 
 def _result(track, path, model, x_a, w_rail, F, sig, info, side):
     sigma_rail = combine_rail_sides(sig["rail_left"], sig["rail_right"], side)
@@ -421,12 +437,25 @@ def zone_operators(track, model):
     return ops, {"sleeper": sleepers, "bay": bays}
 
 
-def contact_vectors(basis, path, k0, k1, P=None):
+def modes_on_path(phi, dofs, *shapes):
+    """sum_i s[k, i] phi[dofs[k, i]] at every step k, (m, r) complex, for each shape array s (m, 4).
+
+    One sparse (m, n_used) matrix of the shape-function values on the DOFs the steps touch, times
+    phi on those DOFs (C order, as real pairs): phi from ARPACK is column-major, and gathering its
+    rows step by step, (m, 4, r), cost more than all else of a modal step.
+    """
+    used, local = np.unique(dofs, return_inverse=True)
+    m = len(dofs)
+    P = np.ascontiguousarray(phi[used]).view(float)
+    rows = np.arange(0, dofs.size + 1, dofs.shape[1])
+    return [(sp.csr_matrix((s.ravel(), local.ravel(), rows), shape=(m, len(used))) @ P).view(complex) for s in shapes]
+
+
+def contact_vectors(basis, path, k0, k1, C_raw=None):
     """g = N^T phi / a (modal load per unit contact force) and c = N^T phi w (rail deflection
-    under the wheel = Re(c . z)) of steps k0..k1-1 of a wheel path."""
-    if P is None:
-        P = basis.phi[path.dofs[k0:k1]]  # (m, 4, r)
-    C_raw = np.einsum("ki,kir->kr", path.N[k0:k1], P)  # N^T phi
+    under the wheel = Re(c . z)) of steps k0..k1-1 of a wheel path (``C_raw``: N^T phi if known)."""
+    if C_raw is None:
+        (C_raw,) = modes_on_path(basis.phi, path.dofs[k0:k1], path.N[k0:k1])
     return C_raw / basis.a, C_raw * basis.weight
 
 
@@ -456,6 +485,8 @@ class _ModalSolver:
     """
 
     CHUNK_BYTES = 2**24  # per (chunk, n_modes) complex array
+    BLOCK_STEPS = 32  # steps per block of the exponential integrator (_exponential)
+    BLOCK_DECAY = 230.0  # largest -ln |E|^p within a block: E^(+-p) stays within 1e(+-100)
 
     def __init__(self, track, path, model, contact, info, ops, flex):
         self.track, self.path, self.model, self.contact, self.info = track, path, model, contact, info
@@ -485,15 +516,14 @@ class _ModalSolver:
         """Modal vectors of steps k0..k1-1: g (modal load per unit contact force), c (rail
         deflection under the wheel = Re(c . z)) and, for the acceleration form, d."""
         mb, path = self.basis, self.path
-        P = mb.phi[path.dofs[k0:k1]]  # (m, 4, r)
-        g, c = contact_vectors(mb, path, k0, k1, P)
         if not self.accel_form:
-            return g, c, None
+            return (*contact_vectors(mb, path, k0, k1), None)
         # rail-head acceleration under the wheel, paper eq. 6: Re(d . z) + Re(c . lam g) F with
         # d = v^2 N''phi w + 2 v N'phi w lam + N phi w lam^2
+        C_raw, cd1, cd2 = modes_on_path(mb.phi, path.dofs[k0:k1], path.N[k0:k1], path.dN[k0:k1], path.d2N[k0:k1])
+        g, c = contact_vectors(mb, path, k0, k1, C_raw)
         v = path.speed
-        cd1 = np.einsum("ki,kir->kr", path.dN[k0:k1], P) * mb.weight
-        cd2 = np.einsum("ki,kir->kr", path.d2N[k0:k1], P) * mb.weight
+        cd1, cd2 = cd1 * mb.weight, cd2 * mb.weight
         return g, c, v * v * cd2 + 2 * v * cd1 * mb.lam + c * mb.lam**2
 
     def run(self):
@@ -544,7 +574,39 @@ class _ModalSolver:
         x0 = (c[0] @ z0).real + g_res[0] * F0 + self.contact.deformation(F0) + r[0]
         return z0, x0, v0
 
+    def block_length(self, lam, h):
+        """Steps per block of the exponential integrator: ``BLOCK_STEPS``, fewer if |E|^-p would
+        exceed exp(``BLOCK_DECAY``) within a block for the most strongly damped mode."""
+        decay = float(np.abs(lam.real).max()) * h  # -ln |E| of that mode per step
+        if decay * (self.BLOCK_STEPS - 1) <= self.BLOCK_DECAY:
+            return self.BLOCK_STEPS
+        return 1 + int(self.BLOCK_DECAY / decay)
+
     def _exponential(self):
+        """Exponential integrator, stepped in blocks of steps (``block_length``).
+
+        Step k -> k+1: z_{k+1} = E z_k + A0_k F_k + A1_{k+1} F_{k+1} with E = exp(lam h) and
+        the first-order-hold weights A0_k = (I0 - I1) g_k, A1_k = I1 g_k. The new contact force
+        F_{k+1} follows from one scalar equation with the rail deflection (in the acceleration
+        form: the rail-head acceleration) predicted without it, y_{k+1} = Re o_{k+1} . (E z_k +
+        A0_k F_k), o = c (or d). That scalar force is the only nonlinearity: over a block of steps
+        from state z_b, y is linear in z_b and in the block's forces,
+
+            y_m = Re o_m . E^(m-b) z_b + sum_{j=b}^{m-1} W_mj F_j,
+            W_mj = Re o_m . E^(m-1-j) Q_j,   Q_b = A0_b,   Q_j = A0_j + E A1_j (j > b),
+
+        and so is the wheel's trapezoidal predictor (``_Wheel.block_kernels``). The per-step
+        loop then does scalar work only: the approach D = x_pred - y - r as a free part plus a
+        lower-triangular sum over the forces found so far, and the contact solve. W is one matrix
+        product per block, with E^(m-1-j) = E^(m-1-b) E^-(j-b); at the block's end the modal
+        states follow from its forces in one cumulative sum,
+
+            z_m = E^(m-1-b) (E z_b + sum_{j=b}^{m-1} E^-(j-b) Q_j F_j) + A1_m F_m.
+
+        The factorisations multiply out the same terms as the step-by-step recurrence, so the
+        two agree to round-off as long as E^(+-p) neither overflows nor underflows, which the
+        block length ensures.
+        """
         mb, path, w = self.basis, self.path, self.model.wheel
         h = path.dt
         lam = mb.lam
@@ -553,47 +615,77 @@ class _ModalSolver:
         I1 = (E - 1.0 - lam * h) / (lam * lam * h)
         F0, Ma = w.static_load, w.mass
         load = F0 * path.load_factor
+        loads = load.tolist()  # Python floats for the scalar loop
         wheel = _Wheel(Ma, load, h)
         n = len(path)
         z, x, v = self._initial(F0)
-        f = load[0]
+        f = loads[0]
+        B = self.block_length(lam, h)
+        p = np.arange(B)[:, None]
+        up, down = np.exp(lam * h * p), np.exp(-lam * h * p)  # E^p and E^-p, p = 0..B-1
+        Qw = down * (I0 - I1 + E * I1)  # E^-(j-b) Q_j / g_j for j > b
+        T, V = wheel.block_kernels(B)
+        bT, hV, hp = wheel.beta * T, 0.5 * h / Ma * V, h * (p[:, 0] + 1.0)
+        bT_known = np.tril(bT[:, :B])  # the forces known when y_(b+1+i) is needed: F_b..F_(b+i)
+        accel_form = self.accel_form
         tick = Progress(n - 1, "modal solver")
-        g_res, solve, r = self.g_res, self.contact.solve, path.r
+        every, solve, mul = tick.every, self.contact.solve, operator.mul
         x_a, F = self.x_a, self.F
         x_a[0], F[0] = x, f
         for c0, c1 in _chunks(n, self.chunk):
             # chunk of steps c0..c1-1; its vectors from c0 - 1 on (the step into c0 starts there)
             s0 = max(c0 - 1, 0)
             g, c, d = self.vectors(s0, c1)
-            A0 = (I0 - I1)[None, :] * g  # weight of F_k in the step k -> k+1
-            A1 = I1[None, :] * g  # weight of F_{k+1}
-            alpha = np.einsum("kr,kr->k", c, A1).real
+            cg = c * g
+            if accel_form:
+                o = d
+                gain = (1.0 + Ma * ((d * g) @ I1 + cg @ lam).real).tolist()
+            else:
+                o = c
+                beta = (wheel.beta + (cg @ I1).real).tolist()  # wheel and kept modes over one step
+                g_res, r = self.g_res[s0:c1].tolist(), path.r[s0:c1]
             Z = np.empty((c1 - s0, len(lam)), complex)
             Z[0] = z
-            o = s0  # row j of the chunk arrays is step s0 + j
-            if self.accel_form:
-                gain = 1.0 + Ma * (np.einsum("kr,kr->k", d, A1) + np.einsum("kr,kr->k", c, lam * g)).real
-                for k in range(max(c0, 1) - 1, c1 - 1):
-                    if k % tick.every == 0:
+            # row j of the chunk arrays is step s0 + j; a block steps from row b to rows b+1..b+nb
+            for b in range(0, c1 - 1 - s0, B):
+                nb = min(B, c1 - 1 - s0 - b)
+                k0, m1 = s0 + b, b + nb + 1
+                # Re(a . q) = conj(a).view(float) @ q.view(float): real products, half the flops
+                Cv = np.conj(o[b + 1 : m1] * up[:nb]).view(float)  # o_m E^(m-1-b)
+                Qs = g[b : m1 - 1] * Qw[:nb]  # E^-(j-b) Q_j
+                Qs[0] = (I0 - I1) * g[b]  # Q_b = A0_b: F_b's A1 term is in z_b already
+                W = Cv @ Qs.view(float).T  # W[i, l]: weight of F_(b+l) in y_(b+1+i), l <= i
+                y_free = Cv @ (E * z).view(float)
+                L = load[k0 : k0 + nb + 1]
+                if accel_form:
+                    u_free, K = y_free.tolist(), W.tolist()
+                else:  # D = x_pred - y - r; x_pred = x_(b+1+i) + beta F_(b+1+i)
+                    D_free = x + hp[:nb] * v + bT_known[:nb, :nb] @ L[:-1] + wheel.beta * L[1:] - y_free - r[b + 1 : m1]
+                    u_free, K = D_free.tolist(), (-W - bT_known[:nb, :nb]).tolist()
+                fs = [f]  # F_b, then each new force
+                for i in range(nb):
+                    k, j = k0 + i, b + i + 1  # step k -> k+1, row j
+                    if k % every == 0:
                         tick(k)
-                    j = k - o
-                    zE = E * z + A0[j] * f
-                    f = (load[k + 1] - Ma * (d[j + 1] @ zE).real) / gain[j + 1]
-                    z = zE + A1[j + 1] * f
-                    Z[j + 1], F[k + 1] = z, f
+                    u = u_free[i] + sum(map(mul, K[i], fs))
+                    f = (loads[k + 1] - Ma * u) / gain[j] if accel_form else solve(u, beta[j], g_res[j], f)
+                    fs.append(f)
+                fb = np.array(fs)
+                F[k0 + 1 : k0 + nb + 1] = fb[1:]
+                S = np.cumsum(Qs * fb[:-1, None], axis=0)
+                S += E * z
+                Zb = Z[b + 1 : m1]
+                np.multiply(up[:nb], S, out=Zb)
+                Zb += (I1 * g[b + 1 : m1]) * fb[1:, None]
+                z = Z[m1 - 1]
+                if not accel_form:
+                    a = L - fb  # wheel accelerations times M_a
+                    xs = x + hp[:nb] * v + bT[:nb, : nb + 1] @ a
+                    v = v + hV[:nb, : nb + 1] @ a
+                    x_a[k0 + 1 : k0 + nb + 1] = xs
+                    x, v = xs[-1], v[-1]
+            if accel_form:
                 x_a[s0:c1] = np.einsum("kr,kr->k", Z, c).real
-            else:
-                for k in range(max(c0, 1) - 1, c1 - 1):
-                    if k % tick.every == 0:
-                        tick(k)
-                    j = k - o
-                    zE = E * z + A0[j] * f
-                    x_pred = wheel.predict(k, x, v, f)
-                    f_new = solve(x_pred - (c[j + 1] @ zE).real - r[k + 1], wheel.beta + alpha[j + 1], g_res[k + 1], f)
-                    z = zE + A1[j + 1] * f_new
-                    x, v = wheel.update(k, x, v, f, f_new)
-                    f = f_new
-                    Z[j + 1], x_a[k + 1], F[k + 1] = z, x, f
             self._outputs(s0, c1, Z, c, g)
         tick.close()
 
