@@ -1,7 +1,7 @@
 """Time stepping of the modal exponential integrator: microseconds per step, before and after.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/bench_time_stepping.py [--repeat 5] [--before REV]
-        [--cases default long] [--blocks 16 32 64]
+        [--cases default long] [--variants BLOCK_STEPS=16 CHUNK_BYTES=1048576,BLOCK_STEPS=64]
 
 "before" is the code of git revision ``--before`` (default: the step-by-step loop the block
 integrator replaced), exported with ``git archive`` into a temporary directory and put first on
@@ -20,7 +20,8 @@ long      the same track with 100 bays at ``solver.max_frequency`` 200 Hz, wheel
           2..97, an 11-sleeper zone in the middle, quasi-steady start (the setup of
           ``bench_performance.py scaling``); its modal analysis takes 5-15 s per run.
 
-``--blocks`` also times the block integrator with other block lengths (after only).
+``--variants`` also times this checkout with other ``_ModalSolver`` settings: the block length
+``BLOCK_STEPS``, the chunk size ``CHUNK_BYTES`` (per (steps, modes) complex array).
 
 The script then prints the largest difference between before and after of the contact force,
 the wheel and rail displacements and the zone stresses, relative to each history's largest
@@ -138,13 +139,14 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--before", default=BEFORE, help="git revision of the 'before' code")
     ap.add_argument("--cases", nargs="+", choices=list(CASES), default=list(CASES))
-    ap.add_argument("--blocks", nargs="*", type=int, default=[], help="other block lengths to time (after)")
+    ap.add_argument("--variants", nargs="*", default=[], help="KEY=VALUE[,KEY=VALUE] _ModalSolver settings (after)")
     args = ap.parse_args(argv)
     print(f"== modal time stepping, us per step (solve_time / steps, wall and CPU), best of {args.repeat}")
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         variants = {f"before ({args.before})": (export(args.before, tmp), {}), "after": (ROOT / "src", {})}
-        variants.update({f"after, block {b}": (ROOT / "src", {"BLOCK_STEPS": b}) for b in args.blocks})
+        for v in args.variants:
+            variants[f"after, {v}"] = (ROOT / "src", {k: int(x) for k, x in (kv.split("=") for kv in v.split(","))})
         for case in args.cases:
             label, sets = CASES[case]
             best = {name: None for name in variants}
@@ -163,7 +165,7 @@ def main(argv=None):
                 n = r["n_steps"]
                 speedup = first["cpu"] / r["cpu"]
                 print(
-                    f"   {name:24s} wall {r['wall'] / n * 1e6:6.1f} us  CPU {r['cpu'] / n * 1e6:6.1f} us  ({speedup:.1f}x CPU)"
+                    f"   {name:40s} wall {r['wall'] / n * 1e6:6.1f} us  CPU {r['cpu'] / n * 1e6:6.1f} us  ({speedup:.1f}x CPU)"
                 )
             for i, name in enumerate(list(variants)[1:], start=1):
                 diff = largest_differences(tmp / f"{case}-0.npz", tmp / f"{case}-{i}.npz")

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from railtrack.dynamics.guards import RailtrackAccuracyWarning
-from railtrack.dynamics.interaction import _chunks, _ModalSolver, _Wheel, modes_on_path, simulate
+from railtrack.dynamics.interaction import _chunks, _ModalSolver, _Wheel, on_path, path_interpolation, simulate
 from railtrack.runtime.progress import Progress
 
 RTOL = 1e-12
@@ -221,7 +221,7 @@ def test_wheel_block_kernels_are_the_trapezoidal_rule():
         )
 
 
-def test_modes_on_path_is_the_gathered_sum():
+def test_path_interpolation_is_the_gathered_sum():
     """N^T phi (and N'^T phi) at every step from the sparse interpolation equal the sum over the
     four element DOFs of the gathered mode shapes (the previous dense (m, 4, r) formation)."""
     rng = np.random.default_rng(5)
@@ -230,14 +230,16 @@ def test_modes_on_path_is_the_gathered_sum():
     first = rng.integers(0, n_dof - 4, size=m)
     dofs = first[:, None] + np.arange(4)[None, :]
     N, dN = rng.standard_normal((m, 4)), rng.standard_normal((m, 4))
-    got_N, got_dN = modes_on_path(phi, dofs, N, dN)
-    for S, got in ((N, got_N), (dN, got_dN)):
-        want = np.einsum("ki,kir->kr", S, phi[dofs])
-        np.testing.assert_allclose(got, want, rtol=0, atol=1e-14 * np.abs(want).max())
+    used, matrices = path_interpolation(dofs, N, dN)
+    assert set(used) == set(dofs.ravel())
+    for S, values in zip(matrices, (N, dN)):
+        want = np.einsum("ki,kir->kr", values, phi[dofs])
+        np.testing.assert_allclose(on_path(S, phi[used]), want, rtol=0, atol=1e-14 * np.abs(want).max())
 
 
 def test_contact_vectors_unchanged_by_the_sparse_formation():
-    """interaction.contact_vectors on a real track equals g = N^T phi / a, c = N^T phi w formed densely."""
+    """contact_vectors on a real track (phi scaled on the path's DOFs, then interpolated) equals
+    g = N^T phi / a and c = N^T phi w formed densely, step by step."""
     from railtrack.dynamics.interaction import WheelPath, contact_vectors, track_modes
     from railtrack.model.typed import parse_model
     from railtrack.track.assembly import TrackModel
@@ -248,6 +250,5 @@ def test_contact_vectors_unchanged_by_the_sparse_formation():
     mb = track_modes(track, model, {})
     g, c = contact_vectors(mb, path, 100, 400)
     C_raw = np.einsum("ki,kir->kr", path.N[100:400], mb.phi[path.dofs[100:400]])
-    scale = np.abs(C_raw).max()
-    np.testing.assert_allclose(g * mb.a, C_raw, rtol=0, atol=1e-13 * scale)
-    np.testing.assert_allclose(c / mb.weight, C_raw, rtol=0, atol=1e-13 * scale)
+    for got, want in ((g, C_raw / mb.a), (c, C_raw * mb.weight)):
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-14 * np.abs(want).max())

@@ -437,26 +437,39 @@ def zone_operators(track, model):
     return ops, {"sleeper": sleepers, "bay": bays}
 
 
-def modes_on_path(phi, dofs, *shapes):
-    """sum_i s[k, i] phi[dofs[k, i]] at every step k, (m, r) complex, for each shape array s (m, 4).
+def path_interpolation(dofs, *shapes):
+    """Sparse (m, n_used) matrices of shape-function values s (m, 4) of m steps on the DOFs they touch.
 
-    One sparse (m, n_used) matrix of the shape-function values on the DOFs the steps touch, times
-    phi on those DOFs (C order, as real pairs): phi from ARPACK is column-major, and gathering its
-    rows step by step, (m, 4, r), cost more than all else of a modal step.
+    ``S @ X[used]`` is sum_i s[k, i] X[dofs[k, i]] at every step k (``on_path``): no (m, 4, r)
+    gather of the mode shapes (phi from ARPACK is column-major; gathering its rows step by step
+    cost more than all else of a modal step).
+
+    Returns
+    -------
+    used : ndarray
+        The DOFs the steps touch.
+    matrices : list of scipy.sparse.csr_matrix
+        One per shape array.
     """
     used, local = np.unique(dofs, return_inverse=True)
-    m = len(dofs)
-    P = np.ascontiguousarray(phi[used]).view(float)
     rows = np.arange(0, dofs.size + 1, dofs.shape[1])
-    return [(sp.csr_matrix((s.ravel(), local.ravel(), rows), shape=(m, len(used))) @ P).view(complex) for s in shapes]
+    shape = (len(dofs), len(used))
+    return used, [sp.csr_matrix((s.ravel(), local.ravel(), rows), shape=shape) for s in shapes]
 
 
-def contact_vectors(basis, path, k0, k1, C_raw=None):
+def on_path(S, X):
+    """S @ X for a real sparse S and complex X, as one real product on X's (real, imaginary) pairs."""
+    return (S @ np.ascontiguousarray(X).view(float)).view(complex)
+
+
+def contact_vectors(basis, path, k0, k1):
     """g = N^T phi / a (modal load per unit contact force) and c = N^T phi w (rail deflection
-    under the wheel = Re(c . z)) of steps k0..k1-1 of a wheel path (``C_raw``: N^T phi if known)."""
-    if C_raw is None:
-        (C_raw,) = modes_on_path(basis.phi, path.dofs[k0:k1], path.N[k0:k1])
-    return C_raw / basis.a, C_raw * basis.weight
+    under the wheel = Re(c . z)) of steps k0..k1-1 of a wheel path."""
+    used, (S,) = path_interpolation(path.dofs[k0:k1], path.N[k0:k1])
+    P = basis.phi[used]
+    r = P.shape[1]
+    gc = on_path(S, np.hstack([P / basis.a, P * basis.weight]))  # scaled on the few DOFs, not per step
+    return gc[:, :r], gc[:, r:]
 
 
 def track_modes(track, model, info):
@@ -484,7 +497,7 @@ class _ModalSolver:
     outputs chunk by chunk, so memory stays O(chunk x n_modes).
     """
 
-    CHUNK_BYTES = 2**24  # per (chunk, n_modes) complex array
+    CHUNK_BYTES = 2**20  # per (chunk, n_modes) complex array: 1 MB, so that a chunk's arrays stay in cache
     BLOCK_STEPS = 32  # steps per block of the exponential integrator (_exponential)
     BLOCK_DECAY = 230.0  # largest -ln |E|^p within a block: E^(+-p) stays within 1e(+-100)
 
@@ -516,15 +529,15 @@ class _ModalSolver:
         """Modal vectors of steps k0..k1-1: g (modal load per unit contact force), c (rail
         deflection under the wheel = Re(c . z)) and, for the acceleration form, d."""
         mb, path = self.basis, self.path
+        g, c = contact_vectors(mb, path, k0, k1)
         if not self.accel_form:
-            return (*contact_vectors(mb, path, k0, k1), None)
+            return g, c, None
         # rail-head acceleration under the wheel, paper eq. 6: Re(d . z) + Re(c . lam g) F with
         # d = v^2 N''phi w + 2 v N'phi w lam + N phi w lam^2
-        C_raw, cd1, cd2 = modes_on_path(mb.phi, path.dofs[k0:k1], path.N[k0:k1], path.dN[k0:k1], path.d2N[k0:k1])
-        g, c = contact_vectors(mb, path, k0, k1, C_raw)
+        used, (S1, S2) = path_interpolation(path.dofs[k0:k1], path.dN[k0:k1], path.d2N[k0:k1])
+        Pw = mb.phi[used] * mb.weight
         v = path.speed
-        cd1, cd2 = cd1 * mb.weight, cd2 * mb.weight
-        return g, c, v * v * cd2 + 2 * v * cd1 * mb.lam + c * mb.lam**2
+        return g, c, v * v * on_path(S2, Pw) + 2 * v * on_path(S1, Pw) * mb.lam + c * mb.lam**2
 
     def run(self):
         s = self.model.solver
