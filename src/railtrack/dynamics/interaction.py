@@ -612,7 +612,7 @@ class _ModalSolver:
         loop then does scalar work only: the approach D = x_pred - y - r as a free part plus a
         lower-triangular sum over the forces found so far, and the contact solve. W is one matrix
         product per block, with E^(m-1-j) = E^(m-1-b) E^-(j-b); at the block's end the modal
-        states follow from its forces in one cumulative sum,
+        states follow from its forces in one more (the cumulative sum over j),
 
             z_m = E^(m-1-b) (E z_b + sum_{j=b}^{m-1} E^-(j-b) Q_j F_j) + A1_m F_m.
 
@@ -640,6 +640,7 @@ class _ModalSolver:
         T, V = wheel.block_kernels(B)
         bT, hV, hp = wheel.beta * T, 0.5 * h / Ma * V, h * (p[:, 0] + 1.0)
         bT_known = np.tril(bT[:, :B])  # the forces known when y_(b+1+i) is needed: F_b..F_(b+i)
+        summed = np.tril(np.ones((B, B)))  # the cumulative sum over j as a (real) matrix product
         accel_form = self.accel_form
         tick = Progress(n - 1, "modal solver")
         every, solve, mul = tick.every, self.contact.solve, operator.mul
@@ -685,7 +686,7 @@ class _ModalSolver:
                     fs.append(f)
                 fb = np.array(fs)
                 F[k0 + 1 : k0 + nb + 1] = fb[1:]
-                S = np.cumsum(Qs * fb[:-1, None], axis=0)
+                S = ((summed[:nb, :nb] * fb[:-1]) @ Qs.view(float)).view(complex)  # sum_j E^-(j-b) Q_j F_j
                 S += E * z
                 Zb = Z[b + 1 : m1]
                 np.multiply(up[:nb], S, out=Zb)
