@@ -49,6 +49,19 @@ def _finished(workdir):
     return [t for t in RUN_TARGETS if recorded(t) and recorded(t.removesuffix(".nc") + ".yaml")]
 
 
+def _kept(workdir):
+    """Runs a rerun keeps, as Snakemake decides it: both outputs present and neither marked incomplete
+    (a SIGKILL after a job's end but before Snakemake recorded it leaves a finished run whose metadata
+    is missing; Snakemake keeps it, so the count must not depend on the metadata)."""
+    incomplete = workdir / ".snakemake" / "incomplete"
+
+    def present(path):
+        key = base64.b64encode(path.encode()).decode()
+        return (workdir / path).is_file() and not (incomplete / key).exists()
+
+    return [t for t in RUN_TARGETS if present(t) and present(t.removesuffix(".nc") + ".yaml")]
+
+
 def _interrupt_midway(workdir, sig):
     """Run RUN_TARGETS, send `sig` to the whole process group once one more run has finished."""
     before = len(_finished(workdir))
@@ -77,8 +90,10 @@ def test_study_resumes_after_ctrl_c_and_after_sigkill_with_a_plain_rerun(tmp_pat
     locks = tmp_path / ".snakemake" / "locks"
     _interrupt_midway(tmp_path, signal.SIGINT)  # Ctrl-C: snakemake stops its jobs and releases the lock
     assert not list(locks.glob("*.lock"))
-    done = _interrupt_midway(tmp_path, signal.SIGKILL)  # the plain rerun resumes; now kill it outright
+    _interrupt_midway(tmp_path, signal.SIGKILL)  # the plain rerun resumes; now kill it outright
     assert list(locks.glob("*.lock"))  # the killed process left its lock behind
+    done = len(_kept(tmp_path))
+    assert 0 < done < len(RUN_TARGETS)
     res = plain(tmp_path, *RUN_TARGETS)  # no -c, no --unlock, no --rerun-incomplete
     assert res.returncode == 0, res.stderr[-3000:]
     # the default profile applies: it gives the cores (a real run without -c fails otherwise) and
