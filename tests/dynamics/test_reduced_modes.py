@@ -53,7 +53,7 @@ def test_reduced_modes_match_arpack(track_12, selection):
     ref = modal_analysis(tr, **selection)
     red = modal_analysis(tr, method="reduced", info=info, **selection)
     eta = info["modal_backward_error"]
-    assert 0 < eta <= modal.REDUCED_TOLERANCE
+    assert 0 < eta <= modal.REDUCED_TOLERANCE and info["modal_eigensolver"] == "reduced"
     assert eta == pytest.approx(backward_errors(tr, red.lam, red.phi).max())
     assert red.n_pairs == ref.n_pairs and np.array_equal(red.weight, ref.weight)
     assert _match(red.lam, ref.lam).max() < 10 * eta
@@ -79,9 +79,11 @@ def test_reduced_eigensolver_falls_back_to_arpack_with_a_warning(track_12, monke
     that says so (no silently inaccurate modes)."""
     _, tr = track_12
     monkeypatch.setattr(modal, "REDUCED_TOLERANCE", 1e-14)
+    info = {}
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        b = modal_analysis(tr, n_modes=40, method="reduced")
+        b = modal_analysis(tr, n_modes=40, method="reduced", info=info)
     assert any("eigensolver = reduced" in str(w.message) and "ARPACK" in str(w.message) for w in caught)
+    assert info["modal_eigensolver"].startswith("arpack (reduced") and "modal_undamped_modes" not in info
     ref = modal_analysis(tr, n_modes=40)
     assert np.array_equal(b.lam, ref.lam) and np.array_equal(b.phi, ref.phi)

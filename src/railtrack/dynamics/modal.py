@@ -39,8 +39,9 @@ REDUCED_TOLERANCE = 1e-5
 """Largest normwise backward error of a mode from the reduced eigensolver (measured: the relative
 eigenvalue error is about the backward error, 9e-6 against 9e-6 on 50 and 100 bays)."""
 
-REDUCED_FACTORS = (1.1, 1.3, 1.6)
-"""Undamped modes per wanted mode pair, tried in turn until every kept mode meets the tolerance."""
+REDUCED_FACTORS = (1.1, 1.3)
+"""Undamped modes per wanted mode pair, tried in turn until every kept mode meets the tolerance (a
+larger basis than 1.3 x costs more than ARPACK: then ARPACK is used)."""
 
 
 def state_matrices(M, C, K):
@@ -257,8 +258,9 @@ def modal_analysis(
         basis, else ARPACK with a warning); or a dense eigen-solution of B^-1 A (small models
         and verification only: O(N^3)).
     info : dict, optional
-        Receives ``modal_backward_error`` (the largest over the kept modes) and, for
-        ``reduced``, ``modal_undamped_modes`` (the size of the undamped basis used).
+        Receives ``modal_backward_error`` (the largest over the kept modes),
+        ``modal_eigensolver`` (the method that gave the modes) and, for ``reduced``,
+        ``modal_undamped_modes`` (the size of the undamped basis used).
 
     Returns
     -------
@@ -287,15 +289,22 @@ def modal_analysis(
             eta = float(backward_errors(track, lam, phi).max())
             if eta <= REDUCED_TOLERANCE or n_undamped == n - 2:
                 break
-        if info is not None:
-            info["modal_undamped_modes"] = n_undamped
         if eta > REDUCED_TOLERANCE:
             warnings.warn(
                 f"solver.eigensolver = reduced: {n_undamped} undamped modes leave a backward error of {eta:.2g} "
-                f"(more than {REDUCED_TOLERANCE:g}) in the kept modes; the modes come from ARPACK instead",
+                f"(more than {REDUCED_TOLERANCE:g}) in the kept modes, so the modes come from ARPACK instead, at "
+                "more than ARPACK's own cost: set solver.eigensolver = arpack for this model (heavy damping and "
+                "high bands need more undamped modes than the reduced eigensolver gains)",
                 stacklevel=2,
             )
             method, eta = "arpack", None
+            if info is not None:
+                info["modal_eigensolver"] = "arpack (reduced did not meet its tolerance)"
+        elif info is not None:
+            info["modal_eigensolver"] = "reduced"
+            info["modal_undamped_modes"] = n_undamped
+    elif info is not None:
+        info["modal_eigensolver"] = method
     if method == "dense":
         lam, vec = dense()
     elif method == "arpack":

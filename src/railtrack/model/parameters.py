@@ -418,7 +418,7 @@ MODEL_SPEC: dict = {
             "choice",
             "arpack",
             "",
-            "how the complex modes are found (modal method): arpack (shift-invert Arnoldi on the first-order pencil, exact to round-off) or reduced (Rayleigh-Ritz on undamped modes plus their damping correction, for a band solver.max_frequency on long tracks: 3.8x faster at 100 bays, 5.9x at 200 bays for 200 Hz; an approximation whose backward error, at most 1e-5, is reported as info_modal_backward_error, else ARPACK with a warning)",
+            "how the complex modes are found (modal method): arpack (shift-invert Arnoldi on the first-order pencil, exact to round-off) or reduced (Rayleigh-Ritz on undamped modes plus their damping correction, meant for a band solver.max_frequency on long tracks: on the default track at 200 Hz the modal analysis is 3x faster at 100 bays, the whole run 2.5x; an approximation whose backward error, at most 1e-5, is reported as info_modal_backward_error; heavier damping or a higher band needs more undamped modes, and where 1.3 x the undamped count does not meet the tolerance ARPACK is used, with a warning, at more than ARPACK's own cost)",
             choices=("arpack", "reduced"),
         ),
         "residual": P("bool", True, "", "add the static residual flexibility of the truncated modes (modal method)"),
