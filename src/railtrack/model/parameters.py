@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import copy
 import difflib
+import json
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -504,11 +505,21 @@ def _reads_as_float(text: str) -> bool:
     return True
 
 
+def _allowed(p: Param) -> str:
+    """What a key takes, in words (for the message about an empty value)."""
+    if p.kind == "choice":
+        return f"one of {', '.join(p.choices)}"
+    if p.kind in ("number", "integer"):
+        bound = "" if p.minimum is None else f" {'>' if p.exclusive_minimum else '>='} {p.minimum:g}"
+        return f"{'a whole number' if p.kind == 'integer' else 'a number'}{bound} [{p.unit}]"
+    return {"bool": "true or false", "path": "a file path"}.get(p.kind, f"a value of kind {p.kind}")
+
+
 def _check_leaf(key: str, p: Param, value):
     if value is None:
         if p.nullable:
             return None
-        raise ModelError(f"{key} must not be empty")
+        raise ModelError(f"{key} must not be empty: it takes {_allowed(p)} (default {json.dumps(p.default)})")
     if p.kind in ("number", "integer"):
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             hint = (
