@@ -129,7 +129,9 @@ def test_default_run_records_its_guard_figures():
 @pytest.mark.parametrize(
     "changes, words",
     [
-        ({"solver__n_modes": 4}, "kept modes reach"),  # mode band vs wheel-on-track resonance and v/S
+        ({"solver__n_modes": 4}, "kept modes reach.*raise solver.n_modes"),  # band vs wheel-on-track resonance, v/S
+        # a band set by max_frequency: the advice is about max_frequency, not the unused n_modes
+        ({"solver__max_frequency": 120.0}, "kept modes reach.*raise solver.max_frequency \\(now 120 Hz"),
         ({"solver__time_step": 1.5e-3}, "steps per period of the wheel-on-contact"),
         ({"solver__time_step": 1.5e-3, "solver__method": "direct"}, "rail elements per step"),
         (

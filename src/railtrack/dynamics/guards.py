@@ -534,11 +534,18 @@ def check_mode_band(model, path, info, f_top, x_static, k):
     info["guard_sleeper_passing_frequency"] = f_pass
     info["guard_mode_band_ratio"] = ratio = f_top / max(f_wheel_track, f_pass)
     if ratio < MIN_MODE_BAND_RATIO:
+        needed = MIN_MODE_BAND_RATIO * max(f_wheel_track, f_pass)
+        f_max = model.solver.max_frequency
+        advice = (
+            f"raise solver.n_modes (now {model.solver.n_modes}) or set solver.max_frequency >= {needed:.4g}"
+            if f_max is None
+            else f"raise solver.max_frequency (now {f_max:g} Hz, with no mode between {f_top:.4g} Hz and it) until "
+            f"the kept modes reach {needed:.4g} Hz"
+        )
         _warn(
             f"the kept modes reach {f_top:.4g} Hz, only {ratio:.2g} times the larger of the wheel-on-track resonance "
             f"({f_wheel_track:.4g} Hz) and the sleeper-passing frequency v/S ({f_pass:.4g} Hz); at least "
-            f"{MIN_MODE_BAND_RATIO:g} times is needed for the maxima to be within a few per cent: raise solver.n_modes "
-            f"(now {model.solver.n_modes}) or set solver.max_frequency >= {MIN_MODE_BAND_RATIO * max(f_wheel_track, f_pass):.4g}"
+            f"{MIN_MODE_BAND_RATIO:g} times is needed for the maxima to be within a few per cent: {advice}"
         )
     f_wc = wheel_contact_resonance(model, k)
     if f_wc > f_top:
