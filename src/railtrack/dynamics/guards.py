@@ -401,21 +401,23 @@ def check_modal_step(solver) -> dict:
     if s.integrator == "exponential":
         accel = solver.accel_form
 
-        def radius(h, j):
-            if not accel:  # structured (step_spectral_radii); the acceleration form is rare: dense
-                return float(step_spectral_radii(mb.lam, g[j][None], c[j][None], solver.g_res[[j]], w.mass, k, h)[0])
-            a = (vec[j][2][0], w.mass)
-            return spectral_radius(exponential_step_matrix(mb.lam, g[j], c[j], solver.g_res[j], w.mass, k, h, a))
+        def radii(h, js):
+            """Step amplification at the steps js: structured; the acceleration form (rare) dense."""
+            if not accel:
+                G, C = np.array([g[j] for j in js]), np.array([c[j] for j in js])
+                return step_spectral_radii(mb.lam, G, C, solver.g_res[js], w.mass, k, h)
+            return [
+                spectral_radius(
+                    exponential_step_matrix(mb.lam, g[j], c[j], solver.g_res[j], w.mass, k, h, (vec[j][2][0], w.mass))
+                )
+                for j in js
+            ]
 
         h = path.dt
-        if accel:
-            rho = max(radius(h, j) for j in steps)
-        else:
-            G, C = np.array([g[j] for j in steps]), np.array([c[j] for j in steps])
-            rho = float(step_spectral_radii(mb.lam, G, C, solver.g_res[steps], w.mass, k, h).max())
+        rho = float(np.max(radii(h, steps)))
         info["guard_step_amplification"] = rho
         if rho > 1.0 + STABILITY_TOLERANCE:
-            limit = min(stability_limit(lambda hh, j=j: radius(hh, j), h) for j in steps)
+            limit = min(stability_limit(lambda hh, j=j: float(radii(hh, [j])[0]), h) for j in steps)
             if limit == 0.0:
                 raise NumericalGuardError(
                     f"{reason.replace(where, 'in the middle of its path')} and the modal "

@@ -279,10 +279,14 @@ def modal_analysis(
         return -1.0 / mu, vec
 
     eta = None
+    # both sparse methods size their run by the undamped count below 1.05 f_max (one LDL^T, shared by a fallback)
+    count = (
+        undamped_mode_count(track, 1.05 * max_frequency) if max_frequency is not None and method != "dense" else None
+    )
     if method == "reduced":
         if n_modes is None and max_frequency is None:
             raise ModelError("the reduced eigensolver needs solver.n_modes or solver.max_frequency")
-        want = n_modes if max_frequency is None else undamped_mode_count(track, 1.05 * max_frequency)
+        want = n_modes if count is None else count
         for factor in REDUCED_FACTORS:
             n_undamped = min(n - 2, int(np.ceil(factor * want)) + 4)
             lam, phi, weight = _reduced_modes(track, n_undamped, n_modes, max_frequency)
@@ -315,8 +319,7 @@ def modal_analysis(
         if max_frequency is None:
             want = 2 * (n_modes or 50) + 4
         else:
-            # one Arnoldi run of the right size: the undamped count below 1.05 f_max, with a margin
-            want = 2 * undamped_mode_count(track, 1.05 * max_frequency) + 8
+            want = 2 * count + 8  # one Arnoldi run of the right size, with a margin
         while True:
             k = min(want, 2 * n - 2)
             # Krylov space: k + 80 was measured 10-30 % faster than ARPACK's suggested 2k + 1 for k ~ 160;

@@ -181,14 +181,15 @@ class TrackModel:
             d = np.repeat(np.column_stack([2 * self.rail_seat_nodes, seat_dofs]), 2, axis=0)
             spring = np.array([[1.0, -1.0], [-1.0, 1.0]])
             self._add(["K", "C"] * n, d, np.tile([pad_k * spring, pad_c * spring], (n, 1, 1)))
-        for j in range(n if t.pad.model != "point" else 0):
-            for e, d, block in distributed_pad_blocks(
-                self.rail_x, self.rail_seat_nodes[j] * le, t.pad.width, self.rail_phi
-            ):
-                d = d + [seat_dofs[j]]
-                self._add("K", d, pad_k * block)
-                self._add("C", d, pad_c * block)
-                self.pad_on_rail_element.setdefault(e, []).append((d, pad_k * block, pad_c * block))
+        else:
+            for j in range(n):
+                for e, d, block in distributed_pad_blocks(
+                    self.rail_x, self.rail_seat_nodes[j] * le, t.pad.width, self.rail_phi
+                ):
+                    d = d + [seat_dofs[j]]
+                    self._add("K", d, pad_k * block)
+                    self._add("C", d, pad_c * block)
+                    self.pad_on_rail_element.setdefault(e, []).append((d, pad_k * block, pad_c * block))
 
         rows = np.concatenate(self._rows)
         cols = np.concatenate(self._cols)
