@@ -32,9 +32,10 @@ def _match(lam, ref):
 
 # --------------------------------------------------------------------------- eigenvalues
 def test_sparse_shift_invert_equals_dense(small):
-    """ARPACK (shift-invert on B^-1 A) against a dense eig of the pencil built independently by
-    dense_eigenvalues (la.solve(B, A)): the 30 lowest pairs agree to 1e-8 relative
-    (measured 5.5e-10), and none of the 30 lowest dense eigenvalues is missed."""
+    """Sparse shift-invert Arnoldi (Krylov-Schur, on the balanced B^-1 A) against a dense eig of the
+    pencil built independently by dense_eigenvalues (la.solve(B, A)): the 30 lowest pairs agree to
+    1e-8 relative (measured 7.0e-14; ARPACK 3.3e-14), and none of the 30 lowest dense eigenvalues is
+    missed."""
     tr, _, _ = small
     b = modal_analysis(tr, n_modes=30)
     ref = dense_eigenvalues(tr)
@@ -62,12 +63,13 @@ def test_max_frequency_selection_matches_dense(small):
 
 def test_modes_satisfy_quadratic_eigenproblem_and_normalisation(small):
     """(lam^2 M + lam C + K) phi = 0, b = -lam a, and A-orthogonality of distinct modes
-    (ARPACK Ritz vectors at tol = 0: measured residuals 5e-9; 1e-7 allowed)."""
+    (Krylov-Schur on the balanced state: measured residuals 8.8e-13, A-orthogonality 2.1e-11; ARPACK
+    5.8e-13 and 1.8e-11; 1e-10 and 1e-9 allowed)."""
     tr, _, _ = small
     b = modal_analysis(tr, n_modes=20)
     for lam, phi in zip(b.lam, b.phi.T):
         r = (lam**2 * tr.M + lam * tr.C + tr.K) @ phi
-        assert np.linalg.norm(r) < 1e-7 * np.linalg.norm(tr.K @ phi)
+        assert np.linalg.norm(r) < 1e-10 * np.linalg.norm(tr.K @ phi)
     A, B = state_matrices(tr.M, tr.C, tr.K)
     Psi = np.vstack([b.phi, b.phi * b.lam])
     np.testing.assert_allclose(np.einsum("ij,ij->j", Psi, B @ Psi), b.b, rtol=1e-7)
@@ -75,7 +77,7 @@ def test_modes_satisfy_quadratic_eigenproblem_and_normalisation(small):
     scale = np.sqrt(np.outer(np.abs(np.diag(O)), np.abs(np.diag(O))))
     off = np.abs(O) / scale
     np.fill_diagonal(off, 0.0)
-    assert off.max() < 1e-7
+    assert off.max() < 1e-9
     assert np.all(b.damping_ratios > 0) and np.all(b.damping_ratios < 1)
 
 

@@ -30,11 +30,11 @@ def _match(lam, ref):
 
 
 def test_backward_error_of_exact_and_of_perturbed_modes(track_12):
-    """ARPACK's modes satisfy the quadratic eigenproblem to round-off (eta <= 1e-10, measured 6e-17 ..
-    5e-12); a relative eigenvalue error delta shows as at most 2 delta (first-order bound: the residual
+    """ARPACK's modes satisfy the quadratic eigenproblem to round-off (eta <= 1e-10, measured 5e-17 ..
+    4e-16); a relative eigenvalue error delta shows as at most 2 delta (first-order bound: the residual
     grows by delta (2 lam^2 M + lam C) phi) and as at least 1e2 x the round-off."""
     _, tr = track_12
-    b = modal_analysis(tr, n_modes=40)
+    b = modal_analysis(tr, n_modes=40, method="arpack")
     eta = backward_errors(tr, b.lam, b.phi)
     assert eta.max() < 1e-10
     delta = 1e-6
@@ -50,7 +50,7 @@ def test_reduced_modes_match_arpack(track_12, selection):
     (measured: relative eigenvalue error ~ eta), eta within the tolerance."""
     _, tr = track_12
     info = {}
-    ref = modal_analysis(tr, **selection)
+    ref = modal_analysis(tr, method="arpack", **selection)
     red = modal_analysis(tr, method="reduced", info=info, **selection)
     eta = info["modal_backward_error"]
     assert 0 < eta <= modal.REDUCED_TOLERANCE and info["modal_eigensolver"] == "reduced"
@@ -85,5 +85,5 @@ def test_reduced_eigensolver_falls_back_to_arpack_with_a_warning(track_12, monke
         b = modal_analysis(tr, n_modes=40, method="reduced", info=info)
     assert any("eigensolver = reduced" in str(w.message) and "ARPACK" in str(w.message) for w in caught)
     assert info["modal_eigensolver"].startswith("arpack (reduced") and "modal_undamped_modes" not in info
-    ref = modal_analysis(tr, n_modes=40)
+    ref = modal_analysis(tr, n_modes=40, method="arpack")
     assert np.array_equal(b.lam, ref.lam) and np.array_equal(b.phi, ref.phi)

@@ -81,7 +81,7 @@ def test_out_of_range_numbers(key, value, allowed):
         ("track.pad.stiffness", True, "number"),
         ("track.pad.stiffness", [2e8], "number"),
         ("track.pad.stiffness", None, "empty: it takes a number > 0 [N/m]"),
-        ("solver.eigensolver", None, 'empty: it takes one of arpack, reduced (default "arpack")'),
+        ("solver.eigensolver", None, 'empty: it takes one of krylov_schur, arpack, reduced (default "krylov_schur")'),
         ("solver.residual", None, "empty: it takes true or false (default true)"),
         ("track.sleeper_spacing", float("nan"), "finite"),
         ("track.n_bays", "25", "number"),

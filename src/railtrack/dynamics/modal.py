@@ -6,8 +6,9 @@ Eigenpairs (lambda_n A + B) psi_n = 0 with psi_n = [phi_n; lambda_n phi_n]; the
 normalisation constants a_n = psi_n^T A psi_n and b_n = psi_n^T B psi_n = -lambda_n a_n
 decouple the equations into a_n z_n' + b_n z_n = phi_n^T f (paper eq. 4).
 
-The lowest modes come from sparse shift-invert Arnoldi (ARPACK) on B^-1 A, which needs
-only a factorisation of K, because B^-1 A [v1; v2] = [K^-1 (C v1 + M v2); -v1]; or, on
+The lowest modes come from sparse shift-invert Arnoldi (Krylov-Schur, or ARPACK) on B^-1 A, which needs
+only a factorisation of K, because B^-1 A [v1; v2] = [K^-1 (C v1 + M v2); -v1] (applied to the
+balanced state [u; u' / omega_0], :func:`frequency_scale`); or, on
 request (``eigensolver="reduced"``), from a Rayleigh-Ritz projection of the damped problem
 on undamped modes and their static damping correction: an approximation whose normwise
 backward error is computed for every kept mode and bounded.
@@ -26,6 +27,7 @@ import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
+from railtrack.dynamics.krylov_schur import ConvergenceError, largest_eigenpairs
 from railtrack.errors import ModelError
 from railtrack.runtime.threads import with_limited_blas
 from railtrack.track.assembly import unit_columns
@@ -38,6 +40,12 @@ two dense 2N x 2N matrices (2 x 72 MB at this size), so longer tracks always use
 REDUCED_TOLERANCE = 1e-5
 """Largest normwise backward error of a mode from the reduced eigensolver (measured: the relative
 eigenvalue error is about the backward error, 9e-6 against 9e-6 on 50 and 100 bays)."""
+
+KRYLOV_SCHUR_TOLERANCE = 1e-10
+"""Largest normwise backward error accepted from the Krylov-Schur eigensolver before ARPACK recomputes the
+modes (measured 1e-15..3e-13 on the scaled operator, :func:`frequency_scale`)."""
+
+METHODS = ("krylov_schur", "arpack", "reduced", "dense")
 
 REDUCED_FACTORS = (1.1, 1.3)
 """Undamped modes per wanted mode pair, tried in turn until every kept mode meets the tolerance (a
@@ -229,13 +237,58 @@ def _reduced_modes(track, n_undamped, n_modes, max_frequency):
     return lam, V @ Y, weight
 
 
+def _fallback(info, why):
+    """``info`` marked for a run whose modes come from ARPACK after Krylov-Schur failed (``why``)."""
+    if info is not None:
+        info["modal_eigensolver"] = f"arpack (krylov_schur: {why})"
+    return info
+
+
+def _largest(matvec, v0, k, ncv, method, tol, info):
+    """Eigenvalues -1/mu and displacement eigenvectors phi of the k largest |mu| of the
+    shift-inverted pencil, by ``method`` (krylov_schur, or arpack: also where Krylov-Schur does not
+    converge or the track is too small for its Krylov space); returns the method that gave them too."""
+    dim = len(v0)
+    if method == "krylov_schur" and k + 3 < min(ncv, dim - 1):
+        try:
+            mu, vec, _ = largest_eigenpairs(matvec, v0, k, min(ncv, dim - 1))
+            return -1.0 / mu, vec[: dim // 2], method
+        except ConvergenceError as exc:
+            warnings.warn(f"solver.eigensolver = krylov_schur: {exc}; the modes come from ARPACK", stacklevel=3)
+            _fallback(info, "not converged")
+    elif method == "krylov_schur" and info is not None:
+        info["modal_eigensolver"] = "arpack (track too small for krylov_schur)"
+    op = sla.LinearOperator((dim, dim), matvec=matvec, dtype=float)
+    mu, vec = sla.eigs(op, k=k, which="LM", tol=tol, ncv=min(dim, ncv), v0=v0)
+    return -1.0 / mu, vec[: dim // 2], "arpack"
+
+
+def frequency_scale(track) -> float:
+    """Angular frequency omega_0 [rad/s] that scales the velocity half of the first-order state.
+
+    With y = [u; u' / omega_0] the operator becomes
+    T [v1; v2] = [K^-1 (C v1 + omega_0 M v2); -v1 / omega_0]: without it (omega_0 = 1) its -I block has
+    norm 1 against eigenvalues |mu| = 1/|lambda| ~ 1e-5..1e-3 s, so the Arnoldi relation's round-off
+    is large relative to the band's |mu|, and the displacement half of an eigenvector, 1/|lambda| of
+    it, carries that error |lambda| times over. Balancing the halves over the band removes both: 4 x
+    the Rayleigh-quotient estimate of the lowest undamped frequency from one static solve
+    (u = K^-1 M 1), which was measured in the middle of a range of about 100 (omega_0 / 2 pi from
+    50 Hz to 7 kHz give backward errors within 10x of the best). Measured on 4 and 36 bays: backward
+    errors 1e-15..3e-13 instead of 1e-11..2e-9 for both eigensolvers (the idea of scaling the
+    linearisation: Fan, Lin and Van Dooren, SIAM J. Matrix Anal. Appl. 26, 2004).
+    """
+    f = track.M @ np.ones(track.n_dof)
+    u = track.K_factor.solve(f)
+    return 4.0 * float(np.sqrt((u @ f) / (u @ (track.M @ u))))
+
+
 @with_limited_blas
 def modal_analysis(
     track,
     n_modes: int | None = 150,
     max_frequency: float | None = None,
     tol: float = 0.0,
-    method: str = "arpack",
+    method: str = "krylov_schur",
     info: dict | None = None,
 ) -> ModalBasis:
     """Lowest complex modes of a :class:`~railtrack.track.assembly.TrackModel` (paper eq. 3).
@@ -251,8 +304,11 @@ def modal_analysis(
         Keep instead every mode with |lambda| / 2 pi <= max_frequency [Hz].
     tol : float
         ARPACK tolerance (0: machine precision).
-    method : {"arpack", "reduced", "dense"}
-        Sparse shift-invert Arnoldi on B^-1 A (default, exact to round-off); Rayleigh-Ritz on
+    method : {"krylov_schur", "arpack", "reduced", "dense"}
+        Sparse shift-invert Arnoldi on B^-1 A, restarted by Krylov-Schur with locking (default,
+        :mod:`railtrack.dynamics.krylov_schur`; backward error of the kept modes <=
+        :data:`KRYLOV_SCHUR_TOLERANCE`, else ARPACK with a warning) or by ARPACK's implicit
+        restarts (both exact to round-off); Rayleigh-Ritz on
         undamped modes plus their damping correction (``solver.eigensolver = reduced``: long
         tracks, backward error of every kept mode <= :data:`REDUCED_TOLERANCE`, else a larger
         basis, else ARPACK with a warning); or a dense eigen-solution of B^-1 A (small models
@@ -270,13 +326,15 @@ def modal_analysis(
     n = M.shape[0]
     K_factor = track.K_factor
 
-    def matvec(v):
+    w0 = frequency_scale(track)
+
+    def matvec(v):  # B^-1 A on [u; u' / w0]: same eigenvalues, displacement half phi
         v1, v2 = v[:n], v[n:]
-        return np.concatenate([K_factor.solve(C @ v1 + M @ v2), -v1])
+        return np.concatenate([K_factor.solve(C @ v1 + w0 * (M @ v2)), -v1 / w0])
 
     def dense():
         mu, vec = la.eig(matvec(np.eye(2 * n)))
-        return -1.0 / mu, vec
+        return -1.0 / mu, vec[:n]
 
     eta = None
     # both sparse methods size their run by the undamped count below 1.05 f_max (one LDL^T, shared by a fallback)
@@ -310,9 +368,8 @@ def modal_analysis(
     elif info is not None:
         info["modal_eigensolver"] = method
     if method == "dense":
-        lam, vec = dense()
-    elif method == "arpack":
-        op = sla.LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=float)
+        lam, phi = dense()
+    elif method in ("krylov_schur", "arpack"):
         # a fixed start vector: ARPACK's default is random, which makes the modes (and every result)
         # differ between runs in the last digits; a seeded generic vector keeps runs bit-identical
         v0 = np.random.default_rng(2 * n).standard_normal(2 * n)
@@ -323,22 +380,32 @@ def modal_analysis(
         while True:
             k = min(want, 2 * n - 2)
             # Krylov space: k + 80 was measured 10-30 % faster than ARPACK's suggested 2k + 1 for k ~ 160;
-            # for the many clustered modes of long tracks 1.5 k is faster (k = 366: 4.5 s against 5.6 s)
-            ncv = k + 80 if k < 240 else 3 * k // 2
-            mu, vec = sla.eigs(op, k=k, which="LM", tol=tol, ncv=min(2 * n, ncv), v0=v0)
-            lam = -1.0 / mu
+            # for the many clustered modes of long tracks 1.5 k (ARPACK) or 1.3 k (Krylov-Schur) is faster
+            ncv = min(2 * n, k + 80 if k < 240 else (3 * k // 2 if method == "arpack" else 13 * k // 10))
+            lam, phi, method = _largest(matvec, v0, k, ncv, method, tol, info)
             top = np.abs(lam).max() / (2 * np.pi)
             if max_frequency is None or top > max_frequency or k >= 2 * n - 2:
                 break
             # eigenvalue count grows about linearly with frequency here: extrapolate, with a margin
             want = int(np.ceil(1.15 * k * max_frequency / top)) + 8
             if want > 2 * n // 3 and n <= DENSE_MAX_DOF:  # Arnoldi on most of the spectrum is slower than a dense solve
-                lam, vec = dense()
+                lam, phi = dense()
                 break
     elif method != "reduced":
-        raise ModelError(f"modal method must be 'arpack', 'reduced' or 'dense', got {method!r}")
+        raise ModelError(f"modal method must be one of {', '.join(METHODS)}, got {method!r}")
     if method != "reduced":
-        lam, phi, weight = _select(lam, vec[:n], n_modes, max_frequency, n)
+        lam, phi, weight = _select(lam, phi, n_modes, max_frequency, n)
+        if method == "krylov_schur":
+            eta = float(backward_errors(track, lam, phi).max())
+            if eta > KRYLOV_SCHUR_TOLERANCE:  # a certificate, not an expectation
+                warnings.warn(
+                    f"solver.eigensolver = krylov_schur: the modes' backward error is {eta:.2g} (more than "
+                    f"{KRYLOV_SCHUR_TOLERANCE:g}), so they are computed again by ARPACK",
+                    stacklevel=2,
+                )
+                basis = modal_analysis(track, n_modes, max_frequency, tol, "arpack", info)
+                _fallback(info, "backward error")
+                return basis
     if info is not None:
         info["modal_backward_error"] = float(backward_errors(track, lam, phi).max()) if eta is None else eta
     idx = np.argmax(np.abs(phi), axis=0)
