@@ -1,13 +1,15 @@
 """Benchmark: three ways to get every complex mode of a long track below a fixed frequency.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/bench_modal_methods.py [--bays 25 50 100] [--max-frequency 200]
-        [--window 40] [--methods arpack sliced arnoldi]
+        [--window 40] [--methods krylov_schur arpack sliced arnoldi undamped]
 
 Centre-point track of n bays (wheel path 2..n-3), every damped mode with |lambda|/2pi <= f_max.
 Prints, per track length, the CPU time (process time: the machine is shared) of
 
-arpack   railtrack's method (``modal_analysis(track, max_frequency=f)``): one shift-invert
-         ARPACK run at shift 0 on the real first-order pencil, sized by the undamped count;
+krylov_schur railtrack's default (``modal_analysis(track, max_frequency=f)``): one shift-invert
+         Arnoldi run at shift 0 on the balanced real first-order pencil, restarted by Krylov-Schur
+         with locking, sized by the undamped count;
+arpack   the same with ARPACK's implicit restarts (``method="arpack"``), the reference below;
 sliced   spectrum slicing: complex shift-invert windows (sparse complex LU of
          sigma^2 M + sigma C + K), each giving the ``--window`` eigenvalues nearest its shift;
          the windows are placed until their discs (radius: distance to the farthest of the
@@ -26,13 +28,19 @@ nearest, both directions, so a missed or spurious mode shows as a large figure).
 A prototype kept in this benchmark only: it measures the candidates before choosing.
 
 ``--default-krylov [NCV ...]`` instead times ARPACK for the default model's own mode count
-(config/models/centre_point.yaml, solver.n_modes) at several Krylov space sizes and prints how its
-time splits between the Arnoldi iteration (dnaupd), the final Ritz vectors (dneupd) and the solves.
+(config/models/centre_point.yaml, solver.n_modes) at several Krylov space sizes (on the unscaled
+pencil, as first measured) and prints how its time splits between the Arnoldi iteration (dnaupd),
+the final Ritz vectors (dneupd) and the solves; then ``modal_analysis`` with both Arnoldi methods.
+
+``--models`` runs both Arnoldi methods (Krylov-Schur, ARPACK) on every model file, the peer case,
+the model default and short tracks with wide bands, and prints their CPU time, the backward error
+of the kept modes and how far their eigenvalues are apart.
 """
 
 from __future__ import annotations
 
 import argparse
+import glob
 import os
 import time
 
@@ -192,6 +200,49 @@ def default_krylov(ncvs, repeat=3):
             if key[2] == f"<method '{name}' of 'SuperLU' objects>" or (name.endswith("_wrap") and name in key[2])
         )
         print(f"  share of {name:12s} in the k + 80 run: {own / total:5.1%}")
+    n_modes = model["solver"]["n_modes"]
+    for method in ("krylov_schur", "arpack"):
+        info = {}
+        best = min(cpu(lambda: modal_analysis(tr, n_modes=n_modes, method=method, info=info))[0] for _ in range(repeat))
+        print(f"  modal_analysis(method={method!r}): {best:6.2f} s, backward error {info['modal_backward_error']:.1e}")
+
+
+def arnoldi_on_models():
+    """Krylov-Schur and ARPACK on the shipped model files, the peer case, the model default and short
+    tracks with wide bands: CPU time, backward error of the kept modes and eigenvalue agreement."""
+    from railtrack.model.typed import parse_model
+
+    def short(n_bays):
+        return {
+            "track": {"n_bays": n_bays},
+            "wheel": {"entry_bay": 0, "exit_bay": n_bays},
+            "evaluation": {"first_sleeper": 1, "last_sleeper": n_bays},
+        }
+
+    cases = [(f"4 bays, {n} pairs", short(4), {"n_modes": n}) for n in (20, 40, 80)]
+    cases += [("12 bays, 60 pairs", short(12), {"n_modes": 60})]
+    cases += [("model default", {}, {"n_modes": 80})]
+    files = sorted(glob.glob(os.path.join(ROOT, "config", "models", "*.yaml")))
+    files += [os.path.join(ROOT, "benchmarks", "models", "peer_uic60.yaml")]
+    for path in files:
+        model = load_model(path)
+        s = parse_model(model).solver
+        cases.append((os.path.basename(path), model, {"n_modes": s.n_modes, "max_frequency": s.max_frequency}))
+    print(f"== Krylov-Schur against ARPACK, CPU seconds, load {os.getloadavg()[0]:.1f}")
+    for name, model, selection in cases:
+        tr = TrackModel(model)
+        tr.K_factor
+        out = {}
+        for method in ("krylov_schur", "arpack"):
+            info = {}
+            t, b = cpu(lambda: modal_analysis(tr, method=method, info=info, **selection))
+            out[method] = (t, b, info)
+        (t_k, b_k, i_k), (t_a, b_a, i_a) = out["krylov_schur"], out["arpack"]
+        print(
+            f"  {name:26s} {tr.n_dof:5d} DOF {b_k.n_pairs:5.1f} pairs: krylov_schur {t_k:6.3f} s "
+            f"(eta {i_k['modal_backward_error']:.1e}, {i_k['modal_eigensolver']}), arpack {t_a:6.3f} s "
+            f"(eta {i_a['modal_backward_error']:.1e}); eigenvalues within {distance(b_k.lam, b_a.lam):.1e}"
+        )
 
 
 def distance(a, b):
@@ -214,12 +265,20 @@ def main(argv=None):
     ap.add_argument("--bays", type=int, nargs="+", default=[25, 50, 100])
     ap.add_argument("--max-frequency", type=float, default=200.0)
     ap.add_argument("--window", type=int, default=40, help="eigenvalues per slicing window")
-    ap.add_argument("--methods", nargs="+", default=["arpack", "sliced", "arnoldi", "undamped"])
+    ap.add_argument("--methods", nargs="+", default=["krylov_schur", "arpack", "sliced", "arnoldi", "undamped"])
     ap.add_argument("--undamped", type=float, default=1.3, help="undamped modes per wanted pair (undamped)")
     ap.add_argument(
         "--default-krylov", type=int, nargs="*", help="time the default model's ARPACK at these Krylov sizes"
     )
+    ap.add_argument(
+        "--models",
+        action="store_true",
+        help="both Arnoldi methods on every model file and on short tracks: time, backward error, agreement",
+    )
     args = ap.parse_args(argv)
+    if args.models:
+        arnoldi_on_models()
+        return
     if args.default_krylov is not None:
         default_krylov(args.default_krylov or [276, 316, 356, 400, 472])
         return
@@ -231,11 +290,14 @@ def main(argv=None):
     )
     for nb in args.bays:
         tr = track_of(nb)
-        t_a, basis = cpu(lambda: modal_analysis(tr, n_modes=None, max_frequency=f))
+        t_a, basis = cpu(lambda: modal_analysis(tr, n_modes=None, max_frequency=f, method="arpack"))
         ref = basis.lam
         line = f"{nb:4d} bays, {tr.n_dof:5d} DOF, {len(ref):4d} modes (count {undamped_mode_count(tr, f)}):"
         if "arpack" in args.methods:
             line += f"  arpack {t_a:7.2f} s"
+        if "krylov_schur" in args.methods:
+            t_ks, ks = cpu(lambda: modal_analysis(tr, n_modes=None, max_frequency=f))
+            line += f"  krylov_schur {t_ks:7.2f} s (diff {distance(ks.lam, ref):.1e})"
         if "sliced" in args.methods:
             t_s, (lam, n_win, n_eig) = cpu(lambda: sliced(tr, R, args.window))
             line += f"  sliced {t_s:7.2f} s ({n_win} windows, {n_eig} eigenvalues, diff {distance(lam, ref):.1e})"
