@@ -74,16 +74,17 @@ def test_reduced_eigensolver_maxima_match_arpack(track_12):
         assert b[name]["value"] == pytest.approx(a[name]["value"], rel=1e-4), name
 
 
-def test_reduced_eigensolver_falls_back_to_arpack_with_a_warning(track_12, monkeypatch):
-    """A backward error above the tolerance with every basis size: ARPACK's modes, and a warning
-    that says so (no silently inaccurate modes)."""
+def test_reduced_eigensolver_falls_back_to_krylov_schur_with_a_warning(track_12, monkeypatch):
+    """A backward error above the tolerance with every basis size: the default (Krylov-Schur) modes,
+    and a warning that says so (no silently inaccurate modes)."""
     _, tr = track_12
     monkeypatch.setattr(modal, "REDUCED_TOLERANCE", 1e-14)
     info = {}
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         b = modal_analysis(tr, n_modes=40, method="reduced", info=info)
-    assert any("eigensolver = reduced" in str(w.message) and "ARPACK" in str(w.message) for w in caught)
-    assert info["modal_eigensolver"].startswith("arpack (reduced") and "modal_undamped_modes" not in info
-    ref = modal_analysis(tr, n_modes=40, method="arpack")
+    assert any("eigensolver = reduced" in str(w.message) and "Krylov-Schur" in str(w.message) for w in caught)
+    assert info["modal_eigensolver"] == "krylov_schur (reduced did not meet its tolerance)"
+    assert "modal_undamped_modes" not in info
+    ref = modal_analysis(tr, n_modes=40)
     assert np.array_equal(b.lam, ref.lam) and np.array_equal(b.phi, ref.phi)

@@ -311,7 +311,7 @@ def modal_analysis(
         restarts (both exact to round-off); Rayleigh-Ritz on
         undamped modes plus their damping correction (``solver.eigensolver = reduced``: long
         tracks, backward error of every kept mode <= :data:`REDUCED_TOLERANCE`, else a larger
-        basis, else ARPACK with a warning); or a dense eigen-solution of B^-1 A (small models
+        basis, else Krylov-Schur with a warning); or a dense eigen-solution of B^-1 A (small models
         and verification only: O(N^3)).
     info : dict, optional
         Receives ``modal_backward_error`` (the largest over the kept modes),
@@ -354,14 +354,14 @@ def modal_analysis(
         if eta > REDUCED_TOLERANCE:
             warnings.warn(
                 f"solver.eigensolver = reduced: {n_undamped} undamped modes leave a backward error of {eta:.2g} "
-                f"(more than {REDUCED_TOLERANCE:g}) in the kept modes, so the modes come from ARPACK instead, at "
-                "more than ARPACK's own cost: set solver.eigensolver = arpack for this model (heavy damping and "
-                "high bands need more undamped modes than the reduced eigensolver gains)",
+                f"(more than {REDUCED_TOLERANCE:g}) in the kept modes, so the modes come from the Krylov-Schur "
+                "eigensolver instead, at more than its own cost: set solver.eigensolver = krylov_schur for this "
+                "model (heavy damping and high bands need more undamped modes than the reduced eigensolver gains)",
                 stacklevel=2,
             )
-            method, eta = "arpack", None
+            method, eta = "krylov_schur", None
             if info is not None:
-                info["modal_eigensolver"] = "arpack (reduced did not meet its tolerance)"
+                info["modal_eigensolver"] = "krylov_schur (reduced did not meet its tolerance)"
         elif info is not None:
             info["modal_eigensolver"] = "reduced"
             info["modal_undamped_modes"] = n_undamped
