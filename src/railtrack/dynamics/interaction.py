@@ -441,7 +441,7 @@ def path_interpolation(dofs, *shapes):
     """Sparse (m, n_used) matrices of shape-function values s (m, 4) of m steps on the DOFs they touch.
 
     ``S @ X[used]`` is sum_i s[k, i] X[dofs[k, i]] at every step k (``on_path``): no (m, 4, r)
-    gather of the mode shapes (phi from ARPACK is column-major; gathering its rows step by step
+    gather of the mode shapes (gathering rows of phi step by step, from ARPACK's column-major array,
     cost more than all else of a modal step).
 
     Returns

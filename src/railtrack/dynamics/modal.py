@@ -34,7 +34,7 @@ from railtrack.track.assembly import unit_columns
 
 DENSE_MAX_DOF = 1500
 """Largest track (DOFs) whose modes may come from a dense eigen-solution of B^-1 A: that forms
-two dense 2N x 2N matrices (2 x 72 MB at this size), so longer tracks always use ARPACK."""
+two dense 2N x 2N matrices (2 x 72 MB at this size), so longer tracks always use sparse Arnoldi."""
 
 
 REDUCED_TOLERANCE = 1e-5
@@ -49,7 +49,7 @@ METHODS = ("krylov_schur", "arpack", "reduced", "dense")
 
 REDUCED_FACTORS = (1.1, 1.3)
 """Undamped modes per wanted mode pair, tried in turn until every kept mode meets the tolerance (a
-larger basis than 1.3 x costs more than ARPACK: then ARPACK is used)."""
+larger basis than 1.3 x costs more than Arnoldi: then Krylov-Schur is used)."""
 
 
 def state_matrices(M, C, K):
