@@ -52,27 +52,32 @@ def alias_table(design: FactorialDesign) -> pd.DataFrame:
 
 
 def read_responses(paths) -> pd.DataFrame:
-    """Maxima and the sections that carried them from the runs' NetCDF files."""
-    import xarray as xr
+    """Maxima and the sections that carried them from the runs' NetCDF files.
+
+    Read with netCDF4, scalars and attributes only: xarray would cost its import and an index per file
+    (0.5 s of the 33 runs' table, on the study's critical path)."""
+    import netCDF4
 
     rows = []
     for p in paths:
-        with xr.open_dataset(p) as ds:
+        with netCDF4.Dataset(p) as ds:
             row = {"run": Path(p).stem}
+            glob = {k: ds.getncattr(k) for k in ds.ncattrs()}
             for name, r in RESPONSES.items():
-                if r.maximum not in ds:
+                if r.maximum not in ds.variables:
                     continue
-                row[name] = float(ds[r.maximum])
-                attrs = ds[r.maximum].attrs
+                var = ds[r.maximum]
+                row[name] = float(np.ma.filled(var[...], np.nan))
+                attrs = {k: var.getncattr(k) for k in var.ncattrs()}
                 for sec in ("sleeper", "bay"):
                     if sec in attrs:
                         row[f"{name}_{sec}"] = int(attrs[sec])
                 row[f"{name}_position"] = float(attrs.get("wheel_position", np.nan))
-            row["solve_time"] = float(ds.attrs.get("info_solve_time", np.nan))
-            row["total_time"] = float(ds.attrs.get("info_total_time", np.nan))
+            row["solve_time"] = float(glob.get("info_solve_time", np.nan))
+            row["total_time"] = float(glob.get("info_total_time", np.nan))
             # the run's steadiness check (railtrack.dynamics.stresses.steadiness): start-up transient / end effect
-            row["steady"] = bool(ds.attrs.get("info_steady", True))
-            row["steady_flags"] = str(ds.attrs.get("info_steady_flags", ""))
+            row["steady"] = bool(glob.get("info_steady", True))
+            row["steady_flags"] = str(glob.get("info_steady_flags", ""))
             rows.append(row)
     df = pd.DataFrame(rows).set_index("run").sort_index()
     for run, flags in df.loc[~df["steady"], "steady_flags"].items():
