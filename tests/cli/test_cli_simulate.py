@@ -113,6 +113,7 @@ def test_cli_bad_set_override(setting, key, tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 2
     assert key in err, err
+    assert f"with the override {key}=" in err, err  # the bad value is the override's, not the file's
     assert not out.exists()
 
 

@@ -129,7 +129,8 @@ def read_model(path, overrides=()) -> Model:
     it once into the typed :class:`~railtrack.model.typed.Model`.
 
     An empty file (or one holding only comments) is refused: write ``{}`` to run the
-    default model on purpose. Errors name the file and the key.
+    default model on purpose. Errors name the file, the key and, where the bad value came from
+    ``overrides``, the override.
     """
     data = read_yaml(path, "model file")
     if data is None:
@@ -139,7 +140,10 @@ def read_model(path, overrides=()) -> Model:
     try:
         return parse_model(data)
     except ModelError as exc:
-        raise ModelError(f"{path}: {exc}") from None
+        # a bad value that came from an override is the override's fault, not the file's: say so
+        blamed = [f"{key}={value!r}" for key, value in overrides if key in str(exc)]
+        where = f"{path} with the override {', '.join(blamed)}" if blamed else f"{path}"
+        raise ModelError(f"{where}: {exc}") from None
 
 
 def load_model(path, overrides=()) -> dict:
