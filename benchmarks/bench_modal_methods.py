@@ -44,14 +44,20 @@ import glob
 import os
 import time
 
-import numpy as np
-import scipy.linalg as la
-import scipy.sparse.linalg as sla
+from railtrack.runtime.threads import limit_blas_at_start
 
-from railtrack.dynamics.modal import modal_analysis, undamped_mode_count
-from railtrack.io.modelfile import load_model
-from railtrack.model.parameters import set_value
-from railtrack.track.assembly import TrackModel
+# ARPACK called directly (--default-krylov) is outside railtrack's own thread limit: one BLAS thread
+# from the start, as the railtrack command does (unless OPENBLAS_NUM_THREADS etc. are set already)
+limit_blas_at_start()
+
+import numpy as np  # noqa: E402
+import scipy.linalg as la  # noqa: E402
+import scipy.sparse.linalg as sla  # noqa: E402
+
+from railtrack.dynamics.modal import modal_analysis, undamped_mode_count  # noqa: E402
+from railtrack.io.modelfile import load_model  # noqa: E402
+from railtrack.model.parameters import set_value  # noqa: E402
+from railtrack.track.assembly import TrackModel  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -181,7 +187,10 @@ def default_krylov(ncvs, repeat=3):
 
     op = sla.LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=float)
     v0 = np.random.default_rng(2 * n).standard_normal(2 * n)
-    print(f"== default model: {n} DOF, {model['solver']['n_modes']} mode pairs, k = {k}, CPU best of {repeat}")
+    print(
+        f"== default model: {n} DOF, {model['solver']['n_modes']} mode pairs, k = {k}, CPU best of {repeat}, "
+        f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}"
+    )
     for ncv in ncvs:
         best = np.inf
         for _ in range(repeat):
@@ -228,7 +237,11 @@ def arnoldi_on_models():
         model = load_model(path)
         s = parse_model(model).solver
         cases.append((os.path.basename(path), model, {"n_modes": s.n_modes, "max_frequency": s.max_frequency}))
-    print(f"== Krylov-Schur against ARPACK, CPU seconds, load {os.getloadavg()[0]:.1f}")
+    print(
+        f"== Krylov-Schur against ARPACK: CPU seconds, eta = largest normwise backward error of the kept modes, "
+        f"pairs = complex pairs + real eigenvalues / 2; OPENBLAS_NUM_THREADS="
+        f"{os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}, load {os.getloadavg()[0]:.1f}"
+    )
     for name, model, selection in cases:
         tr = TrackModel(model)
         tr.K_factor

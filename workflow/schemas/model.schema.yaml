@@ -513,12 +513,13 @@ properties:
         - reduced
         description: 'how the complex modes are found (modal method): krylov_schur (shift-invert Arnoldi on the first-order
           pencil, restarted by Krylov-Schur with locking: exact to round-off, the modes'' backward error at most 1e-10, else
-          ARPACK with a warning), arpack (the same Arnoldi with ARPACK''s implicit restarts, about 1.5x slower) or reduced
-          (Rayleigh-Ritz on undamped modes plus their damping correction, meant for a band solver.max_frequency on long tracks:
-          on the default track at 200 Hz and 100 bays the modal analysis is 1.9x faster than krylov_schur (3.3x than arpack),
-          the solver 1.6x; an approximation whose backward error, at most 1e-5, is reported as info_modal_backward_error;
-          heavier damping or a higher band needs more undamped modes, and where 1.3 x the undamped count does not meet the
-          tolerance krylov_schur is used, with a warning, at more than its own cost)'
+          ARPACK with a warning), arpack (the same Arnoldi with ARPACK''s implicit restarts: 1.0-2.4x slower on the shipped
+          model files, faster only on a few-bay track) or reduced (Rayleigh-Ritz on undamped modes plus their damping correction,
+          meant for a band solver.max_frequency on long tracks: on the default track at 200 Hz and 100 bays the modal analysis
+          is 1.9x faster than krylov_schur (3.3x than arpack), the solver 1.6x; an approximation whose backward error, at
+          most 1e-5, is reported as info_modal_backward_error; heavier damping or a higher band needs more undamped modes,
+          and where 1.3 x the undamped count does not meet the tolerance krylov_schur is used, with a warning, at more than
+          its own cost)'
         default: krylov_schur
       residual:
         type: boolean
