@@ -82,18 +82,13 @@ def test_quasi_triangular_eigenvalues_in_diagonal_order():
 
 
 @pytest.fixture(scope="module")
-def track_12():
-    model = {
-        "track": {"n_bays": 12},
-        "wheel": {"entry_bay": 0, "exit_bay": 12},
-        "evaluation": {"first_sleeper": 1, "last_sleeper": 12},
-    }
-    return TrackModel(model)
+def tr12(track_12):
+    return track_12[1]
 
 
 @pytest.mark.filterwarnings("error")  # a fallback to ARPACK would hide the method under test
 @pytest.mark.parametrize("selection", [{"n_modes": 60}, {"n_modes": None, "max_frequency": 600.0}])
-def test_modal_analysis_matches_dense_and_arpack(track_12, selection):
+def test_modal_analysis_matches_dense_and_arpack(tr12, selection):
     """Krylov-Schur (the default) against a dense eigen-solution and ARPACK on a 12-bay track, a band up
     to 1.5 kHz: count and weights exactly; eigenvalues within 1e-12 of the dense ones (measured 1.8e-14,
     ARPACK 2.2e-14); the reported backward error is the modes' own and below 1e-13 (measured 3.1e-15);
@@ -101,17 +96,17 @@ def test_modal_analysis_matches_dense_and_arpack(track_12, selection):
     cluster of five modes at 1123 Hz lies within 1e-5, so their eigenvectors are that much less
     determined)."""
     info = {}
-    ks = modal_analysis(track_12, info=info, **selection)
-    ar = modal_analysis(track_12, method="arpack", **selection)
-    de = modal_analysis(track_12, method="dense", **selection)
+    ks = modal_analysis(tr12, info=info, **selection)
+    ar = modal_analysis(tr12, method="arpack", **selection)
+    de = modal_analysis(tr12, method="dense", **selection)
     assert info["modal_eigensolver"] == "krylov_schur"
     for b in (ar, de):
         assert ks.n_pairs == b.n_pairs and np.array_equal(ks.weight, b.weight)
     assert np.max(np.abs(ks.lam - de.lam) / np.abs(de.lam)) < 1e-12
-    assert info["modal_backward_error"] == pytest.approx(backward_errors(track_12, ks.lam, ks.phi).max())
+    assert info["modal_backward_error"] == pytest.approx(backward_errors(tr12, ks.lam, ks.phi).max())
     assert info["modal_backward_error"] < 1e-13
-    rail = track_12.rail_w_dofs[track_12.rail_w_dofs >= 0]
-    f = unit_columns(track_12.n_dof, rail)
+    rail = tr12.rail_w_dofs[tr12.rail_w_dofs >= 0]
+    f = unit_columns(tr12.n_dof, rail)
     g_ks, g_de = ks.truncated_static(f), de.truncated_static(f)
     assert np.abs(g_ks - g_de).max() <= 1e-9 * np.abs(g_de).max()
 
@@ -132,26 +127,26 @@ def test_balanced_state_makes_the_modes_exact_to_round_off(short_model, monkeypa
     assert 2 * np.pi * 50 < w0 < 2 * np.pi * 7000  # inside the range measured to work
 
 
-def test_no_convergence_falls_back_to_arpack_with_a_warning(track_12, monkeypatch):
+def test_no_convergence_falls_back_to_arpack_with_a_warning(tr12, monkeypatch):
     def fail(*args, **kwargs):
         raise ConvergenceError("Krylov-Schur: 3 of 124 eigenvalues converged after 60 restarts")
 
     monkeypatch.setattr(modal, "largest_eigenpairs", fail)
     info = {}
     with pytest.warns(UserWarning, match="krylov_schur: Krylov-Schur: 3 of 124.*ARPACK"):
-        b = modal_analysis(track_12, n_modes=60, info=info)
+        b = modal_analysis(tr12, n_modes=60, info=info)
     assert info["modal_eigensolver"] == "arpack (krylov_schur: not converged)"
-    ref = modal_analysis(track_12, n_modes=60, method="arpack")
+    ref = modal_analysis(tr12, n_modes=60, method="arpack")
     assert np.array_equal(b.lam, ref.lam)
 
 
-def test_backward_error_above_tolerance_falls_back_to_arpack(track_12, monkeypatch):
+def test_backward_error_above_tolerance_falls_back_to_arpack(tr12, monkeypatch):
     monkeypatch.setattr(modal, "KRYLOV_SCHUR_TOLERANCE", 1e-20)
     info = {}
     with pytest.warns(UserWarning, match="backward error is .* computed again by ARPACK"):
-        b = modal_analysis(track_12, n_modes=60, info=info)
+        b = modal_analysis(tr12, n_modes=60, info=info)
     assert info["modal_eigensolver"] == "arpack (krylov_schur: backward error)"
-    ref = modal_analysis(track_12, n_modes=60, method="arpack")
+    ref = modal_analysis(tr12, n_modes=60, method="arpack")
     assert np.array_equal(b.lam, ref.lam)
 
 

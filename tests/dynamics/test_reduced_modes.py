@@ -10,18 +10,6 @@ from railtrack.dynamics import modal
 from railtrack.dynamics.interaction import simulate
 from railtrack.dynamics.modal import backward_errors, modal_analysis
 from railtrack.dynamics.stresses import maxima
-from railtrack.track.assembly import TrackModel
-
-
-@pytest.fixture(scope="module")
-def track_12():
-    """12-bay default track (396 DOFs), wheel path and zone over the whole track."""
-    model = {
-        "track": {"n_bays": 12},
-        "wheel": {"entry_bay": 0, "exit_bay": 12},
-        "evaluation": {"first_sleeper": 1, "last_sleeper": 12},
-    }
-    return model, TrackModel(model)
 
 
 def _match(lam, ref):
