@@ -20,9 +20,9 @@ import scipy.linalg as la
 from scipy.linalg.lapack import dtrsen
 
 TOLERANCE = 1e-14
-"""Relative residual of a converged Ritz pair. Measured on the default track: the QEP backward errors
-of the kept modes are then 5e-11..2e-10 (ARPACK at machine precision: 1e-11); a tighter value changes
-them no more, it only costs cycles."""
+"""Relative residual of a converged Ritz pair. On the balanced operator of the modal analysis the kept
+modes' backward errors are then 8e-16 (default model) to 1.1e-13 (80 pairs of a 4-bay track); 1e-15
+changes neither, 1e-12 leaves 2.5e-12 on the 4-bay track (measured, same operator applications)."""
 
 MAX_CYCLES = 60
 """Restart cycles before giving up (the default track needs 2-3, 100 bays at 200 Hz 3-6)."""
