@@ -221,15 +221,25 @@ def arnoldi_on_models():
     tracks with wide bands: CPU time, backward error of the kept modes and eigenvalue agreement."""
     from railtrack.model.typed import parse_model
 
-    def short(n_bays):
+    def short(n_bays, **track):
         return {
-            "track": {"n_bays": n_bays},
+            "track": {"n_bays": n_bays, **track},
             "wheel": {"entry_bay": 0, "exit_bay": n_bays},
             "evaluation": {"first_sleeper": 1, "last_sleeper": n_bays},
         }
 
     cases = [(f"4 bays, {n} pairs", short(4), {"n_modes": n}) for n in (20, 40, 80)]
     cases += [("12 bays, 60 pairs", short(12), {"n_modes": 60})]
+    # extremes: overdamped sleeper modes (most eigenvalues real), stiff damping, other element kinds, wide bands
+    cases += [
+        (f"12 bays, ballast c {c:.0e}", short(12, ballast={"damping": c}), {"n_modes": n})
+        for c, n in ((1e6, 80), (3e6, 100))
+    ]
+    cases += [("12 bays, pad c 8e4", short(12, pad={"damping": 8e4}), {"n_modes": 80})]
+    cases += [("12 bays, rigid sleepers", short(12, sleeper={"model": "rigid"}), {"n_modes": 40})]
+    cases += [("12 bays, Timoshenko rail", short(12, rail={"theory": "timoshenko"}), {"n_modes": 80})]
+    cases += [("12 bays, up to 3 kHz", short(12), {"n_modes": None, "max_frequency": 3000.0})]
+    cases += [("36 bays, 250 pairs", short(36), {"n_modes": 250})]
     cases += [("model default", {}, {"n_modes": 80})]
     files = sorted(glob.glob(os.path.join(ROOT, "config", "models", "*.yaml")))
     files += [os.path.join(ROOT, "benchmarks", "models", "peer_uic60.yaml")]

@@ -111,6 +111,21 @@ def test_modal_analysis_matches_dense_and_arpack(tr12, selection):
     assert np.abs(g_ks - g_de).max() <= 1e-9 * np.abs(g_de).max()
 
 
+@pytest.mark.filterwarnings("error")
+def test_overdamped_sleeper_modes_match_dense(short_model):
+    """Ballast damping of 1e6 N s/m per m makes 72 of the 80 kept 'pairs' real (overdamped) eigenvalues:
+    the same modes and weights as a dense solution, eigenvalues within 1e-12 (measured 7.9e-14),
+    backward error below 1e-12 (2.9e-14)."""
+    tr = TrackModel(short_model(12, track={"ballast": {"damping": 1e6}}))
+    info = {}
+    ks = modal_analysis(tr, n_modes=80, info=info)
+    de = modal_analysis(tr, n_modes=80, method="dense")
+    assert info["modal_eigensolver"] == "krylov_schur"
+    assert np.count_nonzero(ks.weight == 1) > 50 and np.array_equal(ks.weight, de.weight)
+    assert np.max(np.abs(ks.lam - de.lam) / np.abs(de.lam)) < 1e-12
+    assert info["modal_backward_error"] < 1e-12
+
+
 @pytest.mark.parametrize("method", ["krylov_schur", "arpack"])
 def test_balanced_state_makes_the_modes_exact_to_round_off(short_model, monkeypatch, method):
     """Without the frequency scale of the velocity half (omega_0 = 1) both Arnoldi methods lose
