@@ -96,6 +96,12 @@ def variables_markdown() -> str:
         "and every scalar solver statistic as `info_<key>`. `railtrack_model` holds the model as JSON",
         "(read it back with `railtrack.io.netcdf.model_of`), `railtrack_model_units` the units of its",
         "keys and `railtrack_info` every solver statistic as JSON (`railtrack.io.netcdf.info_of`).",
+        "The modal runs' statistics include `info_modal_eigensolver`, the method that gave the modes",
+        "(`krylov_schur`, `arpack`, `reduced`, or a fallback with its reason, such as",
+        "`arpack (krylov_schur: not converged)`), `info_modal_backward_error`, the largest normwise backward",
+        "error of the kept modes (1e-16..2e-13 from either Arnoldi method, at most 1e-5 from `reduced`), and,",
+        "for `reduced`, `info_modal_undamped_modes`, the size of its undamped basis",
+        "([model.md](model.md), modes and modal superposition).",
         "",
     ]
     return "\n".join(lines)
