@@ -43,7 +43,8 @@ eigenvalue error is about the backward error, 9e-6 against 9e-6 on 50 and 100 ba
 
 KRYLOV_SCHUR_TOLERANCE = 1e-10
 """Largest normwise backward error accepted from the Krylov-Schur eigensolver before ARPACK recomputes the
-modes (measured 1e-15..3e-13 on the scaled operator, :func:`frequency_scale`)."""
+modes (measured 3e-16..2e-13 on the balanced operator, :func:`frequency_scale`, over the shipped models
+and extreme tracks)."""
 
 METHODS = ("krylov_schur", "arpack", "reduced", "dense")
 
@@ -274,8 +275,8 @@ def frequency_scale(track) -> float:
     the Rayleigh-quotient estimate of the lowest undamped frequency from one static solve
     (u = K^-1 M 1), which was measured in the middle of a range of about 100 (omega_0 / 2 pi from
     50 Hz to 7 kHz give backward errors within 10x of the best). Measured on 4 and 36 bays: backward
-    errors 1e-15..3e-13 instead of 1e-11..2e-9 for both eigensolvers (the idea of scaling the
-    linearisation: Fan, Lin and Van Dooren, SIAM J. Matrix Anal. Appl. 26, 2004).
+    errors 1e-15..1e-13 instead of 1e-11..2e-9 (ARPACK) and 5e-11..1e-7 (Krylov-Schur) unscaled (the
+    idea of scaling the linearisation: Fan, Lin and Van Dooren, SIAM J. Matrix Anal. Appl. 26, 2004).
     """
     f = track.M @ np.ones(track.n_dof)
     u = track.K_factor.solve(f)
