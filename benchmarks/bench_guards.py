@@ -27,17 +27,11 @@ import sys
 import tempfile
 from pathlib import Path
 
+from tracks import centre_point_settings
+
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_MODEL = ROOT / "config" / "models" / "centre_point.yaml"
-LONG = {
-    "track.n_bays": 100,
-    "wheel.entry_bay": 2,
-    "wheel.exit_bay": 97,
-    "evaluation.first_sleeper": 45,
-    "evaluation.last_sleeper": 55,
-    "solver.max_frequency": 200,
-    "solver.start": "moving",
-}
+LONG = centre_point_settings(100, max_frequency=200.0)
 
 CHILD = r"""
 import json, sys, time, warnings

@@ -53,6 +53,7 @@ limit_blas_at_start()
 import numpy as np  # noqa: E402
 import scipy.linalg as la  # noqa: E402
 import scipy.sparse.linalg as sla  # noqa: E402
+from tracks import centre_point_settings  # noqa: E402
 
 from railtrack.dynamics.modal import modal_analysis, undamped_mode_count  # noqa: E402
 from railtrack.io.modelfile import load_model  # noqa: E402
@@ -64,14 +65,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 def track_of(n_bays):
     model = load_model(os.path.join(ROOT, "config", "models", "centre_point.yaml"))
-    c = n_bays // 2
-    for key, value in {
-        "track.n_bays": n_bays,
-        "wheel.entry_bay": 2,
-        "wheel.exit_bay": n_bays - 3,
-        "evaluation.first_sleeper": c - 5,
-        "evaluation.last_sleeper": c + 5,
-    }.items():
+    for key, value in centre_point_settings(n_bays).items():
         model = set_value(model, key, value)
     return TrackModel(model)
 

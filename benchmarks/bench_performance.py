@@ -33,6 +33,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from tracks import centre_point_settings
+
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_MODEL = ROOT / "config" / "models" / "centre_point.yaml"
 PEER_MODEL = ROOT / "benchmarks" / "models" / "peer_uic60.yaml"
@@ -235,19 +237,9 @@ def scaling(args):
         + f" {'s/m':>6s} {'s/m excl. modal':>15s} {'RSS MB':>7s}"
     )
     for n in args.bays:
-        c = n // 2
         spec = {
             "model": str(DEFAULT_MODEL),
-            "set": {
-                "track.n_bays": n,
-                "wheel.entry_bay": 2,
-                "wheel.exit_bay": n - 3,
-                "evaluation.first_sleeper": c - 5,
-                "evaluation.last_sleeper": c + 5,
-                "solver.max_frequency": args.max_frequency,
-                "solver.start": "moving",  # no load ramp: the default's 16-bay ramp does not fit 25 bays
-                "solver.eigensolver": args.eigensolver,
-            },
+            "set": {**centre_point_settings(n, args.max_frequency), "solver.eigensolver": args.eigensolver},
         }
         r = best([run_child(spec, {"OPENBLAS_NUM_THREADS": "1"}) for _ in range(args.repeat)])
         per_m = r["total_time"] / r["travel"]

@@ -39,6 +39,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
+from tracks import centre_point_settings
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_MODEL = ROOT / "config" / "models" / "centre_point.yaml"
@@ -49,15 +50,7 @@ CASES = {
     "default": ("36 bays, 116 pairs", {}),
     "long": (
         "100 bays, 200 Hz",
-        {
-            "track.n_bays": 100,
-            "wheel.entry_bay": 2,
-            "wheel.exit_bay": 97,
-            "evaluation.first_sleeper": 45,
-            "evaluation.last_sleeper": 55,
-            "solver.max_frequency": 200.0,
-            "solver.start": "moving",
-        },
+        centre_point_settings(100, max_frequency=200.0),
     ),
 }
 
