@@ -142,25 +142,32 @@ def test_balanced_state_makes_the_modes_exact_to_round_off(short_model, monkeypa
     assert 2 * np.pi * 50 < w0 < 2 * np.pi * 7000  # inside the range measured to work
 
 
-def test_no_convergence_falls_back_to_arpack_with_a_warning(tr12, monkeypatch):
+def _no_convergence(monkeypatch):
     def fail(*args, **kwargs):
         raise ConvergenceError("Krylov-Schur: 3 of 124 eigenvalues converged after 60 restarts")
 
     monkeypatch.setattr(modal, "largest_eigenpairs", fail)
-    info = {}
-    with pytest.warns(UserWarning, match="krylov_schur: Krylov-Schur: 3 of 124.*ARPACK"):
-        b = modal_analysis(tr12, n_modes=60, info=info)
-    assert info["modal_eigensolver"] == "arpack (krylov_schur: not converged)"
-    ref = modal_analysis(tr12, n_modes=60, method="arpack")
-    assert np.array_equal(b.lam, ref.lam)
 
 
-def test_backward_error_above_tolerance_falls_back_to_arpack(tr12, monkeypatch):
+def _tolerance_not_met(monkeypatch):
     monkeypatch.setattr(modal, "KRYLOV_SCHUR_TOLERANCE", 1e-20)
+
+
+@pytest.mark.parametrize(
+    "failure, message, marker",
+    [
+        (_no_convergence, "krylov_schur: Krylov-Schur: 3 of 124.*ARPACK", "arpack (krylov_schur: not converged)"),
+        (_tolerance_not_met, "backward error is .* computed again by ARPACK", "arpack (krylov_schur: backward error)"),
+    ],
+)
+def test_krylov_schur_failure_falls_back_to_arpack_with_a_warning(tr12, monkeypatch, failure, message, marker):
+    """No convergence, or a backward error above the tolerance: ARPACK's modes, a warning that says
+    why, and the reason in info_modal_eigensolver."""
+    failure(monkeypatch)
     info = {}
-    with pytest.warns(UserWarning, match="backward error is .* computed again by ARPACK"):
+    with pytest.warns(UserWarning, match=message):
         b = modal_analysis(tr12, n_modes=60, info=info)
-    assert info["modal_eigensolver"] == "arpack (krylov_schur: backward error)"
+    assert info["modal_eigensolver"] == marker
     ref = modal_analysis(tr12, n_modes=60, method="arpack")
     assert np.array_equal(b.lam, ref.lam)
 

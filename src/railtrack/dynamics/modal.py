@@ -239,10 +239,9 @@ def _reduced_modes(track, n_undamped, n_modes, max_frequency):
 
 
 def _fallback(info, why):
-    """``info`` marked for a run whose modes come from ARPACK after Krylov-Schur failed (``why``)."""
+    """Mark ``info`` for a run whose modes come from ARPACK after Krylov-Schur failed (``why``)."""
     if info is not None:
         info["modal_eigensolver"] = f"arpack (krylov_schur: {why})"
-    return info
 
 
 def _largest(matvec, v0, k, ncv, method, tol, info):
