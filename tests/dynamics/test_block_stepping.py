@@ -14,6 +14,7 @@ import warnings
 
 import numpy as np
 import pytest
+from short_tracks import LOSS_OF_CONTACT, with_settings
 
 from railtrack.dynamics.guards import RailtrackAccuracyWarning
 from railtrack.dynamics.interaction import _chunks, _ModalSolver, _Wheel, on_path, path_interpolation, simulate
@@ -89,13 +90,7 @@ def short_track(**settings):
         "evaluation": {"first_sleeper": 5, "last_sleeper": 7},
         "solver": {"start": "rest", "n_modes": 20, "time_step": 4.9e-5},  # 1470 steps
     }
-    for key, value in settings.items():
-        *parents, leaf = key.split("__")
-        node = m
-        for p in parents:
-            node = node.setdefault(p, {})
-        node[leaf] = value
-    return m
+    return with_settings(m, settings)
 
 
 def run(model, monkeypatch, exponential=None, **solver_attrs):
@@ -153,19 +148,7 @@ def test_block_integrator_matches_step_by_step(contact, monkeypatch):
 def test_block_integrator_with_loss_of_contact(monkeypatch):
     """Hertz contact lost and regained five times (stiff, wide supports at 200 km/h): the contact
     solve switches to F = 0 and back inside blocks; 60 mode pairs with the residual terms."""
-    model = short_track(
-        track__n_bays=10,
-        track__sleeper_spacing=1.5,
-        track__pad__stiffness=1e9,
-        track__ballast__stiffness_end=4e8,
-        track__ballast__stiffness_centre=4e8,
-        wheel__entry_bay=2,
-        wheel__exit_bay=8,
-        wheel__speed=200 / 3.6,
-        evaluation__first_sleeper=4,
-        evaluation__last_sleeper=7,
-        solver__n_modes=60,
-    )
+    model = short_track(**LOSS_OF_CONTACT)
     ref = run(model, monkeypatch, exponential=step_by_step)
     assert ref.info["contact_loss_steps"] > 0
     blocked = run(model, monkeypatch, BLOCK_STEPS=13)

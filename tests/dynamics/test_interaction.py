@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from short_tracks import LOSS_OF_CONTACT, with_settings
 
 from railtrack.dynamics.interaction import element_flexibility, simulate
 from railtrack.dynamics.stresses import maxima, section_maxima, zone
@@ -39,13 +40,7 @@ def model(n_bays=12, entry=3, exit=8, first=5, last=7, **settings):
         # a short verification track has no room for the load ramp: start in static equilibrium
         "solver": {"start": "rest"},
     }
-    for key, value in settings.items():
-        *parents, leaf = key.split("__")
-        node = m
-        for p in parents:
-            node = node.setdefault(p, {})
-        node[leaf] = value
-    return m
+    return with_settings(m, settings)
 
 
 def rel_dev(a, b):
@@ -306,22 +301,7 @@ def test_comparison_mode_shear_and_direct_solver():
     assert np.ptp(F_d) == pytest.approx(np.ptp(F_t), rel=0.02)
 
 
-# --------------------------------------------------------------------- loss of contact
-# Wide (1.5 m), stiff supports at 200 km/h: the sleeper-passing excitation throws the wheel
-# off the rail five times per run (no irregularity needed).
-BOUNCY = dict(
-    n_bays=10,
-    entry=2,
-    exit=8,
-    first=4,
-    last=7,
-    wheel__speed=200 / 3.6,
-    track__sleeper_spacing=1.5,
-    track__pad__stiffness=1e9,
-    track__ballast__stiffness_end=4e8,
-    track__ballast__stiffness_centre=4e8,
-    solver__n_modes=60,
-)
+# --------------------------------------------------------------------- loss of contact (short_tracks.LOSS_OF_CONTACT)
 
 
 def loss_intervals(result):
@@ -332,7 +312,7 @@ def loss_intervals(result):
 
 @pytest.fixture(scope="module")
 def bouncing():
-    return {method: simulate(model(solver__method=method, **BOUNCY)) for method in ("modal", "direct")}
+    return {method: simulate(model(solver__method=method, **LOSS_OF_CONTACT)) for method in ("modal", "direct")}
 
 
 @pytest.mark.parametrize("method", ["modal", "direct"])
