@@ -378,9 +378,9 @@ def _effects_for(
     for r, j in enumerate(order, start=1):
         rank[j] = r
     i_asc = m - rank + 1
-    from scipy import stats  # lazy: scipy.stats/optimize cost ~1 s to import
+    from scipy.special import ndtri  # = scipy.stats.norm.ppf, without importing scipy.stats
 
-    q = stats.norm.ppf(0.5 + 0.5 * (i_asc - 0.5) / m)
+    q = ndtri(0.5 + 0.5 * (i_asc - 0.5) / m)
     rows = [
         {
             "response": name,

@@ -94,11 +94,13 @@ def lenth(effects, alpha: float = 0.05) -> LenthResult:
     kept = c[c < 2.5 * s0]
     pse = 1.5 * float(np.median(kept)) if kept.size else 0.0
     df = m / 3.0
-    from scipy import stats  # lazy: scipy.stats/optimize cost ~1 s to import
+    # Student t quantiles from scipy.special: the same function as scipy.stats.t.ppf, without the
+    # 0.8 s import of scipy.stats on the study's analysis path
+    from scipy.special import stdtrit
 
-    t_me = float(stats.t.ppf(1 - alpha / 2, df))
+    t_me = float(stdtrit(df, 1 - alpha / 2))
     gamma = (1 + (1 - alpha) ** (1.0 / m)) / 2
-    t_sme = float(stats.t.ppf(gamma, df))
+    t_sme = float(stdtrit(df, gamma))
     return LenthResult(
         m=m, df=df, s0=s0, pse=pse, t_me=t_me, t_sme=t_sme, gamma=gamma, me=t_me * pse, sme=t_sme * pse, alpha=alpha
     )

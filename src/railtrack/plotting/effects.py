@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
-import numpy as np
-from scipy import stats
 
 from railtrack.model.responses import RESPONSES
 from railtrack.plotting.style import label, save
@@ -32,12 +30,11 @@ def half_normal(effects, names, path):
     """Half-normal plots of |effects| with Lenth's ME and SME."""
     fig, axes = plt.subplots(1, len(names), figsize=(3.4 * len(names), 3.4), squeeze=False)
     for ax, r in zip(axes[0], names):
-        e = effects[(effects.response == r) & (effects.kind != "mean")].sort_values("abs_effect")
-        m = len(e)
-        q = stats.norm.ppf(0.5 + 0.5 * (np.arange(1, m + 1) - 0.5) / m)
-        ax.plot(e.abs_effect.values, q, "o", ms=3)
-        for _, row in e.tail(4).iterrows():
-            ax.annotate(row.term, (row.abs_effect, q[list(e.index).index(row.name)]), fontsize=6)
+        # the quantiles of the analysis (effects.csv), one per rank of |effect|
+        e = effects[(effects.response == r) & (effects.kind != "mean")].sort_values("rank")
+        ax.plot(e.abs_effect.values, e.half_normal_quantile.values, "o", ms=3)
+        for _, row in e.head(4).iterrows():
+            ax.annotate(row.term, (row.abs_effect, row.half_normal_quantile), fontsize=6)
         me, sme = e.lenth_me.iloc[0], e.lenth_sme.iloc[0]
         ax.axvline(me, color="C1", ls="--", lw=0.8, label="ME")
         ax.axvline(sme, color="C3", ls=":", lw=0.8, label="SME")
