@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from railtrack.study.report import markdown_to_html, verification_summary
+from railtrack.io.markdown import markdown_to_html
+from railtrack.study.report import verification_summary
 
 STRESSES = ["sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail"]
 

@@ -33,7 +33,7 @@ if HAS_FINDINGS:
     rule findings_page:
         input:
             FINDINGS_MD,
-            code=package_files("study/report.py"),
+            code=package_files("io/markdown.py"),
         output:
             report("results/report/findings.html", category="Findings", caption="../report/findings.rst"),
         log:

@@ -5,7 +5,7 @@ import pandas as pd
 from railtrack.dynamics.interaction import simulate
 from railtrack.io.atomic import log_to
 from railtrack.io.modelfile import dump_model
-from railtrack.io.netcdf import to_dataset, write_atomic
+from railtrack.io.netcdf import write_run
 from railtrack.study.models import factor_letters, model_at, optimum_point
 
 log_to(snakemake.log[0])
@@ -13,6 +13,6 @@ config = {"factors": snakemake.params.factors, "base_model": snakemake.params.ba
 optimum = pd.read_csv(snakemake.input.optimum)
 point = optimum_point(optimum, "max_normalised", factor_letters(config))
 model = model_at(config, point)
-write_atomic(to_dataset(simulate(model)), snakemake.output.nc)
+write_run(simulate(model), snakemake.output.nc)
 dump_model(model, snakemake.output.model)
 print(point)

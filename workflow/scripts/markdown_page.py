@@ -1,9 +1,9 @@
-"""A markdown file of the results as an HTML page of the report (railtrack.study.report.markdown_to_html)."""
+"""A markdown file of the results as an HTML page of the report (railtrack.io.markdown.markdown_to_html)."""
 
 from pathlib import Path
 
 from railtrack.io.atomic import log_to, write_text
-from railtrack.study.report import markdown_to_html
+from railtrack.io.markdown import markdown_to_html
 
 log_to(snakemake.log[0])
 write_text(

@@ -1,1 +1,1 @@
-"""Files in and out: model files, NetCDF runs, atomic writes."""
+"""Files in and out: model files, NetCDF runs, tables, atomic writes, markdown as HTML."""
