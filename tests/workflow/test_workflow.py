@@ -109,7 +109,7 @@ def test_one_factor_level_reruns_only_its_runs(smoke_study, tmp_path):
     assert res.returncode == 0, res.stderr[-2000:]
     counts = res.jobs
     assert counts.get("simulate") == 9, counts
-    assert counts.get("analyse") == 1 and counts.get("responses") == 1
+    assert counts.get("analyse") == 1 and "responses" not in counts  # the analysis collects the maxima itself
 
 
 def test_the_workflow_runs_the_railtrack_of_its_own_checkout(tmp_path):

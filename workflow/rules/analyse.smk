@@ -1,8 +1,11 @@
 rule analyse:
+    """The runs' maxima in one table, then effects, curvature check, empirical functions and best levels
+    (one job: it is on the chain after the last run)."""
     input:
-        responses="results/responses.csv",
+        runs=expand("results/runs/{run}.nc", run=RUNS),
         code=ANALYSIS_CODE,
     output:
+        responses="results/responses.csv",
         effects=report("results/effects.csv", category="Analysis", caption="../report/effects.rst"),
         curvature="results/curvature.csv",
         empirical="results/empirical.csv",

@@ -20,14 +20,3 @@ rule simulate:
         model=run_model,
     script:
         "../scripts/simulate.py"
-
-
-rule responses:
-    input:
-        expand("results/runs/{run}.nc", run=RUNS),
-    output:
-        "results/responses.csv",
-    log:
-        "logs/responses.log",
-    script:
-        "../scripts/responses.py"

@@ -1,16 +1,18 @@
-"""Effects, curvature check, empirical functions and best levels."""
+"""The runs' maxima in one table; effects, curvature check, empirical functions and best levels."""
 
 import pandas as pd
 
 from railtrack.io.atomic import log_to
 from railtrack.io.tables import dump_json, write_csv
-from railtrack.study.design_study import analyse_study
+from railtrack.study.design_study import analyse_study, read_responses
 from railtrack.study.models import build_design
 
 log_to(snakemake.log[0])
 config = {"design": snakemake.params.design, "factors": snakemake.params.factors, "analysis": snakemake.params.analysis}
 design = build_design(config)
-responses = pd.read_csv(snakemake.input.responses, index_col="run")
+write_csv(read_responses(snakemake.input.runs), snakemake.output.responses)
+# analysed as written, so that the analysis of a given responses.csv does not depend on how it was made
+responses = pd.read_csv(snakemake.output.responses, index_col="run")
 out = analyse_study(config, design, responses)
 write_csv(out["effects"], snakemake.output.effects, index=False)
 write_csv(out["curvature"], snakemake.output.curvature, index=False)
