@@ -3,8 +3,8 @@
 The runs' models come from :mod:`railtrack.study.models`; this module writes the design and
 its alias structure (``results/design/``), collects the maxima of the runs' NetCDF files
 (``responses.csv``) and runs the factorial analysis of :mod:`railtrack.doe` (effects,
-curvature, empirical functions and the best levels). Rules: ``workflow/rules/design.smk``,
-``simulate.smk`` (rule ``responses``) and ``analyse.smk``.
+curvature, empirical functions and the best levels). Rules: ``workflow/rules/design.smk`` and
+``analyse.smk`` (rule ``analyse`` collects the responses, then analyses them).
 """
 
 from __future__ import annotations
