@@ -1,4 +1,4 @@
-"""The opt-in targets beyond the paper on the smoke config: speed sweep and follow-up end to end,
+"""The opt-in targets beyond the paper on the smoke config: speed sweep, follow-up and solver check end to end,
 the 256-run alias check and the fold-over option as dry runs (job counts), the default untouched.
 
 Runs ``snakemake -s <repo>/Snakefile --configfile config/test/smoke.yaml <extra.yaml> --directory <tmp>``.
@@ -14,6 +14,8 @@ import pandas as pd
 import pytest
 import yaml
 from snakemake_jobs import SMOKE, study
+
+from railtrack.study.design_study import read_responses
 
 pytestmark = pytest.mark.skipif(importlib.util.find_spec("snakemake") is None, reason="snakemake not installed")
 
@@ -36,7 +38,7 @@ def run(workdir, extra, *targets, options=()):
 def beyond(tmp_path_factory):
     work = tmp_path_factory.mktemp("beyond") / "work"
     work.mkdir()
-    res = run(work, BEYOND, "speed_sweep", "followup")
+    res = run(work, BEYOND, "speed_sweep", "followup", "solver_check")
     assert res.returncode == 0, res.stderr[-3000:]
     return work
 
@@ -80,14 +82,44 @@ def test_followup_quadratic_model_and_optimum(beyond):
     assert (r / "quadratic.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_solver_check_compares_every_design_run_with_the_direct_solver(beyond):
+    r = beyond / "results"
+    maxima = pd.read_csv(r / "solver_check" / "maxima.csv")
+    responses = read_responses(sorted((r / "runs").glob("*.nc")))  # the study's runs, which the check ran
+    assert set(maxima.run) == set(responses.index) and len(responses) == 17
+    # the modal column is the study's own table; the direct runs are the same models with the direct solver
+    for name, group in maxima.groupby("response"):
+        np.testing.assert_array_equal(group.set_index("run").modal.sort_index(), responses[name].sort_index())
+    model = yaml.safe_load((r / "solver_check" / "runs" / "r01.yaml").read_text())
+    study_model = yaml.safe_load((r / "runs" / "r01.yaml").read_text())
+    assert model["solver"]["method"] == "direct" and model["solver"]["time_step"] == 2.5e-5
+    assert {k: v for k, v in model.items() if k != "solver"} == {k: v for k, v in study_model.items() if k != "solver"}
+    # a second solver on every run: the contact force within 0.5 % (measured 0.18 % on the smoke track)
+    force = maxima[maxima.response == "contact_force"]
+    assert force.relative_difference.abs().max() < 0.005 and force.within_tolerance.all()
+    conclusions = pd.read_csv(r / "solver_check" / "conclusions.csv").set_index("response")
+    assert set(conclusions.index) == set(maxima.response)
+    beyond_tolerance = maxima.groupby("response").within_tolerance.agg(lambda ok: int((~ok).sum()))
+    assert conclusions.runs_beyond_tolerance.to_dict() == beyond_tolerance.to_dict()
+    levels = pd.read_csv(r / "solver_check" / "best_levels.csv")
+    assert set(levels.solver) == {"modal", "direct"} and len(levels) == 2 * levels.criterion.nunique()
+
+
 def test_opt_in_targets_rerun_nothing_and_leave_the_default_study_alone(beyond):
-    res = run(beyond, BEYOND, "speed_sweep", "followup", options=["-n"])
+    res = run(beyond, BEYOND, "speed_sweep", "followup", "solver_check", options=["-n"])
     assert res.returncode == 0 and "Nothing to be done" in res.stdout + res.stderr
     # the default target is still the paper's study: nothing of the opt-in targets in it
     res = run(beyond, BEYOND, options=["-n"])
     counts = res.jobs
-    assert counts.get("simulate") == 17 and "simulate_speed" not in counts and "simulate_full" not in counts
-    assert "followup_fit" not in counts
+    # the solver check ran the study's 17 runs: the default target only analyses them
+    assert "simulate" not in counts and counts.get("analyse") == 1
+    assert not set(counts) & {
+        "simulate_speed",
+        "simulate_full",
+        "followup_fit",
+        "simulate_direct",
+        "solver_check_tables",
+    }
 
 
 def test_alias_check_dry_run_runs_the_full_factorial_reusing_the_design(tmp_path):

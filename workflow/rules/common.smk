@@ -22,6 +22,7 @@ from railtrack.runtime import snakemake_locks
 from railtrack.study import alias_check as alias_study
 from railtrack.study import followup as followup_study
 from railtrack.study import models as study_models
+from railtrack.study import solver_check as solver_check_study
 from railtrack.study import speed_sweep as sweep_study
 
 # A killed run (SIGKILL, power loss) leaves its lock behind: remove it when its process is gone, so that

@@ -99,6 +99,22 @@ properties:
         type: boolean
         description: "take the design's own runs (results/runs) for the full-factorial points they share instead of running them again"
         default: true
+  solver_check:
+    type: object
+    description: "opt-in target solver_check: every design run again with the direct Newmark solver, its maxima and the study's conclusions against the modal runs'"
+    additionalProperties: false
+    default: {}
+    properties:
+      time_step:
+        type: number
+        exclusiveMinimum: 0
+        description: "time step of the direct runs [s]; 2.5e-5 s leaves the small sigma_sleeper_centre of the design's corners within 0.1 % of a converged step (5e-5 s: 0.7 %)"
+        default: 2.5e-5
+      tolerance:
+        type: number
+        exclusiveMinimum: 0
+        description: "largest accepted |modal - direct| / |direct| of a run's maximum (the project's 0.5 % of modal against direct)"
+        default: 0.005
   followup:
     type: object
     description: "opt-in target followup: three-level design on the most important factors and a full quadratic model"
