@@ -108,12 +108,14 @@ properties:
       time_step:
         type: number
         exclusiveMinimum: 0
-        description: "time step of the direct runs [s]; 2.5e-5 s leaves the small sigma_sleeper_centre of the design's corners within 0.1 % of a converged step (5e-5 s: 0.7 %)"
+        maximum: 1.0e-3
+        description: "time step of the direct runs [s], at most 1e-3 s (each run's own guards then check the step against its speed and mesh); 2.5e-5 s leaves the small sigma_sleeper_centre of the design's corners within 0.1 % of a converged step (5e-5 s: 0.7 %)"
         default: 2.5e-5
       tolerance:
         type: number
         exclusiveMinimum: 0
-        description: "largest accepted |modal - direct| / |direct| of a run's maximum (the project's 0.5 % of modal against direct)"
+        maximum: 0.1
+        description: "largest accepted |modal - direct| / |direct| of a run's maximum, at most 0.1 (the project's 0.5 % of modal against direct)"
         default: 0.005
   followup:
     type: object
