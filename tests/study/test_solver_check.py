@@ -16,6 +16,7 @@ from railtrack.study.solver_check import compare_conclusions, compare_maxima, di
 
 CONFIG = yaml.safe_load((Path(__file__).resolve().parents[2] / "config" / "config.yaml").read_text())
 NAMES = ["sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail"]
+STRESS_CONFIG = CONFIG | {"analysis": CONFIG["analysis"] | {"responses": NAMES}}  # the study analysing the stresses
 
 
 @pytest.fixture(scope="module")
@@ -73,9 +74,7 @@ def test_same_conclusions_from_a_small_uniform_error(design):
     modal = direct.copy()
     modal[NAMES] *= 1 + 1e-4
     maxima = compare_maxima(modal, direct, NAMES, "c1", 0.005)
-    out = compare_conclusions(
-        CONFIG | {"analysis": CONFIG["analysis"] | {"responses": NAMES}}, design, modal, direct, maxima
-    )
+    out = compare_conclusions(STRESS_CONFIG, design, modal, direct, maxima)
     c = out["conclusions"].set_index("response")
     assert c.same_significant_terms.all() and c.same_largest_effect.all()
     assert (c.runs_beyond_tolerance == 0).all()
@@ -93,9 +92,7 @@ def test_an_error_in_one_run_changes_the_significant_terms(design):
     # changes, and with it which of the small effects count as significant
     modal.loc["r03", "sigma_sleeper_centre"] *= 1.03
     maxima = compare_maxima(modal, direct, NAMES, "c1", 0.005)
-    out = compare_conclusions(
-        CONFIG | {"analysis": CONFIG["analysis"] | {"responses": NAMES}}, design, modal, direct, maxima
-    )
+    out = compare_conclusions(STRESS_CONFIG, design, modal, direct, maxima)
     c = out["conclusions"].set_index("response")
     assert c.loc["sigma_sleeper_centre", "runs_beyond_tolerance"] == 1
     assert c.loc["sigma_sleeper_centre", "worst_run"] == "r03"

@@ -17,21 +17,18 @@ Rules: ``workflow/rules/solver_check.smk``.
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 import pandas as pd
 
 from railtrack.doe import FactorialDesign
+from railtrack.model.parameters import set_value
 from railtrack.study.design_study import analyse_study
 from railtrack.study.models import factor_letters
 
 
 def direct_model(model: dict, time_step: float) -> dict:
-    """``model`` solved by the direct Newmark solver with step ``time_step`` [s]."""
-    out = copy.deepcopy(model)
-    out.setdefault("solver", {}).update(method="direct", time_step=float(time_step))
-    return out
+    """A copy of ``model`` solved by the direct Newmark solver with step ``time_step`` [s]."""
+    return set_value(set_value(model, "solver.method", "direct"), "solver.time_step", float(time_step))
 
 
 def _steady(flags, response: str) -> bool:
