@@ -15,9 +15,11 @@ import time
 
 import numpy as np
 
-from railtrack.dynamics.exact import ExactTrack, _with_mesh, exact_modes, fe_receptance
+from railtrack.dynamics.exact import exact_modes, fe_receptance
 from railtrack.dynamics.modal import modal_analysis
 from railtrack.track.assembly import TrackModel
+from railtrack.track.exact import ExactTrack
+from railtrack.track.exact import with_mesh as _with_mesh
 
 
 def best(fn, repeat=5, number=1):

@@ -36,10 +36,11 @@ LONG = centre_point_settings(100, max_frequency=200.0)
 CHILD = r"""
 import json, sys, time, warnings
 import numpy as np
-from railtrack.dynamics import guards
-from railtrack.dynamics import interaction as I
-from railtrack.dynamics.contact import ContactLaw
-from railtrack.dynamics.resonance import contact_stiffness
+from railtrack.dynamics import guards, step_map
+from railtrack.dynamics.path import PathFlexibility, WheelPath
+from railtrack.dynamics.solvers import ModalSolver
+from railtrack.dynamics.stresses import zone_operators
+from railtrack.dynamics.contact import contact_law, contact_stiffness
 from railtrack.io.modelfile import load_model
 from railtrack.model.parameters import set_value
 from railtrack.model.typed import parse_model
@@ -63,15 +64,15 @@ def best(fn, repeat):
 
 def assembly():
     track = TrackModel(model)
-    I.WheelPath(track, model)
+    WheelPath(track, model)
 
 
 track = TrackModel(model)
-path = I.WheelPath(track, model)
+path = WheelPath(track, model)
 w = model.wheel
-ops, sections = I.zone_operators(track, model)
-flex = I.PathFlexibility(track, path, ops, sections)
-solver = I._ModalSolver(track, path, model, ContactLaw(w.contact, w.contact_stiffness, w.hertz_constant), {}, ops, flex)
+ops, sections = zone_operators(track, model)
+flex = PathFlexibility(track, path, ops, sections)
+solver = ModalSolver(track, path, model, contact_law(w), {}, ops, [flex])
 res = {"n_dof": track.n_dof, "pairs": solver.basis.n_pairs, "assembly": best(assembly, spec["repeat"])}
 with warnings.catch_warnings():
     warnings.simplefilter("ignore")
@@ -85,10 +86,10 @@ if spec["dense"]:
 
     def dense():
         for j in samples:
-            guards.coupled_eigenvalues(mb.lam, vec[j][0][0], vec[j][1][0], solver.g_res[j], w.mass, k)
+            step_map.coupled_eigenvalues(mb.lam, vec[j][0][0], vec[j][1][0], solver.g_res[j], w.mass, k)
         for j in steps:
-            T = guards.exponential_step_matrix(mb.lam, vec[j][0][0], vec[j][1][0], solver.g_res[j], w.mass, k, path.dt)
-            guards.spectral_radius(T)
+            T = step_map.exponential_step_matrix(mb.lam, vec[j][0][0], vec[j][1][0], solver.g_res[j], w.mass, k, path.dt)
+            step_map.spectral_radius(T)
 
     res["dense"] = best(dense, spec["repeat"])
 print(json.dumps(res))

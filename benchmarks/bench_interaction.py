@@ -45,7 +45,7 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 import numpy as np  # noqa: E402
 
 from railtrack import __version__  # noqa: E402
-from railtrack.dynamics.interaction import simulate  # noqa: E402
+from railtrack.dynamics.run import simulate  # noqa: E402
 from railtrack.dynamics.stresses import maxima  # noqa: E402
 from railtrack.io.modelfile import load_model  # noqa: E402
 

@@ -43,7 +43,7 @@ RAILTRACK = [sys.executable, "-m", "railtrack.cli"]
 CHILD = r"""
 import json, resource, sys, time
 t0 = time.perf_counter()
-from railtrack.dynamics.interaction import simulate
+from railtrack.dynamics.run import simulate
 from railtrack.io.modelfile import load_model
 from railtrack.dynamics.stresses import maxima
 t_import = time.perf_counter() - t0
@@ -210,7 +210,7 @@ def startup(args):
         "xarray",
         "pandas",
         "matplotlib",
-        "railtrack.dynamics.interaction",
+        "railtrack.dynamics.run",
         "railtrack.io.netcdf",
     ):
         print(f"  {name:24s} " + (f"{cum[name]:.3f} s (cumulative, first import)" if name in cum else "not imported"))

@@ -34,7 +34,7 @@ import warnings  # noqa: E402
 import yaml  # noqa: E402
 
 from railtrack import study  # noqa: E402
-from railtrack.dynamics.interaction import simulate  # noqa: E402
+from railtrack.dynamics.run import simulate  # noqa: E402
 from railtrack.dynamics.stresses import maxima  # noqa: E402
 from railtrack.model.parameters import set_value  # noqa: E402
 

@@ -8,7 +8,7 @@ integrator replaced), exported with ``git archive`` into a temporary directory a
 PYTHONPATH; "after" is this checkout's code. Each run is a fresh process running one
 ``simulate``; the figure is the time stepping alone: ``info["solve_time"]`` (wall, the modal
 vectors and the per-step loop, without the stress recovery) and the CPU time of the same phase
-(process time of ``_ModalSolver._exponential`` minus that of its output recovery ``_outputs``),
+(process time of ``ModalSolver._exponential`` minus that of its output recovery ``_outputs``),
 both per step, best of ``--repeat`` processes (the machine is shared; the minimum is the least
 disturbed). Before and after runs alternate, so both see the same neighbours.
 
@@ -20,7 +20,7 @@ long      the same track with 100 bays at ``solver.max_frequency`` 200 Hz, wheel
           2..97, an 11-sleeper zone in the middle, quasi-steady start (the setup of
           ``bench_performance.py scaling``); its modal analysis takes 5-15 s per run.
 
-``--variants`` also times this checkout with other ``_ModalSolver`` settings: the block length
+``--variants`` also times this checkout with other ``ModalSolver`` settings: the block length
 ``BLOCK_STEPS``, the chunk size ``CHUNK_BYTES`` (per (steps, modes) complex array).
 
 The script then prints the largest difference between before and after of the contact force,
@@ -58,7 +58,8 @@ CHILD = r"""
 import json, sys, time
 import numpy as np
 import railtrack
-from railtrack.dynamics import interaction as I
+from railtrack.dynamics.run import simulate
+from railtrack.dynamics.solvers import ModalSolver
 from railtrack.io.modelfile import load_model
 
 spec = json.loads(sys.argv[1])
@@ -66,7 +67,7 @@ cpu = {"_exponential": 0.0, "_outputs": 0.0}
 
 
 def timed(name):
-    fn = getattr(I._ModalSolver, name)
+    fn = getattr(ModalSolver, name)
 
     def wrapper(*args, **kwargs):
         t = time.process_time()
@@ -75,13 +76,13 @@ def timed(name):
         finally:
             cpu[name] += time.process_time() - t
 
-    setattr(I._ModalSolver, name, wrapper)
+    setattr(ModalSolver, name, wrapper)
 
 
 timed("_exponential")
 timed("_outputs")
 for key, value in spec["attrs"].items():
-    setattr(I._ModalSolver, key, value)
+    setattr(ModalSolver, key, value)
 m = load_model(spec["model"])
 for key, value in spec["set"].items():
     node = m
@@ -89,7 +90,7 @@ for key, value in spec["set"].items():
     for p in parents:
         node = node.setdefault(p, {})
     node[leaf] = value
-r = I.simulate(m)
+r = simulate(m)
 np.savez(spec["out"], F=r.contact_force, x_a=r.wheel_displacement, w_rail=r.rail_displacement,
          sigma_A=r.sigma_rail_seat, sigma_B=r.sigma_sleeper_centre, sigma_C=r.sigma_rail)
 print(json.dumps({
@@ -132,7 +133,7 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--before", default=BEFORE, help="git revision of the 'before' code")
     ap.add_argument("--cases", nargs="+", choices=list(CASES), default=list(CASES))
-    ap.add_argument("--variants", nargs="*", default=[], help="KEY=VALUE[,KEY=VALUE] _ModalSolver settings (after)")
+    ap.add_argument("--variants", nargs="*", default=[], help="KEY=VALUE[,KEY=VALUE] ModalSolver settings (after)")
     args = ap.parse_args(argv)
     print(f"== modal time stepping, us per step (solve_time / steps, wall and CPU), best of {args.repeat}")
     with tempfile.TemporaryDirectory() as tmp:

@@ -24,7 +24,7 @@ from pathlib import Path
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[_var] = "1"
 
-from railtrack.dynamics.interaction import simulate  # noqa: E402
+from railtrack.dynamics.run import simulate  # noqa: E402
 from railtrack.io.modelfile import load_model  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]

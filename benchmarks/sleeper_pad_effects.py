@@ -32,7 +32,7 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from railtrack.dynamics.interaction import simulate  # noqa: E402
+from railtrack.dynamics.run import simulate  # noqa: E402
 from railtrack.dynamics.stresses import maxima  # noqa: E402
 from railtrack.model.parameters import set_value, validate_model  # noqa: E402
 from railtrack.model.sections import RECTANGULAR_SLEEPER_SEGMENTS  # noqa: E402

@@ -19,10 +19,6 @@ ALLOWED = {
     "plotting": {"errors", "runtime", "model", "track", "dynamics", "io", "doe"},
     "study": {"errors", "runtime", "model", "track", "dynamics", "io", "doe"},
 }
-#: single modules a lower layer may use, with the reason
-EXCEPTIONS = {
-    ("dynamics", "io.modelfile"): "the rail-profile CSV is read by the strict text reader of the model files",
-}
 
 
 def _layer(path: Path) -> str:
@@ -53,7 +49,7 @@ def test_module_imports_only_lower_layers(path):
     bad = [
         f"line {line}: railtrack.{other}"
         for other, line in _imported_layers(path)
-        if other.split(".")[0] not in ALLOWED[layer] | {layer} and (layer, other) not in EXCEPTIONS
+        if other.split(".")[0] not in ALLOWED[layer] | {layer}
     ]
     assert not bad, f"{path.relative_to(PKG)} ({layer}) imports a layer above it: {bad}"
 

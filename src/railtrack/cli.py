@@ -115,7 +115,7 @@ def main(argv=None) -> int:
             return 0
         import warnings
 
-        from railtrack.dynamics.interaction import simulate
+        from railtrack.dynamics.run import simulate
         from railtrack.io.atomic import check_output_path
 
         warnings.showwarning = _show_warning

@@ -12,7 +12,7 @@ import yaml
 
 import railtrack
 from railtrack import cli
-from railtrack.dynamics.interaction import simulate
+from railtrack.dynamics.run import simulate
 from railtrack.model.parameters import MODEL_SPEC
 from railtrack.runtime import progress
 

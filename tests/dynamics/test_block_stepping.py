@@ -1,6 +1,6 @@
 """The block-stepped exponential integrator against the step-by-step recurrence it replaces.
 
-``step_by_step`` below is the previous per-step loop of ``_ModalSolver._exponential`` (kept only
+``step_by_step`` below is the previous per-step loop of ``ModalSolver._exponential`` (kept only
 here, as the reference): every step z_{k+1} = E z_k + A0_k F_k + A1_{k+1} F_{k+1}, with the
 contact force from the rail deflection c_{k+1} . (E z_k + A0_k F_k) and the wheel's trapezoidal
 predictor/corrector. Both run through ``simulate`` on short tracks, so the stresses and the rail
@@ -17,7 +17,9 @@ import pytest
 from short_tracks import LOSS_OF_CONTACT, with_settings
 
 from railtrack.dynamics.guards import RailtrackAccuracyWarning
-from railtrack.dynamics.interaction import _chunks, _ModalSolver, _Wheel, on_path, path_interpolation, simulate
+from railtrack.dynamics.path import WheelPath, chunks, contact_vectors, on_path, path_interpolation
+from railtrack.dynamics.run import simulate
+from railtrack.dynamics.solvers import ModalSolver, TrapezoidalWheel, track_modes
 from railtrack.runtime.progress import Progress
 
 RTOL = 1e-12
@@ -32,7 +34,7 @@ HISTORIES = (
 
 
 def step_by_step(self):
-    """The previous ``_ModalSolver._exponential``: one Python step at a time (the reference)."""
+    """The previous ``ModalSolver._exponential``: one Python step at a time (the reference)."""
     mb, path, w = self.basis, self.path, self.model.wheel
     h = path.dt
     lam = mb.lam
@@ -41,7 +43,7 @@ def step_by_step(self):
     I1 = (E - 1.0 - lam * h) / (lam * lam * h)
     F0, Ma = w.static_load, w.mass
     load = F0 * path.load_factor
-    wheel = _Wheel(Ma, load, h)
+    wheel = TrapezoidalWheel(Ma, load, h)
     n = len(path)
     z, x, v = self._initial(F0)
     f = load[0]
@@ -49,7 +51,7 @@ def step_by_step(self):
     g_res, solve, r = self.g_res, self.contact.solve, path.r
     x_a, F = self.x_a, self.F
     x_a[0], F[0] = x, f
-    for c0, c1 in _chunks(n, self.chunk):
+    for c0, c1 in chunks(n, self.chunk):
         s0 = max(c0 - 1, 0)
         g, c, d = self.vectors(s0, c1)
         A0 = (I0 - I1)[None, :] * g
@@ -94,12 +96,12 @@ def short_track(**settings):
 
 
 def run(model, monkeypatch, exponential=None, **solver_attrs):
-    """simulate(model) with _ModalSolver attributes replaced (block length, chunk size, the loop)."""
+    """simulate(model) with ModalSolver attributes replaced (block length, chunk size, the loop)."""
     with monkeypatch.context() as mp:
         for name, value in solver_attrs.items():
-            mp.setattr(_ModalSolver, name, value)
+            mp.setattr(ModalSolver, name, value)
         if exponential is not None:
-            mp.setattr(_ModalSolver, "_exponential", exponential)
+            mp.setattr(ModalSolver, "_exponential", exponential)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RailtrackAccuracyWarning)  # no residual terms: truncation bias
             return simulate(model)
@@ -137,7 +139,7 @@ def test_block_integrator_matches_step_by_step(contact, monkeypatch):
     default block length in one chunk, reproduce the per-step loop to round-off."""
     model = short_track(**CONTACTS[contact])
     ref = run(model, monkeypatch, exponential=step_by_step)
-    assert ref.info["n_steps"] % 11 and ref.info["n_steps"] % _ModalSolver.BLOCK_STEPS
+    assert ref.info["n_steps"] % 11 and ref.info["n_steps"] % ModalSolver.BLOCK_STEPS
     assert np.ptp(ref.contact_force) > 0.01 * ref.contact_force.max()  # a dynamic history, not a constant
     blocked = run(model, monkeypatch, BLOCK_STEPS=11, CHUNK_BYTES=1)  # chunk = 64 steps (the minimum)
     assert_same_histories(ref, blocked)
@@ -161,36 +163,36 @@ def test_block_length_bounds_the_powers_of_strongly_damped_modes(monkeypatch):
     of the short track shrink (here to single steps) and the result is unchanged."""
     lam = np.array([-2.0e6 + 1.0e3j, -10.0 + 600.0j])
     h = 5e-5  # the first mode decays by exp(-100) per step
-    B = _ModalSolver.block_length(_ModalSolver, lam, h)
+    B = ModalSolver.block_length(ModalSolver, lam, h)
     assert B == 3  # 1 + int(230 / 100)
-    assert np.abs(np.exp(-lam * h * (B - 1))).max() <= np.exp(_ModalSolver.BLOCK_DECAY)
-    assert np.abs(np.exp(-lam * h * B)).max() > np.exp(_ModalSolver.BLOCK_DECAY)
-    assert _ModalSolver.block_length(_ModalSolver, lam[1:], h) == _ModalSolver.BLOCK_STEPS
+    assert np.abs(np.exp(-lam * h * (B - 1))).max() <= np.exp(ModalSolver.BLOCK_DECAY)
+    assert np.abs(np.exp(-lam * h * B)).max() > np.exp(ModalSolver.BLOCK_DECAY)
+    assert ModalSolver.block_length(ModalSolver, lam[1:], h) == ModalSolver.BLOCK_STEPS
 
     model = short_track()
     ref = run(model, monkeypatch, exponential=step_by_step)
     seen = []
-    original = _ModalSolver.block_length
+    original = ModalSolver.block_length
 
     def spy(self, lam, h):
         seen.append(original(self, lam, h))
         return seen[-1]
 
-    monkeypatch.setattr(_ModalSolver, "block_length", spy)
+    monkeypatch.setattr(ModalSolver, "block_length", spy)
     small = run(model, monkeypatch, BLOCK_DECAY=1e-9)  # any damping at all: one-step blocks
     assert seen == [1]
     assert_same_histories(ref, small)
 
 
 def test_wheel_block_kernels_are_the_trapezoidal_rule():
-    """x and v after 1..n steps from the block kernels equal _Wheel.update applied step by step."""
+    """x and v after 1..n steps from the block kernels equal TrapezoidalWheel.update applied step by step."""
     rng = np.random.default_rng(3)
     n, h, mass = 9, 5e-5, 1925.0
     load = 9.9e4 * (1.0 + 0.1 * rng.standard_normal(n + 1))
     F = 9.9e4 * (1.0 + 0.3 * rng.standard_normal(n + 1))
-    wheel = _Wheel(mass, load, h)
+    wheel = TrapezoidalWheel(mass, load, h)
     x, v = 1.2e-3, 4e-3
-    T, V = _Wheel.block_kernels(n)
+    T, V = TrapezoidalWheel.block_kernels(n)
     a = (load - F) / mass
     xs = x + h * np.arange(1, n + 1) * v + 0.25 * h * h * (T @ a)
     vs = v + 0.5 * h * (V @ a)
@@ -223,7 +225,6 @@ def test_path_interpolation_is_the_gathered_sum():
 def test_contact_vectors_unchanged_by_the_sparse_formation():
     """contact_vectors on a real track (phi scaled on the path's DOFs, then interpolated) equals
     g = N^T phi / a and c = N^T phi w formed densely, step by step."""
-    from railtrack.dynamics.interaction import WheelPath, contact_vectors, track_modes
     from railtrack.model.typed import parse_model
     from railtrack.track.assembly import TrackModel
 

@@ -1,4 +1,4 @@
-"""Unit tests of the contact laws (railtrack.dynamics.contact.ContactLaw).
+"""Unit tests of the contact laws (railtrack.dynamics.contact).
 
 Every integrator reduces the contact at a step to the scalar equation
 D - (beta + g) F = delta_c(F); these tests check its solution against closed forms.
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from railtrack.dynamics.contact import ContactLaw
+from railtrack.dynamics.contact import HertzContact, LinearContact, RigidContact
 
 CH = 9.0e10  # N/m^1.5, the default Hertz constant
 KC = 1.2e9  # N/m, the default linear contact stiffness
@@ -23,7 +23,7 @@ COMPLIANCES = [0.0, 1e-13, 1e-11, 1e-10, 1e-9, 1e-8, 1e-6]
 
 @pytest.mark.parametrize("c", COMPLIANCES)
 def test_hertz_solves_the_scalar_contact_equation(c):
-    law = ContactLaw("hertz", hertz_constant=CH)
+    law = HertzContact(CH)
     for D in APPROACHES:
         F = law.solve(D, 0.3 * c, 0.7 * c)
         assert F > 0.0
@@ -36,7 +36,7 @@ def test_hertz_solves_the_scalar_contact_equation(c):
 @pytest.mark.parametrize("c", [1e-11, 1e-9, 1e-7])
 def test_hertz_matches_an_independent_root(c):
     """Closed-form root in the contact deformation d: D - c C_H d^1.5 - d = 0 (bracketed, brentq)."""
-    law = ContactLaw("hertz", hertz_constant=CH)
+    law = HertzContact(CH)
     for D in (1e-8, 3e-6, 1e-4):
         d = brentq(lambda d: D - c * CH * d**1.5 - d, 0.0, D, xtol=1e-16 * D, rtol=1e-15)
         F_ref = CH * d**1.5
@@ -45,14 +45,14 @@ def test_hertz_matches_an_independent_root(c):
 
 
 def test_hertz_without_compliance_is_the_hertz_law():
-    law = ContactLaw("hertz", hertz_constant=CH)
+    law = HertzContact(CH)
     for D in (1e-7, 1e-5, 2e-4):
         # c = 0: the whole approach is contact deformation, F = C_H D^1.5 exactly.
         assert law.solve(D, 0.0, 0.0) == pytest.approx(CH * D**1.5, rel=1e-12)
 
 
 def test_hertz_loss_of_contact():
-    law = ContactLaw("hertz", hertz_constant=CH)
+    law = HertzContact(CH)
     assert law.can_separate
     for D in (-1e-3, -1e-9, -1e-300, 0.0):
         for c in (0.0, 1e-9):
@@ -67,7 +67,7 @@ def test_hertz_loss_of_contact():
 
 
 def test_hertz_deformation_inverts_the_law():
-    law = ContactLaw("hertz", hertz_constant=CH)
+    law = HertzContact(CH)
     for F in (1.0, 1e3, 99e3, 5e5):
         d = law.deformation(F)
         assert CH * d**1.5 == pytest.approx(F, rel=1e-13)
@@ -76,7 +76,7 @@ def test_hertz_deformation_inverts_the_law():
 
 
 def test_hertz_split_of_compliance_does_not_matter():
-    law = ContactLaw("hertz", hertz_constant=CH)
+    law = HertzContact(CH)
     D = 9e-4
     ref = law.solve(D, 8e-9, 0.0)
     assert law.solve(D, 0.0, 8e-9) == pytest.approx(ref, rel=1e-13)
@@ -84,7 +84,7 @@ def test_hertz_split_of_compliance_does_not_matter():
 
 
 def test_linear_contact_closed_form():
-    law = ContactLaw("linear", stiffness=KC)
+    law = LinearContact(KC)
     assert not law.can_separate
     for D in (-1e-5, 1e-6, 1e-3):
         for beta, g in ((0.0, 0.0), (1e-9, 0.0), (2e-9, 3e-9)):
@@ -95,7 +95,7 @@ def test_linear_contact_closed_form():
 
 
 def test_rigid_contact_closed_form():
-    law = ContactLaw("rigid")
+    law = RigidContact()
     assert not law.can_separate
     assert law.deformation(99e3) == 0.0
     assert law.solve(1e-6, 1e-9, 1e-9) == pytest.approx(1e-6 / 2e-9, rel=1e-14)
@@ -103,7 +103,7 @@ def test_rigid_contact_closed_form():
 
 def test_hertz_linearisation_at_the_static_load():
     """Around F0 the Hertz spring acts like k_H = 1.5 C_H^(2/3) F0^(1/3) (1.39e9 N/m at 99 kN)."""
-    law = ContactLaw("hertz", hertz_constant=CH)
+    law = HertzContact(CH)
     F0, c = 99e3, 8e-9
     D0 = law.deformation(F0) + c * F0
     assert law.solve(D0, c, 0.0) == pytest.approx(F0, rel=1e-11)

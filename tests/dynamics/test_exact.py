@@ -3,23 +3,15 @@
 import numpy as np
 import pytest
 
-import railtrack.dynamics.exact as exact_mod
-from railtrack.dynamics.exact import (
-    ExactStructure,
-    ExactTrack,
-    _with_mesh,
-    exact_modes,
-    fe_receptance,
-    member_stiffness,
-    pinned_pinned_frequency,
-    receptance_comparison,
-    solve_eigen,
-    wavenumbers,
-)
+import railtrack.track.exact_members as exact_mod
+from railtrack.dynamics.exact import exact_modes, fe_receptance, receptance_comparison, solve_eigen
 from railtrack.dynamics.modal import modal_analysis
 from railtrack.errors import ModelError
 from railtrack.track.assembly import TrackModel
 from railtrack.track.beam import closed_form_stiffness
+from railtrack.track.exact import ExactTrack
+from railtrack.track.exact import with_mesh as _with_mesh
+from railtrack.track.exact_members import ExactStructure, member_stiffness, pinned_pinned_frequency, wavenumbers
 
 # UIC60-like rail and a sleeper-like member
 EI, KGA, RHOA, RHOI = 6.4e6, 2.5e8, 60.0, 7850 * 3.04e-5
@@ -303,7 +295,7 @@ def test_fe_eigenvalues_converge_to_exact(eigen, small):
 
 
 def test_exact_modes_default_start():
-    modes = ExactTrack({"track": {"n_bays": 4}}).modes(n_modes=6)
+    modes = exact_modes(ExactTrack({"track": {"n_bays": 4}}), n_modes=6)
     assert np.all(modes.iterations <= 6)
     assert np.all(np.diff(modes.frequencies) > 0)
 

@@ -8,10 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from railtrack.dynamics import guards
-from railtrack.dynamics.contact import ContactLaw
-from railtrack.dynamics.interaction import PathFlexibility, WheelPath, _ModalSolver, zone_operators
-from railtrack.dynamics.resonance import contact_stiffness
+from railtrack.dynamics import guards, step_map
+from railtrack.dynamics.contact import contact_law, contact_stiffness
+from railtrack.dynamics.path import PathFlexibility, WheelPath
+from railtrack.dynamics.solvers import ModalSolver
+from railtrack.dynamics.stresses import zone_operators
 from railtrack.io.modelfile import load_model
 from railtrack.model.parameters import set_value
 from railtrack.model.typed import parse_model
@@ -49,7 +50,7 @@ def test_random_diagonal_plus_rank_one():
         poles = -rng.uniform(5, 300, K) + 1j * rng.uniform(50, 4000, K)
         res = (rng.normal(size=K) + 1j * rng.normal(size=K)) * rng.uniform(1, 200)
         b1, b2 = rng.uniform(0, 5), rng.uniform(1e3, 1e6)
-        z, ok = guards.secular_roots(poles, res[None], b1, b2)
+        z, ok = step_map.secular_roots(poles, res[None], b1, b2)
         dense = _dense_secular(poles, res, b1, b2)
         if not ok[0]:
             continue  # reported as not certified: the guard then takes the dense eigenvalues
@@ -65,7 +66,7 @@ def test_uncertified_roots_are_reported():
     """Coinciding poles make P(s) = s^2 prod(s - p) f(s) share a factor with an approximation's neighbour: a
     double pole here is a double root, whose inclusion discs overlap: reported, not guessed."""
     poles = np.array([-10.0 + 100.0j, -10.0 + 100.0j])
-    z, ok = guards.secular_roots(poles, np.array([[1.0 + 0j, 2.0 + 0j]]), 0.0, 1.0e4)
+    z, ok = step_map.secular_roots(poles, np.array([[1.0 + 0j, 2.0 + 0j]]), 0.0, 1.0e4)
     assert not ok[0]
 
 
@@ -82,8 +83,8 @@ def centre_solver():
         ops, sections = zone_operators(track, model)
         flex = PathFlexibility(track, path, ops, sections)
         info = {}
-        contact = ContactLaw(w.contact, w.contact_stiffness, w.hertz_constant)
-        return _ModalSolver(track, path, model, contact, info, ops, flex)
+        contact = contact_law(w)
+        return ModalSolver(track, path, model, contact, info, ops, [flex])
 
     return build
 
@@ -98,18 +99,18 @@ def test_centre_track_against_dense(centre_solver, changes):
     samples = np.unique(np.linspace(0, len(path.x) - 1, guards.N_PATH_SAMPLES).astype(int))
     G, C = (np.array([solver.vectors(j, j + 1)[i][0] for j in samples]) for i in (0, 1))
     comp = 1.0 / k + solver.g_res[samples]
-    z, ok = guards.secular_roots(mb.lam, C * G / (2 * comp[:, None]), 0.0, 1.0 / (w.mass * comp))
+    z, ok = step_map.secular_roots(mb.lam, C * G / (2 * comp[:, None]), 0.0, 1.0 / (w.mass * comp))
     assert ok.all()  # the structured path is taken, not the fallback
-    for i, mu in enumerate(guards.coupled_eigenvalues_along(mb.lam, G, C, solver.g_res[samples], w.mass, k)):
-        dense = guards.coupled_eigenvalues(mb.lam, G[i], C[i], solver.g_res[samples[i]], w.mass, k)
+    for i, mu in enumerate(step_map.coupled_eigenvalues_along(mb.lam, G, C, solver.g_res[samples], w.mass, k)):
+        dense = step_map.coupled_eigenvalues(mb.lam, G[i], C[i], solver.g_res[samples[i]], w.mass, k)
         assert _matched(mu, dense) < 1e-12
         assert mu.real.max() == pytest.approx(dense.real.max(), rel=1e-9)
     steps = guards._probe_steps(path, solver.track.spacing)
     G, C = (np.array([solver.vectors(j, j + 1)[i][0] for j in steps]) for i in (0, 1))
     for h in (path.dt, 2e-4, 7.9e-4, 8.1e-4):
-        rho = guards.step_spectral_radii(mb.lam, G, C, solver.g_res[steps], w.mass, k, h)
+        rho = step_map.step_spectral_radii(mb.lam, G, C, solver.g_res[steps], w.mass, k, h)
         dense = [
-            guards.spectral_radius(guards.exponential_step_matrix(mb.lam, G[i], C[i], solver.g_res[j], w.mass, k, h))
+            step_map.spectral_radius(step_map.exponential_step_matrix(mb.lam, G[i], C[i], solver.g_res[j], w.mass, k, h))
             for i, j in enumerate(steps)
         ]
         np.testing.assert_allclose(rho, dense, rtol=1e-12)

@@ -15,7 +15,7 @@ from bad_inputs import SMALL
 
 from railtrack import cli
 from railtrack.dynamics import guards
-from railtrack.dynamics.interaction import simulate
+from railtrack.dynamics.run import simulate
 from railtrack.errors import ModelError
 from railtrack.model.parameters import set_value
 

@@ -21,7 +21,8 @@ import numpy as np
 import pytest
 from short_tracks import LOSS_OF_CONTACT, with_settings
 
-from railtrack.dynamics.interaction import element_flexibility, simulate
+from railtrack.dynamics.path import element_flexibility
+from railtrack.dynamics.run import simulate
 from railtrack.dynamics.stresses import maxima, section_maxima, zone
 from railtrack.io.modelfile import load_model
 from railtrack.track.assembly import TrackModel

@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from railtrack.dynamics.interaction import simulate
 from railtrack.dynamics.irregularity import rail_profile, random_profile, spectrum, wheel_flat
+from railtrack.dynamics.run import simulate
 from railtrack.errors import ModelError
+from railtrack.io.modelfile import read_model
 from railtrack.model.parameters import validate_model
 from railtrack.model.typed import parse_model
 
@@ -118,3 +119,15 @@ def test_missing_profile_file_is_a_clear_error(tmp_path):
     m = with_(SHORT, irregularity={"kind": "profile", "file": str(tmp_path / "nope.csv")})
     with pytest.raises(ModelError, match="does not exist"):
         simulate(m)
+
+
+def test_profile_file_is_read_relative_to_the_model_file_when_parsed(tmp_path, monkeypatch):
+    """irregularity.file resolves against the model file's directory, and the samples live in the model."""
+    (tmp_path / "sub").mkdir()
+    np.savetxt(tmp_path / "sub" / "p.csv", [[0.0, 0.0], [100.0, 1.0e-3]], delimiter=",")
+    (tmp_path / "sub" / "m.yaml").write_text("irregularity: {kind: profile, file: p.csv}\n")
+    monkeypatch.chdir(tmp_path)  # not the model file's directory
+    m = read_model(tmp_path / "sub" / "m.yaml")
+    assert m.irregularity.samples.shape == (2, 2)
+    (tmp_path / "sub" / "p.csv").unlink()  # nothing below the parse reads the file again
+    np.testing.assert_allclose(rail_profile(m, [50.0, 150.0]), [5.0e-4, 0.0], rtol=1e-12)

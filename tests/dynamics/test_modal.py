@@ -273,7 +273,7 @@ def test_mesh_convergence_of_lowest_25_frequencies():
 def test_modal_runs_are_bit_identical(short_model):
     """Two modal runs of the same model give identical arrays, bit for bit (ARPACK starts from a
     fixed vector; with its default random start the eigenvalues differed by ~2e-16 between runs)."""
-    from railtrack.dynamics.interaction import simulate
+    from railtrack.dynamics.run import simulate
     from railtrack.io.netcdf import to_dataset
 
     model = short_model(8)

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from railtrack.dynamics import modal
-from railtrack.dynamics.interaction import simulate
 from railtrack.dynamics.modal import backward_errors, modal_analysis
+from railtrack.dynamics.run import simulate
 from railtrack.dynamics.stresses import maxima
 
 

@@ -18,7 +18,8 @@ import pytest
 import yaml
 
 from railtrack.dynamics.guards import RailtrackAccuracyWarning
-from railtrack.dynamics.interaction import load_ramp, simulate
+from railtrack.dynamics.path import load_ramp
+from railtrack.dynamics.run import simulate
 from railtrack.dynamics.stresses import maxima
 from railtrack.model.parameters import set_value
 from railtrack.study import models as study

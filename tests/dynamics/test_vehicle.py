@@ -7,8 +7,11 @@ import warnings
 import numpy as np
 import pytest
 
-from railtrack.dynamics.contact import ContactLaw
-from railtrack.dynamics.interaction import PathFlexibility, WheelPath, simulate, static_references, zone_operators
+from railtrack.dynamics.contact import HertzContact
+from railtrack.dynamics.path import PathFlexibility, WheelPath
+from railtrack.dynamics.run import simulate, static_references
+from railtrack.dynamics.stresses import zone_operators
+from railtrack.dynamics.vehicle import RunningGear, VehiclePath
 from railtrack.errors import ModelError
 from railtrack.model.parameters import validate_model
 from railtrack.model.typed import parse_model
@@ -67,7 +70,7 @@ def test_walking_speed_maxima_are_the_superposed_static_influence_lines():
     m = _model(BOGIE, time_step=1e-3, n_modes=40)
     m["wheel"]["speed"] = 1.0
     res = _run(m)
-    # independent reference: single-wheel static influence lines (interaction.static_references), shifted and summed
+    # independent reference: single-wheel static influence lines (run.static_references), shifted and summed
     full = parse_model(m)
     track = TrackModel(full)
     ops, sections = zone_operators(track, full)
@@ -78,9 +81,7 @@ def test_walking_speed_maxima_are_the_superposed_static_influence_lines():
         mw["wheel"]["entry_bay"] -= wh["offset"] / 0.5
         mw["wheel"]["exit_bay"] -= wh["offset"] / 0.5
         path = WheelPath(track, parse_model(mw))
-        ref = static_references(
-            track, path, ContactLaw("hertz", hertz_constant=9e10), 99e3, PathFlexibility(track, path, ops, sections)
-        )
+        ref = static_references(track, path, HertzContact(9e10), 99e3, PathFlexibility(track, path, ops, sections))
         for name in ("sigma_rail_seat", "sigma_sleeper_centre"):
             total[name] = total.get(name, 0.0) + ref[name]
     for name, line in total.items():
@@ -125,7 +126,6 @@ def test_a_vehicle_that_does_not_fit_the_track_is_refused():
 def test_bogie_frequencies_match_the_hand_calculation():
     """Frame on n primary springs, axles held: f_bounce = sqrt(n k / m) / 2 pi, f_pitch = sqrt(k sum a^2 / J) / 2 pi,
     zeta_bounce = n c / (2 sqrt(n k m)); the body's static share = sum F_0 - g (sum M_a + m_frame)."""
-    from railtrack.dynamics.vehicle import RunningGear, VehiclePath
 
     bogie = {"enabled": True, "frame_mass": 3000.0, "frame_pitch_inertia": 9000.0}
     bogie.update(primary_stiffness=1.5e6, primary_damping=15e3)

@@ -16,7 +16,7 @@ import pytest
 import xarray as xr
 
 import railtrack
-from railtrack.dynamics.interaction import simulate
+from railtrack.dynamics.run import simulate
 from railtrack.dynamics.stresses import maxima
 from railtrack.errors import ModelError
 from railtrack.io.netcdf import info_of, model_of, to_dataset, write_atomic, write_run

@@ -311,7 +311,8 @@ def test_exact_track_follows_the_scaling_rule_and_the_bed(sleeper):
     receptance at 100 and 400 Hz matches the FE model of the same scaled track (8 elements per
     bay, 4 per sleeper interval; measured 1e-5 and 7e-4, tolerance 2e-3), and the exact track with
     the bed held fixed at the reference width differs by more (measured 4-9 % at 100 Hz)."""
-    from railtrack.dynamics.exact import ExactTrack, fe_receptance
+    from railtrack.dynamics.exact import fe_receptance
+    from railtrack.track.exact import ExactTrack
 
     model = {"track": {"n_bays": 4, "sleeper": sleeper}}
     ex = ExactTrack(model)

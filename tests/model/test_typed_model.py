@@ -23,7 +23,7 @@ MODEL_FILES = sorted((ROOT / "config" / "models").glob("*.yaml"))
 def _field_tree(cls):
     out = {}
     for f in dataclasses.fields(cls):
-        if f.name.startswith("_"):
+        if f.name.startswith("_") or f.metadata.get("derived"):
             continue
         out[f.name] = _field_tree(SECTION_CLASSES[f.name]) if f.name in SECTION_CLASSES else None
     return out
@@ -172,8 +172,8 @@ def test_importing_the_model_package_stays_cheap():
 
 
 def test_the_physics_does_not_validate_a_parsed_model_again(monkeypatch):
-    """simulate / simulate_vehicle parse a mapping once; given a Model, nothing below validates."""
-    from railtrack.dynamics.interaction import simulate
+    """simulate parses a mapping once; given a Model, nothing below validates."""
+    from railtrack.dynamics.run import simulate
     from railtrack.model import typed
     from railtrack.track.assembly import TrackModel
 

@@ -20,7 +20,7 @@ from railtrack.doe import (
     standard_design,
 )
 from railtrack.dynamics.guards import RailtrackAccuracyWarning
-from railtrack.dynamics.interaction import simulate
+from railtrack.dynamics.run import simulate
 from railtrack.io.netcdf import to_dataset
 from railtrack.model.responses import MAIN_RESPONSES, STRESSES
 from railtrack.plotting import alias_check, effects, followup, histories, receptance, speed

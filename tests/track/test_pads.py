@@ -11,10 +11,10 @@ import pytest
 import scipy.sparse.linalg as sla
 from test_track_statics import P, hetenyi, timoshenko_winkler
 
-from railtrack.dynamics.exact import ExactTrack
 from railtrack.errors import ModelError
 from railtrack.model.parameters import validate_model
 from railtrack.track.assembly import TrackModel, distributed_pad_blocks
+from railtrack.track.exact import ExactTrack
 
 K_PAD, S = 2.0e8, 0.5
 

@@ -478,7 +478,7 @@ properties:
         type:
         - string
         - 'null'
-        description: 'CSV profile x [m], dip [m] downwards positive (kind: profile)'
+        description: 'CSV profile x [m], dip [m] downwards positive (kind: profile); relative to the model file'
         default: null
   solver:
     type: object

@@ -2,7 +2,7 @@
 
 import pandas as pd
 
-from railtrack.dynamics.interaction import simulate
+from railtrack.dynamics.run import simulate
 from railtrack.io.atomic import log_to
 from railtrack.io.modelfile import dump_model
 from railtrack.io.netcdf import write_run

@@ -1,6 +1,6 @@
 """One example load case from config/models/: NetCDF history and contact-force figure."""
 
-from railtrack.dynamics.interaction import simulate
+from railtrack.dynamics.run import simulate
 from railtrack.io.atomic import log_to
 from railtrack.io.modelfile import read_model
 from railtrack.io.netcdf import to_dataset, write_atomic

@@ -6,7 +6,7 @@ and the reason in the log and on the console.
 
 import sys
 
-from railtrack.dynamics.interaction import simulate
+from railtrack.dynamics.run import simulate
 from railtrack.dynamics.stresses import maxima
 from railtrack.errors import ModelError
 from railtrack.io.atomic import log_to

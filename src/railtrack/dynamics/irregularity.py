@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from railtrack.errors import ModelError
 from railtrack.model.typed import Model
 
 #: one-sided vertical track-profile spectra S(Omega) = A Omega_c^2 / ((Omega^2 + Omega_r^2)(Omega^2 + Omega_c^2))
@@ -60,47 +59,10 @@ def rail_profile(model: Model, x):
         return np.where(inside, 0.5 * irr.amplitude * (1 - np.cos(2 * np.pi * s / irr.wavelength)), 0.0)
     if kind == "random":
         return random_profile(irr.spectrum, x, irr.min_wavelength, irr.max_wavelength, irr.seed)
-    if kind == "profile":
-        data = load_profile(irr.file)
+    if kind == "profile":  # the samples read from irregularity.file when the model was parsed
+        data = irr.samples
         return np.interp(x, data[:, 0], data[:, 1], left=0.0, right=0.0)
     raise AssertionError(kind)
-
-
-#: largest profile CSV read [bytes] (a 100 km profile at 1 mm spacing is ~2 GB: resample it first)
-MAX_PROFILE_BYTES = 200_000_000
-
-
-def load_profile(path):
-    """A measured profile: CSV with columns x [m], dip [m] (downwards positive), increasing x.
-
-    Every value must be a finite number. Messages name the file and the line, never its
-    content (an arbitrary file given by mistake is not echoed into the log).
-    """
-    from railtrack.io.modelfile import read_text_file
-
-    label = f"irregularity.file {str(path)!r}"
-    text = read_text_file(path, label, MAX_PROFILE_BYTES, "CSV profile")
-    rows = []
-    for number, line in enumerate(text.splitlines(), start=1):
-        line = line.split("#", 1)[0].strip()
-        if not line:
-            continue
-        cells = line.split(",")
-        try:
-            values = [float(c) for c in cells]
-        except ValueError:
-            raise ModelError(
-                f"{label} line {number}: expected two numbers x [m], dip [m] separated by a comma"
-            ) from None
-        if len(values) != 2:
-            raise ModelError(f"{label} line {number}: expected two columns x [m], dip [m], got {len(values)}")
-        if not all(np.isfinite(values)):
-            raise ModelError(f"{label} line {number}: x and dip must be finite numbers, got NaN or inf")
-        rows.append(values)
-    data = np.array(rows, dtype=float).reshape(-1, 2)
-    if len(data) < 2 or np.any(np.diff(data[:, 0]) <= 0):
-        raise ModelError(f"{label} must hold at least two rows x [m], dip [m] with strictly increasing x")
-    return data
 
 
 def wheel_flat(model: Model, rolled):

@@ -21,19 +21,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from railtrack.model.typed import Model, Wheel, parse_model
+from railtrack.dynamics.contact import contact_stiffness
+from railtrack.model.typed import Model, parse_model
+from railtrack.track.assembly import TrackModel
+from railtrack.track.receptance import receptance
 
 __all__ = ["contact_stiffness", "coupled_receptance", "wheel_track_resonance"]
-
-
-def contact_stiffness(wheel: Wheel) -> float:
-    """Contact stiffness [N/m] linearised at the static load (``inf`` for the rigid contact)."""
-    kind = wheel.contact
-    if kind == "hertz":
-        return 1.5 * wheel.hertz_constant ** (2.0 / 3.0) * wheel.static_load ** (1.0 / 3.0)
-    if kind == "linear":
-        return float(wheel.contact_stiffness)
-    return float("inf")
 
 
 def coupled_receptance(model: Model | dict, x: float, frequencies) -> tuple[np.ndarray, np.ndarray]:
@@ -45,9 +38,6 @@ def coupled_receptance(model: Model | dict, x: float, frequencies) -> tuple[np.n
         ``N^T H(omega) N`` of the FE track at ``x`` (no contact), and
         ``(alpha + 1/k_c) / (1 - M_a omega^2 (alpha + 1/k_c))``.
     """
-    from railtrack.track.assembly import TrackModel
-    from railtrack.track.receptance import receptance
-
     model = parse_model(model)
     track = TrackModel(model)
     f = np.asarray(frequencies, dtype=float)

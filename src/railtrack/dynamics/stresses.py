@@ -153,3 +153,17 @@ def steadiness(result) -> dict:
     out["steady_flags"] = ",".join(flags)
     out["steady"] = not flags
     return out
+
+
+def zone_operators(track, model):
+    """Stress operators of the evaluated sections only, and the section numbers they hold.
+
+    Only the zone's sleepers and bays are recovered (every step): the cost of the stress
+    recovery then does not grow with the track length.
+    """
+    sleepers, bays = zone_sections(model)
+    ops = {"rail_left": track.sigma_rail_left.rows(bays - 1), "rail_right": track.sigma_rail_right.rows(bays - 1)}
+    if track.sigma_rail_seat is not None:
+        ops["rail_seat"] = track.sigma_rail_seat.rows(sleepers - 1)
+        ops["sleeper_centre"] = track.sigma_sleeper_centre.rows(sleepers - 1)
+    return ops, {"sleeper": sleepers, "bay": bays}

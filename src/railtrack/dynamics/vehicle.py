@@ -21,7 +21,7 @@ the wheels (each sweep is the scalar contact solution of :mod:`railtrack.dynamic
 wheel), linear and rigid contacts by one linear solve.
 
 One wheel (no ``vehicle.wheels``) runs the single-wheel solvers of
-:mod:`railtrack.dynamics.interaction` unchanged.
+:mod:`railtrack.dynamics.solvers` unchanged; :func:`railtrack.dynamics.run.simulate` drives both.
 """
 
 from __future__ import annotations
@@ -33,21 +33,14 @@ import scipy.sparse.linalg as sla
 
 from railtrack.dynamics import guards
 from railtrack.dynamics.contact import ContactLaw
-from railtrack.dynamics.interaction import (
-    InteractionResult,
-    PathFlexibility,
-    WheelPath,
-    _chunks,
-    check_run,
-    contact_vectors,
-    track_modes,
-    zone_operators,
-)
+from railtrack.dynamics.methods import Solver, register_solver
+from railtrack.dynamics.path import WheelPath, chunks, contact_vectors
+from railtrack.dynamics.result import InteractionResult
+from railtrack.dynamics.solvers import modal_stress_operators, track_modes
 from railtrack.errors import ModelError
-from railtrack.model.typed import Model, model_from_validated, parse_model
+from railtrack.model.typed import Model, model_from_validated
 from railtrack.runtime.progress import Progress
-from railtrack.runtime.threads import with_limited_blas
-from railtrack.track.assembly import TrackModel, combine_rail_sides, unit_columns
+from railtrack.track.assembly import combine_rail_sides, unit_columns
 
 
 def wheel_models(model: Model) -> list[Model]:
@@ -86,9 +79,10 @@ def cross_point(solve, n_dof, path_i, path_j, batch=256):
 
 
 def solve_contacts(contact: ContactLaw, D, B, guess, tol=1e-12, max_sweeps=200):
-    """Contact forces F of all wheels from D - B F = delta_c(F) (F >= 0 for Hertz, with loss of contact)."""
-    if contact.kind != "hertz":
-        return np.linalg.solve(B + contact.compliance * np.eye(len(D)), D)
+    """Contact forces F of all wheels from D - B F = delta_c(F): one linear solve for a linear law, else
+    projected Gauss-Seidel sweeps of the law's scalar solve (F >= 0 with loss of contact)."""
+    if contact.linear:
+        return contact.solve_system(D, B)
     F = np.array(guess, dtype=float)
     n = len(D)
     for _ in range(max_sweeps):
@@ -190,10 +184,6 @@ class RunningGear:
         self.q, self.a = q, a
         return q[: self.n].copy()
 
-    @property
-    def wheel_velocity(self):
-        return self.v[: self.n]
-
 
 def frame_frequencies(M, K, C, n):
     """Bounce and pitch of the frame on the primary springs with the axles held: undamped frequencies [Hz]
@@ -212,7 +202,7 @@ def frame_frequencies(M, K, C, n):
 
 
 class VehiclePath:
-    """The wheel paths of all wheels (one :class:`~railtrack.dynamics.interaction.WheelPath` each) on one time grid."""
+    """The wheel paths of all wheels (one :class:`~railtrack.dynamics.path.WheelPath` each) on one time grid."""
 
     def __init__(self, track, model):
         self.models = wheel_models(model)
@@ -235,13 +225,24 @@ class VehiclePath:
         return len(self.time)
 
 
-class _VehicleModal:
+class VehicleSolver(Solver):
+    """A solver of several wheels: per-step arrays in the vehicle path, each wheel's path and flexibility."""
+
+    vehicle = True
+
+    def keep_first_steps(self, n):
+        guards.keep_first_steps(n, self.path, *self.path.paths, *self.flexes)
+
+
+@register_solver
+class VehicleModal(VehicleSolver):
     """Exponential modal stepping with several contact points (see the module docstring)."""
 
+    method = "modal"
     CHUNK_BYTES = 2**24
 
     def __init__(self, track, vpath, model, contact, info, ops, flexes):
-        self.track, self.vpath, self.model, self.contact, self.info = track, vpath, model, contact, info
+        self.track, self.path, self.model, self.contact, self.info = track, vpath, model, contact, info
         self.ops, self.flexes = ops, flexes
         s = model.solver
         self.basis = mb = track_modes(track, model, info)
@@ -265,7 +266,7 @@ class _VehicleModal:
             for i in range(nw):
                 for j in range(i + 1, nw):
                     Kij = cross_point(track.K_factor.solve, track.n_dof, vpath.paths[i], vpath.paths[j])
-                    for c0, c1 in _chunks(n, self.chunk):
+                    for c0, c1 in chunks(n, self.chunk):
                         gi, _ = contact_vectors(mb, vpath.paths[i], c0, c1)
                         gj, _ = contact_vectors(mb, vpath.paths[j], c0, c1)
                         # sum_kept weight Re(phi phi^T / (lam a)): N_i^T phi = g_i a
@@ -274,21 +275,24 @@ class _VehicleModal:
         idx = np.arange(nw)
         G[:, idx, idx] += vpath.g_elem
         self.G = G
-        self.SZ, self.SV = {}, {}
-        for name, op in ops.items():
-            SD = op.D @ (mb.phi * mb.weight)
-            SVw = op.V @ (mb.phi * mb.weight)
-            self.SZ[name] = (SD + SVw * mb.lam).T
-            self.SV[name] = SVw.T if SVw.any() else None
+        self.SZ, self.SV = modal_stress_operators(mb, ops)
         info["precompute_time"] = _time.perf_counter() - t
+
+    def guard(self):
+        return check_wheel_steps(self)  # every wheel's step stability and mode band, as a single wheel
+
+    def keep_first_steps(self, n):
+        super().keep_first_steps(n)
+        self.G = self.G[:n]
+        self.stress_residual = {k: v[:n] if self.residual else v for k, v in self.stress_residual.items()}
 
     def vectors(self, k0, k1):
         """g, c of steps k0..k1-1 for every wheel: (m, n_w, r) each."""
-        gc = [contact_vectors(self.basis, p, k0, k1) for p in self.vpath.paths]
+        gc = [contact_vectors(self.basis, p, k0, k1) for p in self.path.paths]
         return np.stack([a for a, _ in gc], axis=1), np.stack([b for _, b in gc], axis=1)
 
     def run(self):
-        vp, mb = self.vpath, self.basis
+        vp, mb = self.path, self.basis
         n, nw = len(vp), len(vp.paths)
         h, lam = vp.dt, mb.lam
         E = np.exp(lam * h)
@@ -308,7 +312,7 @@ class _VehicleModal:
         self.x_a[0], self.F[0] = x, f
         G, r, contact = self.G, vp.r, self.contact
         tick = Progress(n - 1, "modal solver (vehicle)")
-        for c0, c1 in _chunks(n, self.chunk):
+        for c0, c1 in chunks(n, self.chunk):
             s0 = max(c0 - 1, 0)
             g, c = self.vectors(s0, c1)
             A0 = (I0 - I1) * g  # (m, n_w, r)
@@ -331,11 +335,13 @@ class _VehicleModal:
         tick.close()
         self.info["solve_time"] = _time.perf_counter() - t - self.info["stress_time"]
         self.info["integrator"] = "exponential"
-        return _vehicle_result(self.track, vp, self.model, self.x_a, self.w_rail, self.F, self.sig, self.info)
+        return vehicle_result(
+            self.track, vp, self.model, self.x_a, self.w_rail, self.F, self.sig, self.info, self.flexes
+        )
 
     def _initial(self, F):
         """Modal state, wheel displacements and velocities at t = 0 for the wheel loads F (``solver.start``)."""
-        vp, lam, dt = self.vpath, self.basis.lam, self.vpath.dt
+        vp, lam, dt = self.path, self.basis.lam, self.path.dt
         g, c = self.vectors(0, min(2, len(vp)))
         z0 = -(F @ g[0]) / lam
         v0 = np.zeros(len(F))
@@ -360,15 +366,18 @@ class _VehicleModal:
         self.info["stress_time"] += _time.perf_counter() - t
 
 
-class _VehicleDirect:
+@register_solver
+class VehicleDirect(VehicleSolver):
     """Newmark average acceleration on the full FE model with several contact points."""
 
-    def __init__(self, track, vpath, model, contact, info, ops, flexes):
-        self.track, self.vpath, self.model, self.contact, self.info = track, vpath, model, contact, info
+    method = "direct"
+
+    def __init__(self, track, path, model, contact, info, ops, flexes):
+        self.track, self.path, self.model, self.contact, self.info = track, path, model, contact, info
         self.ops, self.flexes = ops, flexes
 
     def run(self):
-        track, vp = self.track, self.vpath
+        track, vp = self.track, self.path
         t = _time.perf_counter()
         h = vp.dt
         a0, a1 = 4.0 / h**2, 2.0 / h
@@ -442,18 +451,18 @@ class _VehicleDirect:
         tick.close()
         self.info["solve_time"] = _time.perf_counter() - t
         self.info["integrator"] = "newmark"
-        return _vehicle_result(track, vp, self.model, x_a, w_rail, F, sig, self.info)
+        return vehicle_result(track, vp, self.model, x_a, w_rail, F, sig, self.info, self.flexes)
 
 
 def _rail_side(track, vp, bays):
-    """Per step and bay: the side (interaction.combine_rail_sides) of the wheel nearest to the bay's midspan."""
+    """Per step and bay: the side (railtrack.track.assembly.combine_rail_sides) of the wheel nearest to the bay's midspan."""
     mid = track.bay_midpoints[np.asarray(bays) - 1]  # (n_sec,)
     nearest = np.argmin(np.abs(vp.x[:, :, None] - mid[None, None, :]), axis=1)  # (n_t, n_sec)
     sides = np.stack([track.wheel_side(vp.x[:, i], bays) for i in range(vp.x.shape[1])], axis=1)
     return np.take_along_axis(sides, nearest[:, None, :], axis=1)[:, 0, :]
 
 
-def _vehicle_result(track, vp, model, x_a, w_rail, F, sig, info):
+def vehicle_result(track, vp, model, x_a, w_rail, F, sig, info, flexes):
     """InteractionResult of a vehicle: per-wheel histories (n_t, n_w) in ``vehicle``, wheel 1's in the 1-D fields."""
     res = InteractionResult(
         model=model,
@@ -465,7 +474,7 @@ def _vehicle_result(track, vp, model, x_a, w_rail, F, sig, info):
         contact_force=F[:, 0],
         sigma_rail_seat=sig.get("rail_seat"),
         sigma_sleeper_centre=sig.get("sleeper_centre"),
-        sigma_rail=sig["rail_left"],  # replaced in simulate_vehicle (needs the zone's bays)
+        sigma_rail=combine_rail_sides(sig["rail_left"], sig["rail_right"], _rail_side(track, vp, flexes[0].bays)),
         static={},
         info=info,
         irregularity=vp.r[:, 0],
@@ -481,7 +490,6 @@ def _vehicle_result(track, vp, model, x_a, w_rail, F, sig, info):
         "static_load": vp.static_load,
         "mass": vp.mass,
     }
-    res._sig_sides = (sig["rail_left"], sig["rail_right"])
     return res
 
 
@@ -498,8 +506,7 @@ def static_vehicle_references(track, vp, contact, flexes):
     out = {"wheel_displacement": x_stat[:, 0], "vehicle_wheel_displacement": x_stat}
     names = list(flexes[0].Kinv_DT)
     line = {name: sum(flex.influence(flex.Kinv_DT[name]) * F0[i] for i, flex in enumerate(flexes)) for name in names}
-    out["side"] = _rail_side(track, vp, flexes[0].path_bays)
-    out["sigma_rail"] = combine_rail_sides(line["rail_left"], line["rail_right"], out.pop("side"))
+    out["sigma_rail"] = combine_rail_sides(line["rail_left"], line["rail_right"], _rail_side(track, vp, flexes[0].bays))
     if "rail_seat" in line:
         out["sigma_rail_seat"] = line["rail_seat"]
         out["sigma_sleeper_centre"] = line["sleeper_centre"]
@@ -516,7 +523,7 @@ def check_wheel_steps(solver) -> dict:
     from types import SimpleNamespace
 
     worst = {}
-    for i, (m, path, flex) in enumerate(zip(solver.vpath.models, solver.vpath.paths, solver.flexes)):
+    for i, (m, path, flex) in enumerate(zip(solver.path.models, solver.path.paths, solver.flexes)):
 
         def vectors(k0, k1, path=path):
             return (*contact_vectors(solver.basis, path, k0, k1), None)
@@ -534,61 +541,3 @@ def check_wheel_steps(solver) -> dict:
         for key, value in guards.check_modal_step(one).items():
             worst[key] = max(worst.get(key, value), value)
     return worst
-
-
-@with_limited_blas
-def simulate_vehicle(model: Model | dict, steps: int | None = None) -> InteractionResult:
-    """Run a vehicle of several wheels (``vehicle.wheels``) over one track model (a parsed
-    :class:`~railtrack.model.typed.Model`, or a mapping parsed and validated here, once).
-
-    The result's 1-D wheel histories are the first listed wheel's; ``result.vehicle`` holds
-    every wheel's, (n_t, n_wheels); the stresses and their static references are those of
-    all wheels together.
-    """
-    model = parse_model(model)
-    t0 = _time.perf_counter()
-    track = TrackModel(model)
-    vp = VehiclePath(track, model)
-    w = model.wheel
-    contact = ContactLaw(w.contact, w.contact_stiffness, w.hertz_constant)
-    info = {
-        "assembly_time": _time.perf_counter() - t0,
-        "n_dof": track.n_dof,
-        "n_steps": len(vp) - 1,
-        "time_step": vp.dt,
-        "n_wheels": len(vp.paths),
-    }
-    t1 = _time.perf_counter()
-    ops, sections = zone_operators(track, model)
-    flexes = [PathFlexibility(track, p, ops, sections) for p in vp.paths]
-    for f in flexes:
-        f.path_bays = sections["bay"]
-    info["flexibility_time"] = _time.perf_counter() - t1
-    for m, p in zip(vp.models, vp.paths):  # every wheel's step against its contact, irregularity, rail mesh
-        info.update(guards.check_path(m, p))
-    if model.solver.method == "modal":
-        solver = _VehicleModal(track, vp, model, contact, info, ops, flexes)
-        info.update(check_wheel_steps(solver))  # every wheel's step stability and mode band, as a single wheel
-    else:
-        solver = _VehicleDirect(track, vp, model, contact, info, ops, flexes)
-    if steps is not None:
-        guards.keep_first_steps(steps + 1, vp, *vp.paths, *flexes)
-        if hasattr(solver, "G"):
-            solver.G = solver.G[: steps + 1]
-            solver.stress_residual = {k: v[: steps + 1] for k, v in solver.stress_residual.items()}
-    res = solver.run()
-    res.sections = sections
-    left, right = res._sig_sides
-    del res._sig_sides
-    res.sigma_rail = combine_rail_sides(left, right, _rail_side(track, vp, sections["bay"]))
-    t1 = _time.perf_counter()
-    res.static = static_vehicle_references(track, vp, contact, flexes)
-    res.vehicle["static_wheel_displacement"] = res.static.pop("vehicle_wheel_displacement")
-    info["static_time"] = _time.perf_counter() - t1
-    info["total_time"] = _time.perf_counter() - t0
-    lost = (res.vehicle["contact_force"] <= 0.0) & (vp.load_factor[:, None] > 0.0)
-    info["contact_loss_steps"] = int(np.count_nonzero(lost))
-    info["contact_loss_steps_per_wheel"] = [int(c) for c in lost.sum(axis=0)]
-    info["contact_loss_intervals"] = res.contact_loss_intervals()
-    check_run(res, shortened=steps is not None)
-    return res

@@ -10,13 +10,13 @@ strings).
 from __future__ import annotations
 
 import re
-import stat
 from pathlib import Path
 
 import yaml
 
 from railtrack.errors import ModelError
 from railtrack.io.atomic import write_text
+from railtrack.model.files import read_text_file
 from railtrack.model.parameters import set_value
 from railtrack.model.typed import Model, parse_model
 
@@ -89,32 +89,6 @@ def parse_yaml(text: str, what: str):
         raise ModelError(f"{what} is not valid YAML: {exc}") from None
 
 
-def read_text_file(path, label: str, max_bytes: int, kind: str) -> str:
-    """The text of a regular, readable UTF-8 file of at most ``max_bytes``; every failure a
-    :class:`ModelError` naming ``label`` (never the file's content)."""
-    path = Path(path)
-    try:
-        st = path.stat()
-    except FileNotFoundError:
-        raise ModelError(f"{label} does not exist") from None
-    except OSError as exc:
-        raise ModelError(f"{label} cannot be read: {exc.strerror}") from None
-    if stat.S_ISDIR(st.st_mode):
-        raise ModelError(f"{label} is a directory, not a {kind}")
-    if not stat.S_ISREG(st.st_mode):
-        raise ModelError(f"{label} is not a regular file (a device, pipe or socket)")
-    if st.st_size > max_bytes:
-        raise ModelError(f"{label} has {st.st_size} bytes, more than the {max_bytes} a {kind} may have")
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise ModelError(f"{label} cannot be read: {exc.strerror}") from None
-    try:
-        return raw.decode("utf-8")
-    except UnicodeDecodeError:
-        raise ModelError(f"{label} is not a UTF-8 text file (binary?)") from None
-
-
 def read_yaml(path, what: str = "file"):
     """Read a YAML file strictly: a regular, readable, text file of at most MAX_BYTES, no repeated keys."""
     label = f"{what} {Path(path)}"
@@ -128,13 +102,17 @@ def read_model(path, overrides=()) -> Model:
     """Read a YAML model file, apply ``overrides`` [(dotted key, value), ...], then parse and validate
     it once into the typed :class:`~railtrack.model.typed.Model`.
 
-    An empty file (or one holding only comments) is refused: write ``{}`` to run the
+    A relative ``irregularity.file`` is taken relative to the model file's directory (the profile is
+    read when the model is parsed). An empty file (or one holding only comments) is refused: write ``{}`` to run the
     default model on purpose. Errors name the file, the key and, where the bad value came from
     ``overrides``, the override.
     """
     data = read_yaml(path, "model file")
     if data is None:
         raise ModelError(f"model file {path} is empty; write {{}} in it to run the default model on purpose")
+    irr = data.get("irregularity") if isinstance(data, dict) else None
+    if isinstance(irr, dict) and isinstance(irr.get("file"), str):  # a profile file relative to the model file
+        irr["file"] = str(Path(path).parent / irr["file"])
     for key, value in overrides:
         data = set_value(data, key, value)
     try:

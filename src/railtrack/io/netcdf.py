@@ -75,7 +75,7 @@ def _json_default(value):
 
 
 def to_dataset(result):
-    """Convert an :class:`~railtrack.dynamics.interaction.InteractionResult` to an xarray Dataset.
+    """Convert an :class:`~railtrack.dynamics.result.InteractionResult` to an xarray Dataset.
 
     Histories are thinned to ``evaluation.output_time_step``; the maxima (scalar
     variables ``max_*``) come from every time step.

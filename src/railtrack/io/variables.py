@@ -36,7 +36,7 @@ def _file_variables(model: dict, folder: Path) -> tuple[dict, list[str]]:
     import netCDF4
 
     from railtrack.dynamics.guards import RailtrackAccuracyWarning
-    from railtrack.dynamics.interaction import simulate
+    from railtrack.dynamics.run import simulate
     from railtrack.io.netcdf import write_run
 
     with warnings.catch_warnings():

@@ -17,10 +17,14 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass, field, fields
-from typing import Mapping
+from typing import TYPE_CHECKING, Mapping
 
-from railtrack.model.parameters import validate_model, vehicle_wheels
+from railtrack.model.files import load_profile
+from railtrack.model.parameters import set_value, validate_model, vehicle_wheels
 from railtrack.model.sections import RailSection, SleeperSegment, rail_from_spec
+
+if TYPE_CHECKING:
+    import numpy as np
 
 
 @dataclass(frozen=True)
@@ -159,6 +163,8 @@ class Irregularity:
     max_wavelength: float
     seed: int
     file: str | None
+    #: the profile read from ``file`` when the model is parsed: (n, 2) rows x [m], dip [m]; None without a file
+    samples: np.ndarray | None = field(default=None, repr=False, compare=False, metadata={"derived": True})
 
 
 @dataclass(frozen=True)
@@ -212,8 +218,6 @@ class Model:
 
     def with_values(self, values: Mapping[str, object]) -> "Model":
         """A new model with the dotted keys set (``{"wheel.speed": 20.0}``), parsed and validated."""
-        from railtrack.model.parameters import set_value
-
         m = self.to_dict()
         for key, value in values.items():
             m = set_value(m, key, value)
@@ -260,6 +264,8 @@ def model_from_validated(m: dict) -> Model:
     t["sleeper"]["segments"] = tuple(SleeperSegment.from_spec(s) for s in track["sleeper"]["segments"])
     v = resolved["vehicle"]
     v["wheels"] = None if v["wheels"] is None else tuple(_vehicle_wheel(w) for w in vehicle_wheels(m))
+    irr = resolved["irregularity"]
+    irr["samples"] = load_profile(irr["file"]) if irr["kind"] == "profile" else None
     return Model(
         **{name: _section(SECTION_CLASSES[name], resolved[name]) for name in resolved}, _mapping=copy.deepcopy(m)
     )

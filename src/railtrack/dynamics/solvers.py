@@ -22,18 +22,6 @@ eq. 6 itself.
 The quasi-static contribution of the truncated modes enters as the residual
 flexibility g(X) = N^T G_res N in series with the contact.
 
-Element-interior flexibility: the rail elements' shape functions solve the homogeneous
-beam equations, so N(X) u misses the local deflection of the element under a load
-inside it, that of a clamped-clamped beam of the element length loaded at X (for a
-Timoshenko rail up to L/(4 kappa G A) at midspan). Besides the (small) bias, that makes
-the wheel's path N(X) u(X) kink by about 2 F/(kappa G A) at every rail node, so each
-node crossing hits the wheel with a velocity jump ~ 2 v F/(kappa G A): spurious
-contact-force ripple at v/L_e, growing with speed and not vanishing with mesh
-refinement. The exact local flexibility g_e(X) is added in series with the contact
-(static references included), which makes the path smooth and the maxima mesh-converged.
-It is applied with every contact law (for an Euler-Bernoulli rail g_e <= L^3/(192 EI) is
-negligible).
-
 Rigid contact with a Timoshenko rail: the rail's slope kinks by dtheta = R / (kappa G A)
 at a pad carrying the force R (shear-force jump). The kink needs no impulse: the beam
 has a finite point impedance Z = 2 sqrt(kappa G A rho A), so following it takes a finite
@@ -47,333 +35,22 @@ step after each kink. Both are refused for a Timoshenko rail (railtrack.model.pa
 
 from __future__ import annotations
 
-import math
 import operator
 import time as _time
-import warnings
-from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from railtrack.dynamics import guards
-from railtrack.dynamics.contact import ContactLaw
-from railtrack.dynamics.irregularity import contact_irregularity
+from railtrack.dynamics.methods import Solver, register_solver
 from railtrack.dynamics.modal import modal_analysis
-from railtrack.dynamics.stresses import zone_sections
-from railtrack.model.typed import Model, parse_model
+from railtrack.dynamics.path import chunks, contact_vectors, element_flexibility, load_ramp, on_path, path_interpolation
+from railtrack.dynamics.result import wheel_result
 from railtrack.runtime.progress import Progress
-from railtrack.runtime.threads import with_limited_blas
-from railtrack.track.assembly import TrackModel, combine_rail_sides, unit_columns
+from railtrack.track.assembly import combine_rail_sides, unit_columns
 
 
-@dataclass
-class InteractionResult:
-    """Histories at every time step of one run (all SI).
-
-    ``sigma_*`` hold the sleepers / bays of the evaluated zone (columns; their numbers in
-    ``sections["sleeper"]`` and ``sections["bay"]``), at every step, so that the maxima of
-    :mod:`railtrack.dynamics.stresses` see every step; ``static[sigma_*]`` the same columns.
-    """
-
-    model: Model
-    track: TrackModel
-    time: np.ndarray
-    wheel_position: np.ndarray
-    wheel_displacement: np.ndarray
-    rail_displacement: np.ndarray
-    contact_force: np.ndarray
-    sigma_rail_seat: np.ndarray | None
-    sigma_sleeper_centre: np.ndarray | None
-    sigma_rail: np.ndarray
-    static: dict
-    info: dict = field(default_factory=dict)
-    irregularity: np.ndarray | None = None
-    sections: dict = field(default_factory=dict)
-    load_factor: np.ndarray | None = None  # applied fraction of the static wheel load (solver.start: ramp)
-    vehicle: dict | None = None  # vehicle.wheels: per-wheel histories (n_t, n_wheels), railtrack.dynamics.vehicle
-
-    @property
-    def contact_lost(self):
-        """Steps without contact force under a (partly) applied wheel load."""
-        lost = self.contact_force <= 0.0
-        return lost if self.load_factor is None else lost & (self.load_factor > 0.0)
-
-    def contact_loss_intervals(self):
-        """Wheel positions [m] where contact was lost and recovered: [(x_lost, x_recovered), ...]."""
-        lost = self.contact_lost
-        edges = np.flatnonzero(np.diff(np.concatenate([[False], lost, [False]]).astype(int)))
-        x = self.wheel_position
-        return [(float(x[a]), float(x[min(b, len(x) - 1)])) for a, b in zip(edges[::2], edges[1::2])]
-
-
-class WheelPath:
-    """Time grid, wheel positions and interpolation vectors along the run."""
-
-    def __init__(self, track: TrackModel, model: Model):
-        w, s = model.wheel, model.solver
-        S = track.spacing
-        self.x_start, self.x_end = w.entry_bay * S, w.exit_bay * S
-        self.speed = w.speed
-        duration = (self.x_end - self.x_start) / self.speed
-        n = max(1, int(math.ceil(duration / s.time_step - 1e-9)))
-        self.dt = duration / n
-        self.time = np.arange(n + 1) * self.dt
-        self.x = np.minimum(self.x_start + self.speed * self.time, self.x_end)
-        self.dofs, self.N, self.dN, self.d2N = track.interpolation(self.x, derivatives=True)
-        # element-interior flexibility under the wheel (module docstring), with every contact law
-        self.g_elem = element_flexibility(track, self.x)
-        self.model = model
-        self.r = self.irregularity(self.x)
-        self.load_factor = load_ramp(self.x - self.x_start, s.ramp_length * S if s.start == "ramp" else 0.0)
-
-    def irregularity(self, x):
-        """Rail dip plus wheel radius loss at the contact [m] (railtrack.dynamics.irregularity)."""
-        return contact_irregularity(self.model, x, self.x_start)
-
-    def __len__(self):
-        return len(self.time)
-
-
-def load_ramp(distance, length):
-    """Fraction of the static wheel load applied after rolling ``distance`` [m] (``solver.start: ramp``).
-
-    The load rises from 0 to 1 over ``length`` [m] as the integral of a Blackman window:
-    every derivative is continuous at both ends and the spectrum of its rate falls below
-    1e-3 of its mean beyond three times the inverse ramp duration, so a ramp long against
-    the periods of the wheel-on-track mode and of its beat with the sleeper passing
-    (about 26 ms and 60 ms on the centre-point track at 100 km/h) builds up the steady
-    moving-load response with almost no free vibration. ``length`` 0: the full load at once.
-    """
-    d = np.asarray(distance, dtype=float)
-    if length <= 0.0:
-        return np.ones_like(d)
-    tau = np.clip(d / length, 0.0, 1.0)
-    two_pi = 2.0 * np.pi
-    return (0.42 * tau - 0.5 * np.sin(two_pi * tau) / two_pi + 0.08 * np.sin(2 * two_pi * tau) / (2 * two_pi)) / 0.42
-
-
-def element_flexibility(track: TrackModel, x) -> np.ndarray:
-    """Local flexibility [m/N] of the rail element at x: clamped-clamped deflection under a unit load at x.
-
-    Condenses the exact (Timoshenko or Euler-Bernoulli) stiffness of the two parts of the
-    element, lengths a = xi L and b = (1 - xi) L, on the loaded point; zero at the nodes.
-    Euler-Bernoulli: a^3 b^3 / (3 EI L^3).
-    """
-    _, xi = track.rail_element_at(np.atleast_1d(x))
-    L, EI, kGA = track.rail_element_length, track.rail_EI, track.rail_kGA
-    out = np.zeros(xi.shape)
-    inside = (xi > 1e-9) & (xi < 1.0 - 1e-9)
-    a, b = xi[inside] * L, (1.0 - xi[inside]) * L
-
-    def end_block(l, sign):
-        phi = 12.0 * EI / (kGA * l * l) if np.isfinite(kGA) else 0.0 * l
-        c = EI / ((1.0 + phi) * l**3)
-        return 12.0 * c, sign * 6.0 * l * c, (4.0 + phi) * l * l * c
-
-    kww_a, kwp_a, kpp_a = end_block(a, -1.0)  # right end of the left part
-    kww_b, kwp_b, kpp_b = end_block(b, 1.0)  # left end of the right part
-    kww, kwp, kpp = kww_a + kww_b, kwp_a + kwp_b, kpp_a + kpp_b
-    out[inside] = kpp / (kww * kpp - kwp * kwp)
-    return out
-
-
-class PathFlexibility:
-    """Static flexibility K^-1 as seen by the wheel along its path and by the evaluated sections.
-
-    For a symmetric flexibility G (K^-1, or the residual flexibility G_res of the truncated
-    modes) the wheel at step k sees N_k^T G[d_k, d_k] N_k, d_k the four DOFs of the rail
-    element under it, and stress section s sees (D G)[s, d_k] N_k = (G D^T)[d_k, s] N_k.
-    So only the diagonal 4x4 element blocks of G along the path and the columns G D^T of
-    the evaluated sections are formed (K^-1 in batches of ``batch`` columns): memory
-    O(n_dof x batch), never G's columns on every rail DOF.
-
-    Attributes
-    ----------
-    elem_dofs : ndarray, shape (n_el, 4)
-        DOFs of the rail elements the wheel passes; ``step_elem`` maps step -> row.
-    Kinv_blocks : ndarray, shape (n_el, 4, 4)
-        K^-1[d, d] for each of them.
-    Kinv_DT : dict
-        K^-1 D^T (n_dof, n_sections) per stress operator.
-    """
-
-    def __init__(self, track: TrackModel, path: WheelPath, ops: dict, sections: dict, batch: int = 256):
-        self.path, self.ops = path, ops
-        self.side = track.wheel_side(path.x, sections["bay"])  # which element of each bay carries the wheel
-        self.elem_dofs, self.step_elem = np.unique(path.dofs, axis=0, return_inverse=True)
-        self.step_elem = self.step_elem.ravel()
-        self._index = {tuple(d): i for i, d in enumerate(self.elem_dofs)}
-        self.Kinv_blocks = self.element_blocks(track.K_factor.solve, track.n_dof, self.elem_dofs, batch)
-        self.Kinv_DT = {name: track.K_factor.solve(op.D.T.toarray()) for name, op in ops.items()}
-
-    @staticmethod
-    def element_blocks(solve, n_dof, elem_dofs, batch=256):
-        """G[d, d] for each row d of ``elem_dofs``; ``solve(X)`` = G X for dense X (n_dof, m)."""
-        out = np.empty((len(elem_dofs), 4, 4))
-        for b0 in range(0, len(elem_dofs), batch):
-            d = elem_dofs[b0 : b0 + batch]
-            cols = np.unique(d)
-            Y = solve(unit_columns(n_dof, cols))
-            out[b0 : b0 + batch] = Y[d[:, :, None], np.searchsorted(cols, d)[:, None, :]]
-        return out
-
-    def point(self, blocks):
-        """N_k^T G[d_k, d_k] N_k at every step, from element blocks of G."""
-        N = self.path.N
-        return np.einsum("ki,kij,kj->k", N, blocks[self.step_elem], N)
-
-    def influence(self, GDT):
-        """Stress per unit wheel load at every step, (n_t, n_sections), from G D^T."""
-        return np.einsum("kjs,kj->ks", GDT[self.path.dofs], self.path.N)
-
-    def residual(self, basis):
-        """Element blocks and G_res D^T of the residual flexibility of a modal basis.
-
-        G_res = K^-1 + sum_kept weight Re(phi phi^T / (lambda a)) (ModalBasis.residual_static).
-        """
-        d = basis.weight / (basis.lam * basis.a)
-        P = basis.phi[self.elem_dofs]  # (n_el, 4, r)
-        blocks = self.Kinv_blocks + np.einsum("eir,r,ejr->eij", P, d, P).real
-        GDT = {
-            name: KD + ((basis.phi * d) @ (basis.phi.T @ self.ops[name].D.T.toarray())).real
-            for name, KD in self.Kinv_DT.items()
-        }
-        return blocks, GDT
-
-    def residual_block_at(self, dofs, blocks, basis):
-        """G_res[dofs, dofs] of one element (LSODA's positions between the steps)."""
-        i = self._index.get(tuple(dofs))
-        if i is not None:
-            return blocks[i]
-        return self.element_blocks(basis.residual_static, basis.phi.shape[0], np.asarray(dofs)[None])[0]
-
-
-def static_references(track: TrackModel, path: WheelPath, contact: ContactLaw, F0: float, flex: PathFlexibility):
-    """Static wheel displacement and stress influence lines along the path.
-
-    Returns a dict with ``wheel_displacement`` (n_t,) for F0 standing at X(t), and the
-    static stresses of the evaluated sections at every step (for the quasi-static check;
-    their maxima over the path per section are the normalisers of the paper's Fig. 2).
-    """
-    x_stat = (flex.point(flex.Kinv_blocks) + path.g_elem) * F0 + contact.deformation(F0)
-    out = {"wheel_displacement": x_stat}
-    line = {name: flex.influence(KD) * F0 for name, KD in flex.Kinv_DT.items()}
-    out["sigma_rail"] = combine_rail_sides(line["rail_left"], line["rail_right"], flex.side)
-    if "rail_seat" in line:
-        out["sigma_rail_seat"] = line["rail_seat"]
-        out["sigma_sleeper_centre"] = line["sleeper_centre"]
-    return out
-
-
-@with_limited_blas
-def simulate(model: Model | dict, steps: int | None = None) -> InteractionResult:
-    """Run one wheel passage over one track model.
-
-    Parameters
-    ----------
-    model : Model or mapping
-        A parsed :class:`~railtrack.model.typed.Model`, or a model mapping
-        (``railtrack.model.parameters``), parsed and validated here, once.
-    steps : int, optional
-        Integrate only the first ``steps`` time steps (``railtrack check``); every guard
-        before the run still looks at the whole path.
-
-    Returns
-    -------
-    InteractionResult
-    """
-    model = parse_model(model)
-    if model.vehicle.wheels is not None:
-        from railtrack.dynamics.vehicle import simulate_vehicle
-
-        return simulate_vehicle(model, steps)
-    t0 = _time.perf_counter()
-    track = TrackModel(model)
-    path = WheelPath(track, model)
-    w = model.wheel
-    contact = ContactLaw(w.contact, w.contact_stiffness, w.hertz_constant)
-    info = {
-        "assembly_time": _time.perf_counter() - t0,
-        "n_dof": track.n_dof,
-        "n_steps": len(path) - 1,
-        "time_step": path.dt,
-    }
-    t1 = _time.perf_counter()
-    ops, sections = zone_operators(track, model)
-    flex = PathFlexibility(track, path, ops, sections)
-    info["flexibility_time"] = _time.perf_counter() - t1
-    method = model.solver.method
-    info.update(guards.check_path(model, path))  # step vs contact, irregularity, rail mesh
-    if method == "modal":
-        solver = _ModalSolver(track, path, model, contact, info, ops, flex)
-        info.update(guards.check_modal_step(solver))  # refuses an unstable step or coupled model
-    else:
-        solver = _DirectSolver(track, path, model, contact, info, ops, flex)
-    if steps is not None:  # railtrack check: a short run through the same code
-        guards.keep_first_steps(steps + 1, path, solver, flex)
-    res = solver.run()
-    res.sections = sections
-    t1 = _time.perf_counter()
-    res.static = static_references(track, path, contact, w.static_load, flex)
-    info["static_time"] = _time.perf_counter() - t1
-    if method == "modal" and not model.solver.residual:
-        _warn_truncation_bias(res, solver.truncated_static_stresses(w.static_load))
-    info["total_time"] = _time.perf_counter() - t0
-    info["contact_loss_steps"] = int(np.count_nonzero(res.contact_lost))
-    info["contact_loss_intervals"] = res.contact_loss_intervals()
-    check_run(res, shortened=steps is not None)
-    return res
-
-
-def check_run(res, shortened: bool = False):
-    """After a run: finite histories and plausibility (guards), then the steadiness of the zone maxima.
-
-    A shortened run (``railtrack check``) has no zone maxima to judge, so it skips the steadiness check.
-    """
-    guards.check_result(res)
-    if shortened:
-        return
-    from railtrack.dynamics.stresses import steadiness
-
-    info = res.info
-    info.update(steadiness(res))
-    if not info["steady"]:
-        warnings.warn(
-            f"zone maxima not steady ({info['steady_flags']}): a start-up transient or end effect exceeds "
-            f"evaluation.steady_tolerance = {res.model.evaluation.steady_tolerance:g} of the maximum; lengthen "
-            "solver.ramp_length / the run-in or move the evaluated zone away from the ends",
-            guards.RailtrackAccuracyWarning,
-            stacklevel=3,
-        )
-
-
-def _warn_truncation_bias(res, truncated):
-    """solver.residual = false: the kept modes' share of the static stresses, in info and a warning.
-
-    Without the residual terms the stresses are the kept modes' sum only; the static
-    part the truncated modes carry is missing, and the kept modes' sum oscillates about
-    the static stress distribution (80 mode pairs on the centre-point track: sigma_C
-    0.50 x, sigma_A 1.25 x, sigma_B 2.3 x the full static maxima; the dynamic maxima
-    come out at 0.50 x, 1.30 x and 2.4 x their static values). The ratio of the kept
-    modes' static stress maximum to the full static one over the evaluated zone
-    measures that bias for this run.
-    """
-    ratios = {}
-    for name, sig in truncated.items():  # both hold the zone's sections only
-        ratios[name] = float(sig.max() / res.static[name].max())
-        res.info[f"truncation_static_ratio_{name}"] = ratios[name]
-    listing = ", ".join(f"{k} {v:.2f}" for k, v in ratios.items())
-    warnings.warn(
-        f"solver.residual = false: the {res.info['n_mode_pairs']:g} kept mode pairs give this multiple of the "
-        f"static stresses ({listing}); the stresses are off by these factors. Use solver.residual = true for stresses",
-        guards.RailtrackAccuracyWarning,
-        stacklevel=3,
-    )
-
-
-class _Wheel:
+class TrapezoidalWheel:
     """Trapezoidal-rule wheel: x_{k+1} = x_pred - h^2/(4 M_a) F_{k+1}; ``load[k]`` the wheel load at step k."""
 
     def __init__(self, mass, load, dt):
@@ -403,73 +80,15 @@ class _Wheel:
         return T.astype(float), V.astype(float)
 
 
-def _result(track, path, model, x_a, w_rail, F, sig, info, side):
-    sigma_rail = combine_rail_sides(sig["rail_left"], sig["rail_right"], side)
-    return InteractionResult(
-        model=model,
-        track=track,
-        time=path.time,
-        wheel_position=path.x,
-        wheel_displacement=x_a,
-        rail_displacement=w_rail,
-        contact_force=F,
-        sigma_rail_seat=sig.get("rail_seat"),
-        sigma_sleeper_centre=sig.get("sleeper_centre"),
-        sigma_rail=sigma_rail,
-        static={},
-        info=info,
-        irregularity=path.r,
-        load_factor=path.load_factor,
-    )
-
-
-def zone_operators(track, model):
-    """Stress operators of the evaluated sections only, and the section numbers they hold.
-
-    Only the zone's sleepers and bays are recovered (every step): the cost of the stress
-    recovery then does not grow with the track length.
-    """
-    sleepers, bays = zone_sections(model)
-    ops = {"rail_left": track.sigma_rail_left.rows(bays - 1), "rail_right": track.sigma_rail_right.rows(bays - 1)}
-    if track.sigma_rail_seat is not None:
-        ops["rail_seat"] = track.sigma_rail_seat.rows(sleepers - 1)
-        ops["sleeper_centre"] = track.sigma_sleeper_centre.rows(sleepers - 1)
-    return ops, {"sleeper": sleepers, "bay": bays}
-
-
-def path_interpolation(dofs, *shapes):
-    """Sparse (m, n_used) matrices of shape-function values s (m, 4) of m steps on the DOFs they touch.
-
-    ``S @ X[used]`` is sum_i s[k, i] X[dofs[k, i]] at every step k (``on_path``): no (m, 4, r)
-    gather of the mode shapes (gathering rows of phi step by step, from ARPACK's column-major array,
-    cost more than all else of a modal step).
-
-    Returns
-    -------
-    used : ndarray
-        The DOFs the steps touch.
-    matrices : list of scipy.sparse.csr_matrix
-        One per shape array.
-    """
-    used, local = np.unique(dofs, return_inverse=True)
-    rows = np.arange(0, dofs.size + 1, dofs.shape[1])
-    shape = (len(dofs), len(used))
-    return used, [sp.csr_matrix((s.ravel(), local.ravel(), rows), shape=shape) for s in shapes]
-
-
-def on_path(S, X):
-    """S @ X for a real sparse S and complex X, as one real product on X's (real, imaginary) pairs."""
-    return (S @ np.ascontiguousarray(X).view(float)).view(complex)
-
-
-def contact_vectors(basis, path, k0, k1):
-    """g = N^T phi / a (modal load per unit contact force) and c = N^T phi w (rail deflection
-    under the wheel = Re(c . z)) of steps k0..k1-1 of a wheel path."""
-    used, (S,) = path_interpolation(path.dofs[k0:k1], path.N[k0:k1])
-    P = basis.phi[used]
-    r = P.shape[1]
-    gc = on_path(S, np.hstack([P / basis.a, P * basis.weight]))  # scaled on the few DOFs, not per step
-    return gc[:, :r], gc[:, r:]
+def modal_stress_operators(basis, ops):
+    """Per stress operator: SZ, SV with sigma = Re(z . SZ) + Re(g . SV) F (SV None without velocity terms)."""
+    SZ, SV = {}, {}
+    for name, op in ops.items():
+        SD = op.D @ (basis.phi * basis.weight)
+        SVw = op.V @ (basis.phi * basis.weight)
+        SZ[name] = (SD + SVw * basis.lam).T
+        SV[name] = SVw.T if SVw.any() else None
+    return SZ, SV
 
 
 def track_modes(track, model, info):
@@ -483,12 +102,8 @@ def track_modes(track, model, info):
     return mb
 
 
-def _chunks(n, size):
-    """Consecutive step ranges [k0, k1) covering 0..n."""
-    return [(k0, min(n, k0 + size)) for k0 in range(0, n, size)]
-
-
-class _ModalSolver:
+@register_solver
+class ModalSolver(Solver):
     """Modal time stepping; the per-step modal vectors are formed in chunks of steps.
 
     N^T phi at every step (and what follows from it) would be (n_steps, n_modes) complex
@@ -497,13 +112,15 @@ class _ModalSolver:
     outputs chunk by chunk, so memory stays O(chunk x n_modes).
     """
 
+    method = "modal"
     CHUNK_BYTES = 2**20  # per (chunk, n_modes) complex array: 1 MB, so that a chunk's arrays stay in cache
     BLOCK_STEPS = 32  # steps per block of the exponential integrator (_exponential)
     BLOCK_DECAY = 230.0  # largest -ln |E|^p within a block: E^(+-p) stays within 1e(+-100)
 
-    def __init__(self, track, path, model, contact, info, ops, flex):
+    def __init__(self, track, path, model, contact, info, ops, flexes):
         self.track, self.path, self.model, self.contact, self.info = track, path, model, contact, info
-        self.ops, self.flex = ops, flex
+        self.ops, self.flexes = ops, flexes
+        self.flex = flex = flexes[0]
         s = model.solver
         self.basis = mb = track_modes(track, model, info)
         t = _time.perf_counter()
@@ -515,15 +132,13 @@ class _ModalSolver:
             self.stress_residual = {name: flex.influence(GDT[name]) for name in ops}  # (n_t, n_sec) per unit F
         else:
             self.g_res = path.g_elem.copy()
-        self.accel_form = contact.kind == "rigid" and not self.residual
+        self.accel_form = contact.rigid and not self.residual
         # modal stress operators: sigma = Re(z . SZ) + Re(g . SV) F (see _stresses)
-        self.SZ, self.SV = {}, {}
-        for name, op in ops.items():
-            SD = op.D @ (mb.phi * mb.weight)
-            SVw = op.V @ (mb.phi * mb.weight)
-            self.SZ[name] = (SD + SVw * mb.lam).T
-            self.SV[name] = SVw.T if SVw.any() else None
+        self.SZ, self.SV = modal_stress_operators(mb, ops)
         info["precompute_time"] = _time.perf_counter() - t
+
+    def guard(self):
+        return guards.check_modal_step(self)  # refuses an unstable step or coupled model
 
     def vectors(self, k0, k1):
         """Modal vectors of steps k0..k1-1: g (modal load per unit contact force), c (rail
@@ -552,7 +167,7 @@ class _ModalSolver:
             self._lsoda()
         self.info["solve_time"] = _time.perf_counter() - t - self.info["stress_time"]
         self.info["integrator"] = s.integrator
-        return _result(
+        return wheel_result(
             self.track, self.path, self.model, self.x_a, self.w_rail, self.F, self.sig, self.info, self.flex.side
         )
 
@@ -608,7 +223,7 @@ class _ModalSolver:
             y_m = Re o_m . E^(m-b) z_b + sum_{j=b}^{m-1} W_mj F_j,
             W_mj = Re o_m . E^(m-1-j) Q_j,   Q_b = A0_b,   Q_j = A0_j + E A1_j (j > b),
 
-        and so is the wheel's trapezoidal predictor (``_Wheel.block_kernels``). The per-step
+        and so is the wheel's trapezoidal predictor (``TrapezoidalWheel.block_kernels``). The per-step
         loop then does scalar work only: the approach D = x_pred - y - r as a free part plus a
         lower-triangular sum over the forces found so far, and the contact solve. W is one matrix
         product per block, with E^(m-1-j) = E^(m-1-b) E^-(j-b); at the block's end the modal
@@ -629,7 +244,7 @@ class _ModalSolver:
         F0, Ma = w.static_load, w.mass
         load = F0 * path.load_factor
         loads = load.tolist()  # Python floats for the scalar loop
-        wheel = _Wheel(Ma, load, h)
+        wheel = TrapezoidalWheel(Ma, load, h)
         n = len(path)
         z, x, v = self._initial(F0)
         f = loads[0]
@@ -646,7 +261,7 @@ class _ModalSolver:
         every, solve, mul = tick.every, self.contact.solve, operator.mul
         x_a, F = self.x_a, self.F
         x_a[0], F[0] = x, f
-        for c0, c1 in _chunks(n, self.chunk):
+        for c0, c1 in chunks(n, self.chunk):
             # chunk of steps c0..c1-1; its vectors from c0 - 1 on (the step into c0 starts there)
             s0 = max(c0 - 1, 0)
             g, c, d = self.vectors(s0, c1)
@@ -757,7 +372,7 @@ class _ModalSolver:
         Z_all = (sol.y[2 : 2 + r] + 1j * sol.y[2 + r :]).T
         self.F[:] = [force(tk, xk, zk)[0] for tk, xk, zk in zip(path.time, sol.y[0], Z_all)]
         self.x_a[:] = sol.y[0]
-        for c0, c1 in _chunks(len(path), self.chunk):
+        for c0, c1 in chunks(len(path), self.chunk):
             g, c, _ = self.vectors(c0, c1)
             if accel_form:
                 self.x_a[c0:c1] = np.einsum(
@@ -771,7 +386,7 @@ class _ModalSolver:
         The quasi-static modal state z = -g F0 / lam has lam z + g F0 = 0: no velocity terms.
         """
         out = {name: np.empty((len(self.path), op.D.shape[0])) for name, op in self.ops.items()}
-        for c0, c1 in _chunks(len(self.path), self.chunk):
+        for c0, c1 in chunks(len(self.path), self.chunk):
             g, _, _ = self.vectors(c0, c1)
             z = -g * F0 / self.basis.lam
             for name in self.ops:
@@ -799,12 +414,16 @@ class _ModalSolver:
             self.sig[name][k0:k1] = sig
 
 
-class _DirectSolver:
+@register_solver
+class DirectSolver(Solver):
     """Newmark average acceleration on the full FE model, one factorisation."""
 
-    def __init__(self, track, path, model, contact, info, ops, flex):
+    method = "direct"
+
+    def __init__(self, track, path, model, contact, info, ops, flexes):
         self.track, self.path, self.model, self.contact, self.info = track, path, model, contact, info
-        self.ops, self.flex = ops, flex
+        self.ops, self.flexes = ops, flexes
+        self.flex = flexes[0]
 
     def run(self):
         track, path, w = self.track, self.path, self.model.wheel
@@ -818,7 +437,7 @@ class _DirectSolver:
         e_now, Qe = -1, None
         load = w.static_load * path.load_factor
         F0 = load[0]  # 0 with solver.start = ramp
-        wheel = _Wheel(w.mass, load, h)
+        wheel = TrapezoidalWheel(w.mass, load, h)
         n = len(path)
         dofs_all, N_all = path.dofs, path.N
         u = track.K_factor.solve(track.load_vector(path.x[0], F0))
@@ -826,7 +445,7 @@ class _DirectSolver:
         acc = np.zeros_like(u)
         xv = 0.0
         if self.model.solver.start == "moving":
-            # quasi-steady start (see _ModalSolver._initial): u = u_s - K^-1 C u_s', u' = u_s',
+            # quasi-steady start (see ModalSolver._initial): u = u_s - K^-1 C u_s', u' = u_s',
             # which leaves M u'' = 0 consistent
             u_next = track.K_factor.solve(track.load_vector(path.x[1], F0))
             x_stat = [N_all[k] @ uk[dofs_all[k]] + path.g_elem[k] * F0 + path.r[k] for k, uk in ((0, u), (1, u_next))]
@@ -851,7 +470,7 @@ class _DirectSolver:
         self.info["precompute_time"] = _time.perf_counter() - t
         t = _time.perf_counter()
         # the paper's eq. 6 (acceleration form): rigid contact on an Euler-Bernoulli rail only (validate_model)
-        rigid = self.contact.kind == "rigid"
+        rigid = self.contact.rigid
         vs = path.speed
         tick = Progress(n - 1, "direct solver")
         for k in range(n - 1):
@@ -889,4 +508,4 @@ class _DirectSolver:
         tick.close()
         self.info["solve_time"] = _time.perf_counter() - t
         self.info["integrator"] = "newmark"
-        return _result(track, path, self.model, x_a, w_rail, F, sig, self.info, self.flex.side)
+        return wheel_result(track, path, self.model, x_a, w_rail, F, sig, self.info, self.flex.side)
