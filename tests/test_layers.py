@@ -57,3 +57,26 @@ def test_module_imports_only_lower_layers(path):
 def test_every_layer_is_known():
     layers = {_layer(p) for p in PKG.rglob("*.py")} - {"__init__", "__main__", "cli"}
     assert layers <= set(ALLOWED), f"new layer without import rule: {layers - set(ALLOWED)}"
+
+
+def test_the_front_door_names_the_library_functions_and_stays_cheap():
+    """railtrack.simulate / read_model / write_run / maxima are the package's own functions, loaded on use."""
+    import subprocess
+    import sys
+
+    import railtrack
+    from railtrack.dynamics.run import simulate
+    from railtrack.dynamics.stresses import maxima
+    from railtrack.io.modelfile import read_model
+    from railtrack.io.netcdf import write_run
+
+    assert (railtrack.simulate, railtrack.read_model, railtrack.write_run, railtrack.maxima) == (
+        simulate,
+        read_model,
+        write_run,
+        maxima,
+    )
+    assert set(railtrack.__all__) <= set(dir(railtrack))
+    code = "import sys, railtrack; print(sorted(m for m in ('numpy', 'scipy', 'xarray') if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"

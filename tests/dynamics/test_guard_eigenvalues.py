@@ -110,7 +110,9 @@ def test_centre_track_against_dense(centre_solver, changes):
     for h in (path.dt, 2e-4, 7.9e-4, 8.1e-4):
         rho = step_map.step_spectral_radii(mb.lam, G, C, solver.g_res[steps], w.mass, k, h)
         dense = [
-            step_map.spectral_radius(step_map.exponential_step_matrix(mb.lam, G[i], C[i], solver.g_res[j], w.mass, k, h))
+            step_map.spectral_radius(
+                step_map.exponential_step_matrix(mb.lam, G[i], C[i], solver.g_res[j], w.mass, k, h)
+            )
             for i, j in enumerate(steps)
         ]
         np.testing.assert_allclose(rho, dense, rtol=1e-12)

@@ -14,12 +14,15 @@ from __future__ import annotations
 
 from typing import ClassVar
 
+from railtrack.dynamics.contact import CONTACT_LAWS
 from railtrack.dynamics.guards import keep_first_steps
 from railtrack.errors import ModelError
+from railtrack.model.keys import MODEL_SPEC
 
-#: every contact law and every excitation a solver may support (railtrack.dynamics.contact, .irregularity)
-ALL_CONTACT_LAWS = frozenset({"rigid", "linear", "hertz"})
-ALL_EXCITATIONS = frozenset({"none", "sinusoidal", "random", "profile", "flat"})
+#: every contact law and every excitation a solver may support: the registered laws, the irregularity kinds
+#: of the model keys and "flat" (a wheel flat)
+ALL_CONTACT_LAWS = frozenset(CONTACT_LAWS)
+ALL_EXCITATIONS = frozenset(MODEL_SPEC["irregularity"]["kind"].choices) | {"flat"}
 
 
 class Solver:

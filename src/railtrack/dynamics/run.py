@@ -13,6 +13,7 @@ import warnings
 
 import numpy as np
 
+import railtrack.dynamics.solvers  # noqa: F401  (registers the single-wheel solvers; a new solver's module goes here)
 from railtrack.dynamics import guards
 from railtrack.dynamics.contact import ContactLaw, contact_law
 from railtrack.dynamics.methods import solver_for
