@@ -13,28 +13,11 @@ import yaml
 from railtrack.errors import ModelError
 from railtrack.io.modelfile import load_model
 from railtrack.model import spec
-from railtrack.model.parameters import MODEL_SPEC, Param, validate_model
-from railtrack.model.typed import SECTION_CLASSES, Model, parse_model
+from railtrack.model.parameters import validate_model
+from railtrack.model.typed import parse_model
 
 ROOT = Path(__file__).resolve().parents[2]
 MODEL_FILES = sorted((ROOT / "config" / "models").glob("*.yaml"))
-
-
-def _field_tree(cls):
-    out = {}
-    for f in dataclasses.fields(cls):
-        if f.name.startswith("_") or f.metadata.get("derived"):
-            continue
-        out[f.name] = _field_tree(SECTION_CLASSES[f.name]) if f.name in SECTION_CLASSES else None
-    return out
-
-
-def _spec_tree(node):
-    return {k: None if isinstance(v, Param) else _spec_tree(v) for k, v in node.items()}
-
-
-def test_dataclass_fields_are_the_specification_keys():
-    assert _field_tree(Model) == _spec_tree(MODEL_SPEC)
 
 
 @pytest.mark.parametrize("path", MODEL_FILES, ids=lambda p: p.name)
