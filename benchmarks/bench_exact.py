@@ -17,6 +17,7 @@ import numpy as np
 
 from railtrack.dynamics.exact import exact_modes, fe_receptance
 from railtrack.dynamics.modal import modal_analysis
+from railtrack.model.typed import parse_model
 from railtrack.track.assembly import TrackModel
 from railtrack.track.exact import ExactTrack
 from railtrack.track.exact import with_mesh as _with_mesh
@@ -56,7 +57,7 @@ def timings(n_bays, n_modes):
     print(
         f"  FE receptance (4/2 mesh)       {1e3 * best(lambda: fe_receptance(ex.model, w, x), repeat=3) / len(w):8.3f} ms per frequency"
     )
-    fe = TrackModel(_with_mesh(ex.model, 8, 4))
+    fe = TrackModel(parse_model(_with_mesh(ex.model, 8, 4)))
     t = time.perf_counter()
     basis = modal_analysis(fe, n_modes=n_modes)
     t_fe = time.perf_counter() - t
@@ -73,14 +74,14 @@ def timings(n_bays, n_modes):
 
 def convergence(n_bays=5, n_modes=20, meshes=((2, 1), (4, 2), (8, 4), (16, 8))):
     ex = ExactTrack({"track": {"n_bays": n_bays}})
-    fine = TrackModel(_with_mesh(ex.model, *meshes[-1]))
+    fine = TrackModel(parse_model(_with_mesh(ex.model, *meshes[-1])))
     modes = exact_modes(ex, start=(fine, modal_analysis(fine, n_modes=n_modes)))
     print(
         f"\nFE -> exact, {n_bays}-bay track, lowest {len(modes.lam)} modes ({modes.frequencies.min():.0f}-{modes.frequencies.max():.0f} Hz)"
     )
     print("  mesh (el./bay, el./segment)   max |dlam|/|lam|   median    max |da|/|a|   max |dphi|/|phi|")
     for m in meshes:
-        fe = TrackModel(_with_mesh(ex.model, *m))
+        fe = TrackModel(parse_model(_with_mesh(ex.model, *m)))
         b = modal_analysis(fe, n_modes=n_modes)
         dm = ex.fe_dof_map(fe)
         le, ae, ve = [], [], []

@@ -63,11 +63,11 @@ def best(fn, repeat):
 
 
 def assembly():
-    track = TrackModel(model)
+    track = TrackModel(parse_model(model))
     WheelPath(track, model)
 
 
-track = TrackModel(model)
+track = TrackModel(parse_model(model))
 path = WheelPath(track, model)
 w = model.wheel
 ops, sections = zone_operators(track, model)

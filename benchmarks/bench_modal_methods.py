@@ -58,6 +58,7 @@ from tracks import centre_point_settings  # noqa: E402
 from railtrack.dynamics.modal import modal_analysis, undamped_mode_count  # noqa: E402
 from railtrack.io.modelfile import load_model  # noqa: E402
 from railtrack.model.parameters import set_value  # noqa: E402
+from railtrack.model.typed import parse_model  # noqa: E402
 from railtrack.track.assembly import TrackModel  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -67,7 +68,7 @@ def track_of(n_bays):
     model = load_model(os.path.join(ROOT, "config", "models", "centre_point.yaml"))
     for key, value in centre_point_settings(n_bays).items():
         model = set_value(model, key, value)
-    return TrackModel(model)
+    return TrackModel(parse_model(model))
 
 
 def window(track, sigma, k, v0):
@@ -170,7 +171,7 @@ def default_krylov(ncvs, repeat=3):
     import pstats
 
     model = load_model(os.path.join(ROOT, "config", "models", "centre_point.yaml"))
-    tr = TrackModel(model)
+    tr = TrackModel(parse_model(model))
     n, M, C, lu = tr.n_dof, tr.M, tr.C, tr.K_factor
     k = 2 * model["solver"]["n_modes"] + 4
     count = [0]
@@ -213,7 +214,6 @@ def default_krylov(ncvs, repeat=3):
 def arnoldi_on_models():
     """Krylov-Schur and ARPACK on the shipped model files, the peer case, the model default and short
     tracks with wide bands: CPU time, backward error of the kept modes and eigenvalue agreement."""
-    from railtrack.model.typed import parse_model
 
     def short(n_bays, **track):
         return {
@@ -247,7 +247,7 @@ def arnoldi_on_models():
         f"{os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}, load {os.getloadavg()[0]:.1f}"
     )
     for name, model, selection in cases:
-        tr = TrackModel(model)
+        tr = TrackModel(parse_model(model))
         tr.K_factor
         out = {}
         for method in ("krylov_schur", "arpack"):

@@ -19,6 +19,7 @@ import numpy as np
 import scipy
 
 from railtrack.dynamics.modal import modal_analysis
+from railtrack.model.typed import parse_model
 from railtrack.track.assembly import TrackModel
 
 CENTRE_POINT = {"track": {"rail": {"section": {"between": ["R65", "R75"], "fraction": 0.5}}}}
@@ -51,7 +52,7 @@ def main(argv=None):
     print(
         f"python {platform.python_version()}, numpy {np.__version__}, scipy {scipy.__version__}, {os.cpu_count()} CPUs"
     )
-    t_asm, track = best_time(lambda: TrackModel(model), args.repeat)
+    t_asm, track = best_time(lambda: TrackModel(parse_model(model)), args.repeat)
     t = track.params
     print(
         f"track: {t['n_bays']} bays x {t['sleeper_spacing']} m, rail {track.rail.name} ({t['rail']['theory']}, "

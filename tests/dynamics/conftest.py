@@ -2,6 +2,7 @@
 
 import pytest
 
+from railtrack.model.typed import parse_model
 from railtrack.track.assembly import TrackModel
 
 
@@ -13,4 +14,4 @@ def track_12():
         "wheel": {"entry_bay": 0, "exit_bay": 12},
         "evaluation": {"first_sleeper": 1, "last_sleeper": 12},
     }
-    return model, TrackModel(model)
+    return model, TrackModel(parse_model(model))

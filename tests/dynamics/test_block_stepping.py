@@ -229,7 +229,7 @@ def test_contact_vectors_unchanged_by_the_sparse_formation():
     from railtrack.track.assembly import TrackModel
 
     model = parse_model(short_track())
-    track = TrackModel(model)
+    track = TrackModel(parse_model(model))
     path = WheelPath(track, model)
     mb = track_modes(track, model, {})
     g, c = contact_vectors(mb, path, 100, 400)

@@ -7,6 +7,7 @@ import railtrack.track.exact_members as exact_mod
 from railtrack.dynamics.exact import exact_modes, fe_receptance, receptance_comparison, solve_eigen
 from railtrack.dynamics.modal import modal_analysis
 from railtrack.errors import ModelError
+from railtrack.model.typed import parse_model
 from railtrack.track.assembly import TrackModel
 from railtrack.track.beam import closed_form_stiffness
 from railtrack.track.exact import ExactTrack
@@ -179,7 +180,7 @@ def small():
 
 
 def test_track_matrix_structure(small):
-    fe = TrackModel(_with_mesh(small.model, 4, 2))
+    fe = TrackModel(parse_model(_with_mesh(small.model, 4, 2)))
     E = small.matrix(2j * np.pi * 700)
     assert E.shape == (small.n_dof, small.n_dof)
     assert np.allclose(E, E.T, rtol=0, atol=1e-14 * abs(E).max())
@@ -254,7 +255,7 @@ def test_receptance_variants_match_fe(change):
 
 @pytest.fixture(scope="module")
 def eigen(small):
-    fe = {m: TrackModel(_with_mesh(small.model, *m)) for m in MESHES}
+    fe = {m: TrackModel(parse_model(_with_mesh(small.model, *m))) for m in MESHES}
     bases = {m: modal_analysis(t, n_modes=20) for m, t in fe.items()}
     modes = exact_modes(small, start=(fe[MESHES[-1]], bases[MESHES[-1]]))
     return fe, bases, modes

@@ -77,7 +77,7 @@ def centre_solver():
         for k, v in changes.items():
             m = set_value(m, k.replace("__", "."), v)
         model = parse_model(m)
-        track = TrackModel(model)
+        track = TrackModel(parse_model(model))
         path = WheelPath(track, model)
         w = model.wheel
         ops, sections = zone_operators(track, model)

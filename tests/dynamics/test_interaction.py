@@ -25,6 +25,7 @@ from railtrack.dynamics.path import element_flexibility
 from railtrack.dynamics.run import simulate
 from railtrack.dynamics.stresses import maxima, section_maxima, zone
 from railtrack.io.modelfile import load_model
+from railtrack.model.typed import parse_model
 from railtrack.track.assembly import TrackModel
 
 CENTRE_POINT = Path(__file__).resolve().parents[2] / "config" / "models" / "centre_point.yaml"
@@ -196,7 +197,7 @@ def test_quasi_static_without_residual_shows_truncation_error():
 def test_element_flexibility_closed_forms():
     """Rail element-interior flexibility: zero at nodes; EB a^3 b^3/(3 EI L^3); Timoshenko ~ L/(4 kGA) at midspan."""
     for theory in ("euler-bernoulli", "timoshenko"):
-        t = TrackModel(model(track__rail__theory=theory))
+        t = TrackModel(parse_model(model(track__rail__theory=theory)))
         L, EI, kGA = t.rail_element_length, t.rail_EI, t.rail_kGA
         nodes = np.arange(3, 12) * L
         assert np.all(element_flexibility(t, nodes) == 0.0)
@@ -423,5 +424,5 @@ def test_only_the_zone_sections_are_recovered_and_match_the_whole_track_operator
     tr = r.track
     k = len(r.time) // 2
     u = tr.K_factor.solve(tr.load_vector(r.wheel_position[k], r.model.wheel.static_load))
-    full = tr.sigma_rail_seat(u)
+    full = tr.section_operators["sigma_rail_seat"](u)
     np.testing.assert_allclose(r.static["sigma_rail_seat"][k], full[sleepers - 1], rtol=1e-10)

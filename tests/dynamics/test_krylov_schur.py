@@ -9,6 +9,7 @@ import scipy.linalg as la
 from railtrack.dynamics import modal
 from railtrack.dynamics.krylov_schur import ConvergenceError, largest_eigenpairs, quasi_triangular_eigenvalues
 from railtrack.dynamics.modal import backward_errors, modal_analysis
+from railtrack.model.typed import parse_model
 from railtrack.track.assembly import TrackModel, unit_columns
 
 
@@ -116,7 +117,7 @@ def test_overdamped_sleeper_modes_match_dense(short_model):
     """Ballast damping of 1e6 N s/m per m makes 72 of the 80 kept 'pairs' real (overdamped) eigenvalues:
     the same modes and weights as a dense solution, eigenvalues within 1e-12 (measured 7.9e-14),
     backward error below 1e-12 (2.9e-14)."""
-    tr = TrackModel(short_model(12, track={"ballast": {"damping": 1e6}}))
+    tr = TrackModel(parse_model(short_model(12, track={"ballast": {"damping": 1e6}})))
     info = {}
     ks = modal_analysis(tr, n_modes=80, info=info)
     de = modal_analysis(tr, n_modes=80, method="dense")
@@ -131,7 +132,7 @@ def test_balanced_state_makes_the_modes_exact_to_round_off(short_model, monkeypa
     """Without the frequency scale of the velocity half (omega_0 = 1) both Arnoldi methods lose
     accuracy: backward errors 5.8e-10 (Krylov-Schur) and 8.5e-12 (ARPACK) on 4 bays, 20 pairs, against
     1.1e-15 and 8.9e-16 with it. The test fails if the scaling is dropped."""
-    tr = TrackModel(short_model(4))
+    tr = TrackModel(parse_model(short_model(4)))
     scaled = modal_analysis(tr, n_modes=20, method=method)
     w0 = modal.frequency_scale(tr)
     monkeypatch.setattr(modal, "frequency_scale", lambda track: 1.0)
@@ -174,7 +175,7 @@ def test_krylov_schur_failure_falls_back_to_arpack_with_a_warning(tr12, monkeypa
 
 def test_too_small_a_track_uses_arpack(short_model):
     """All but a few modes of a 2-bay track: no room for a Krylov space, so ARPACK, recorded as such."""
-    tr = TrackModel(short_model(2))
+    tr = TrackModel(parse_model(short_model(2)))
     info = {}
     with warnings.catch_warnings():
         warnings.simplefilter("error")

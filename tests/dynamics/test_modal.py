@@ -6,6 +6,7 @@ import pytest
 import scipy.sparse.linalg as sla
 
 from railtrack.dynamics.modal import dense_eigenvalues, modal_analysis, state_matrices
+from railtrack.model.typed import parse_model
 from railtrack.track.assembly import TrackModel
 from railtrack.track.receptance import receptance as direct_receptance
 
@@ -20,7 +21,7 @@ def small():
         "wheel": {"entry_bay": 0, "exit_bay": 4},
         "evaluation": {"first_sleeper": 1, "last_sleeper": 4},
     }
-    tr = TrackModel(model)
+    tr = TrackModel(parse_model(model))
     full = modal_analysis(tr, n_modes=None, method="dense")
     return tr, full, np.linalg.inv(tr.K.toarray())
 
@@ -183,7 +184,7 @@ def _stiff_support_track(theory, left_end="clamped", n_bays=25):
         "wheel": {"entry_bay": 0, "exit_bay": n_bays},
         "evaluation": {"first_sleeper": 1, "last_sleeper": n_bays},
     }
-    return TrackModel(model)
+    return TrackModel(parse_model(model))
 
 
 def _lowest_modes(tr, k=10):
@@ -249,13 +250,15 @@ def test_mesh_convergence_of_lowest_25_frequencies():
 
     def lowest(epb, eps):
         tr = TrackModel(
-            {
-                "track": {
-                    **CENTRE_POINT,
-                    "rail": {**CENTRE_POINT["rail"], "elements_per_bay": epb},
-                    "sleeper": {"elements_per_segment": eps},
+            parse_model(
+                {
+                    "track": {
+                        **CENTRE_POINT,
+                        "rail": {**CENTRE_POINT["rail"], "elements_per_bay": epb},
+                        "sleeper": {"elements_per_segment": eps},
+                    }
                 }
-            }
+            )
         )
         b = modal_analysis(tr, n_modes=25)
         order = np.argsort(b.frequencies)
@@ -282,6 +285,6 @@ def test_modal_runs_are_bit_identical(short_model):
     assert set(ds1.data_vars) == set(ds2.data_vars)
     for name in ds1.data_vars:
         assert np.array_equal(ds1[name].values, ds2[name].values), name
-    tr = TrackModel(model)
+    tr = TrackModel(parse_model(model))
     b1, b2 = modal_analysis(tr, n_modes=30), modal_analysis(tr, n_modes=30)
     assert np.array_equal(b1.lam, b2.lam) and np.array_equal(b1.phi, b2.phi)

@@ -72,7 +72,7 @@ def test_walking_speed_maxima_are_the_superposed_static_influence_lines():
     res = _run(m)
     # independent reference: single-wheel static influence lines (run.static_references), shifted and summed
     full = parse_model(m)
-    track = TrackModel(full)
+    track = TrackModel(parse_model(full))
     ops, sections = zone_operators(track, full)
     total = {}
     for wh in BOGIE:
@@ -130,7 +130,7 @@ def test_bogie_frequencies_match_the_hand_calculation():
     bogie = {"enabled": True, "frame_mass": 3000.0, "frame_pitch_inertia": 9000.0}
     bogie.update(primary_stiffness=1.5e6, primary_damping=15e3)
     m = parse_model({**_model(BOGIE), "vehicle": {"wheels": BOGIE, "bogie": bogie}})
-    gear = RunningGear(m, VehiclePath(TrackModel(m), m), 1e-4)
+    gear = RunningGear(m, VehiclePath(TrackModel(parse_model(m)), m), 1e-4)
     k, c, n = 1.5e6, 15e3, 3
     assert gear.info["bogie_bounce_frequency"] == pytest.approx(np.sqrt(n * k / 3000.0) / (2 * np.pi), rel=1e-12)
     assert gear.info["bogie_pitch_frequency"] == pytest.approx(

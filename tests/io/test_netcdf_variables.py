@@ -37,7 +37,7 @@ def test_every_response_history_and_maximum_is_listed_with_its_registry_unit(pag
     for r in RESPONSES.values():
         name, dims, unit, long_name, *_ = rows[r.variable]
         assert unit == r.unit and long_name.startswith(r.long_name)
-        assert dims == ("time, " + r.dimension if r.is_stress else "time")
+        assert dims == ("time, " + r.dimension if r.dimension is not None else "time")
         assert rows[r.maximum][1:3] == ["(scalar)", r.unit]
     assert rows["sigma_rail_seat"][-1] == "beam sleepers" and rows["sigma_rail"][-1] == "every run"
     assert rows["vehicle_contact_force"][-1] == "vehicle runs"

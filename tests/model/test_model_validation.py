@@ -6,6 +6,7 @@ import pytest
 
 from railtrack.errors import ModelError
 from railtrack.model.parameters import MODEL_SPEC, Param, flatten, set_value, spec_leaf, validate_model
+from railtrack.model.typed import parse_model
 from railtrack.track.assembly import TrackModel
 
 
@@ -198,9 +199,9 @@ def test_cross_key_consistency(model, words):
 
 def test_trackmodel_validates_its_input():
     with pytest.raises(ModelError, match="track.pad.stiffness"):
-        TrackModel({"track": {"pad": {"stiffness": -2e8}}})
+        TrackModel(parse_model({"track": {"pad": {"stiffness": -2e8}}}))
     with pytest.raises(ModelError, match="unknown rail"):
-        TrackModel({"track": {"rail": {"section": "R50"}}})
+        TrackModel(parse_model({"track": {"rail": {"section": "R50"}}}))
 
 
 def test_nullable_keys_accept_none_and_valid_numbers():

@@ -20,6 +20,7 @@ from railtrack.model.sections import (
     rectangle,
     scale_segments,
 )
+from railtrack.model.typed import parse_model
 from railtrack.track.assembly import TrackModel
 
 PRIMARY = [f.name for f in fields(RailSection) if f.name != "name"]
@@ -89,7 +90,7 @@ def test_centre_level_rail_is_linear_interpolation_of_every_property():
 
 
 def test_track_model_uses_interpolated_rail():
-    tr = TrackModel({"track": {"rail": {"section": {"between": ["R65", "R75"], "fraction": 0.5}}}})
+    tr = TrackModel(parse_model({"track": {"rail": {"section": {"between": ["R65", "R75"], "fraction": 0.5}}}}))
     r65, r75 = rail_section("R65"), rail_section("R75")
     assert tr.rail_EI == pytest.approx(2.1e11 * 0.5 * (r65.second_moment + r75.second_moment), rel=1e-14)
     assert tr.rail_kGA == pytest.approx(0.4 * 8.1e10 * 0.5 * (r65.area + r75.area), rel=1e-14)
@@ -202,9 +203,9 @@ def test_a_sleeper_acts_in_the_track_model():
     rule; the default rule scales the heights."""
     for area in (0.035, 0.0405, 0.046):
         for rule in ("height", "width", "both"):
-            tr = TrackModel({"track": {"sleeper": {"mean_area": area, "area_scaling": rule}}})
+            tr = TrackModel(parse_model({"track": {"sleeper": {"mean_area": area, "area_scaling": rule}}}))
             assert tr.sleeper_mass == pytest.approx(2450 * area * 1.35, rel=1e-12)
-        tr = TrackModel({"track": {"sleeper": {"mean_area": area}}})
+        tr = TrackModel(parse_model({"track": {"sleeper": {"mean_area": area}}}))
         c = area / mean_area(DEFAULT_SLEEPER_SEGMENTS)
         heights = [s.height for s in tr.segments]
         assert heights == pytest.approx([c * s.height for s in DEFAULT_SLEEPER_SEGMENTS], rel=1e-14)
@@ -223,13 +224,13 @@ def test_ballast_bed_follows_the_sleeper_width(short_model, rule, ratio, follows
         "sleeper": {"mean_area": area, "area_scaling": rule, "model": "rigid"},
         "ballast": {"follows_sleeper_width": follows},
     }
-    tr = TrackModel(short_model(2, extra))
+    tr = TrackModel(parse_model(short_model(2, extra)))
     d = tr.seat_dofs[0]
     assert tr.K[d, d] - 2e8 == pytest.approx(f * (k_c * 0.35 + k_e * 1.0), rel=1e-12)
     assert tr.C[d, d] - 4e4 == pytest.approx(f * c_b * 1.35, rel=1e-12)
     # beam sleeper: a uniform unit deflection of sleeper 1 meets the bed forces only
     extra["sleeper"]["model"] = "beam"
-    tr = TrackModel(short_model(2, extra))
+    tr = TrackModel(parse_model(short_model(2, extra)))
     n_sn = len(tr.sleeper_y)
     w = tr.free_index[2 * (len(tr.rail_x)) + 2 * np.arange(n_sn)]
     one = np.zeros(tr.n_dof)
@@ -256,12 +257,14 @@ def test_sigma_a_and_sigma_b_use_the_bottom_and_top_fibre(short_model):
 
     models = [
         TrackModel(
-            short_model(
-                4,
-                {
-                    "sleeper": {"segments": spec(s), "mean_area": mean_area(s)},
-                    "ballast": {"follows_sleeper_width": False},
-                },
+            parse_model(
+                short_model(
+                    4,
+                    {
+                        "sleeper": {"segments": spec(s), "mean_area": mean_area(s)},
+                        "ballast": {"follows_sleeper_width": False},
+                    },
+                )
             )
         )
         for s in (trap, rect)
@@ -270,8 +273,8 @@ def test_sigma_a_and_sigma_b_use_the_bottom_and_top_fibre(short_model):
     assert abs(a.K - b.K).max() < 1e-9 * abs(a.K).max() and abs(a.M - b.M).max() < 1e-9 * abs(a.M).max()
     f = sum(a.load_vector(x, 1e5) for x in a.sleeper_positions)
     u = sla.spsolve(a.K.tocsc(), f)
-    sa, sb = a.sigma_rail_seat(u), b.sigma_rail_seat(u)
-    ca, cb = a.sigma_sleeper_centre(u), b.sigma_sleeper_centre(u)
+    sa, sb = a.section_operators["sigma_rail_seat"](u), b.section_operators["sigma_rail_seat"](u)
+    ca, cb = a.section_operators["sigma_sleeper_centre"](u), b.section_operators["sigma_sleeper_centre"](u)
     assert np.all(sb > 0) and np.all(abs(cb) > 1e-3 * sb)
     seat, centre = trap[2], trap[0]
     np.testing.assert_allclose(sa / sb, rect[2].section_modulus_bottom / seat.section_modulus_bottom, rtol=1e-9)
@@ -297,10 +300,10 @@ def test_sigma_a_and_sigma_b_use_the_bottom_and_top_fibre(short_model):
 def test_bad_trapezoidal_segments_name_the_key(bad, where):
     good = {"length": 0.27, "top_width": 0.2, "bottom_width": 0.3, "height": 0.18}
     with pytest.raises(ModelError) as exc:
-        TrackModel({"track": {"sleeper": {"segments": [good] * 4 + [bad]}}})
+        TrackModel(parse_model({"track": {"sleeper": {"segments": [good] * 4 + [bad]}}}))
     assert where in str(exc.value)
     with pytest.raises(ModelError, match="track.sleeper.area_scaling must be one of height, width, both"):
-        TrackModel({"track": {"sleeper": {"area_scaling": "depth"}}})
+        TrackModel(parse_model({"track": {"sleeper": {"area_scaling": "depth"}}}))
 
 
 @pytest.mark.parametrize(

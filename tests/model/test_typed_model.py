@@ -170,7 +170,7 @@ def test_the_physics_does_not_validate_a_parsed_model_again(monkeypatch):
     )
     calls = []
     monkeypatch.setattr(typed, "validate_model", lambda d: calls.append(d) or validate_model(d))
-    TrackModel(model)
+    TrackModel(parse_model(model))
     result = simulate(model, steps=3)
     assert calls == []
     assert result.model is model

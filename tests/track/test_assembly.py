@@ -5,6 +5,7 @@ import pytest
 from bad_inputs import SMALL
 
 from railtrack.model.parameters import set_value
+from railtrack.model.typed import parse_model
 from railtrack.track.assembly import TrackModel, sleeper_element_properties, sleeper_stations
 from railtrack.track.beam import element_matrices
 
@@ -48,7 +49,7 @@ def _dense_reference(tr):
 @pytest.mark.parametrize("theory", ["timoshenko", "euler-bernoulli"])
 def test_assembly_equals_dense_block_sum(theory):
     """The small model (12 bays, beam sleepers on point pads); a 1e-14 tolerance allows the order of the sums."""
-    tr = TrackModel(set_value(SMALL, "track.rail.theory", theory))
+    tr = TrackModel(parse_model(set_value(SMALL, "track.rail.theory", theory)))
     assert tr.params.pad.model == "point" and tr.sleeper_model == "beam"
     ref = _dense_reference(tr)
     for key in "MCK":

@@ -13,6 +13,7 @@ from test_track_statics import P, hetenyi, timoshenko_winkler
 
 from railtrack.errors import ModelError
 from railtrack.model.parameters import validate_model
+from railtrack.model.typed import parse_model
 from railtrack.track.assembly import TrackModel, distributed_pad_blocks
 from railtrack.track.exact import ExactTrack
 
@@ -60,14 +61,16 @@ def test_pads_tiling_the_rail_are_a_continuous_winkler_bed(short_model, theory, 
 
     def track(pad):
         return TrackModel(
-            short_model(
-                60,
-                {
-                    "rail": {"section": "R65", "theory": theory},
-                    "pad": {"stiffness": K_PAD, **pad},
-                    "sleeper": {"model": "rigid", "rigid_mass": 1e-3},
-                    "ballast": {"rigid_stiffness": 1.0e14},
-                },
+            parse_model(
+                short_model(
+                    60,
+                    {
+                        "rail": {"section": "R65", "theory": theory},
+                        "pad": {"stiffness": K_PAD, **pad},
+                        "sleeper": {"model": "rigid", "rigid_mass": 1e-3},
+                        "ballast": {"rigid_stiffness": 1.0e14},
+                    },
+                )
             )
         )
 
@@ -95,11 +98,13 @@ def vanishing_pads():
 
     def track(pad):
         return TrackModel(
-            {
-                "track": {"n_bays": 8, "pad": pad},
-                "wheel": {"entry_bay": 0, "exit_bay": 8},
-                "evaluation": {"first_sleeper": 1, "last_sleeper": 8},
-            }
+            parse_model(
+                {
+                    "track": {"n_bays": 8, "pad": pad},
+                    "wheel": {"entry_bay": 0, "exit_bay": 8},
+                    "evaluation": {"first_sleeper": 1, "last_sleeper": 8},
+                }
+            )
         )
 
     return track({"model": "point"}), [track({"model": "distributed", "width": w}) for w in WIDTHS]
@@ -127,7 +132,12 @@ def test_distributed_pads_tend_to_point_pads_statically(vanishing_pads):
         per_m = _first_order([w / wp - 1 for _, w in res], WIDTHS)
         assert per_m.max() < 0.1  # relative difference per metre of width = % per cm
         sa = _first_order(
-            [tr.sigma_rail_seat(u)[j_seat] / point.sigma_rail_seat(up)[j_seat] - 1 for tr, (u, _) in zip(pads, res)],
+            [
+                tr.section_operators["sigma_rail_seat"](u)[j_seat]
+                / point.section_operators["sigma_rail_seat"](up)[j_seat]
+                - 1
+                for tr, (u, _) in zip(pads, res)
+            ],
             WIDTHS,
         )
         assert sa.max() < 0.1

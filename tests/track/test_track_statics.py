@@ -13,6 +13,7 @@ import scipy.sparse.linalg as sla
 
 from railtrack.model.parameters import MODEL_SPEC
 from railtrack.model.sections import RECTANGULAR_SLEEPER_SEGMENTS
+from railtrack.model.typed import parse_model
 from railtrack.track.assembly import TrackModel
 from railtrack.track.beam import element_matrices
 
@@ -132,7 +133,7 @@ def test_trackmodel_long_sleeper_vs_timoshenko_winkler(short_model):
             "ballast": {"stiffness_centre": K_BED, "stiffness_end": K_BED},
         },
     )
-    tr = TrackModel(model)
+    tr = TrackModel(parse_model(model))
     u = sla.spsolve(tr.K.tocsc(), tr.load_vector(tr.sleeper_positions[0], P))
     w_seat = u[tr.seat_dofs[0]]
     w_rail = u[tr.rail_w_dofs[tr.rail_seat_nodes[0]]]
@@ -142,9 +143,11 @@ def test_trackmodel_long_sleeper_vs_timoshenko_winkler(short_model):
     seg = tr.segments[2]
     w_ref, m_ref = timoshenko_winkler(EI, kGA, K_BED, p_pad)
     assert w_seat == pytest.approx(w_ref, rel=1e-3)
-    assert tr.sigma_rail_seat(u)[0] * seg.section_modulus_bottom == pytest.approx(m_ref, rel=1e-3)
+    assert tr.section_operators["sigma_rail_seat"](u)[0] * seg.section_modulus_bottom == pytest.approx(m_ref, rel=1e-3)
     # 15 m from the load the centre stress is nil next to the seat stress
-    assert abs(tr.sigma_sleeper_centre(u)[0]) < 1e-6 * tr.sigma_rail_seat(u)[0]
+    assert (
+        abs(tr.section_operators["sigma_sleeper_centre"](u)[0]) < 1e-6 * tr.section_operators["sigma_rail_seat"](u)[0]
+    )
 
 
 # --------------------------------------------------------------------------- rail on discrete supports
@@ -155,15 +158,17 @@ def _zimmermann_track(short_model, theory, spacing=S_CLOSE, k_pad=K_PAD_CLOSE, n
     """R65 on rigid sleepers of negligible mass resting on nearly rigid ballast: the rail sees
     discrete pads only. 60 bays of 0.1 m: the load at the middle is 3 m = 5.7/beta from the ends."""
     return TrackModel(
-        short_model(
-            n_bays,
-            {
-                "sleeper_spacing": spacing,
-                "rail": {"section": "R65", "theory": theory},
-                "pad": {"stiffness": k_pad},
-                "sleeper": {"model": "rigid", "rigid_mass": 1e-3},
-                "ballast": {"rigid_stiffness": 1.0e14},  # pad in series: relative softening 4e-7
-            },
+        parse_model(
+            short_model(
+                n_bays,
+                {
+                    "sleeper_spacing": spacing,
+                    "rail": {"section": "R65", "theory": theory},
+                    "pad": {"stiffness": k_pad},
+                    "sleeper": {"model": "rigid", "rigid_mass": 1e-3},
+                    "ballast": {"rigid_stiffness": 1.0e14},  # pad in series: relative softening 4e-7
+                },
+            )
         )
     )
 
@@ -224,12 +229,14 @@ def test_vertical_equilibrium_of_track(short_model):
     """Free rail ends, rigid sleepers: the ballast springs (end sleeper with its stiffness factor)
     carry the whole load, to round-off."""
     tr = TrackModel(
-        short_model(
-            10,
-            {
-                "rail": {"left_end": "free", "right_end": "free"},
-                "sleeper": {"model": "rigid"},
-            },
+        parse_model(
+            short_model(
+                10,
+                {
+                    "rail": {"left_end": "free", "right_end": "free"},
+                    "sleeper": {"model": "rigid"},
+                },
+            )
         )
     )
     b = tr.params.ballast

@@ -323,26 +323,18 @@ def check_mode_band(model, path, info, f_top, x_static, k):
 
 
 # ----------------------------------------------------------------------------------- after the run
-HISTORIES = (
-    "wheel_displacement",
-    "rail_displacement",
-    "contact_force",
-    "sigma_rail_seat",
-    "sigma_sleeper_centre",
-    "sigma_rail",
-)
+#: the wheel's histories of a result (its section histories are in ``result.histories``)
+WHEEL_HISTORIES = ("wheel_displacement", "rail_displacement", "contact_force")
 
 
 def check_finite(result):
     """Every history finite: else refuse, naming the history, the first bad step and the time."""
-    for name in HISTORIES + tuple(result.static):
-        arr = getattr(result, name, None) if name in HISTORIES else result.static[name]
-        if arr is None:
-            continue
+    histories = {name: getattr(result, name) for name in WHEEL_HISTORIES} | result.histories
+    for static, (name, arr) in [(False, h) for h in histories.items()] + [(True, h) for h in result.static.items()]:
         bad = ~np.isfinite(arr)
         if bad.any():
             k = int(np.flatnonzero(bad.reshape(len(arr), -1).any(axis=1))[0])
-            where = "static reference " if name not in HISTORIES else ""
+            where = "static reference " if static else ""
             raise NumericalGuardError(
                 f"{where}{name} is not finite (NaN or inf) from step {k} (t = {result.time[k]:.6g} s, wheel at "
                 f"x = {result.wheel_position[k]:.4g} m): the time integration diverged or an input overflowed "

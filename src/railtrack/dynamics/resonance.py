@@ -22,14 +22,14 @@ from __future__ import annotations
 import numpy as np
 
 from railtrack.dynamics.contact import contact_stiffness
-from railtrack.model.typed import Model, parse_model
+from railtrack.model.typed import Model
 from railtrack.track.assembly import TrackModel
 from railtrack.track.receptance import receptance
 
 __all__ = ["contact_stiffness", "coupled_receptance", "wheel_track_resonance"]
 
 
-def coupled_receptance(model: Model | dict, x: float, frequencies) -> tuple[np.ndarray, np.ndarray]:
+def coupled_receptance(model: Model, x: float, frequencies) -> tuple[np.ndarray, np.ndarray]:
     """Rail point receptance at ``x`` and the coupled wheel-track receptance [m/N].
 
     Returns
@@ -38,7 +38,6 @@ def coupled_receptance(model: Model | dict, x: float, frequencies) -> tuple[np.n
         ``N^T H(omega) N`` of the FE track at ``x`` (no contact), and
         ``(alpha + 1/k_c) / (1 - M_a omega^2 (alpha + 1/k_c))``.
     """
-    model = parse_model(model)
     track = TrackModel(model)
     f = np.asarray(frequencies, dtype=float)
     omega = 2 * np.pi * f
@@ -60,14 +59,13 @@ def _peak(model, x, f_min, f_max, df):
     return float(fine[j]), float(np.abs(Hf[j])), float(np.abs(H[0]))
 
 
-def wheel_track_resonance(model: Model | dict, f_min: float = 2.0, f_max: float = 400.0, df: float = 1.0) -> dict:
+def wheel_track_resonance(model: Model, f_min: float = 2.0, f_max: float = 400.0, df: float = 1.0) -> dict:
     """Peak of the coupled wheel-track receptance over a sleeper and at midspan.
 
     The positions are the middle sleeper of the evaluated zone and the midspan of the
     bay after it. Returns frequencies [Hz], peak and quasi-static coupled receptances
     [m/N], the sleeper spacing [m] and the critical speeds ``f_res S`` [km/h].
     """
-    model = parse_model(model)
     e = model.evaluation
     S = model.track.sleeper_spacing
     j = (e.first_sleeper + e.last_sleeper) // 2

@@ -6,17 +6,23 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from railtrack.dynamics.stresses import section_histories
+from railtrack.model.responses import SECTION_RESPONSES
 from railtrack.model.typed import Model
-from railtrack.track.assembly import TrackModel, combine_rail_sides
+from railtrack.track.assembly import TrackModel
 
 
 @dataclass
 class InteractionResult:
     """Histories at every time step of one run (all SI).
 
-    ``sigma_*`` hold the sleepers / bays of the evaluated zone (columns; their numbers in
+    ``histories`` holds the section responses keyed by response name
+    (:data:`railtrack.model.responses.SECTION_RESPONSES`: the stresses ``sigma_*`` and any section
+    force), each (n_t, n_sections) over the sleepers / bays of the evaluated zone (their numbers in
     ``sections["sleeper"]`` and ``sections["bay"]``), at every step, so that the maxima of
-    :mod:`railtrack.dynamics.stresses` see every step; ``static[sigma_*]`` the same columns.
+    :mod:`railtrack.dynamics.stresses` see every step; ``static[name]`` the same columns. A response
+    the track does not compute (sigma_A, sigma_B of rigid sleepers) is absent. ``result.<name>``
+    reads ``histories[name]`` (None when absent).
     """
 
     model: Model
@@ -26,15 +32,18 @@ class InteractionResult:
     wheel_displacement: np.ndarray
     rail_displacement: np.ndarray
     contact_force: np.ndarray
-    sigma_rail_seat: np.ndarray | None
-    sigma_sleeper_centre: np.ndarray | None
-    sigma_rail: np.ndarray
+    histories: dict
     static: dict
     info: dict = field(default_factory=dict)
     irregularity: np.ndarray | None = None
     sections: dict = field(default_factory=dict)
     load_factor: np.ndarray | None = None  # applied fraction of the static wheel load (solver.start: ramp)
     vehicle: dict | None = None  # vehicle.wheels: per-wheel histories (n_t, n_wheels), railtrack.dynamics.vehicle
+
+    def __getattr__(self, name):
+        if name in SECTION_RESPONSES:  # result.sigma_rail_seat etc.: the section history of that name
+            return self.__dict__.get("histories", {}).get(name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     @property
     def contact_lost(self):
@@ -51,7 +60,7 @@ class InteractionResult:
 
 
 def wheel_result(track, path, model, x_a, w_rail, F, sig, info, side):
-    sigma_rail = combine_rail_sides(sig["rail_left"], sig["rail_right"], side)
+    """The result of one wheel: ``sig`` the zone operators' outputs (railtrack.dynamics.stresses)."""
     return InteractionResult(
         model=model,
         track=track,
@@ -60,9 +69,7 @@ def wheel_result(track, path, model, x_a, w_rail, F, sig, info, side):
         wheel_displacement=x_a,
         rail_displacement=w_rail,
         contact_force=F,
-        sigma_rail_seat=sig.get("rail_seat"),
-        sigma_sleeper_centre=sig.get("sleeper_centre"),
-        sigma_rail=sigma_rail,
+        histories=section_histories(sig, side),
         static={},
         info=info,
         irregularity=path.r,

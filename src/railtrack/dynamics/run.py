@@ -19,11 +19,11 @@ from railtrack.dynamics.contact import ContactLaw, contact_law
 from railtrack.dynamics.methods import solver_for
 from railtrack.dynamics.path import PathFlexibility, WheelPath
 from railtrack.dynamics.result import InteractionResult
-from railtrack.dynamics.stresses import steadiness, zone_operators
+from railtrack.dynamics.stresses import section_histories, steadiness, zone_operators
 from railtrack.dynamics.vehicle import VehiclePath, static_vehicle_references
 from railtrack.model.typed import Model, parse_model
 from railtrack.runtime.threads import with_limited_blas
-from railtrack.track.assembly import TrackModel, combine_rail_sides
+from railtrack.track.assembly import TrackModel
 
 
 def static_references(track: TrackModel, path: WheelPath, contact: ContactLaw, F0: float, flex: PathFlexibility):
@@ -36,10 +36,7 @@ def static_references(track: TrackModel, path: WheelPath, contact: ContactLaw, F
     x_stat = (flex.point(flex.Kinv_blocks) + path.g_elem) * F0 + contact.deformation(F0)
     out = {"wheel_displacement": x_stat}
     line = {name: flex.influence(KD) * F0 for name, KD in flex.Kinv_DT.items()}
-    out["sigma_rail"] = combine_rail_sides(line["rail_left"], line["rail_right"], flex.side)
-    if "rail_seat" in line:
-        out["sigma_rail_seat"] = line["rail_seat"]
-        out["sigma_sleeper_centre"] = line["sleeper_centre"]
+    out.update(section_histories(line, flex.side))
     return out
 
 

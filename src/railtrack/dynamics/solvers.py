@@ -46,8 +46,9 @@ from railtrack.dynamics.methods import Solver, register_solver
 from railtrack.dynamics.modal import modal_analysis
 from railtrack.dynamics.path import chunks, contact_vectors, element_flexibility, load_ramp, on_path, path_interpolation
 from railtrack.dynamics.result import wheel_result
+from railtrack.dynamics.stresses import section_histories
 from railtrack.runtime.progress import Progress
-from railtrack.track.assembly import combine_rail_sides, unit_columns
+from railtrack.track.assembly import unit_columns
 
 
 class TrapezoidalWheel:
@@ -394,10 +395,7 @@ class ModalSolver(Solver):
                 if self.SV[name] is not None:
                     sig += (g @ self.SV[name]).real * F0
                 out[name][c0:c1] = sig
-        res = {"sigma_rail": combine_rail_sides(out["rail_left"], out["rail_right"], self.flex.side)}
-        if "rail_seat" in out:
-            res["sigma_rail_seat"], res["sigma_sleeper_centre"] = out["rail_seat"], out["sleeper_centre"]
-        return res
+        return section_histories(out, self.flex.side)
 
     def _stresses(self, k0, k1, Z, g, F):
         """Zone stresses of steps k0..k1-1 into self.sig.

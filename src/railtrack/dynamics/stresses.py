@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from railtrack.model.responses import MAIN_RESPONSES, RESPONSES, STRESSES
+from railtrack.model.responses import MAIN_RESPONSES, RESPONSES, SECTION_RESPONSES
+from railtrack.track.assembly import SidedOperator, combine_rail_sides
 
 
 def zone_sections(model):
@@ -52,11 +53,11 @@ def zone(result):
 
 
 def zone_histories(result):
-    """Stress histories of the zone: ``{name: (section numbers, array (n_t, n_sections))}``."""
+    """Section histories of the zone: ``{name: (section numbers, array (n_t, n_sections))}``."""
     sleepers, bays, _ = zone(result)
     out = {}
-    for name in STRESSES:
-        arr = getattr(result, name)
+    for name in SECTION_RESPONSES:
+        arr = result.histories.get(name)
         if arr is None:
             continue
         kind = RESPONSES[name].dimension
@@ -156,14 +157,34 @@ def steadiness(result) -> dict:
 
 
 def zone_operators(track, model):
-    """Stress operators of the evaluated sections only, and the section numbers they hold.
+    """Section operators of the evaluated sections only, and the section numbers they hold.
 
-    Only the zone's sleepers and bays are recovered (every step): the cost of the stress
-    recovery then does not grow with the track length.
+    Every operator the track provides for a section response (``track.section_operators``) is cut
+    to the zone's sleepers or bays, keyed by the response name (a sided one as ``name:left`` and
+    ``name:right``). Only the zone is recovered (every step): the cost of the recovery then does not
+    grow with the track length.
     """
     sleepers, bays = zone_sections(model)
-    ops = {"rail_left": track.sigma_rail_left.rows(bays - 1), "rail_right": track.sigma_rail_right.rows(bays - 1)}
-    if track.sigma_rail_seat is not None:
-        ops["rail_seat"] = track.sigma_rail_seat.rows(sleepers - 1)
-        ops["sleeper_centre"] = track.sigma_sleeper_centre.rows(sleepers - 1)
-    return ops, {"sleeper": sleepers, "bay": bays}
+    sections = {"sleeper": sleepers, "bay": bays}
+    ops = {}
+    for name, op in track.section_operators.items():
+        rows = op.rows(sections[RESPONSES[name].dimension] - 1)
+        if isinstance(rows, SidedOperator):
+            ops[f"{name}:left"], ops[f"{name}:right"] = rows.left, rows.right
+        else:
+            ops[name] = rows
+    return ops, sections
+
+
+def section_histories(outputs: dict, side) -> dict:
+    """Histories keyed by response name from the zone operators' outputs (:func:`zone_operators`):
+    a sided output from the side not carrying the wheel (``side``: per step and bay, see
+    :func:`railtrack.track.assembly.combine_rail_sides`)."""
+    out = {}
+    for key, arr in outputs.items():
+        name, _, which = key.partition(":")
+        if not which:
+            out[name] = arr
+        elif which == "left":
+            out[name] = combine_rail_sides(arr, outputs[f"{name}:right"], side)
+    return out

@@ -37,10 +37,11 @@ from railtrack.dynamics.methods import Solver, register_solver
 from railtrack.dynamics.path import WheelPath, chunks, contact_vectors
 from railtrack.dynamics.result import InteractionResult
 from railtrack.dynamics.solvers import modal_stress_operators, track_modes
+from railtrack.dynamics.stresses import section_histories
 from railtrack.errors import ModelError
 from railtrack.model.typed import Model, model_from_validated
 from railtrack.runtime.progress import Progress
-from railtrack.track.assembly import combine_rail_sides, unit_columns
+from railtrack.track.assembly import unit_columns
 
 
 def wheel_models(model: Model) -> list[Model]:
@@ -472,9 +473,7 @@ def vehicle_result(track, vp, model, x_a, w_rail, F, sig, info, flexes):
         wheel_displacement=x_a[:, 0],
         rail_displacement=w_rail[:, 0],
         contact_force=F[:, 0],
-        sigma_rail_seat=sig.get("rail_seat"),
-        sigma_sleeper_centre=sig.get("sleeper_centre"),
-        sigma_rail=combine_rail_sides(sig["rail_left"], sig["rail_right"], _rail_side(track, vp, flexes[0].bays)),
+        histories=section_histories(sig, _rail_side(track, vp, flexes[0].bays)),
         static={},
         info=info,
         irregularity=vp.r[:, 0],
@@ -506,10 +505,7 @@ def static_vehicle_references(track, vp, contact, flexes):
     out = {"wheel_displacement": x_stat[:, 0], "vehicle_wheel_displacement": x_stat}
     names = list(flexes[0].Kinv_DT)
     line = {name: sum(flex.influence(flex.Kinv_DT[name]) * F0[i] for i, flex in enumerate(flexes)) for name in names}
-    out["sigma_rail"] = combine_rail_sides(line["rail_left"], line["rail_right"], _rail_side(track, vp, flexes[0].bays))
-    if "rail_seat" in line:
-        out["sigma_rail_seat"] = line["rail_seat"]
-        out["sigma_sleeper_centre"] = line["sleeper_centre"]
+    out.update(section_histories(line, _rail_side(track, vp, flexes[0].bays)))
     return out
 
 

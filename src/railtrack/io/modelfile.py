@@ -130,6 +130,11 @@ def load_model(path, overrides=()) -> dict:
 
 
 def dump_model(model: dict, path) -> Path:
-    """Write a model to YAML atomically."""
+    """Write a model to YAML atomically. A relative ``irregularity.file`` (relative to the working
+    directory of the run) is written as an absolute path, so that :func:`read_model`, which takes it
+    relative to the model file, finds the same profile."""
+    irr = model.get("irregularity") or {}
+    if isinstance(irr.get("file"), str) and not Path(irr["file"]).is_absolute():
+        model = {**model, "irregularity": {**irr, "file": str(Path(irr["file"]).resolve())}}
     text = "# railtrack model file (SI units; see `railtrack describe`)\n" + yaml.safe_dump(model, sort_keys=False)
     return write_text(text, path)

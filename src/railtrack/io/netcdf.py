@@ -171,7 +171,8 @@ def run_variables(result):
         r = RESPONSES[name]
         dim, v = r.dimension, r.variable
         static = result.static[name][:, section_columns(result, dim, idx)].max(axis=0)
-        data[v] = (("time", dim), arr[sl], {"units": r.unit, "long_name": r.long_name + ", tension positive"})
+        sign = ", tension positive" if r.kind == "stress" else ""
+        data[v] = (("time", dim), arr[sl], {"units": r.unit, "long_name": r.long_name + sign})
         data[f"static_{v}"] = (
             (dim,),
             static,
@@ -196,7 +197,7 @@ def run_variables(result):
             },
         )
     for r in RESPONSES.values():
-        if r.is_stress:
+        if r.kind != "wheel":
             continue
         m = mx[r.name]
         data[r.maximum] = (

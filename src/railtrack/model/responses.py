@@ -24,8 +24,8 @@ class Response:
     variable : str
         NetCDF history variable (``max_<variable>`` holds its maximum over the evaluated zone).
     dimension : str or None
-        Section dimension of the history: ``"sleeper"`` or ``"bay"`` for stresses, None for
-        the wheel histories (time only).
+        Section dimension of the history: ``"sleeper"`` or ``"bay"`` for the section responses
+        (one history per section of the evaluated zone), None for the wheel histories (time only).
     unit : str
         SI unit (UDUNITS spelling) of the values.
     long_name : str
@@ -36,6 +36,14 @@ class Response:
         Unit shown in tables and figures.
     label : str
         Matplotlib label of the response.
+    kind : str
+        ``"stress"`` (a bending stress of a section, tension positive), ``"section_force"`` (a force
+        in a section of the zone) or ``"wheel"`` (a history of the wheel).
+
+    A section response is computed by the track's operator of the same name
+    (:attr:`railtrack.track.assembly.TrackModel.section_operators`); everything after that (zone
+    histories, residual terms, static references, maxima, NetCDF variables, the study's tables)
+    follows this registry.
     """
 
     name: str
@@ -47,15 +55,12 @@ class Response:
     scale: float
     display_unit: str
     label: str
+    kind: str
 
     @property
     def maximum(self) -> str:
         """NetCDF scalar holding the maximum over time and the evaluated zone."""
         return f"max_{self.variable}"
-
-    @property
-    def is_stress(self) -> bool:
-        return self.dimension is not None
 
     def display(self, value: float) -> float:
         """``value`` (SI) in the display unit."""
@@ -75,6 +80,7 @@ RESPONSES: dict[str, Response] = {
             1e-6,
             "MPa",
             r"$\sigma_A$ sleeper, rail seat, bottom",
+            "stress",
         ),
         Response(
             "sigma_sleeper_centre",
@@ -86,6 +92,7 @@ RESPONSES: dict[str, Response] = {
             1e-6,
             "MPa",
             r"$\sigma_B$ sleeper centre, top",
+            "stress",
         ),
         Response(
             "sigma_rail",
@@ -97,6 +104,7 @@ RESPONSES: dict[str, Response] = {
             1e-6,
             "MPa",
             r"$\sigma_C$ rail foot, midspan",
+            "stress",
         ),
         Response(
             "contact_force",
@@ -108,6 +116,7 @@ RESPONSES: dict[str, Response] = {
             1e-3,
             "kN",
             "contact force",
+            "wheel",
         ),
         Response(
             "wheel_displacement",
@@ -119,12 +128,19 @@ RESPONSES: dict[str, Response] = {
             1e3,
             "mm",
             "wheel displacement",
+            "wheel",
         ),
     )
 }
 
+KINDS = ("stress", "section_force", "wheel")
+if any(r.kind not in KINDS for r in RESPONSES.values()):
+    raise ValueError(f"Response.kind must be one of {KINDS}")
+
 #: the three bending stresses, in the paper's order A, B, C
-STRESSES: tuple[str, ...] = tuple(n for n, r in RESPONSES.items() if r.is_stress)
+STRESSES: tuple[str, ...] = tuple(n for n, r in RESPONSES.items() if r.kind == "stress")
+#: every response with one history per section of the zone (stresses and section forces)
+SECTION_RESPONSES: tuple[str, ...] = tuple(n for n, r in RESPONSES.items() if r.dimension is not None)
 #: the responses of the study's main tables and of the steadiness check
 MAIN_RESPONSES: tuple[str, ...] = STRESSES + ("contact_force",)
 

@@ -21,7 +21,7 @@ import scipy.sparse.linalg as sla
 
 from railtrack.errors import ModelError
 from railtrack.model.sections import RailSection, SleeperSegment, sleeper_segments
-from railtrack.model.typed import Model, Track, parse_model
+from railtrack.model.typed import Model, Track
 from railtrack.track.beam import element_matrices, shape_functions, shear_parameter
 
 
@@ -46,15 +46,26 @@ class StressOperator:
         return StressOperator(self.D[index], self.V[index])
 
 
+@dataclass
+class SidedOperator:
+    """A section output recovered from either side of a node (sigma_C at midspan: the rail element left
+    and right of the midspan node); the side not carrying the wheel is used (:func:`combine_rail_sides`)."""
+
+    left: StressOperator
+    right: StressOperator
+
+    def rows(self, index):
+        return SidedOperator(self.left.rows(index), self.right.rows(index))
+
+
 class TrackModel:
     """Assembled finite-element half-track model.
 
     Parameters
     ----------
-    model : Model or mapping
-        A parsed :class:`~railtrack.model.typed.Model` (used as it is), or a model mapping,
-        parsed and validated here (see :mod:`railtrack.model.parameters`). Only the
-        ``track`` section is used.
+    model : Model
+        A parsed :class:`~railtrack.model.typed.Model` (``parse_model`` at the edges: the model
+        file reader, the CLI, the study, ``simulate``). Only the ``track`` section is used.
 
     Attributes
     ----------
@@ -64,16 +75,20 @@ class TrackModel:
         Number of free DOFs.
     rail_x : ndarray
         x coordinates of the rail nodes [m].
-    sigma_rail_seat, sigma_sleeper_centre : StressOperator
-        sigma_A (bottom fibre at the rail seat) and sigma_B (top fibre at the centre) of
-        every sleeper; ``None`` for rigid sleepers.
-    sigma_rail_left, sigma_rail_right : StressOperator
-        sigma_C (rail foot midway between sleepers) of every bay, recovered from the
-        element left and right of the midspan node (pick the side not carrying the wheel).
+    section_operators : dict
+        The section outputs, keyed by response name (:data:`railtrack.model.responses.RESPONSES`),
+        one row per sleeper or bay: ``sigma_rail_seat`` and ``sigma_sleeper_centre`` (sigma_A, bottom
+        fibre at the rail seat, and sigma_B, top fibre at the centre, of every sleeper; beam sleepers
+        only) as :class:`StressOperator`, ``sigma_rail`` (sigma_C, rail foot midway between sleepers,
+        of every bay) as a :class:`SidedOperator` of the elements left and right of the midspan node.
     """
 
-    def __init__(self, model: Model | dict):
-        self.model = parse_model(model)
+    def __init__(self, model: Model):
+        if not isinstance(model, Model):
+            raise TypeError(
+                f"TrackModel takes a parsed Model (railtrack.model.typed.parse_model), got {type(model).__name__}"
+            )
+        self.model = model
         t = self.model.track
         self.params = t
         self.n_bays = t.n_bays
@@ -258,10 +273,9 @@ class TrackModel:
                 left_V[j] = vl
             if vr is not None:
                 right_V[j] = vr
-        self.sigma_rail_left = self._operator(left, left_V, n)
-        self.sigma_rail_right = self._operator(right, right_V, n)
+        ops = self.section_operators = {}  # response name -> operator (railtrack.model.responses)
+        ops["sigma_rail"] = SidedOperator(self._operator(left, left_V, n), self._operator(right, right_V, n))
         if self.sleeper_model != "beam":
-            self.sigma_rail_seat = self.sigma_sleeper_centre = None
             return
         seatD, seatV, cenD, cenV = {}, {}, {}, {}
         for j, e, d, Kt, Cf, seg in sleeper_elements:
@@ -283,8 +297,8 @@ class TrackModel:
                 for j, parts in rows.items()
             }
 
-        self.sigma_rail_seat = self._operator(merge(seatD), merge(seatV), n)
-        self.sigma_sleeper_centre = self._operator(cenD, cenV, n)
+        ops["sigma_rail_seat"] = self._operator(merge(seatD), merge(seatV), n)
+        ops["sigma_sleeper_centre"] = self._operator(cenD, cenV, n)
 
     @property
     def K_factor(self):
@@ -340,9 +354,8 @@ class TrackModel:
 
     def rail_sigma(self, u, x_wheel):
         """sigma_C of every bay from the side of the midspan node not carrying the wheel."""
-        left = self.sigma_rail_left(u)
-        right = self.sigma_rail_right(u)
-        return combine_rail_sides(left, right, self.wheel_side(x_wheel))
+        sided = self.section_operators["sigma_rail"]
+        return combine_rail_sides(sided.left(u), sided.right(u), self.wheel_side(x_wheel))
 
     def wheel_side(self, x_wheel, bays=None):
         """For each bay: +1 if the wheel is in the element right of midspan, -1 left, 0 neither.
