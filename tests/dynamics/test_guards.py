@@ -100,7 +100,10 @@ def test_nan_in_any_history_is_refused():
         bad = copy.copy(res)
         arr = getattr(res, name).copy()
         arr[7] = np.nan if name != "sigma_rail" else np.inf
-        setattr(bad, name, arr)
+        if name in res.histories:  # a section history
+            bad.histories = {**res.histories, name: arr}
+        else:
+            setattr(bad, name, arr)
         with pytest.raises(guards.NumericalGuardError, match=f"{name} is not finite .* from step 7"):
             guards.check_finite(bad)
     assert res.info["guard_static_error"] < 1e-6  # residual terms: the modal static flexibility is exact

@@ -53,6 +53,11 @@ class Solver:
     contact_laws: ClassVar[frozenset] = ALL_CONTACT_LAWS
     excitations: ClassVar[frozenset] = ALL_EXCITATIONS
 
+    def __init__(self, track, path, model, contact, info, ops, flexes):
+        self.track, self.path, self.model, self.contact, self.info = track, path, model, contact, info
+        self.ops, self.flexes = ops, flexes
+        self.flex = flexes[0]  # the (first) wheel's path flexibility
+
     def guard(self) -> dict:
         """Numerical-regime checks of this solver before the run (raise or warn); figures for ``info``."""
         return {}

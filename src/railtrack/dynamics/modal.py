@@ -149,15 +149,6 @@ class ModalBasis(EigenvalueProperties):
         """Number of mode pairs kept."""
         return _pair_count(self.weight)
 
-    def modal_load(self, f):
-        """z_n' = lambda_n z_n + phi_n^T f / a_n: the factor phi_n^T f / a_n for load(s) f."""
-        return (self.phi.T @ f) / self.a if np.ndim(f) == 1 else (self.phi.T @ f) / self.a[:, None]
-
-    def physical(self, z, rows=None):
-        """u = sum weight_n Re(phi_n z_n); ``rows`` selects DOFs."""
-        phi = self.phi if rows is None else self.phi[rows]
-        return (phi * self.weight) @ z if np.isrealobj(z) and np.isrealobj(phi) else ((phi * self.weight) @ z).real
-
     def truncated_static(self, f):
         """Static response of the kept modes, -sum_kept Re(phi phi^T f / (lambda a)) (f: vector or matrix)."""
         d = self.weight / (self.lam * self.a)
@@ -285,7 +276,7 @@ def frequency_scale(track) -> float:
 @with_limited_blas
 def modal_analysis(
     track,
-    n_modes: int | None = 150,
+    n_modes: int | None,
     max_frequency: float | None = None,
     tol: float = 0.0,
     method: str = "krylov_schur",

@@ -119,9 +119,8 @@ class ModalSolver(Solver):
     BLOCK_DECAY = 230.0  # largest -ln |E|^p within a block: E^(+-p) stays within 1e(+-100)
 
     def __init__(self, track, path, model, contact, info, ops, flexes):
-        self.track, self.path, self.model, self.contact, self.info = track, path, model, contact, info
-        self.ops, self.flexes = ops, flexes
-        self.flex = flex = flexes[0]
+        super().__init__(track, path, model, contact, info, ops, flexes)
+        flex = self.flex
         s = model.solver
         self.basis = mb = track_modes(track, model, info)
         t = _time.perf_counter()
@@ -417,11 +416,6 @@ class DirectSolver(Solver):
     """Newmark average acceleration on the full FE model, one factorisation."""
 
     method = "direct"
-
-    def __init__(self, track, path, model, contact, info, ops, flexes):
-        self.track, self.path, self.model, self.contact, self.info = track, path, model, contact, info
-        self.ops, self.flexes = ops, flexes
-        self.flex = flexes[0]
 
     def run(self):
         track, path, w = self.track, self.path, self.model.wheel

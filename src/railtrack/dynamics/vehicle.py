@@ -243,8 +243,7 @@ class VehicleModal(VehicleSolver):
     CHUNK_BYTES = 2**24
 
     def __init__(self, track, vpath, model, contact, info, ops, flexes):
-        self.track, self.path, self.model, self.contact, self.info = track, vpath, model, contact, info
-        self.ops, self.flexes = ops, flexes
+        super().__init__(track, vpath, model, contact, info, ops, flexes)
         s = model.solver
         self.basis = mb = track_modes(track, model, info)
         t = _time.perf_counter()
@@ -372,10 +371,6 @@ class VehicleDirect(VehicleSolver):
     """Newmark average acceleration on the full FE model with several contact points."""
 
     method = "direct"
-
-    def __init__(self, track, path, model, contact, info, ops, flexes):
-        self.track, self.path, self.model, self.contact, self.info = track, path, model, contact, info
-        self.ops, self.flexes = ops, flexes
 
     def run(self):
         track, vp = self.track, self.path

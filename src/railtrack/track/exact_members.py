@@ -401,10 +401,6 @@ class ExactStructure:
             return self._to_sparse(v[0])
         return self._to_dense(v.reshape(s.shape + (self.nnz,)))
 
-    def dynamic_stiffness(self, omega, sparse=False):
-        """E_t(omega) of eq. (2) at real angular frequency/ies omega [rad/s]."""
-        return self.matrix(1j * np.asarray(omega, float), sparse=sparse)
-
     def matrix_and_derivative(self, s, radius=None, n_points=8, sparse=False):
         """E(s) and dE/ds by the Cauchy integral on a small circle (E is holomorphic in s).
 
