@@ -11,10 +11,17 @@ registry (:mod:`railtrack.model.responses`)::
 
 from __future__ import annotations
 
+import argparse
 import sys
 import tempfile
 import warnings
 from pathlib import Path
+
+import netCDF4
+
+from railtrack.dynamics.guards import RailtrackAccuracyWarning
+from railtrack.dynamics.run import simulate
+from railtrack.io.netcdf import write_run
 
 # The two example runs: as small as the solver allows (their values do not enter the page).
 EXAMPLE_RUN = {
@@ -33,12 +40,6 @@ EXAMPLE_VEHICLE = {
 
 def _file_variables(model: dict, folder: Path) -> tuple[dict, list[str]]:
     """``{name: (dims, attrs)}`` in file order and the global attribute names of a written run."""
-    import netCDF4
-
-    from railtrack.dynamics.guards import RailtrackAccuracyWarning
-    from railtrack.dynamics.run import simulate
-    from railtrack.io.netcdf import write_run
-
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RailtrackAccuracyWarning)  # too short to be steady; values unused
         path = write_run(simulate(model), folder / "run.nc")
@@ -109,8 +110,6 @@ def variables_markdown() -> str:
 
 def main(argv=None) -> int:
     """``python -m railtrack.io.variables [OUTPUT]``: write the page to OUTPUT (default: standard output)."""
-    import argparse
-
     ap = argparse.ArgumentParser(
         prog="python -m railtrack.io.variables",
         description="The table of the NetCDF variables railtrack writes (docs/netcdf-variables.md), from "
