@@ -56,7 +56,7 @@ properties:
     properties:
       responses:
         type: array
-        items: {enum: [sigma_rail_seat, sigma_sleeper_centre, sigma_rail, contact_force, wheel_displacement]}
+        items: {enum: [sigma_rail_seat, sigma_sleeper_centre, sigma_rail, contact_force, wheel_displacement, pad_force]}
         description: responses analysed
         default: [sigma_rail_seat, sigma_sleeper_centre, sigma_rail, contact_force, wheel_displacement]
       significance: {enum: [me, sme], description: "Lenth margin of error (me) or simultaneous margin (sme)", default: me}

@@ -130,6 +130,18 @@ RESPONSES: dict[str, Response] = {
             "wheel displacement",
             "wheel",
         ),
+        Response(
+            "pad_force",
+            "F_p",
+            "pad_force",
+            "sleeper",
+            "N",
+            "rail-pad force between rail and sleeper, compression positive",
+            1e-3,
+            "kN",
+            "rail-pad force",
+            "section_force",
+        ),
     )
 }
 

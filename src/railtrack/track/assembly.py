@@ -46,6 +46,11 @@ class StressOperator:
         return StressOperator(self.D[index], self.V[index])
 
 
+def _cat(parts):
+    """One sparse row (columns, values) from several (a section output with contributions of several elements)."""
+    return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
+
+
 @dataclass
 class SidedOperator:
     """A section output recovered from either side of a node (sigma_C at midspan: the rail element left
@@ -192,10 +197,13 @@ class TrackModel:
                 self._add("C", d, np.array([[c_s]]))
                 seat_dofs.append(d[0])
         self.pad_on_rail_element = {}  # rail element -> [(dofs incl. seat, K block, C block)] of distributed pads
+        self.pad_blocks = [[] for _ in range(n)]  # per sleeper: its pad's (full DOFs, seat last; K block; C block)
         if t.pad.model == "point":
             d = np.repeat(np.column_stack([2 * self.rail_seat_nodes, seat_dofs]), 2, axis=0)
             spring = np.array([[1.0, -1.0], [-1.0, 1.0]])
             self._add(["K", "C"] * n, d, np.tile([pad_k * spring, pad_c * spring], (n, 1, 1)))
+            for j in range(n):
+                self.pad_blocks[j].append(([2 * self.rail_seat_nodes[j], seat_dofs[j]], pad_k * spring, pad_c * spring))
         else:
             for j in range(n):
                 for e, d, block in distributed_pad_blocks(
@@ -205,6 +213,7 @@ class TrackModel:
                     self._add("K", d, pad_k * block)
                     self._add("C", d, pad_c * block)
                     self.pad_on_rail_element.setdefault(e, []).append((d, pad_k * block, pad_c * block))
+                    self.pad_blocks[j].append((d, pad_k * block, pad_c * block))
 
         rows = np.concatenate(self._rows)
         cols = np.concatenate(self._cols)
@@ -258,10 +267,7 @@ class TrackModel:
                 D.append(self._row(d, sign * Kp[i] * c_foot))
                 V.append(self._row(d, sign * Cp[i] * c_foot))
 
-            def cat(parts):
-                return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]))
-
-            return cat(D), (cat(V) if V else None)
+            return _cat(D), (_cat(V) if V else None)
 
         for j, m in enumerate(self.rail_mid_nodes):
             dl = [2 * (m - 1), 2 * (m - 1) + 1, 2 * m, 2 * m + 1]
@@ -275,6 +281,13 @@ class TrackModel:
                 right_V[j] = vr
         ops = self.section_operators = {}  # response name -> operator (railtrack.model.responses)
         ops["sigma_rail"] = SidedOperator(self._operator(left, left_V, n), self._operator(right, right_V, n))
+        # rail-pad force of every sleeper, compression positive: minus the pad's generalised force on its
+        # seat DOF, -(K_pad q + C_pad q')[seat] (a point pad: k_pad (w_rail - w_seat) + c_pad (w_rail' - w_seat'))
+        pad_D, pad_V = (
+            {j: _cat([self._row(d, -B[i][-1]) for d, *B in parts]) for j, parts in enumerate(self.pad_blocks)}
+            for i in (0, 1)
+        )
+        ops["pad_force"] = self._operator(pad_D, pad_V, n)
         if self.sleeper_model != "beam":
             return
         seatD, seatV, cenD, cenV = {}, {}, {}, {}
@@ -291,13 +304,9 @@ class TrackModel:
                 cenD[j] = self._row(d, -Kt[1] / W)
                 cenV[j] = self._row(d, -Cf[1] / W)
 
-        def merge(rows):
-            return {
-                j: (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]))
-                for j, parts in rows.items()
-            }
-
-        ops["sigma_rail_seat"] = self._operator(merge(seatD), merge(seatV), n)
+        ops["sigma_rail_seat"] = self._operator(
+            {j: _cat(p) for j, p in seatD.items()}, {j: _cat(p) for j, p in seatV.items()}, n
+        )
         ops["sigma_sleeper_centre"] = self._operator(cenD, cenV, n)
 
     @property
