@@ -34,8 +34,18 @@ def best(fn, repeat=5, number=1):
     return min(times)
 
 
+def _track_only(n_bays):
+    """The parsed model of an n-bay track (a short one with a wheel path and zone spanning it, to validate)."""
+    m = {"track": {"n_bays": n_bays}}
+    if n_bays < 22:
+        m.update(
+            wheel={"entry_bay": 0.0, "exit_bay": float(n_bays)}, evaluation={"first_sleeper": 1, "last_sleeper": n_bays}
+        )
+    return parse_model(m)
+
+
 def timings(n_bays, n_modes):
-    ex = ExactTrack({"track": {"n_bays": n_bays}})
+    ex = ExactTrack(_track_only(n_bays))
     s = 2j * np.pi * 1000.0
     f = np.zeros(ex.n_dof, complex)
     f[ex.rail_dof(ex.spacing * (n_bays // 2 + 0.5))] = 1.0
@@ -73,7 +83,7 @@ def timings(n_bays, n_modes):
 
 
 def convergence(n_bays=5, n_modes=20, meshes=((2, 1), (4, 2), (8, 4), (16, 8))):
-    ex = ExactTrack({"track": {"n_bays": n_bays}})
+    ex = ExactTrack(_track_only(n_bays))
     fine = TrackModel(parse_model(_with_mesh(ex.model, *meshes[-1])))
     modes = exact_modes(ex, start=(fine, modal_analysis(fine, n_modes=n_modes)))
     print(

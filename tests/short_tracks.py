@@ -1,5 +1,18 @@
 """Short verification tracks shared by the dynamics tests (imported as ``short_tracks``)."""
 
+from railtrack.model.typed import parse_model
+
+
+def track_only(model: dict | None = None):
+    """The parsed model of a track-only mapping; a short track (under 22 bays) gets a wheel path and an
+    evaluated zone spanning it, so that the model validates (the exact-track tests use only ``track``)."""
+    model = dict(model or {})
+    n = (model.get("track") or {}).get("n_bays", 25)
+    if "wheel" not in model and "evaluation" not in model and n < 22:
+        model["wheel"] = {"entry_bay": 0.0, "exit_bay": float(n)}
+        model["evaluation"] = {"first_sleeper": 1, "last_sleeper": n}
+    return parse_model(model)
+
 
 def with_settings(model: dict, settings: dict) -> dict:
     """``model`` with ``settings`` as ``section__key=value`` (``track__pad__stiffness=1e8``) set in place."""

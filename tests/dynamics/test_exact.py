@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from short_tracks import track_only
 
 import railtrack.track.exact_members as exact_mod
 from railtrack.dynamics.exact import exact_modes, fe_receptance, receptance_comparison, solve_eigen
@@ -145,7 +146,7 @@ def test_simply_supported_member_natural_frequencies(theory):
 
 def test_pinned_pinned_reference_values():
     # docs/verification.md: UIC60, S = 0.6 m: 1423 Hz Euler, about 1068 Hz Timoshenko with kappa = 0.4
-    tr = ExactTrack({"track": {"n_bays": 5, "sleeper_spacing": 0.6, "rail": {"section": "UIC60"}}})
+    tr = ExactTrack(track_only({"track": {"n_bays": 5, "sleeper_spacing": 0.6, "rail": {"section": "UIC60"}}}))
     assert tr.pinned_pinned_frequency == pytest.approx(1068, rel=0.02)
     f_e = pinned_pinned_frequency(0.6, tr.rail_EI, np.inf, tr.rail_rhoA, 0.0)
     assert f_e == pytest.approx(1423, rel=0.01)
@@ -176,7 +177,7 @@ def test_infinite_beam_receptance_limit(f):
 # ------------------------------------------------------------------ the track
 @pytest.fixture(scope="module")
 def small():
-    return ExactTrack(SMALL)
+    return ExactTrack(track_only(SMALL))
 
 
 def test_track_matrix_structure(small):
@@ -241,7 +242,7 @@ def test_receptance_high_frequency_and_static(small):
     ],
 )
 def test_receptance_variants_match_fe(change):
-    model = {"track": {"n_bays": 4, **change}}
+    model = track_only({"track": {"n_bays": 4, **change}})
     ex = ExactTrack(model)
     w = 2 * np.pi * np.array([100.0, 400.0])
     x = 1.5 * ex.spacing
@@ -296,13 +297,13 @@ def test_fe_eigenvalues_converge_to_exact(eigen, small):
 
 
 def test_exact_modes_default_start():
-    modes = exact_modes(ExactTrack({"track": {"n_bays": 4}}), n_modes=6)
+    modes = exact_modes(ExactTrack(track_only({"track": {"n_bays": 4}})), n_modes=6)
     assert np.all(modes.iterations <= 6)
     assert np.all(np.diff(modes.frequencies) > 0)
 
 
 def test_receptance_comparison():
-    out = receptance_comparison({"track": {"n_bays": 6}}, f_max=3000, n_freq=60, meshes=((2, 1), (4, 2)))
+    out = receptance_comparison(track_only({"track": {"n_bays": 6}}), f_max=3000, n_freq=60, meshes=((2, 1), (4, 2)))
     assert out["exact"].shape == (60, 2) and len(out["fe"]) == 2
     assert 500 < out["f_pp"] < 1500
     # the two load points solved together give each point's own FE receptance

@@ -314,15 +314,19 @@ def test_exact_track_follows_the_scaling_rule_and_the_bed(sleeper):
     receptance at 100 and 400 Hz matches the FE model of the same scaled track (8 elements per
     bay, 4 per sleeper interval; measured 1e-5 and 7e-4, tolerance 2e-3), and the exact track with
     the bed held fixed at the reference width differs by more (measured 4-9 % at 100 Hz)."""
+    from short_tracks import track_only
+
     from railtrack.dynamics.exact import fe_receptance
     from railtrack.track.exact import ExactTrack
 
-    model = {"track": {"n_bays": 4, "sleeper": sleeper}}
+    model = track_only({"track": {"n_bays": 4, "sleeper": sleeper}})
     ex = ExactTrack(model)
     w = 2 * np.pi * np.array([100.0, 400.0])
     x = 1.5 * ex.spacing
     He = ex.receptance(w, x)
     fe = fe_receptance(model, w, x, elements_per_bay=8, elements_per_segment=4)
     assert np.max(np.abs(fe - He) / np.abs(He)) < 2e-3
-    fixed = ExactTrack({"track": {"n_bays": 4, "sleeper": sleeper, "ballast": {"follows_sleeper_width": False}}})
+    fixed = ExactTrack(
+        track_only({"track": {"n_bays": 4, "sleeper": sleeper, "ballast": {"follows_sleeper_width": False}}})
+    )
     assert np.max(np.abs(fixed.receptance(w, x) - He) / np.abs(He)) > 0.03

@@ -7,6 +7,7 @@ import warnings
 import numpy as np
 import pandas as pd
 import pytest
+from short_tracks import track_only
 
 from railtrack.doe import (
     FactorialDesign,
@@ -128,7 +129,7 @@ def test_followup_figure(tmp_path):
 
 def test_receptance_figure(tmp_path):
     out = receptance.plot_receptance_comparison(
-        {"track": {"n_bays": 6}}, tmp_path / "rec.png", f_max=3000, n_freq=60, meshes=((2, 1), (4, 2))
+        track_only({"track": {"n_bays": 6}}), tmp_path / "rec.png", f_max=3000, n_freq=60, meshes=((2, 1), (4, 2))
     )
     assert_png(tmp_path / "rec.png", min_bytes=10_000)
     assert out["exact"].shape == (60, 2) and len(out["fe"]) == 2

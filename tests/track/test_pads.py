@@ -167,4 +167,4 @@ def test_distributed_pad_keys_are_checked(short_model):
     with pytest.raises(ModelError, match="track.pad.width must be > 0"):
         validate_model(short_model(4, {"pad": {"model": "distributed", "width": 0.0}}))
     with pytest.raises(ModelError, match="exact dynamic-stiffness track supports track.pad.model = point only"):
-        ExactTrack(short_model(4, {"pad": {"model": "distributed"}}))
+        ExactTrack(parse_model(short_model(4, {"pad": {"model": "distributed"}})))

@@ -146,7 +146,7 @@ def exact_modes(model, n_modes=20, start=None, fe_mesh=(8, 4), tol=1e-12, maxit=
 
     Parameters
     ----------
-    model : Model, mapping, TrackModel or ExactTrack
+    model : Model, TrackModel or ExactTrack
     n_modes : int
         Number of FE mode pairs to start from.
     start : ModalBasis, optional
@@ -219,7 +219,7 @@ def fe_receptance(model, omega, x, x_response=None, elements_per_bay=None, eleme
 
     Parameters
     ----------
-    model : Model, mapping or TrackModel
+    model : Model
     omega : array_like
         Angular frequencies [rad/s].
     x : float
@@ -257,8 +257,8 @@ def receptance_comparison(model, f_max=3000.0, n_freq=600, meshes=((4, 2), (16, 
 
     Parameters
     ----------
-    model : dict
-        Model mapping (see :mod:`railtrack.model.parameters`).
+    model : Model
+        The parsed model (only ``track`` is used).
     f_max, f_min : float
         Frequency range [Hz].
     n_freq : int

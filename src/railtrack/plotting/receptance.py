@@ -9,14 +9,14 @@ from railtrack.plotting.style import save
 
 
 def plot_receptance_comparison(
-    track_model_dict, path, f_max=3000.0, n_freq=600, meshes=((4, 2), (16, 8)), sleeper=None, f_min=5.0
+    model, path, f_max=3000.0, n_freq=600, meshes=((4, 2), (16, 8)), sleeper=None, f_min=5.0
 ):
     """Figure: |rail receptance| exact (eq. 2) vs FE for two mesh densities, 0 to f_max.
 
     Two points near the middle of the track: over sleeper ``sleeper`` (1-based; default
     the middle one) and midway between it and the next. The Timoshenko (or Euler, per
     the rail theory) pinned-pinned frequency is marked. The lower panels show the
-    relative difference |H_FE - H_exact| / |H_exact|. The arguments are those of
+    relative difference |H_FE - H_exact| / |H_exact|. ``model`` is the parsed model (railtrack.model.typed.Model); the arguments are those of
     :func:`railtrack.dynamics.exact.receptance_comparison`; ``path`` is the output PNG.
 
     Returns
@@ -24,7 +24,7 @@ def plot_receptance_comparison(
     dict
         The receptances drawn (see :func:`railtrack.dynamics.exact.receptance_comparison`).
     """
-    out = receptance_comparison(track_model_dict, f_max, n_freq, meshes, sleeper, f_min)
+    out = receptance_comparison(model, f_max, n_freq, meshes, sleeper, f_min)
     f, H_ex, H_fe, f_pp, points, j, ex = (
         out[k] for k in ("frequency", "exact", "fe", "f_pp", "points", "sleeper", "track")
     )

@@ -9,41 +9,25 @@ finite elements are in :mod:`railtrack.dynamics.exact`.
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 
 from railtrack.errors import ModelError
 from railtrack.model.sections import sleeper_segments
-from railtrack.model.typed import Model, parse_model
+from railtrack.model.typed import Model
 from railtrack.track.assembly import TrackModel, rigid_sleeper_properties, sleeper_element_properties, sleeper_stations
 from railtrack.track.exact_members import ExactStructure, pinned_pinned_frequency
 
-__all__ = ["ExactTrack", "complete_model", "with_mesh"]
+__all__ = ["ExactTrack", "with_mesh"]
 
 
-def complete_model(model) -> Model:
-    """Parsed model; a track-only mapping gets wheel/evaluation settings fitting its n_bays."""
-    if isinstance(model, TrackModel):
-        return model.model
-    if isinstance(model, Model):
-        return model
-    model = copy.deepcopy(model) if model is not None else {}
-    n = (model.get("track") or {}).get("n_bays", 25)
-    if isinstance(n, int) and "wheel" not in model and "evaluation" not in model and n < 22:
-        model["wheel"] = {"entry_bay": 0.0, "exit_bay": float(n)}
-        model["evaluation"] = {"first_sleeper": 1, "last_sleeper": n}
-    return parse_model(model)
-
-
-def with_mesh(model, elements_per_bay=None, elements_per_segment=None):
-    """The (parsed) model with another FE mesh density."""
+def with_mesh(model: Model, elements_per_bay=None, elements_per_segment=None) -> Model:
+    """The model with another FE mesh density."""
     values = {}
     if elements_per_bay is not None:
         values["track.rail.elements_per_bay"] = int(elements_per_bay)
     if elements_per_segment is not None:
         values["track.sleeper.elements_per_segment"] = int(elements_per_segment)
-    return complete_model(model).with_values(values)
+    return model.with_values(values)
 
 
 class ExactTrack(ExactStructure):
@@ -62,9 +46,8 @@ class ExactTrack(ExactStructure):
 
     Parameters
     ----------
-    model : Model, mapping or TrackModel
-        Model mapping (only ``track`` is used; a track-only mapping of a short track is
-        completed with matching wheel/evaluation settings) or an FE track model.
+    model : Model or TrackModel
+        A parsed model (only ``track`` is used) or an FE track model.
     rail_points : sequence of float
         Extra rail positions [m] to carry nodes (receptance or load points).
 
@@ -81,7 +64,9 @@ class ExactTrack(ExactStructure):
     """
 
     def __init__(self, model, rail_points=()):
-        self.model = complete_model(model)
+        self.model = model.model if isinstance(model, TrackModel) else model
+        if not isinstance(self.model, Model):
+            raise TypeError(f"ExactTrack takes a parsed Model or a TrackModel, got {type(model).__name__}")
         t = self.params = self.model.track
         n = self.n_bays = t.n_bays
         S = self.spacing = t.sleeper_spacing
