@@ -28,19 +28,13 @@ include: "workflow/rules/followup.smk"
 include: "workflow/rules/solver_check.smk"
 # opt-in figures: load_cases (wheel flat, random profile), receptance (exact vs FE)
 include: "workflow/rules/extras.smk"
-# report pages: verification summary, findings (after the other rule files: it looks for their outputs)
+# report pages: verification summary, findings
 include: "workflow/rules/report.smk"
+# opt-in sub-studies, this workflow as a module: paper, bogie (results/paper/, results/bogie/)
+include: "workflow/rules/substudies.smk"
 
 
 rule all:
+    """Target: the paper's study (docs/workflow.md "Targets"); its files are study_targets() in common.smk."""
     input:
-        "results/design/design.csv",
-        "results/design/aliases.csv",
-        "results/responses.csv",
-        "results/effects.csv",
-        "results/curvature.csv",
-        "results/empirical.csv",
-        "results/optimum.csv",
-        "results/findings.md",
-        FIGURES,
-        REPORT_PAGES,
+        study_targets(),

@@ -112,16 +112,18 @@ def test_one_factor_level_reruns_only_its_runs(smoke_study, tmp_path):
     assert counts.get("analyse") == 1 and "responses" not in counts  # the analysis collects the maxima itself
 
 
-def test_the_workflow_runs_the_railtrack_of_its_own_checkout(tmp_path):
-    """Another railtrack first on the path (an older install, another checkout) is not used: not when the
-    workflow is read, and not by a job script (the design job runs for real)."""
-    shadow = tmp_path / "shadow" / "railtrack"
-    shadow.mkdir(parents=True)
-    (shadow / "__init__.py").write_text('raise ImportError("the railtrack of another checkout was imported")\n')
-    env = {**os.environ, "PYTHONPATH": str(shadow.parent)}
-    res = study(tmp_path / "work", targets=["results/design/design.csv"], env=env)
+def test_a_railtrack_from_elsewhere_is_named_with_the_fix(tmp_path):
+    """The rules run the installed railtrack (no PYTHONPATH injection, so `--sdm conda` can run its own):
+    when that is not this checkout's src/, the workflow says which one runs and how to install this one."""
+    shadow = tmp_path / "shadow"
+    shutil.copytree(REPO / "src" / "railtrack", shadow / "railtrack")
+    env = {**os.environ, "PYTHONPATH": str(shadow)}
+    res = study(tmp_path / "work", options=["-n"], env=env)
     assert res.returncode == 0, res.stderr[-2000:]
-    assert res.jobs.get("design") == 1 and (tmp_path / "work" / "results" / "design" / "design.csv").is_file()
+    said = res.stdout + res.stderr
+    assert f"from {shadow / 'railtrack'}, not this checkout's" in said and "pip install -e" in said
+    plain = study(tmp_path / "work", options=["-n"])
+    assert "not this checkout's" not in plain.stdout + plain.stderr
 
 
 def test_a_configfile_overriding_one_factor_reruns_only_its_runs(smoke_study, tmp_path):

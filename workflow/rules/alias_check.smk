@@ -25,6 +25,8 @@ rule full_responses:
         "results/full/responses.csv",
     log:
         "logs/full/responses.log",
+    conda:
+        RAILTRACK_ENV
     params:
         runs=list(FULL_FILES),
     script:
@@ -46,6 +48,8 @@ rule alias_check_tables:
         ),
     log:
         "logs/alias_check.log",
+    conda:
+        RAILTRACK_ENV
     params:
         design=lambda w: plain(config["design"]),
         factors=lambda w: plain(config["factors"]),

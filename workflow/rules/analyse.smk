@@ -14,6 +14,8 @@ rule analyse:
         optimum="results/analysis/optimum_predicted.csv",
     log:
         "logs/analyse.log",
+    conda:
+        RAILTRACK_ENV
     params:
         design=lambda w: plain(config["design"]),
         factors=lambda w: plain(config["factors"]),
@@ -32,6 +34,8 @@ rule confirm:
         model="results/confirmation/optimum.yaml",
     log:
         "logs/confirm.log",
+    conda:
+        RAILTRACK_ENV
     params:
         factors=lambda w: plain(config["factors"]),
         base_model=lambda w: plain(config["base_model"]),
@@ -47,12 +51,10 @@ rule optimum:
         report("results/optimum.csv", category="Analysis", caption="../report/optimum.rst"),
     log:
         "logs/optimum.log",
+    conda:
+        RAILTRACK_ENV
     script:
         "../scripts/optimum.py"
-
-
-PAPER_RESPONSES = "results/paper/results/responses.csv"
-BOGIE_RESPONSES = "results/bogie/results/responses.csv"
 
 
 rule findings:
@@ -66,51 +68,17 @@ rule findings:
         "results/optimum.csv",
         code=package_files("study/findings.py"),
         # once `snakemake -c2 paper` has run, its responses join the page (and a newer paper run refreshes it)
-        paper=lambda w: [PAPER_RESPONSES] if Path(PAPER_RESPONSES).exists() else [],
-        bogie=lambda w: [BOGIE_RESPONSES] if Path(BOGIE_RESPONSES).exists() else [],
+        paper=lambda w: substudy_responses("paper"),
+        bogie=lambda w: substudy_responses("bogie"),
     output:
         report("results/findings.md", category="Analysis", caption="../report/findings.rst"),
     log:
         "logs/findings.log",
+    conda:
+        RAILTRACK_ENV
     params:
-        results="results",
-        paper="results/paper/results",
-        bogie="results/bogie/results",
+        results=lambda w, output: str(Path(output[0]).parent),  # results/, or results/paper/ in a sub-study
+        paper=substudy_results("paper"),
+        bogie=substudy_results("bogie"),
     script:
         "../scripts/findings.py"
-
-
-rule paper:
-    """Opt-in: the paper's method (config/paper.yaml) as a study of its own under results/paper/,
-    then the findings page with both."""
-    input:
-        code=SOLVER_CODE,
-    output:
-        "results/paper/results/responses.csv",
-        "results/paper/results/findings.md",
-    log:
-        "logs/paper.log",
-    threads: 2  # scaled down to --cores by Snakemake; the nested study gets -c{threads}
-    params:
-        snakemake=f"{sys.executable} -m snakemake",
-    shell:
-        "{params.snakemake} --snakefile {workflow.main_snakefile} --configfile {workflow.basedir}/config/paper.yaml "
-        "--directory results/paper -c{threads} > {log} 2>&1"
-
-
-rule bogie:
-    """Opt-in: the design under one M62 bogie (config/bogie.yaml: three wheels on the frame with its
-    primary suspension) as a study of its own under results/bogie/, then the findings page with both."""
-    input:
-        code=SOLVER_CODE,
-    output:
-        "results/bogie/results/responses.csv",
-        "results/bogie/results/findings.md",
-    log:
-        "logs/bogie.log",
-    threads: 2  # scaled down to --cores by Snakemake; the nested study gets -c{threads}
-    params:
-        snakemake=f"{sys.executable} -m snakemake",
-    shell:
-        "{params.snakemake} --snakefile {workflow.main_snakefile} --configfile {workflow.basedir}/config/bogie.yaml "
-        "--directory results/bogie -c{threads} > {log} 2>&1"

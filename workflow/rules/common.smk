@@ -1,22 +1,16 @@
 # Helpers and constants shared by the rules (no other rule file defines any that is used elsewhere);
-# config validation, the design, one model per run, the code inputs of each stage and the input
-# functions of the opt-in targets.
-import os
+# config validation, the design, one model per run, the code inputs of each stage, the targets, the
+# sub-studies and the input functions of the opt-in targets.
+import copy
 import sys
 from pathlib import Path
 
 from snakemake.utils import validate
 
-# The workflow runs the railtrack of its own checkout (src/), whichever railtrack is installed, if any
-# (another checkout, an older release, none); the job scripts, separate processes, get it by PYTHONPATH.
-_SRC = str(Path(workflow.basedir) / "src")
-sys.path.insert(0, _SRC)
-if _SRC not in os.environ.get("PYTHONPATH", "").split(os.pathsep):
-    os.environ["PYTHONPATH"] = os.pathsep.join(p for p in (_SRC, os.environ.get("PYTHONPATH")) if p)
-
 import railtrack
 from railtrack.doe.errors import DesignError
 from railtrack.errors import ModelError
+from railtrack.io import studyconfig
 from railtrack.io.tables import plain
 from railtrack.runtime import snakemake_locks
 from railtrack.study import alias_check as alias_study
@@ -25,9 +19,23 @@ from railtrack.study import models as study_models
 from railtrack.study import solver_check as solver_check_study
 from railtrack.study import speed_sweep as sweep_study
 
+# The sub-studies (paper, bogie) are this workflow again as Snakemake modules (substudies.smk): the
+# lock handling and the warnings below belong to the main workflow only.
+MAIN_STUDY = workflow.modifier.is_main_snakefile()
+CONFIG_SCHEMA = "workflow/schemas/config.schema.yaml"
+
+# The rules run the railtrack that is installed (pip install -e . in this checkout; the conda environment
+# of workflow/envs/ with --sdm conda); one from elsewhere would not see edits to this checkout's src/.
+_CHECKOUT_PKG = Path(workflow.basedir) / "src" / "railtrack"
+if MAIN_STUDY and _CHECKOUT_PKG.is_dir() and Path(railtrack.__file__).parent.resolve() != _CHECKOUT_PKG.resolve():
+    logger.warning(
+        f"railtrack: the workflow runs railtrack {railtrack.__version__} from {Path(railtrack.__file__).parent}, "
+        f"not this checkout's {_CHECKOUT_PKG}: edits there are not used. Install it: python -m pip install -e {workflow.basedir}"
+    )
+
 # A killed run (SIGKILL, power loss) leaves its lock behind: remove it when its process is gone, so that
 # a plain `snakemake -c2` resumes (rerun-incomplete in profiles/default reruns its unfinished jobs).
-if workflow.is_main_process:
+if MAIN_STUDY and workflow.is_main_process:
     _released = snakemake_locks.release_stale_locks()
     if _released:
         logger.warning(_released)
@@ -40,10 +48,17 @@ onstart:
 
 
 try:  # a bad config stops with railtrack's message (the key, the value, what is allowed), no traceback
-    for _configfile in workflow.configfiles:  # Snakemake's loader keeps the last of repeated keys: refuse them
-        study_models.check_config_file(_configfile)
+    if MAIN_STUDY:
+        # Snakemake read the configfiles with YAML 1.1 (2.5e8 a string, repeated keys silently dropped) and hands
+        # nested --config values over as strings: read them again with the model files' YAML 1.2 rule, in the
+        # same order (the configfile directive's, --configfile's, then --config).
+        _cli = [Path(f).resolve() for f in workflow.config_settings.configfiles]
+        _directive = [Path(f).resolve() for f in workflow.configfiles if Path(f).resolve() not in _cli]
+        config.clear()
+        config.update(studyconfig.load_study_config([*_directive, *_cli], workflow.config_settings.config))
     study_models.check_config_sections(config)  # load_case retired; base_model by the model validator
-    validate(config, "../schemas/config.schema.yaml")
+    studyconfig.check_keys(config, studyconfig.read_config_file(Path(workflow.basedir) / CONFIG_SCHEMA))  # did you mean
+    validate(config, f"../../{CONFIG_SCHEMA}")
     study_models.check_factors(config["factors"])
     DESIGN = study_models.build_design(config)
     MODELS = study_models.run_models(config, DESIGN)  # plain, repr-stable dicts: one per run
@@ -92,6 +107,57 @@ FIGURES = expand("results/figures/{name}.png", name=FIGURE_NAMES)
 
 def run_model(wildcards):
     return MODELS[wildcards.run]
+
+
+# all rules run the railtrack package in one environment: the installed one, or this conda
+# environment with `--sdm conda` (docs/environment.md)
+RAILTRACK_ENV = str(Path(workflow.basedir) / "workflow" / "envs" / "railtrack.yaml")
+
+# Jobs of a second or so run in the main Snakemake process, not as cluster jobs waiting in the queue and the
+# status poll: everything but the solver runs (and the opt-in targets' own short tables).
+LOCAL_RULES = ["design", "analyse", "figures", "optimum", "findings", "verification", "findings_page"]
+workflow.localrules(*map(workflow.modifier.modify_rulename, LOCAL_RULES))  # paper_design etc. in a sub-study
+
+
+def study_targets():
+    """The files of the default target `all`: the design, the tables, the figures and the report pages."""
+    tables = ["responses", "effects", "curvature", "empirical", "optimum"]
+    return [
+        "results/design/design.csv",
+        "results/design/aliases.csv",
+        *[f"results/{name}.csv" for name in tables],
+        "results/findings.md",
+        *FIGURES,
+        "results/verification.csv",
+        "results/report/findings.html",
+    ]
+
+
+# ---- sub-studies (substudies.smk): this workflow again as a Snakemake module, with a configfile of
+# config/ merged on top of this study's config; results/NAME/ and logs/NAME/ instead of results/, logs/
+SUBSTUDIES = {"paper": "config/paper.yaml", "bogie": "config/bogie.yaml"}
+
+
+def substudy_config(name):
+    """This study's config with the sub-study's configfile merged on top (checked like any configfile)."""
+    path = Path(workflow.basedir) / SUBSTUDIES[name]
+    merged = copy.deepcopy(config)
+    try:
+        studyconfig.deep_update(merged, studyconfig.read_config_file(path))
+    except ModelError as error:
+        sys.exit(f"railtrack: config error: {error}")
+    return merged
+
+
+def substudy_results(name):
+    """The results directory of a sub-study; None inside a sub-study (they do not nest)."""
+    return f"results/{name}" if MAIN_STUDY else None
+
+
+def substudy_responses(name):
+    """The sub-study's responses once it has run (its results join the findings page), else nothing."""
+    results = substudy_results(name)
+    return [f"{results}/responses.csv"] if results and Path(results, "responses.csv").exists() else []
 
 
 # ---- opt-in targets: speed sweep (speed_sweep.smk), alias check (alias_check.smk), follow-up (followup.smk)
@@ -145,3 +211,8 @@ FULL_FILES = {
 
 def full_run_model(wildcards):
     return study_models.model_at(config, FULL_DESIGN.coded.loc[wildcards.run].to_dict())
+
+
+def direct_run_model(wildcards):
+    """A design run's model with the direct Newmark solver (solver_check.smk)."""
+    return solver_check_study.direct_model(MODELS[wildcards.run], config["solver_check"]["time_step"])

@@ -6,6 +6,8 @@ rule design:
         aliases="results/design/aliases.csv",
     log:
         "logs/design.log",
+    conda:
+        RAILTRACK_ENV
     params:
         design=lambda w: plain(config["design"]),
         factors=lambda w: plain(config["factors"]),

@@ -17,6 +17,8 @@ rule load_case:
         "logs/load_cases/{case}.log",
     wildcard_constraints:
         case="|".join(LOAD_CASES),
+    conda:
+        RAILTRACK_ENV
     script:
         "../scripts/load_case.py"
 
@@ -35,6 +37,8 @@ rule receptance:
         report("results/figures/receptance.png", category="Track", caption="../report/receptance.rst"),
     log:
         "logs/receptance.log",
+    conda:
+        RAILTRACK_ENV
     params:
         model=lambda w: study_models.model_at(config, {}),
     script:

@@ -9,6 +9,8 @@ rule figures:
         [report(f, category="Figures", caption=f"../report/{Path(f).stem}.rst") for f in FIGURES],
     log:
         "logs/figures.log",
+    conda:
+        RAILTRACK_ENV
     params:
         design=lambda w: plain(config["design"]),
         factors=lambda w: plain(config["factors"]),

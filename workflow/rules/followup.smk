@@ -22,6 +22,8 @@ checkpoint followup_design:
         design="results/followup/design.csv",
     log:
         "logs/followup/design.log",
+    conda:
+        RAILTRACK_ENV
     params:
         factors=lambda w: plain(config["factors"]),
         followup=lambda w: plain(config["followup"]),
@@ -57,6 +59,8 @@ rule followup_fit:
         figure=report("results/followup/quadratic.png", category="Beyond the paper", caption="../report/followup.rst"),
     log:
         "logs/followup/fit.log",
+    conda:
+        RAILTRACK_ENV
     params:
         factors=lambda w: plain(config["factors"]),
         analysis=lambda w: plain(config["analysis"]),

@@ -1,5 +1,5 @@
 # Pages of the report (`snakemake --report results/report.html`) beyond the figures and tables that the
-# other rules mark with report(): the verification summary and, when a rule writes it, the findings table.
+# other rules mark with report(): the verification summary and the findings table.
 
 
 rule verification:
@@ -15,30 +15,26 @@ rule verification:
         report("results/verification.csv", category="Verification", caption="../report/verification.rst"),
     log:
         "logs/verification.log",
+    conda:
+        RAILTRACK_ENV
     params:
         resolution=config["design"].get("resolution"),
     script:
         "../scripts/verification.py"
 
 
-# The findings table: any rule that writes results/findings.md (a markdown table generated from
-# results/) gets it shown as a page of the report. This file is included after the other rule files,
-# so that rule is known here.
-FINDINGS_MD = "results/findings.md"
-HAS_FINDINGS = any(FINDINGS_MD in map(str, r.output) for r in workflow.rules)
-REPORT_PAGES = ["results/verification.csv"] + (["results/report/findings.html"] if HAS_FINDINGS else [])
-
-if HAS_FINDINGS:
-
-    rule findings_page:
-        input:
-            FINDINGS_MD,
-            code=package_files("io/markdown.py"),
-        output:
-            report("results/report/findings.html", category="Findings", caption="../report/findings.rst"),
-        log:
-            "logs/findings_page.log",
-        params:
-            title="railtrack findings",
-        script:
-            "../scripts/markdown_page.py"
+rule findings_page:
+    """The findings table (results/findings.md, rule findings) as a page of the report."""
+    input:
+        "results/findings.md",
+        code=package_files("io/markdown.py"),
+    output:
+        report("results/report/findings.html", category="Findings", caption="../report/findings.rst"),
+    log:
+        "logs/findings_page.log",
+    conda:
+        RAILTRACK_ENV
+    params:
+        title="railtrack findings",
+    script:
+        "../scripts/markdown_page.py"

@@ -13,6 +13,8 @@ rule simulate:
         "logs/simulate/{run}.log",
     benchmark:
         "logs/benchmarks/simulate/{run}.tsv"
+    conda:
+        RAILTRACK_ENV
     resources:
         mem_mb=1000,
         runtime=10,

@@ -2,9 +2,7 @@
 # maxima and the study's conclusions (effects, significance, best levels) against the modal runs'.
 #   snakemake -c2 solver_check     -> results/solver_check/maxima.csv, conclusions.csv, best_levels.csv
 
-
-def direct_run_model(wildcards):
-    return solver_check_study.direct_model(MODELS[wildcards.run], config["solver_check"]["time_step"])
+# The direct solver's models (direct_run_model) are in common.smk.
 
 
 use rule simulate as simulate_direct with:
@@ -32,6 +30,8 @@ rule solver_check_tables:
         best_levels="results/solver_check/best_levels.csv",
     log:
         "logs/solver_check.log",
+    conda:
+        RAILTRACK_ENV
     params:
         design=lambda w: plain(config["design"]),
         factors=lambda w: plain(config["factors"]),

@@ -16,6 +16,8 @@ checkpoint speed_points:
         "results/speed/points.json",
     log:
         "logs/speed/points.log",
+    conda:
+        RAILTRACK_ENV
     params:
         design=lambda w: plain(config["design"]),
         factors=lambda w: plain(config["factors"]),
@@ -45,6 +47,8 @@ rule speed_sweep_table:
         resonance="results/speed/resonance.csv",
     log:
         "logs/speed/sweep.log",
+    conda:
+        RAILTRACK_ENV
     params:
         runs=lambda w: plain(SPEED_RUNS),
     script:

@@ -9,7 +9,6 @@ strings).
 
 from __future__ import annotations
 
-import re
 import stat
 from pathlib import Path
 
@@ -17,6 +16,7 @@ import yaml
 
 from railtrack.errors import ModelError
 from railtrack.io.atomic import write_text
+from railtrack.io.yaml12 import Yaml12Loader
 from railtrack.model.parameters import set_value
 from railtrack.model.typed import Model, parse_model
 
@@ -25,8 +25,6 @@ MAX_BYTES = 1_000_000
 #: most values a document may expand to through its aliases (*name repeats a whole subtree: a 1 kB
 #: "billion laughs" file expands to 10^9 values); real model files have a few hundred
 MAX_NODES = 100_000
-
-_FLOAT_12 = re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$")
 
 
 def _expanded_size(node, memo) -> int:
@@ -47,7 +45,7 @@ def _expanded_size(node, memo) -> int:
     return size
 
 
-class StrictLoader(yaml.SafeLoader):
+class StrictLoader(Yaml12Loader):
     """Safe YAML loader refusing repeated keys and alias bombs (expanded size), with YAML 1.2 exponent floats."""
 
     def construct_document(self, node):
@@ -76,8 +74,6 @@ class StrictLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
-StrictLoader.yaml_implicit_resolvers = {k: list(v) for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
-StrictLoader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT_12, list("-+0123456789"))
 StrictLoader.add_constructor("tag:yaml.org,2002:map", StrictLoader.construct_yaml_map)
 
 
