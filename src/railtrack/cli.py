@@ -45,6 +45,36 @@ def _make_parent(path) -> None:
         raise ModelError(f"cannot create the output folder {parent}: {exc.strerror or exc}") from None
 
 
+def _maximum_line(name: str, m: dict) -> str:
+    """One printed maximum with its SI unit and the section (sleeper or bay) and time where it occurs."""
+    from railtrack.model.responses import RESPONSES
+
+    unit = RESPONSES[name.removeprefix("min_")].unit
+    where = f" at {RESPONSES[name].dimension} {m['section']}" if "section" in m else ""
+    when = f", t = {m['time']:.4g} s" if "time" in m else ""
+    return f"{name}: {m['value']:.6g} {unit}{where}{when}"
+
+
+def _example(args, parser) -> int:
+    from railtrack import examples
+
+    if args.list or not args.name:
+        width = max(map(len, examples.names()))
+        for name in examples.names():
+            print(f"{name:<{width}}  {examples.summary(name)}")
+        return 0
+    text = examples.text(args.name)
+    if not args.output:
+        sys.stdout.write(text)
+        return 0
+    from railtrack.io.atomic import write_text
+
+    _make_parent(args.output)
+    write_text(text, args.output)
+    print(f"{args.name} -> {args.output} (run it: railtrack simulate {args.output} -o {Path(args.output).stem}.nc)")
+    return 0
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(
         prog="railtrack",
@@ -54,7 +84,11 @@ def main(argv=None) -> int:
             "modal superposition or direct integration; bending stresses sigma_A (sleeper, rail seat, "
             "bottom), sigma_B (sleeper centre, top) and sigma_C (rail foot midway between sleepers)."
         ),
-        epilog="Model files are YAML in SI units; `railtrack describe` lists every key. Example: config/models/centre_point.yaml",
+        epilog=(
+            "Model files are YAML in SI units; `railtrack describe` lists every key. Example: "
+            "railtrack example centre_point -o centre.yaml && railtrack simulate centre.yaml -o centre.nc "
+            "(`railtrack example --list` lists the shipped models)"
+        ),
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -86,7 +120,18 @@ def main(argv=None) -> int:
     g = sub.add_parser("plot", help="figure of a run: contact force and irregularity (or the paper's Fig. 2 stresses)")
     g.add_argument("run", help="NetCDF file written by `railtrack simulate`")
     g.add_argument("-o", "--output", required=True, help="PNG file")
-    g.add_argument("--kind", choices=("contact", "stresses", "wheel"), default="contact")
+    g.add_argument(
+        "--kind",
+        choices=("contact", "stresses", "wheel"),
+        default="contact",
+        help="contact: contact force and the irregularity under the wheel, lost contact shaded (default); "
+        "stresses: normalised sigma_A, sigma_B and sigma_C, the paper's Fig. 2; wheel: normalised wheel "
+        "displacement and contact force; all against wheel position",
+    )
+    e = sub.add_parser("example", help="list the example model files shipped with railtrack, or write one")
+    e.add_argument("name", nargs="?", help="example to write (see --list), e.g. centre_point")
+    e.add_argument("-o", "--output", help="model file to write (default: print it)")
+    e.add_argument("--list", action="store_true", help="list the examples with what each models")
     args = parser.parse_args(argv)
     try:
         limit_blas_at_start()
@@ -96,6 +141,8 @@ def main(argv=None) -> int:
             sys.stdout.write(spec.schema_yaml() if args.format == "schema" else spec.describe(args.format))
             sys.stdout.flush()
             return 0
+        if args.command == "example":
+            return _example(args, e)
         if args.command == "plot":
             import xarray as xr
 
@@ -141,8 +188,7 @@ def main(argv=None) -> int:
             raise ModelError(f"cannot write {args.output}: {exc.strerror or exc}") from None
         if not args.quiet:
             for name, m in maxima(result).items():
-                extra = f" at section {m['section']}" if "section" in m else ""
-                print(f"{name}: {m['value']:.6g}{extra}")
+                print(_maximum_line(name, m))
             lost = result.info["contact_loss_intervals"]
             if lost:
                 print(

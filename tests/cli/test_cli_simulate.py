@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 
@@ -34,6 +35,11 @@ def test_cli_simulate_small_model(tmp_path, capsys):
     assert code == 0
     printed = capsys.readouterr().out
     assert "contact_force" in printed and "sigma_rail_seat" in printed and str(out) in printed
+    # each maximum with its SI unit, and where the stresses peak (the NetCDF max_* values, printed)
+    lines = dict(line.split(": ", 1) for line in printed.splitlines() if line.startswith(("sigma_", "contact_f")))
+    assert re.fullmatch(r"[0-9.e+]+ Pa at sleeper \d+, t = [0-9.e+-]+ s", lines["sigma_rail_seat"])
+    assert re.fullmatch(r"[0-9.e+]+ Pa at bay \d+, t = [0-9.e+-]+ s", lines["sigma_rail"])
+    assert re.fullmatch(r"[0-9.e+]+ N, t = [0-9.e+-]+ s", lines["contact_force"])
     with xr.open_dataset(out, engine="netcdf4") as ds:
         ds.load()
     assert model_of(ds)["solver"]["n_modes"] == 25

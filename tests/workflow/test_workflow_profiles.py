@@ -62,19 +62,42 @@ def _kept(workdir):
     return [t for t in RUN_TARGETS if present(t) and present(t.removesuffix(".nc") + ".yaml")]
 
 
+# Imported by every Python process that has the gate's directory on PYTHONPATH; only the solver job scripts
+# act on it: the first two go on, each later one waits until the test has interrupted the study. So the
+# interruption comes at a known point (two runs finished, two held), whatever the machine's load.
+GATE = """
+import os, sys, time
+gate = os.environ.get("RAILTRACK_TEST_GATE")
+if gate and sys.argv and sys.argv[0].endswith("simulate.py"):
+    marker = os.path.join(gate, "job-%d" % os.getpid())
+    open(marker, "w").close()
+    if len([f for f in os.listdir(gate) if not f.endswith(".held")]) > 2:  # the third solver job or later
+        open(marker + ".held", "w").close()
+        while True:
+            time.sleep(0.1)
+"""
+
+
 def _interrupt_midway(workdir, sig):
-    """Run RUN_TARGETS, send `sig` to the whole process group once one more run has finished."""
+    """Run RUN_TARGETS, send `sig` to the whole process group once two more runs have finished and the
+    next two are held by the gate (GATE)."""
     before = len(_finished(workdir))
+    gate, site = workdir / f".gate-{sig.name}", workdir / ".gate-site"
+    gate.mkdir()
+    site.mkdir(exist_ok=True)
+    (site / "sitecustomize.py").write_text(GATE)
+    env = {**os.environ, "RAILTRACK_TEST_GATE": str(gate), "PYTHONPATH": str(site)}
     proc = subprocess.Popen(
         [SNAKEMAKE, "-s", str(REPO / "Snakefile"), *RUN_TARGETS, "--configfile", str(SMOKE)],
         cwd=workdir,
+        env=env,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
         start_new_session=True,
     )
     try:
-        deadline = time.monotonic() + 300
-        while len(_finished(workdir)) <= before:
+        deadline = time.monotonic() + 600  # a bound for a broken study, not a race: the gate holds the runs
+        while len(_finished(workdir)) < before + 2 or len(list(gate.glob("*.held"))) < 2:
             assert proc.poll() is None, "the study ended before it could be interrupted"
             assert time.monotonic() < deadline
             time.sleep(0.05)
@@ -82,7 +105,7 @@ def _interrupt_midway(workdir, sig):
         os.killpg(proc.pid, sig)
         proc.wait(timeout=120)
     done = len(_finished(workdir))
-    assert before < done < len(RUN_TARGETS), f"{done} runs finished: not interrupted midway"
+    assert done == before + 2, f"{done} runs finished, {before + 2} expected: the gate did not hold the others"
     return done
 
 
@@ -139,7 +162,8 @@ def test_smoke_study_through_slurm(tmp_path):
         args += ["--slurm-status-command", "squeue"]
     res = plain(REPO, *args, timeout=1800)
     assert res.returncode == 0, res.stderr[-3000:]
-    assert "submitted with SLURM jobid" in res.stderr + res.stdout
+    # the 17 runs and the confirmation run are SLURM jobs; the short jobs are localrules (common.smk)
+    assert (res.stderr + res.stdout).count("submitted with SLURM jobid") == 18
     resp = pd.read_csv(tmp_path / "results" / "responses.csv", index_col="run")
     assert len(resp) == 17 and np.isfinite(resp["sigma_rail_seat"]).all()
     assert (resp["sigma_rail_seat"] > 0).all()
