@@ -20,6 +20,7 @@ include: "workflow/rules/design.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analyse.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/dataset.smk"
 # opt-in targets beyond the paper (docs/workflow.md "Beyond the paper"): speed_sweep, alias_check, followup,
 # solver_check
 include: "workflow/rules/speed_sweep.smk"

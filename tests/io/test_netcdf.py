@@ -113,8 +113,8 @@ def test_dataset_maxima_match_the_run(small_run):
     for name in ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "contact_force", "wheel_displacement"):
         assert float(ds[f"max_{name}"]) == mx[name]["value"], name
         assert ds[f"max_{name}"].attrs["normalised"] == pytest.approx(mx[name]["normalised"], rel=1e-12)
-    assert ds["max_sigma_rail_seat"].attrs["sleeper"] == mx["sigma_rail_seat"]["section"]
-    assert ds["max_sigma_rail"].attrs["bay"] == mx["sigma_rail"]["section"]
+    assert ds["max_sigma_rail_seat"].attrs["sleeper_of_maximum"] == mx["sigma_rail_seat"]["section"]
+    assert ds["max_sigma_rail"].attrs["bay_of_maximum"] == mx["sigma_rail"]["section"]
     # maxima come from every step (the force: with the wheel in the zone): never below the thinned history
     x = ds["wheel_position"].values
     in_zone = (x >= 4 * 0.5) & (x <= 9 * 0.5)

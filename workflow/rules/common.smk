@@ -115,7 +115,7 @@ RAILTRACK_ENV = str(Path(workflow.basedir) / "workflow" / "envs" / "railtrack.ya
 
 # Jobs of a second or so run in the main Snakemake process, not as cluster jobs waiting in the queue and the
 # status poll: everything but the solver runs (and the opt-in targets' own short tables).
-LOCAL_RULES = ["design", "analyse", "figures", "optimum", "findings", "verification", "findings_page"]
+LOCAL_RULES = ["design", "analyse", "figures", "optimum", "findings", "verification", "findings_page", "study_dataset"]
 workflow.localrules(*map(workflow.modifier.modify_rulename, LOCAL_RULES))  # paper_design etc. in a sub-study
 
 
@@ -127,6 +127,7 @@ def study_targets():
         "results/design/aliases.csv",
         *[f"results/{name}.csv" for name in tables],
         "results/findings.md",
+        "results/study.nc",
         *FIGURES,
         "results/verification.csv",
         "results/report/findings.html",

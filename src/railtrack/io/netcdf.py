@@ -87,6 +87,8 @@ def to_dataset(result):
         {k: xr.Variable(*v) for k, v in data.items()}, coords={k: xr.Variable(*v) for k, v in coords.items()}
     )
     ds.attrs = attrs
+    for name in ds.coords:  # xarray would give float coordinates a NaN _FillValue when writing: CF has none
+        ds[name].encoding["_FillValue"] = None
     return ds
 
 
@@ -189,10 +191,7 @@ def run_variables(result):
             {
                 "units": r.unit,
                 "long_name": f"maximum of {v} over time and the evaluated zone",
-                dim: m["section"],
-                "time": m["time"],
-                "wheel_position": m["position"],
-                "normalised": m["normalised"],
+                **_where_attrs(m, dim),
             },
         )
     for r in RESPONSES.values():
@@ -205,9 +204,7 @@ def run_variables(result):
             {
                 "units": r.unit,
                 "long_name": f"maximum {r.variable} with the wheel in the evaluated zone",
-                "time": m["time"],
-                "wheel_position": m["position"],
-                "normalised": m["normalised"],
+                **_where_attrs(m),
             },
         )
     data["min_contact_force"] = (
@@ -217,6 +214,7 @@ def run_variables(result):
     )
     if result.vehicle is not None:
         _vehicle_variables(result, sl, coords, data)
+    _auxiliary_coordinates(coords, data)
     attrs = {
         "title": "railtrack: moving wheel-set mass on a flexible half track",
         "Conventions": "CF-1.8",
@@ -231,6 +229,37 @@ def run_variables(result):
         if isinstance(value, (bool, int, float, str, np.integer, np.floating)):
             attrs[f"info_{key}"] = _attr(value)
     return coords, data, attrs
+
+
+def _where_attrs(m, dim=None) -> dict:
+    """Where and when a maximum occurs, as attributes of its ``max_*`` variable. Not named ``time``,
+    ``sleeper`` or ``bay``: xarray users would take an attribute named like a coordinate for one."""
+    where = {f"{dim}_of_maximum": m["section"]} if dim else {}
+    return {
+        **where,
+        "time_of_maximum": m["time"],
+        "wheel_position_at_maximum": m["position"],
+        "normalised": m["normalised"],
+    }
+
+
+#: variables that label the histories rather than being results: auxiliary coordinates (CF), so that
+#: xarray shows them with the time or wheel dimension (``ds.contact_force.plot(x="wheel_position")``)
+AUXILIARY_COORDINATES = ("wheel_position", "vehicle_wheel_position", "wheel_offset", "wheel_static_load", "wheel_mass")
+
+
+def _auxiliary_coordinates(coords, data) -> None:
+    """Move the :data:`AUXILIARY_COORDINATES` of the run from ``data`` to ``coords``."""
+    for name in AUXILIARY_COORDINATES:
+        if name in data:
+            coords[name] = data.pop(name)
+
+
+def _coordinates_attr(dims, coords) -> str | None:
+    """The CF ``coordinates`` attribute of a variable on ``dims``: the auxiliary coordinates on its dimensions."""
+    names = [n for n, (d, _, _) in coords.items() if not isinstance(d, str) or d != n]
+    names = [n for n in names if set((coords[n][0],) if isinstance(coords[n][0], str) else coords[n][0]) <= set(dims)]
+    return " ".join(names) or None
 
 
 def _vehicle_variables(result, sl, coords, data):
@@ -286,14 +315,17 @@ def write_run(result, path) -> Path:
 
     coords, data, attrs = run_variables(result)
     with atomic_path(path) as tmp, netCDF4.Dataset(tmp, "w", format="NETCDF4") as nc:
-        for dims, values, _ in coords.values():
-            nc.createDimension(dims, len(values))
+        for name, (dims, values, _) in coords.items():
+            if dims == name:  # a dimension coordinate (time, sleeper, bay, wheel)
+                nc.createDimension(dims, len(values))
         for name, (dims, values, var_attrs) in {**coords, **data}.items():
             values = np.asarray(values)
             dims = (dims,) if isinstance(dims, str) else dims
-            fill = np.nan if values.dtype.kind == "f" else None  # as xarray writes floats
+            # NaN marks a missing value in a result (as xarray writes floats); coordinates have none (CF)
+            fill = np.nan if values.dtype.kind == "f" and name not in coords else False
             var = nc.createVariable(name, values.dtype, dims, fill_value=fill)
-            var.setncatts(var_attrs)
+            aux = _coordinates_attr(dims, coords) if name not in coords else None
+            var.setncatts({**var_attrs, **({"coordinates": aux} if aux else {})})
             var[...] = values
         nc.setncatts(attrs)
     return Path(path)

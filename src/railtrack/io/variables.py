@@ -88,9 +88,13 @@ def variables_markdown() -> str:
         )
     lines += [
         "",
-        "The `max_*` stresses carry the section (`sleeper` or `bay`), `time`, `wheel_position` and",
-        "`normalised` (maximum / static value) of the maximum as attributes; in vehicle runs the",
-        "single-wheel variables hold the first listed wheel (their `comment` says so).",
+        "The `max_*` stresses carry the section (`sleeper_of_maximum` or `bay_of_maximum`), `time_of_maximum`,",
+        "`wheel_position_at_maximum` and `normalised` (maximum / static value) of the maximum as attributes",
+        "(not named like the coordinates, which xarray users would take them for); in vehicle runs the",
+        "single-wheel variables hold the first listed wheel (their `comment` says so). The wheel positions and",
+        "the per-wheel constants (`wheel_offset`, `wheel_static_load`, `wheel_mass`) are auxiliary coordinates",
+        "(CF `coordinates` attribute); no coordinate has a `_FillValue`. The study as a whole is `results/study.nc`",
+        "(`railtrack.io.study_netcdf`): every run's maxima with the factor levels as coordinates, and the effects.",
         "",
         "Global attributes: " + ", ".join(f"`{k}`" for k in single_attrs if not k.startswith("info_")) + ";",
         "and every scalar solver statistic as `info_<key>`. `railtrack_model` holds the model as JSON",

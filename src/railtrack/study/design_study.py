@@ -69,10 +69,12 @@ def read_responses(paths) -> pd.DataFrame:
                 var = ds[r.maximum]
                 row[name] = float(np.ma.filled(var[...], np.nan))
                 attrs = {k: var.getncattr(k) for k in var.ncattrs()}
-                for sec in ("sleeper", "bay"):
-                    if sec in attrs:
-                        row[f"{name}_{sec}"] = int(attrs[sec])
-                row[f"{name}_position"] = float(attrs.get("wheel_position", np.nan))
+                for sec in ("sleeper", "bay"):  # railtrack.io.netcdf._where_attrs (files before 0.1: sleeper, bay)
+                    if (key := f"{sec}_of_maximum" if f"{sec}_of_maximum" in attrs else sec) in attrs:
+                        row[f"{name}_{sec}"] = int(attrs[key])
+                row[f"{name}_position"] = float(
+                    attrs.get("wheel_position_at_maximum", attrs.get("wheel_position", np.nan))
+                )
             row["solve_time"] = float(glob.get("info_solve_time", np.nan))
             row["total_time"] = float(glob.get("info_total_time", np.nan))
             # the run's steadiness check (railtrack.dynamics.stresses.steadiness): start-up transient / end effect
