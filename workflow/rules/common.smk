@@ -12,7 +12,7 @@ from railtrack.doe.errors import DesignError
 from railtrack.errors import ModelError
 from railtrack.io import studyconfig
 from railtrack.io.tables import plain
-from railtrack.runtime import snakemake_locks
+from railtrack.runtime import slurm, snakemake_locks
 from railtrack.study import alias_check as alias_study
 from railtrack.study import followup as followup_study
 from railtrack.study import models as study_models
@@ -45,6 +45,10 @@ if MAIN_STUDY and workflow.is_main_process:
 
 onstart:
     snakemake_locks.claim()  # this process holds the lock now
+    if getattr(workflow.executor_plugin, "name", None) == "slurm":  # a plugin limitation: say it before waiting
+        _problem = slurm.accounting_problem(getattr(workflow.executor_settings, "status_command", None))
+        if _problem:
+            sys.exit(f"railtrack: {_problem}")
 
 
 try:  # a bad config stops with railtrack's message (the key, the value, what is allowed), no traceback
