@@ -6,7 +6,7 @@ from __future__ import annotations
 import importlib.util
 
 import pytest
-from snakemake_jobs import SMOKE, REPO, run_snakemake
+from snakemake_jobs import REPO, SMOKE, run_snakemake
 
 from railtrack.runtime.slurm import accounting_problem
 
