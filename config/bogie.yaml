@@ -1,6 +1,6 @@
 # The design under one three-axle M62 bogie, as a study configfile merged on top of config/config.yaml:
-#   snakemake -c2 bogie                                                  -> results/bogie/results/
-#   snakemake -c2 --configfile config/bogie.yaml --directory results/bogie   (the same by hand)
+#   snakemake -c2 bogie      -> results/bogie/ (a sub-study: this workflow as a module, workflow/rules/substudies.smk,
+#                               with this file merged on top of the study's config)
 # Three wheels 2.1 m apart (bogie wheelbase 4.2 m) on the frame with its primary suspension
 # (M62 defaults and estimates: docs/vehicle.md), each with the base model's wheel mass and 99 kN. The track is
 # longer than the single wheel's so that, at the smallest sleeper spacing (0.42 m: 4.2 m = 10 bays), the

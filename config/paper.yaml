@@ -1,6 +1,6 @@
 # The paper's method as a study configfile, merged on top of config/config.yaml:
-#   snakemake -c2 paper                                                  -> results/paper/results/
-#   snakemake -c2 --configfile config/paper.yaml --directory results/paper   (the same by hand)
+#   snakemake -c2 paper      -> results/paper/ (a sub-study: this workflow as a module, workflow/rules/substudies.smk,
+#                               with this file merged on top of the study's config)
 # 25 complex mode pairs with the residual terms, the rigid wheel-rail contact (eqs 5-6, on the
 # Timoshenko rail: displacement form), the variable-step Adams integrator (LSODA), the paper's
 # 25-bay geometry with the wheel starting loaded and at rest two bays from the clamped end and the

@@ -10,6 +10,7 @@ PKG = Path(__file__).resolve().parents[1] / "src" / "railtrack"
 #: layer -> the layers it may import (besides itself)
 ALLOWED = {
     "errors": set(),
+    "examples": {"errors"},  # the example model files (package data)
     "runtime": {"errors"},
     "model": {"errors"},
     "doe": {"errors"},

@@ -1,5 +1,5 @@
 # CI smoke study: the eight factors in a 16-run 2^(8-4) resolution IV design + centre run, on a short,
-# coarsely meshed track. Runs the whole workflow in about a minute (26 jobs at -c2); not for conclusions.
+# coarsely meshed track. Runs the whole workflow in minutes (27 jobs at -c2; docs/workflow.md); not for conclusions.
 design:
   generators: ["E=BCD", "F=ACD", "G=ABC", "H=ABD"]
   center_points: 1
