@@ -1,17 +1,8 @@
 """Shared test helpers (kept small)."""
 
-import copy
-
 import pytest
 
-
-def _deep_update(base: dict, extra: dict) -> dict:
-    for k, v in extra.items():
-        if isinstance(v, dict) and isinstance(base.get(k), dict):
-            _deep_update(base[k], v)
-        else:
-            base[k] = copy.deepcopy(v)
-    return base
+from railtrack.io.studyconfig import deep_update as _deep_update
 
 
 @pytest.fixture
