@@ -20,7 +20,7 @@ import pandas as pd
 import pytest
 import xarray as xr
 
-from railtrack.dynamics.interaction import simulate
+from railtrack.dynamics.run import simulate
 from railtrack.io.netcdf import write_run
 from railtrack.io.study_netcdf import write_study
 
