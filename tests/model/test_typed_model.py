@@ -13,6 +13,7 @@ import yaml
 from railtrack.errors import ModelError
 from railtrack.io.modelfile import load_model
 from railtrack.model import spec
+from railtrack.model.keys import SECTION_CLASSES
 from railtrack.model.parameters import validate_model
 from railtrack.model.typed import parse_model
 
@@ -185,3 +186,21 @@ def test_describe_schema_prints_the_generated_schema(capsys):
     out = capsys.readouterr().out
     assert out == (ROOT / spec.SCHEMA_FILE).read_text(encoding="utf-8")
     assert yaml.safe_load(out)["properties"]["wheel"]["properties"]["speed"]["maximum"] == 200.0
+
+
+def test_each_declared_key_is_a_field_of_the_parsed_model():
+    """The keys are declared once, on the section dataclasses: every key of MODEL_SPEC (collected from them)
+    is the field of the same name of the parsed model, holding the validated value (the rail section and
+    the segments resolved), and every dataclass field either declares a key or is a nested section."""
+    model = parse_model({"track": {"pad": {"stiffness": 3.0e8}}})
+    plain = model.to_dict()
+    for key, p in spec.leaves():
+        node, value = model, plain
+        for part in key.split("."):
+            node, value = getattr(node, part), value[part]
+        if p.kind not in ("rail", "segments", "wheels"):
+            assert node == value, key
+    assert model.track.pad.stiffness == 3.0e8
+    for name, cls in SECTION_CLASSES.items():
+        declared = {f.name for f in dataclasses.fields(cls) if "param" in f.metadata or "section" in f.metadata}
+        assert declared == {f.name for f in dataclasses.fields(cls) if f.name != "samples"}, name
