@@ -7,6 +7,7 @@ from __future__ import annotations
 import base64
 import importlib.util
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -162,8 +163,10 @@ def test_smoke_study_through_slurm(tmp_path):
         args += ["--slurm-status-command", "squeue"]
     res = plain(REPO, *args, timeout=1800)
     assert res.returncode == 0, res.stderr[-3000:]
-    # the 17 runs and the confirmation run are SLURM jobs; the short jobs are localrules (common.smk)
-    assert (res.stderr + res.stdout).count("submitted with SLURM jobid") == 18
+    # the 17 runs and the confirmation run are SLURM jobs; the short jobs are localrules (common.smk).
+    # Counted by Snakemake job id: a job retried (profile: retries: 1) is submitted twice, one job still.
+    submitted = set(re.findall(r"Job (\d+) has been submitted with SLURM jobid", res.stderr + res.stdout))
+    assert len(submitted) == 18, sorted(submitted)
     resp = pd.read_csv(tmp_path / "results" / "responses.csv", index_col="run")
     assert len(resp) == 17 and np.isfinite(resp["sigma_rail_seat"]).all()
     assert (resp["sigma_rail_seat"] > 0).all()
