@@ -1,5 +1,6 @@
-"""The documentation holds: every test the verification matrix names exists, every relative link of README.md
-and docs/*.md resolves, and no project file points outside the repository or at an issue tracker."""
+"""The documentation holds: the verification matrix is generated from the tests' ``verifies`` markers and up to
+date, every test it names exists, every relative link of README.md and docs/*.md resolves, and no project file
+points outside the repository or at an issue tracker."""
 
 import ast
 import re
@@ -7,6 +8,7 @@ from functools import cache
 from pathlib import Path
 
 import pytest
+import verification_matrix
 
 ROOT = Path(__file__).resolve().parents[1]
 MATRIX = ROOT / "docs" / "verification.md"
@@ -43,7 +45,61 @@ def test_the_matrix_names_many_tests():
     assert len(set(ids)) > 100, len(set(ids))
 
 
+def test_the_verification_matrix_is_generated_from_the_markers_and_up_to_date():
+    claims = verification_matrix.collect(ROOT)
+    assert len(claims) > 100, len(claims)
+    empty = set(verification_matrix.SECTIONS) - {c.section for c in claims}
+    assert not empty, f"sections of tests/verification_matrix.py that no test's verifies marker names: {empty}"
+    assert MATRIX.read_text(encoding="utf-8") == verification_matrix.render(claims), (
+        f"docs/verification.md is stale: run {verification_matrix.COMMAND}"
+    )
+
+
+def _matrix_of(tmp_path, source: str) -> str:
+    (tmp_path / "tests").mkdir()
+    (tmp_path / "tests" / "test_x.py").write_text(source, encoding="utf-8")
+    return verification_matrix.render(verification_matrix.collect(tmp_path))
+
+
+def test_a_marker_becomes_a_row_and_equal_claims_share_one(tmp_path):
+    marker = '@pytest.mark.verifies(section="contact", claim="F = k |x|", reference="analytical", tolerance="1e-12")'
+    text = _matrix_of(
+        tmp_path,
+        f"""
+import pytest
+{marker}
+def test_a(): pass
+@pytest.mark.parametrize("x", [1, 2])
+{marker}
+def test_b(x): pass
+@pytest.mark.verifies(section="contact", claim="another", reference="identity", tolerance="exact")
+def test_c(): pass
+""",
+    )
+    rows = [line for line in text.splitlines() if line.startswith("| ") and "| claim |" not in line]
+    assert rows == [
+        "| F = k \\|x\\| | tests/test_x.py::test_a, tests/test_x.py::test_b | analytical | 1e-12 |",
+        "| another | tests/test_x.py::test_c | identity | exact |",
+    ]
+
+
+@pytest.mark.parametrize(
+    "marker, message",
+    [
+        ('section="contact", claim="c", reference="r"', "needs the non-empty strings"),
+        ('section="nowhere", claim="c", reference="r", tolerance="t"', "is not one of"),
+        ('section="contact", claim=CLAIM, reference="r", tolerance="t"', "must be literal strings"),
+        ('"contact", claim="c", reference="r", tolerance="t"', "keyword arguments"),
+    ],
+)
+def test_a_malformed_marker_is_refused_naming_the_test(tmp_path, marker, message):
+    with pytest.raises(ValueError, match=message) as err:
+        _matrix_of(tmp_path, f"import pytest\n@pytest.mark.verifies({marker})\ndef test_a(): pass\n")
+    assert "tests/test_x.py:2 (test_a)" in str(err.value)
+
+
 def test_every_test_in_the_matrix_exists():
+    # the rows come from existing tests; this still checks the test names in the page's prose
     missing = []
     for rel, name in _matrix_ids():
         path = ROOT / rel

@@ -56,6 +56,9 @@ def data(full):
     )
 
 
+@pytest.mark.verifies(
+    section="doe", claim="full-factorial effects recover a synthetic model", reference="analytical", tolerance="1e-12"
+)
 def test_full_effects_recover_the_model(full, data):
     eff = full_effects(full, data)
     assert len(eff) == 256  # mean + 255 contrasts
@@ -81,6 +84,12 @@ def test_fraction_points_are_a_subset_with_the_study_run_ids(full, data):
 
 
 @pytest.mark.parametrize("name", ["2^(8-3)_IV", "2^(8-2)_V"])
+@pytest.mark.verifies(
+    section="doe",
+    claim="each fraction estimate is the sum of all its aliased full-factorial effects",
+    reference="identity",
+    tolerance="1e-10 of the scale",
+)
 def test_estimate_equals_the_sum_of_all_aliased_effects(full, data, name):
     frac = standard_design(name)
     eff = full_effects(full, data)
@@ -94,6 +103,9 @@ def test_estimate_equals_the_sum_of_all_aliased_effects(full, data, name):
     assert np.allclose(parts, table.aliased_sum)
 
 
+@pytest.mark.verifies(
+    section="doe", claim="which chain holds which interaction", reference="analytical", tolerance="1e-12"
+)
 def test_which_chain_holds_which_interaction(full, data):
     frac = standard_design("2^(8-3)_IV")
     eff = full_effects(full, data)

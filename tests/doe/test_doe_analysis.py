@@ -64,6 +64,12 @@ def synthetic(design):
 
 
 # --------------------------------------------------------------------------- effects
+@pytest.mark.verifies(
+    section="doe",
+    claim="effects and coefficients recovered exactly from a synthetic response",
+    reference="analytical",
+    tolerance="1e-12",
+)
 def test_effects_recovered_exactly(d83c):
     a = analyse(d83c, synthetic(d83c))
     t = a.effect_table("y1")
@@ -89,6 +95,12 @@ def test_effects_recovered_exactly(d83c):
     assert set(a.significant_terms("y2")) == {"D", "G", "AD=BG"}
 
 
+@pytest.mark.verifies(
+    section="doe",
+    claim="an effect is the difference of the means at the two levels; coefficients are least squares",
+    reference="second implementation (lstsq)",
+    tolerance="1e-12",
+)
 def test_effect_is_difference_of_means(d83c):
     rng = np.random.default_rng(1)
     r = pd.DataFrame({"y": rng.normal(size=33)}, index=d83c.run_ids)
@@ -105,6 +117,12 @@ def test_effect_is_difference_of_means(d83c):
     np.testing.assert_allclose(beta[1:], t["coefficient"].to_numpy()[1:], atol=1e-12)
 
 
+@pytest.mark.verifies(
+    section="doe",
+    claim="half fraction of a textbook example",
+    reference="publication (Montgomery)",
+    tolerance="pytest.approx default (1e-6)",
+)
 def test_montgomery_half_fraction_effects():
     # Montgomery Example 8.1: 2^(4-1), D = ABC (filtration rate); Table 8.4
     d = FactorialDesign.from_generators("ABCD", {"D": "ABC"})
@@ -121,6 +139,12 @@ def test_montgomery_half_fraction_effects():
 
 
 # --------------------------------------------------------------------------- Lenth
+@pytest.mark.verifies(
+    section="doe",
+    claim="Lenth's PSE, ME and SME on Montgomery's 2^4 filtration example",
+    reference="analytical (hand computation; Lenth 1989)",
+    tolerance="1e-4 (t quantiles)",
+)
 def test_lenth_worked_example():
     """Hand computation on Montgomery's 2^4 filtration effects (m = 15).
 
@@ -151,6 +175,12 @@ def test_lenth_worked_example():
         assert rr.t_sme == pytest.approx(sme_f, abs=0.01)
 
 
+@pytest.mark.verifies(
+    section="doe",
+    claim="Lenth significance and half-normal quantiles in a full analysis",
+    reference="publication (Montgomery)",
+    tolerance="pytest.approx default",
+)
 def test_lenth_in_analysis_of_full_2_4():
     d = FactorialDesign.full("ABCD")
     r = pd.DataFrame({"rate": FILTRATION}, index=d.factorial_runs)
@@ -170,6 +200,12 @@ def test_lenth_in_analysis_of_full_2_4():
 
 
 # --------------------------------------------------------------------------- curvature
+@pytest.mark.verifies(
+    section="doe",
+    claim="curvature check with one centre run",
+    reference="analytical",
+    tolerance="pytest.approx default",
+)
 def test_curvature_single_centre_run(d83c):
     a = analyse(d83c, synthetic(d83c))
     c = a.curvature
@@ -184,6 +220,12 @@ def test_curvature_single_centre_run(d83c):
     assert c.loc["y1", "note"] == "single centre run: no pure error; judged against Lenth's PSE"
 
 
+@pytest.mark.verifies(
+    section="doe",
+    claim="curvature judged against Lenth's PSE",
+    reference="analytical",
+    tolerance="pytest.approx default",
+)
 def test_curvature_rule_against_pse():
     d = FactorialDesign.full("ABCD", center_points=1)
     y = list(FILTRATION)
@@ -200,6 +242,12 @@ def test_curvature_rule_against_pse():
         assert bool(c["curvature_significant"]) is flagged
 
 
+@pytest.mark.verifies(
+    section="doe",
+    claim="curvature without centre runs, with replicated centres (pure error)",
+    reference="analytical",
+    tolerance="exact",
+)
 def test_curvature_without_and_with_replicated_centres():
     d = FactorialDesign.full("ABCD", center_points=2)
     r = pd.DataFrame({"rate": FILTRATION}, index=d.factorial_runs)
@@ -212,6 +260,12 @@ def test_curvature_without_and_with_replicated_centres():
 
 
 # --------------------------------------------------------------------------- empirical fn
+@pytest.mark.verifies(
+    section="doe",
+    claim="empirical function in coded units, extrapolation flag",
+    reference="analytical",
+    tolerance="pytest.approx default",
+)
 def test_empirical_function_and_extrapolation(d83c):
     a = analyse(d83c, synthetic(d83c))
     f = a.empirical_function("y1", terms="significant")
@@ -246,6 +300,9 @@ def test_empirical_function_and_extrapolation(d83c):
     assert fr.iloc[0]["term"] == "mean" and len(fr) == 7
 
 
+@pytest.mark.verifies(
+    section="doe", claim="predicted against simulated at every design point", reference="analytical", tolerance="1e-12"
+)
 def test_predicted_vs_simulated(d83c):
     a = analyse(d83c, synthetic(d83c))
     pvs = a.predicted_vs_simulated
@@ -258,6 +315,9 @@ def test_predicted_vs_simulated(d83c):
     assert cen["residual"] == pytest.approx(-0.9)  # the pure quadratic shows up at the centre
 
 
+@pytest.mark.verifies(
+    section="doe", claim="prediction from physical levels", reference="identity", tolerance="pytest.approx default"
+)
 def test_predict_physical(d83c):
     a = analyse(d83c, synthetic(d83c))
     f = a.empirical_function("y2", terms="all")
@@ -278,6 +338,12 @@ def brute_min(fn, factors):
     return y[i], tuple(V.iloc[i])
 
 
+@pytest.mark.verifies(
+    section="doe",
+    claim="best levels per response and combined",
+    reference="analytical",
+    tolerance="pytest.approx default",
+)
 def test_best_levels_each_and_combined(d83c):
     a = analyse(d83c, synthetic(d83c))
     fns = {r: a.empirical_function(r, terms="significant") for r in ("y1", "y2")}
@@ -301,6 +367,12 @@ def test_best_levels_each_and_combined(d83c):
     assert max(row["normalised_y1"], row["normalised_y2"]) == pytest.approx(best)
 
 
+@pytest.mark.verifies(
+    section="doe",
+    claim="the combined optimum in the box can be interior (grid search, local polish)",
+    reference="analytical",
+    tolerance="pytest.approx default",
+)
 def test_best_levels_box_can_be_interior():
     f1 = EmpiricalFunction("u", 1.0, {"A": 1.0}, {}, ("A", "B"))
     f2 = EmpiricalFunction("v", 1.0, {"A": -1.0, "B": 0.5}, {}, ("A", "B"))

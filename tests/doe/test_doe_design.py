@@ -79,6 +79,12 @@ def d83():
 TEXTBOOK_83 = {"ABCF", "ABDG", "CDFG", "BCDEH", "ADEFH", "ACEGH", "BEFGH"}
 
 
+@pytest.mark.verifies(
+    section="doe",
+    claim="the default 2^(8−3) design in Yates order, generated columns F = ABC, G = ABD, H = BCDE",
+    reference="identity",
+    tolerance="exact",
+)
 def test_default_design_runs_in_yates_order(d83):
     X = d83.coded
     assert X.index.name == "run"
@@ -96,6 +102,12 @@ def test_default_design_runs_in_yates_order(d83):
     assert len(set(map(tuple, X.to_numpy()))) == 32
 
 
+@pytest.mark.verifies(
+    section="doe",
+    claim="defining relation of the default design",
+    reference="second implementation (brute force over the columns); publication (Montgomery)",
+    tolerance="exact",
+)
 def test_default_defining_relation_matches_brute_force_and_textbook(d83):
     brute = brute_words(d83)
     assert set(brute) == TEXTBOOK_83
@@ -104,6 +116,9 @@ def test_default_defining_relation_matches_brute_force_and_textbook(d83):
     assert len(d83.defining_relation()) == 2**3 - 1
 
 
+@pytest.mark.verifies(
+    section="doe", claim="word-length pattern {4: 3, 5: 4}, resolution IV", reference="brute force", tolerance="exact"
+)
 def test_default_word_length_pattern_and_resolution(d83):
     wlp = d83.word_length_pattern()
     assert brute_wlp(brute_words(d83)) == {4: 3, 5: 4}
@@ -113,6 +128,7 @@ def test_default_word_length_pattern_and_resolution(d83):
     assert d83.name == "2^(8-3)_IV"
 
 
+@pytest.mark.verifies(section="doe", claim="main-effect aliases", reference="brute force", tolerance="exact")
 def test_default_main_effect_aliases_match_brute_force(d83):
     groups = brute_alias_groups(d83, 3)
     expected = {}
@@ -129,6 +145,12 @@ def test_default_main_effect_aliases_match_brute_force(d83):
     assert all(len(w) == 3 for v in got.values() for w in v)
 
 
+@pytest.mark.verifies(
+    section="doe",
+    claim="two-factor interaction chains (AB = CF = DG, CD = FG, …) and clear 2fis",
+    reference="brute force",
+    tolerance="exact",
+)
 def test_default_two_factor_chains_match_brute_force(d83):
     groups = brute_alias_groups(d83, 2)
     brute_chains = {frozenset(g) for g in groups if all(len(w) == 2 for w in g)}
@@ -150,6 +172,9 @@ def test_default_two_factor_chains_match_brute_force(d83):
     assert len(clear) == 13
 
 
+@pytest.mark.verifies(
+    section="doe", claim="alias classes partition the 31 contrasts", reference="identity", tolerance="exact"
+)
 def test_alias_classes_partition_the_contrasts(d83):
     classes = d83.alias_classes()
     assert len(classes) == 31
@@ -168,6 +193,12 @@ def test_centre_points_and_ids():
 
 
 # --------------------------------------------------------------------------- other designs
+@pytest.mark.verifies(
+    section="doe",
+    claim="resolution V 2^(8−2): words, pattern, every 2fi clear",
+    reference="brute force",
+    tolerance="exact",
+)
 def test_resolution_v_2_8_2():
     d = standard_design("2^(8-2)_V")
     brute = brute_words(d)
@@ -181,6 +212,9 @@ def test_resolution_v_2_8_2():
     FactorialDesign.from_generators(LETTERS, ["G=ABCD", "H=ABEF"], resolution=5)
 
 
+@pytest.mark.verifies(
+    section="doe", claim="full 2^8 has no words, 256 distinct runs", reference="identity", tolerance="exact"
+)
 def test_full_2_8_has_no_words():
     d = standard_design("2^8")
     assert d.n_runs == 256 and d.defining_relation() == []
@@ -208,6 +242,7 @@ def test_string_generators_equal_dict_generators(d83):
 
 
 # --------------------------------------------------------------------------- fold-over
+@pytest.mark.verifies(section="doe", claim="full fold-over of the default", reference="brute force", tolerance="exact")
 def test_full_fold_over_of_default(d83):
     f = d83.fold_over()
     X, X0 = f.coded, d83.coded
@@ -230,6 +265,9 @@ def test_full_fold_over_of_default(d83):
     }
 
 
+@pytest.mark.verifies(
+    section="doe", claim="single-factor fold-over clears that factor's 2fis", reference="brute force", tolerance="exact"
+)
 def test_single_factor_fold_over_clears_its_2fis(d83):
     f = d83.fold_over("A")
     assert f.n_runs == 64
@@ -249,6 +287,12 @@ def test_single_factor_fold_over_clears_its_2fis(d83):
     }
 
 
+@pytest.mark.verifies(
+    section="doe",
+    claim="fold-over of a resolution III design gives resolution IV",
+    reference="brute force; publication",
+    tolerance="exact",
+)
 def test_fold_over_of_resolution_iii_gives_iv():
     d = FactorialDesign.from_generators("ABCDEFG", ["D=AB", "E=AC", "F=BC", "G=ABC"])
     assert d.resolution == 3
@@ -264,6 +308,12 @@ def test_full_factorial_cannot_be_folded():
 
 
 # --------------------------------------------------------------------------- errors
+@pytest.mark.verifies(
+    section="doe",
+    claim="impossible designs are errors (no resolution V in 32 runs)",
+    reference="publication (table of 2^(k−p) designs)",
+    tolerance="message",
+)
 def test_impossible_resolution_v_in_32_runs():
     with pytest.raises(DesignError) as exc:
         FactorialDesign.from_generators(LETTERS, {"F": "ABC", "G": "ABD", "H": "BCDE"}, resolution=5)
@@ -324,6 +374,9 @@ def test_bad_factors_and_names():
         FactorialDesign.full("AB", center_points=-1)
 
 
+@pytest.mark.verifies(
+    section="doe", claim="maximum resolution table", reference="publication (Montgomery)", tolerance="exact"
+)
 def test_max_resolution_table():
     # Box-Hunter / Montgomery table of the highest resolution
     assert max_resolution(8, 3) == (4, True)
@@ -336,6 +389,7 @@ def test_max_resolution_table():
 
 
 # --------------------------------------------------------------------------- coding
+@pytest.mark.verifies(section="doe", claim="coded ↔ physical levels round trip", reference="identity", tolerance="1e-7")
 def test_coded_physical_round_trip(d83):
     levels = {f: (1.0 + i, 3.0 + 2 * i) for i, f in enumerate(LETTERS)}
     d = standard_design(center_points=1)

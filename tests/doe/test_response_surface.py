@@ -22,6 +22,12 @@ from railtrack.doe import (
 
 
 @pytest.mark.parametrize("k, runs", [(1, 2 + 2 + 1), (2, 4 + 4 + 1), (3, 8 + 6 + 1), (4, 16 + 8 + 1)])
+@pytest.mark.verifies(
+    section="doe",
+    claim="central composite design: run counts and levels",
+    reference="analytical (2^k + 2k + 1)",
+    tolerance="exact",
+)
 def test_ccd_run_count_and_levels(k, runs):
     d = central_composite("ABCD"[:k])
     assert len(d) == runs
@@ -35,6 +41,9 @@ def test_ccd_run_count_and_levels(k, runs):
     assert ((ax[list("ABCD"[:k])] != 0).sum(axis=1) == 1).all()
 
 
+@pytest.mark.verifies(
+    section="doe", claim="CCD axial distance α and centre points", reference="analytical", tolerance="exact"
+)
 def test_ccd_alpha_and_centre_points():
     d = central_composite("AB", alpha=1.5, center_points=3)
     assert len(d) == 4 + 4 + 3 and d.A.abs().max() == 1.5
@@ -46,6 +55,7 @@ def test_ccd_alpha_and_centre_points():
 
 
 @pytest.mark.parametrize("k", [1, 2, 3, 4])
+@pytest.mark.verifies(section="doe", claim="3^k design run count", reference="analytical", tolerance="exact")
 def test_three_level_run_count(k):
     d = three_level("ABCD"[:k])
     assert len(d) == 3**k
@@ -55,6 +65,7 @@ def test_three_level_run_count(k):
     assert list(d["A"].iloc[:3]) == [-1.0, 0.0, 1.0]
 
 
+@pytest.mark.verifies(section="doe", claim="quadratic model terms", reference="analytical", tolerance="exact")
 def test_quadratic_terms():
     labels = [t for t, _ in quadratic_terms("ABC")]
     assert labels == ["A", "B", "C", "AB", "AC", "BC", "A^2", "B^2", "C^2"]
@@ -90,6 +101,12 @@ def _truth(df):
 
 
 @pytest.mark.parametrize("make", [lambda: central_composite("ABC"), lambda: three_level("ABC")])
+@pytest.mark.verifies(
+    section="doe",
+    claim="the quadratic fit recovers known coefficients exactly",
+    reference="analytical",
+    tolerance="1e-12",
+)
 def test_fit_recovers_known_quadratic_exactly(make):
     d = make()
     y = pd.Series(_truth(d), index=d.index)
@@ -130,6 +147,12 @@ def _bowl(centre, scale=1.0, offset=5.0):
     return EmpiricalFunction("bowl", intercept, coefs, reps, tuple(fs))
 
 
+@pytest.mark.verifies(
+    section="doe",
+    claim="optimum of a known bowl, inside the box and on its boundary",
+    reference="analytical",
+    tolerance="1e-5 (location), 1e-9 (value)",
+)
 def test_optimum_of_a_known_bowl_inside_and_on_the_boundary():
     inside = _bowl({"A": 0.31, "B": -0.47})
     out = optimise({"y": inside}, "AB", criterion="each", grid=11)
@@ -144,6 +167,12 @@ def test_optimum_of_a_known_bowl_inside_and_on_the_boundary():
     assert row["objective"] == pytest.approx(5.0 + 0.8**2, abs=1e-9)
 
 
+@pytest.mark.verifies(
+    section="doe",
+    claim="canonical analysis: stationary point and nature of a bowl and a saddle",
+    reference="analytical",
+    tolerance="pytest.approx default",
+)
 def test_canonical_analysis_of_a_bowl_and_a_saddle():
     ca = canonical_analysis(_bowl({"A": 0.2, "B": -0.4, "C": 0.1}), "ABC")
     assert ca["nature"] == "minimum" and ca["inside_box"]
@@ -153,6 +182,12 @@ def test_canonical_analysis_of_a_bowl_and_a_saddle():
     assert canonical_analysis(saddle, "AB")["nature"] == "saddle"
 
 
+@pytest.mark.verifies(
+    section="doe",
+    claim="combined criterion balances two responses",
+    reference="analytical; grid search",
+    tolerance="1e-6",
+)
 def test_combined_criterion_balances_two_responses():
     # y1 grows with A, y2 falls with A; both 1 at A = 0: the min of max(y1, y2) is at their crossing
     y1 = EmpiricalFunction("y1", 1.0, {"A": 0.5}, {"A": "A"}, ("A", "B"))

@@ -134,6 +134,12 @@ CONTACTS = {
 
 
 @pytest.mark.parametrize("contact", list(CONTACTS))
+@pytest.mark.verifies(
+    section="interaction",
+    claim="the exponential integrator stepped in blocks reproduces the step-by-step recurrence: Hertz and linear contact with and without the residual terms, the rigid eq. (6); blocks of 11 in chunks of 64 steps and the default 32 in one chunk (neither divides the 1470 steps); the same info keys",
+    reference="previous method (the per-step loop, kept in the test)",
+    tolerance="1e-12 of each history's maximum (6e-15 to 3e-14 measured)",
+)
 def test_block_integrator_matches_step_by_step(contact, monkeypatch):
     """Blocks of 11 steps in chunks of 64 (neither divides the other nor the step count), and the
     default block length in one chunk, reproduce the per-step loop to round-off."""
@@ -147,6 +153,12 @@ def test_block_integrator_matches_step_by_step(contact, monkeypatch):
     assert blocked.info.keys() == ref.info.keys()
 
 
+@pytest.mark.verifies(
+    section="interaction",
+    claim="the same with Hertz contact lost and regained inside blocks",
+    reference="previous method",
+    tolerance="1e-12; the same loss intervals",
+)
 def test_block_integrator_with_loss_of_contact(monkeypatch):
     """Hertz contact lost and regained five times (stiff, wide supports at 200 km/h): the contact
     solve switches to F = 0 and back inside blocks; 60 mode pairs with the residual terms."""
@@ -158,6 +170,12 @@ def test_block_integrator_with_loss_of_contact(monkeypatch):
     assert blocked.info["contact_loss_intervals"] == ref.info["contact_loss_intervals"]
 
 
+@pytest.mark.verifies(
+    section="interaction",
+    claim="the block length keeps the modulus of E^-p within exp(230) for strongly damped modes; one-step blocks give the same histories",
+    reference="analytical bound; previous method",
+    tolerance="exact; 1e-12",
+)
 def test_block_length_bounds_the_powers_of_strongly_damped_modes(monkeypatch):
     """The block length keeps |E|^-(B-1) <= exp(BLOCK_DECAY); with a small BLOCK_DECAY the blocks
     of the short track shrink (here to single steps) and the result is unchanged."""
@@ -184,6 +202,12 @@ def test_block_length_bounds_the_powers_of_strongly_damped_modes(monkeypatch):
     assert_same_histories(ref, small)
 
 
+@pytest.mark.verifies(
+    section="interaction",
+    claim="the wheel's block kernels are the trapezoidal rule applied step by step (update and predictor)",
+    reference="second implementation",
+    tolerance="1e-14 (x), 1e-13 (v)",
+)
 def test_wheel_block_kernels_are_the_trapezoidal_rule():
     """x and v after 1..n steps from the block kernels equal TrapezoidalWheel.update applied step by step."""
     rng = np.random.default_rng(3)
@@ -206,6 +230,12 @@ def test_wheel_block_kernels_are_the_trapezoidal_rule():
         )
 
 
+@pytest.mark.verifies(
+    section="interaction",
+    claim="the sparse interpolation of the mode shapes along the path is the four-DOF sum of the gathered shapes; the contact vectors g, c are unchanged",
+    reference="previous dense method",
+    tolerance="1e-14 of the maximum",
+)
 def test_path_interpolation_is_the_gathered_sum():
     """N^T phi (and N'^T phi) at every step from the sparse interpolation equal the sum over the
     four element DOFs of the gathered mode shapes (the previous dense (m, 4, r) formation)."""
@@ -222,6 +252,12 @@ def test_path_interpolation_is_the_gathered_sum():
         np.testing.assert_allclose(on_path(S, phi[used]), want, rtol=0, atol=1e-14 * np.abs(want).max())
 
 
+@pytest.mark.verifies(
+    section="interaction",
+    claim="the sparse interpolation of the mode shapes along the path is the four-DOF sum of the gathered shapes; the contact vectors g, c are unchanged",
+    reference="previous dense method",
+    tolerance="1e-14 of the maximum",
+)
 def test_contact_vectors_unchanged_by_the_sparse_formation():
     """contact_vectors on a real track (phi scaled on the path's DOFs, then interpolated) equals
     g = N^T phi / a and c = N^T phi w formed densely, step by step."""

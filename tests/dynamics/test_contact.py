@@ -22,6 +22,12 @@ COMPLIANCES = [0.0, 1e-13, 1e-11, 1e-10, 1e-9, 1e-8, 1e-6]
 
 
 @pytest.mark.parametrize("c", COMPLIANCES)
+@pytest.mark.verifies(
+    section="contact",
+    claim="Hertz contact solves its scalar contact equation",
+    reference="identity",
+    tolerance="residual 1e-10",
+)
 def test_hertz_solves_the_scalar_contact_equation(c):
     law = HertzContact(CH)
     for D in APPROACHES:
@@ -34,6 +40,12 @@ def test_hertz_solves_the_scalar_contact_equation(c):
 
 
 @pytest.mark.parametrize("c", [1e-11, 1e-9, 1e-7])
+@pytest.mark.verifies(
+    section="contact",
+    claim="Hertz root against an independent bracketed root finder (brentq)",
+    reference="second solver",
+    tolerance="1e-10",
+)
 def test_hertz_matches_an_independent_root(c):
     """Closed-form root in the contact deformation d: D - c C_H d^1.5 - d = 0 (bracketed, brentq)."""
     law = HertzContact(CH)
@@ -44,6 +56,12 @@ def test_hertz_matches_an_independent_root(c):
         assert law.solve(D, c, 0.0) == pytest.approx(F_ref, rel=1e-10)
 
 
+@pytest.mark.verifies(
+    section="contact",
+    claim="without compliance the solution is F = C_H δ^1.5",
+    reference="analytical",
+    tolerance="1e-12",
+)
 def test_hertz_without_compliance_is_the_hertz_law():
     law = HertzContact(CH)
     for D in (1e-7, 1e-5, 2e-4):
@@ -51,6 +69,12 @@ def test_hertz_without_compliance_is_the_hertz_law():
         assert law.solve(D, 0.0, 0.0) == pytest.approx(CH * D**1.5, rel=1e-12)
 
 
+@pytest.mark.verifies(
+    section="contact",
+    claim="loss of contact gives exactly zero force, never tensile",
+    reference="identity",
+    tolerance="exact",
+)
 def test_hertz_loss_of_contact():
     law = HertzContact(CH)
     assert law.can_separate
@@ -66,6 +90,7 @@ def test_hertz_loss_of_contact():
     assert 0.0 < Fs[1] <= CH * Ds[1] ** 1.5
 
 
+@pytest.mark.verifies(section="contact", claim="deformation inverts the law", reference="identity", tolerance="1e-13")
 def test_hertz_deformation_inverts_the_law():
     law = HertzContact(CH)
     for F in (1.0, 1e3, 99e3, 5e5):
@@ -75,6 +100,12 @@ def test_hertz_deformation_inverts_the_law():
     assert law.deformation(-10.0) == 0.0  # no deformation without contact
 
 
+@pytest.mark.verifies(
+    section="contact",
+    claim="how the compliance is split does not change the force",
+    reference="identity",
+    tolerance="1e-13",
+)
 def test_hertz_split_of_compliance_does_not_matter():
     law = HertzContact(CH)
     D = 9e-4
@@ -83,6 +114,9 @@ def test_hertz_split_of_compliance_does_not_matter():
     assert law.solve(D, 2e-9, 6e-9) == pytest.approx(ref, rel=1e-13)
 
 
+@pytest.mark.verifies(
+    section="contact", claim="linear contact: F = D / (β + g + 1/k_c)", reference="analytical", tolerance="1e-13"
+)
 def test_linear_contact_closed_form():
     law = LinearContact(KC)
     assert not law.can_separate
@@ -94,6 +128,7 @@ def test_linear_contact_closed_form():
     assert law.deformation(1.2e3) == pytest.approx(1e-6, rel=1e-13)
 
 
+@pytest.mark.verifies(section="contact", claim="rigid contact closed form", reference="analytical", tolerance="1e-14")
 def test_rigid_contact_closed_form():
     law = RigidContact()
     assert not law.can_separate
@@ -101,6 +136,12 @@ def test_rigid_contact_closed_form():
     assert law.solve(1e-6, 1e-9, 1e-9) == pytest.approx(1e-6 / 2e-9, rel=1e-14)
 
 
+@pytest.mark.verifies(
+    section="contact",
+    claim="Hertz linearised at F₀: k_H = 1.5 C_H^(2/3) F₀^(1/3) = 1.39e9 N/m at 99 kN",
+    reference="analytical",
+    tolerance="1e-6 (derivative), 1 % (value)",
+)
 def test_hertz_linearisation_at_the_static_load():
     """Around F0 the Hertz spring acts like k_H = 1.5 C_H^(2/3) F0^(1/3) (1.39e9 N/m at 99 kN)."""
     law = HertzContact(CH)

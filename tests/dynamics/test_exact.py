@@ -35,6 +35,12 @@ def two_member_condensed(s, L, *props):
 
 # ------------------------------------------------------------------ single member
 @pytest.mark.parametrize("kGA, rhoI", [(KGA, RHOI), (np.inf, 0.0)])
+@pytest.mark.verifies(
+    section="exact",
+    claim="exact member at ω = 0 is the static Timoshenko stiffness",
+    reference="analytical",
+    tolerance="1e-12",
+)
 def test_member_static_limit(kGA, rhoI):
     Ks = closed_form_stiffness(0.3, EI, kGA)
     for s in (0.0, 1e-6j, 1e-3j):
@@ -42,6 +48,12 @@ def test_member_static_limit(kGA, rhoI):
         assert np.allclose(K, Ks, rtol=1e-12, atol=1e-12 * abs(Ks).max())
 
 
+@pytest.mark.verifies(
+    section="exact",
+    claim="exact member is symmetric; its low-frequency expansion gives the consistent mass",
+    reference="analytical",
+    tolerance="1e-5",
+)
 def test_member_symmetric_and_low_frequency_mass():
     # first-order in s^2: K(s) = K0 + s^2 M_exact + ...; the FE consistent mass of one EB element
     # is the first term of the expansion of the exact member (Przemieniecki), so they agree closely
@@ -59,6 +71,12 @@ def test_member_symmetric_and_low_frequency_mass():
 @pytest.mark.parametrize("L", [0.3, 3.0, 40.0])
 @pytest.mark.parametrize("f", [50.0, 1000.0, 3000.0])
 @pytest.mark.parametrize("kind", ["rail", "sleeper_on_ballast", "euler"])
+@pytest.mark.verifies(
+    section="exact",
+    claim="two exact half members condensed equal the exact member, also at 3 kHz",
+    reference="identity",
+    tolerance="1e-9",
+)
 def test_member_exact_under_subdivision_and_stable_at_high_frequency(L, f, kind):
     """Two exact half members condensed = the exact member (no mesh error), also for long stiff members at 3 kHz."""
     props = {
@@ -75,6 +93,12 @@ def test_member_exact_under_subdivision_and_stable_at_high_frequency(L, f, kind)
     assert np.max(np.abs(K - K2) / np.sqrt(scale)) < 1e-9
 
 
+@pytest.mark.verifies(
+    section="exact",
+    claim="the decaying-exponential and transfer-matrix formulations agree at their switch",
+    reference="second formulation",
+    tolerance="1e-9",
+)
 def test_member_formulations_agree_at_the_switch(monkeypatch):
     """The decaying-exponential basis and the transfer-matrix form give the same matrix."""
     for f, L, kf, cf in [
@@ -90,6 +114,12 @@ def test_member_formulations_agree_at_the_switch(monkeypatch):
         assert np.abs(Ka - Kb).max() < 1e-9 * np.abs(Kb).max()
 
 
+@pytest.mark.verifies(
+    section="exact",
+    claim="the wavenumbers solve the Timoshenko dispersion relation",
+    reference="analytical",
+    tolerance="1e-10",
+)
 def test_wavenumbers_solve_the_dispersion_relation():
     w = 2 * np.pi * np.array([10.0, 800.0, 3000.0])
     rho, I, A = RHOA / 7.6e-3, EI / 2.1e11, 7.6e-3
@@ -124,6 +154,12 @@ def _ss_frequencies(L, n, EI_, kGA, rhoA, rhoI):
 
 
 @pytest.mark.parametrize("theory", ["timoshenko", "euler"])
+@pytest.mark.verifies(
+    section="exact",
+    claim="pinned–pinned member: exact eigenfrequencies (both Timoshenko branches) by Newton on eq. (3)",
+    reference="analytical",
+    tolerance="1e-12 (Euler), 1e-10 (root)",
+)
 def test_simply_supported_member_natural_frequencies(theory):
     """Exact eigenvalues of a pinned-pinned member (lower and upper Timoshenko branch) by Newton on eq. (3)."""
     L = 0.6
@@ -144,6 +180,12 @@ def test_simply_supported_member_natural_frequencies(theory):
             assert abs(s.real) < 1e-8 * abs(s)
 
 
+@pytest.mark.verifies(
+    section="exact",
+    claim="pinned–pinned frequency of UIC60 on 0.6 m: about 1068 Hz Timoshenko, 1423 Hz Euler",
+    reference="publication (reference values of the pinned–pinned formula, see below)",
+    tolerance="2 % (Timoshenko), 1 % (Euler)",
+)
 def test_pinned_pinned_reference_values():
     # docs/verification.md: UIC60, S = 0.6 m: 1423 Hz Euler, about 1068 Hz Timoshenko with kappa = 0.4
     tr = ExactTrack(track_only({"track": {"n_bays": 5, "sleeper_spacing": 0.6, "rail": {"section": "UIC60"}}}))
@@ -153,6 +195,12 @@ def test_pinned_pinned_reference_values():
 
 
 @pytest.mark.parametrize("f", [0.0, 80.0, 300.0, 1000.0, 3000.0])
+@pytest.mark.verifies(
+    section="exact",
+    claim="Euler rail on a continuous viscoelastic support: α = −(1+i)/(4EIκ³), static 1/(8EIβ³)",
+    reference="analytical",
+    tolerance="1e-9; 1e-12 static",
+)
 def test_infinite_beam_receptance_limit(f):
     """Euler rail on a continuous viscoelastic support: alpha = -(1+i)/(4 EI kappa^3) (docs/verification.md)."""
     k, c, L = 1.0e8, 1.0e5, 200.0
@@ -180,6 +228,12 @@ def small():
     return ExactTrack(track_only(SMALL))
 
 
+@pytest.mark.verifies(
+    section="exact",
+    claim="the track matrix is symmetric, finite, with the documented DOF layout",
+    reference="identity",
+    tolerance="1e-14",
+)
 def test_track_matrix_structure(small):
     fe = TrackModel(parse_model(_with_mesh(small.model, 4, 2)))
     E = small.matrix(2j * np.pi * 700)
@@ -215,6 +269,12 @@ def receptance_errors(small):
     return out
 
 
+@pytest.mark.verifies(
+    section="exact",
+    claim="FE receptance over a sleeper and at midspan converges to the exact one",
+    reference="convergence against the exact track",
+    tolerance="error at least halves per refinement; < 1 % at the finest mesh",
+)
 def test_fe_receptance_converges_to_exact(receptance_errors):
     for x, errs in receptance_errors.items():
         worst = [e.max() for e in errs]
@@ -222,6 +282,12 @@ def test_fe_receptance_converges_to_exact(receptance_errors):
         assert worst[-1] < 0.01, (x, worst)
 
 
+@pytest.mark.verifies(
+    section="exact",
+    claim="static receptance is real and positive and equals the FE static flexibility",
+    reference="second solver",
+    tolerance="1e-4",
+)
 def test_receptance_high_frequency_and_static(small):
     S = small.spacing
     H = small.receptance(2 * np.pi * np.array([0.0, 3000.0]), 2.5 * S)
@@ -240,6 +306,12 @@ def test_receptance_high_frequency_and_static(small):
         {"rail": {"theory": "euler-bernoulli"}},
         {"sleeper": {"model": "rigid"}},
     ],
+)
+@pytest.mark.verifies(
+    section="exact",
+    claim="rigid sleepers, Euler rail, other end conditions: FE matches exact",
+    reference="convergence against the exact track",
+    tolerance="< 1 % at 8/4 elements, error ÷ 4 from 2/1",
 )
 def test_receptance_variants_match_fe(change):
     model = track_only({"track": {"n_bays": 4, **change}})
@@ -262,6 +334,12 @@ def eigen(small):
     return fe, bases, modes
 
 
+@pytest.mark.verifies(
+    section="exact",
+    claim="exact eigenpairs make E_t(sₙ) singular (eq. 3), 20 distinct roots",
+    reference="identity",
+    tolerance="residual 1e-12",
+)
 def test_exact_eigenpairs_solve_eq3(eigen, small):
     _, _, modes = eigen
     assert len(modes.lam) == 20
@@ -273,6 +351,12 @@ def test_exact_eigenpairs_solve_eq3(eigen, small):
     assert len(np.unique(np.round(modes.lam, 3))) == 20
 
 
+@pytest.mark.verifies(
+    section="exact",
+    claim="FE eigenvalues and normalisation constants aₙ converge to the exact ones",
+    reference="convergence",
+    tolerance="λ: 1e-3 at 16/8, 2e-3 at 8/4; aₙ: 5e-3",
+)
 def test_fe_eigenvalues_converge_to_exact(eigen, small):
     fe, bases, modes = eigen
     lam_err, a_err = [], []
@@ -302,6 +386,12 @@ def test_exact_modes_default_start():
     assert np.all(np.diff(modes.frequencies) > 0)
 
 
+@pytest.mark.verifies(
+    section="exact",
+    claim="FE rail receptance: two load points solved together equal each point's own solve; the mesh converges below 500 Hz",
+    reference="identity; convergence against the exact track",
+    tolerance="1e-12; error falls 2/1 → 4/2 elements, < 5 %",
+)
 def test_receptance_comparison():
     out = receptance_comparison(track_only({"track": {"n_bays": 6}}), f_max=3000, n_freq=60, meshes=((2, 1), (4, 2)))
     assert out["exact"].shape == (60, 2) and len(out["fe"]) == 2

@@ -40,6 +40,12 @@ def _dense_secular(poles, res, b1, b2):
     return np.linalg.eigvals(D + np.outer(u, w))
 
 
+@pytest.mark.verifies(
+    section="guards",
+    claim="the guards' structured (secular-equation) roots equal the dense eigenvalues of random diagonal-plus-rank-one matrices, unstable and real roots included; uncertified cases are reported",
+    reference="second solver (LAPACK eigenvalues)",
+    tolerance="every root within 1e-10 of max |root|; max Re to 1e-8",
+)
 def test_random_diagonal_plus_rank_one():
     """Random conjugate pole pairs in the left half plane, residues large enough to push roots across the
     axis and, in some cases, onto the real axis (the conjugate-symmetric iteration cannot reach those)."""
@@ -62,6 +68,12 @@ def test_random_diagonal_plus_rank_one():
     assert n_ok >= 22 and n_unstable >= 10 and n_real >= 2, (n_ok, n_unstable, n_real)
 
 
+@pytest.mark.verifies(
+    section="guards",
+    claim="coinciding poles (a double root) are not certified",
+    reference="identity",
+    tolerance="flagged",
+)
 def test_uncertified_roots_are_reported():
     """Coinciding poles make P(s) = s^2 prod(s - p) f(s) share a factor with an approximation's neighbour: a
     double pole here is a double root, whose inclusion discs overlap: reported, not guessed."""
@@ -90,6 +102,12 @@ def centre_solver():
 
 
 @pytest.mark.parametrize("changes", [{}, {"wheel__contact": "linear", "wheel__contact_stiffness": 1e10}])
+@pytest.mark.verifies(
+    section="guards",
+    claim="on the centre-point track (Hertz and the stiff linear contact of the sweep) the coupled eigenvalues and the step spectral radii (at the run's step and 7.9e-4 / 8.1e-4 s around the limit) equal the dense ones, same stability decision",
+    reference="second solver (dense eigenvalues, the previous method)",
+    tolerance="roots 1e-12 of max |root|, growth rate 1e-9, radii 1e-12 [measured 7e-14, 3e-15]",
+)
 def test_centre_track_against_dense(centre_solver, changes):
     """The default model (Hertz) and the stiff contact of the stability-limit sweep: coupled eigenvalues at the
     path samples and step spectral radii at the probe steps, at the run's step and near the limit (8.0e-4 s)."""

@@ -57,6 +57,12 @@ def _unguarded(monkeypatch, model):
 
 
 @pytest.mark.parametrize("factor", [0.9, 0.97, 1.03, 1.1, 1.3])
+@pytest.mark.verifies(
+    section="guards",
+    claim="the derived step-stability limit is real: inside it runs stay at about 1.03 F₀, 1.03, 1.1 and 1.3 times it diverge unguarded, the guard refuses beyond it",
+    reference="convergence (sweep of the step)",
+    tolerance="spectral radius ≤ 1 + 1e-9; guard at most 3 % conservative",
+)
 def test_stability_limit_sweep(factor, stiff_centre, stiff_limit, monkeypatch):
     """Inside the derived limit (8.0e-4 s) the guard passes and the run stays at ~1.03 F0; beyond it the guard
     refuses. Unguarded, 1.03, 1.1 and 1.3 times the limit all diverge (contact force > 1e6 F0): the limit is
@@ -81,6 +87,12 @@ def test_stability_limit_sweep(factor, stiff_centre, stiff_limit, monkeypatch):
 @pytest.mark.parametrize(
     "changes, words", [({"solver__residual": False}, "unstable at 100 %"), ({"wheel__mass": 1.0}, "unstable at 100 %")]
 )
+@pytest.mark.verifies(
+    section="guards",
+    claim="an unstable coupled model (no residual, or a 1 kg wheel) is refused; unguarded it overshoots the direct solver",
+    reference="second solver",
+    tolerance="> 3 × the direct maximum",
+)
 def test_unstable_coupled_model_is_refused(changes, words, monkeypatch):
     """The truncated modal track without residual terms, or under a 1 kg wheel, makes the coupled model unstable
     (unguarded: contact force 4.7 F0 and 43 F0 where the direct solver gives 1.04 F0 and 1.00 F0)."""
@@ -94,6 +106,12 @@ def test_unstable_coupled_model_is_refused(changes, words, monkeypatch):
     assert F.max() > 3.0 * F_direct.max()
 
 
+@pytest.mark.verifies(
+    section="guards",
+    claim="a non-finite value in any history is refused, naming the history and the first bad step; with residual terms the modal static flexibility is exact",
+    reference="identity (K⁻¹)",
+    tolerance="static error < 1e-6",
+)
 def test_nan_in_any_history_is_refused():
     res = simulate(SMALL)
     for name in ("contact_force", "sigma_rail_seat", "sigma_rail"):
@@ -109,6 +127,12 @@ def test_nan_in_any_history_is_refused():
     assert res.info["guard_static_error"] < 1e-6  # residual terms: the modal static flexibility is exact
 
 
+@pytest.mark.verifies(
+    section="guards",
+    claim="the default run records finite guard figures; contact stiffness 1.5 C_H^(2/3) F₀^(1/3)",
+    reference="analytical",
+    tolerance="pytest.approx default (1e-6)",
+)
 def test_default_run_records_its_guard_figures():
     with warnings.catch_warnings():
         warnings.simplefilter("error", guards.RailtrackAccuracyWarning)  # the small model is inside every bound
@@ -145,6 +169,12 @@ def test_default_run_records_its_guard_figures():
             "irregularity wavelength",
         ),
     ],
+)
+@pytest.mark.verifies(
+    section="guards",
+    claim="accuracy warnings fire where the step, mode band or static check leave the stated accuracy",
+    reference="guard thresholds",
+    tolerance="as in [guards.md](guards.md)",
 )
 def test_accuracy_warnings(changes, words):
     with pytest.warns(guards.RailtrackAccuracyWarning, match=words):

@@ -82,6 +82,12 @@ def test_centre_point_model_is_the_papers(centre_point):
     assert result.info["n_steps"] == 9720  # 27 bays (2 .. 29) of 0.5 m at 100 km/h, dt = 5e-5 s
 
 
+@pytest.mark.verifies(
+    section="interaction",
+    claim="modal solver (116 pairs + residual) against the direct Newmark solver on the centre-point track: maxima of σA, σB, σC and F, their sections, the force history in the zone",
+    reference="second solver",
+    tolerance="0.5 % (≤ 0.21 % measured); history 1 % of F₀",
+)
 def test_modal_vs_direct_centre_point(centre_point):
     """Maxima of sigma_A, sigma_B, sigma_C and the contact force agree within 0.5 %.
 
@@ -112,6 +118,12 @@ MODE_COUNTS = (58, 116, 173)
 
 
 @pytest.mark.parametrize("n_modes", MODE_COUNTS)
+@pytest.mark.verifies(
+    section="interaction",
+    claim="with residual terms 58 mode pairs already give the maxima",
+    reference="second solver; convergence",
+    tolerance="0.5 %",
+)
 def test_modal_with_residual_converged_at_few_modes(centre_point, n_modes):
     """With the residual flexibility even 58 mode pairs (up to ~190 Hz) give the maxima to 0.5 %."""
     _, md = centre_point(method="direct")
@@ -120,6 +132,12 @@ def test_modal_with_residual_converged_at_few_modes(centre_point, n_modes):
         assert rel_dev(mm[key]["value"], md[key]["value"]) < 0.005, (n_modes, key)
 
 
+@pytest.mark.verifies(
+    section="interaction",
+    claim="without residual terms the wheel runs below its static level (the paper's truncation error) and converges slowly; with them it is centred on the static level",
+    reference="second solver; convergence",
+    tolerance="mean 1 ± 0.005; residual error < 0.1 × truncation error",
+)
 def test_mode_convergence_and_residual_terms(centre_point):
     """Convergence with the number of modes, with and without the residual terms.
 
@@ -171,6 +189,12 @@ SLOW = dict(wheel__speed=0.25, solver__time_step=2e-3, solver__n_modes=40)
 
 
 @pytest.mark.parametrize("method", ["modal", "direct"])
+@pytest.mark.verifies(
+    section="interaction",
+    claim="walking speed: the dynamic response is the static influence line",
+    reference="analytical (static solution)",
+    tolerance="stresses 5e-3 of max; F/F₀ and x_a/x_stat 5e-4",
+)
 def test_quasi_static_limit(method):
     r = simulate(model(solver__method=method, **SLOW))
     mx = maxima(r)
@@ -186,6 +210,12 @@ def test_quasi_static_limit(method):
     assert mx["wheel_displacement"]["normalised"] == pytest.approx(1.0, abs=5e-4)
 
 
+@pytest.mark.verifies(
+    section="interaction",
+    claim="the same slow run with 40 modes and no residual is 7–9 % below static",
+    reference="analytical",
+    tolerance="< 0.95 (wheel), < 0.9 (σC)",
+)
 def test_quasi_static_without_residual_shows_truncation_error():
     """The same slow run with 40 modes and no residual: wheel 7-9 % below static everywhere."""
     r = simulate(model(solver__method="modal", solver__residual=False, **SLOW))
@@ -194,6 +224,12 @@ def test_quasi_static_without_residual_shows_truncation_error():
     assert maxima(r)["sigma_rail"]["normalised"] < 0.9
 
 
+@pytest.mark.verifies(
+    section="interaction",
+    claim="rail element interior flexibility: zero at nodes, Euler a³b³/(3EIL³), Timoshenko ≈ L/(4κGA) at midspan",
+    reference="analytical",
+    tolerance="1e-10",
+)
 def test_element_flexibility_closed_forms():
     """Rail element-interior flexibility: zero at nodes; EB a^3 b^3/(3 EI L^3); Timoshenko ~ L/(4 kGA) at midspan."""
     for theory in ("euler-bernoulli", "timoshenko"):
@@ -218,6 +254,12 @@ def test_element_flexibility_closed_forms():
         )
 
 
+@pytest.mark.verifies(
+    section="interaction",
+    claim="maxima independent of the rail mesh (4 vs 8 elements per bay)",
+    reference="convergence",
+    tolerance="0.2 % (0.05 % measured)",
+)
 def test_mesh_convergence_of_maxima_timoshenko():
     """The maxima must not depend on the rail mesh (4 vs 8 elements per bay) beyond 0.2 %.
 
@@ -268,6 +310,12 @@ def sleeper_passing(theory, spacing, speed, method="modal"):
 
 @pytest.mark.parametrize("theory", ["euler-bernoulli", "timoshenko"])
 @pytest.mark.parametrize("spacing, kmh", [(0.5, 80.0), (0.6, 120.0)])
+@pytest.mark.verifies(
+    section="interaction",
+    claim="rigid sleepers: the force ripple is at the sleeper-passing frequency v/S, mean F₀, periodic",
+    reference="analytical",
+    tolerance="frequency 1 %; mean 0.2 %; periodic to 1 % of F₀",
+)
 def test_comparison_mode_sleeper_passing_frequency(theory, spacing, kmh):
     v = kmh / 3.6
     r, F, f, P = sleeper_passing(theory, spacing, v)
@@ -291,6 +339,12 @@ def test_comparison_mode_sleeper_passing_frequency(theory, spacing, kmh):
     assert np.abs(F[-per:] - F[-2 * per : -per]).max() < 0.01 * F0
 
 
+@pytest.mark.verifies(
+    section="interaction",
+    claim="a Timoshenko rail ripples more than Euler; the direct solver reproduces the modal ripple",
+    reference="second solver",
+    tolerance="> 10 % more; 2 %",
+)
 def test_comparison_mode_shear_and_direct_solver():
     """Timoshenko rail ripples more than Euler-Bernoulli (~15 % on the peak
     from sleeper passing); the direct solver reproduces the modal ripple."""
@@ -318,6 +372,12 @@ def bouncing():
 
 
 @pytest.mark.parametrize("method", ["modal", "direct"])
+@pytest.mark.verifies(
+    section="interaction",
+    claim="Hertz contact lost and recovered, reported, impacts on landing",
+    reference="identity (Hertz approach in contact, free fall F₀/Mₐ in flight)",
+    tolerance="approach 1e-12 m; free fall 1e-6",
+)
 def test_hertz_loss_and_recovery_of_contact(bouncing, method):
     r = bouncing[method]
     F, x_a, w = r.contact_force, r.wheel_displacement, r.rail_displacement
@@ -345,6 +405,12 @@ def test_hertz_loss_and_recovery_of_contact(bouncing, method):
     assert np.allclose(acc[flying], w_.static_load / w_.mass, rtol=1e-6)
 
 
+@pytest.mark.verifies(
+    section="interaction",
+    claim="modal and direct solvers lose and regain contact at the same positions and land with the same impact",
+    reference="second solver",
+    tolerance="5 steps (0.5 cm); impact 2 %",
+)
 def test_loss_of_contact_modal_agrees_with_direct(bouncing):
     """The two solvers lose and regain contact at the same positions (within 5 steps,
     0.5 cm) and land with the same impact force (2 %: the impacts excite the track far
@@ -374,6 +440,12 @@ SHORT_PATH = dict(entry=3, exit=7, first=5, last=7, solver__n_modes=20)
     ],
     ids=["hertz-residual", "rigid-eq6"],
 )
+@pytest.mark.verifies(
+    section="interaction",
+    claim="LSODA (variable-step Adams) against the exponential integrator, Hertz with residual and the paper's rigid eq. (6)",
+    reference="second solver",
+    tolerance="1e-4 and 5e-4 of max F (4e-6 and 5e-5 measured)",
+)
 def test_lsoda_agrees_with_exponential(settings, tol):
     runs = {i: simulate(model(solver__integrator=i, **SHORT_PATH, **settings)) for i in ("exponential", "lsoda")}
     e, l = runs["exponential"], runs["lsoda"]
@@ -389,6 +461,12 @@ def test_lsoda_agrees_with_exponential(settings, tol):
         assert np.abs(a - b).max() < tol * np.abs(a).max(), key
 
 
+@pytest.mark.verifies(
+    section="interaction",
+    claim="the exponential integrator is second order in the step; the default 5e-5 s is converged",
+    reference="convergence",
+    tolerance="error ratio > 3 per halving; < 2e-5 at 5e-5 s",
+)
 def test_exponential_integrator_time_step_convergence():
     """Second order in dt: halving the step divides the contact-force error by ~4
     (measured 3.8-4.1); at the default 5e-5 s the history is within 6e-6 of converged.
@@ -407,6 +485,12 @@ def test_exponential_integrator_time_step_convergence():
     assert errors[2] < 2e-5
 
 
+@pytest.mark.verifies(
+    section="interaction",
+    claim="zone stresses equal the whole-track stress operators at those sections",
+    reference="second implementation",
+    tolerance="1e-10",
+)
 def test_only_the_zone_sections_are_recovered_and_match_the_whole_track_operators():
     """The stress arrays hold the zone's sleepers and bays only; at those sections they equal the
     whole-track stress operators applied to the direct solver's final state (recomputed here)."""

@@ -28,6 +28,12 @@ def with_(base, **sections):
     return m
 
 
+@pytest.mark.verifies(
+    section="irregularity",
+    claim="the variance of a random profile is the band integral of its spectrum; the seed reproduces it",
+    reference="analytical",
+    tolerance="5 %",
+)
 def test_random_profile_variance_is_the_band_integral_of_the_spectrum():
     x = np.linspace(0, 2000.0, 200001)
     z = random_profile("german_high", x, 0.5, 20.0, seed=3)
@@ -39,6 +45,12 @@ def test_random_profile_variance_is_the_band_integral_of_the_spectrum():
     assert not np.allclose(z[:100], random_profile("german_high", x[:100], 0.5, 20.0, seed=4))
 
 
+@pytest.mark.verifies(
+    section="irregularity",
+    claim="rounded wheel flat: full depth l²/16R, once per revolution",
+    reference="analytical",
+    tolerance="pytest.approx default (1e-6)",
+)
 def test_wheel_flat_depth_and_period():
     m = parse_model({"wheel": {"radius": 0.5, "flat_length": 0.08, "flat_start": 1.0}})
     circumference = 2 * np.pi * 0.5
@@ -49,6 +61,12 @@ def test_wheel_flat_depth_and_period():
     assert e[2] == 0.0
 
 
+@pytest.mark.verifies(
+    section="irregularity",
+    claim="at walking speed the wheel rides a long dip: x_a(with) − x_a(without) = dip, force unchanged",
+    reference="analytical",
+    tolerance="1 % of the dip depth; 1 % of F₀",
+)
 def test_quasi_static_wheel_follows_a_long_dip():
     """At walking speed the wheel rides the dip: x_a(with) - x_a(without) = dip, force unchanged."""
     slow = {"speed": 0.5}
@@ -62,6 +80,12 @@ def test_quasi_static_wheel_follows_a_long_dip():
     assert np.max(np.abs(dipped.contact_force - flat.contact_force)) < 1e-2 * 99e3
 
 
+@pytest.mark.verifies(
+    section="irregularity",
+    claim="a profile file reproduces the generated dip",
+    reference="second implementation",
+    tolerance="0.1 % of F₀",
+)
 def test_profile_file_reproduces_the_generated_dip(tmp_path):
     dip = {"kind": "sinusoidal", "amplitude": 0.5e-3, "wavelength": 1.0, "start": 2.5}
     m = parse_model(with_(SHORT, irregularity=dip))
@@ -74,6 +98,12 @@ def test_profile_file_reproduces_the_generated_dip(tmp_path):
     assert np.max(np.abs(a.contact_force - b.contact_force)) < 1e-3 * 99e3
 
 
+@pytest.mark.verifies(
+    section="irregularity",
+    claim="a wheel flat loses and regains contact once per revolution, only at the flat",
+    reference="analytical (flat position)",
+    tolerance="within 0.1 m of the flat; recovered within 5 cm",
+)
 def test_wheel_flat_loses_and_recovers_contact_once_per_revolution():
     model = with_(SHORT, wheel={"flat_length": 0.06, "flat_start": 0.3, "contact": "hertz"}, solver={"time_step": 2e-5})
     res = simulate(model)

@@ -35,6 +35,12 @@ def _operator(seed=0, n=300):
 
 
 @pytest.mark.parametrize("k", [40, 61, 90])
+@pytest.mark.verifies(
+    section="modes",
+    claim="Krylov-Schur finds the k largest eigenvalues of a 300 x 300 non-normal matrix with a known spectrum (pairs, real ones, a 12-pair cluster within 1e-4, a double real eigenvalue), a pair cut at the k-th completed",
+    reference="analytical spectrum",
+    tolerance="eigenvalues 1e-10 relative, eigenvector residuals 1e-10 |A|",
+)
 def test_largest_eigenpairs_match_lapack(k):
     """The k largest |mu| (a pair cut at the k-th completed) of a known spectrum: every one found, to
     1e-10 relative (round-off of a 300 x 300 non-normal matrix: measured 1e-14..1e-12), with eigenvector
@@ -53,6 +59,12 @@ def test_largest_eigenpairs_match_lapack(k):
     assert n_apply >= k + 40
 
 
+@pytest.mark.verifies(
+    section="modes",
+    claim="Krylov-Schur goes on after an invariant start subspace (breakdown after 6 steps) and finds the rest",
+    reference="analytical spectrum",
+    tolerance="1e-10",
+)
 def test_invariant_start_subspace_is_left():
     """A start vector inside a 6-dimensional invariant subspace: the Krylov space breaks down after 6
     steps and must go on from a new direction, or the other wanted eigenvalues are never found."""
@@ -66,6 +78,12 @@ def test_invariant_start_subspace_is_left():
         assert np.min(np.abs(mu - x)) <= 1e-10 * abs(x)
 
 
+@pytest.mark.verifies(
+    section="modes",
+    claim="Krylov-Schur raises ConvergenceError when the restarts run out; the Schur-form eigenvalues are LAPACK's",
+    reference="identity",
+    tolerance="exact; 1e-12",
+)
 def test_too_few_restarts_raise_convergence_error():
     A, _ = _operator()
     with pytest.raises(ConvergenceError, match="converged after 1 restarts"):
@@ -74,6 +92,12 @@ def test_too_few_restarts_raise_convergence_error():
         largest_eigenpairs(lambda v: A @ v, np.ones(len(A)), 80, 81)
 
 
+@pytest.mark.verifies(
+    section="modes",
+    claim="Krylov-Schur raises ConvergenceError when the restarts run out; the Schur-form eigenvalues are LAPACK's",
+    reference="identity",
+    tolerance="exact; 1e-12",
+)
 def test_quasi_triangular_eigenvalues_in_diagonal_order():
     T, _ = la.schur(_operator()[0][:60, :60], output="real")
     lam = quasi_triangular_eigenvalues(T)
@@ -89,6 +113,12 @@ def tr12(track_12):
 
 @pytest.mark.filterwarnings("error")  # a fallback to ARPACK would hide the method under test
 @pytest.mark.parametrize("selection", [{"n_modes": 60}, {"n_modes": None, "max_frequency": 600.0}])
+@pytest.mark.verifies(
+    section="modes",
+    claim="the default eigensolver (Krylov-Schur) has the dense modes: count, weights, eigenvalues, backward error, static flexibility of the kept modes",
+    reference="second solver (dense eig, ARPACK)",
+    tolerance="eigenvalues 1e-12 (1.8e-14 measured), backward error 1e-13 (3.1e-15), flexibility 1e-9 (7.9e-12)",
+)
 def test_modal_analysis_matches_dense_and_arpack(tr12, selection):
     """Krylov-Schur (the default) against a dense eigen-solution and ARPACK on a 12-bay track, a band up
     to 1.5 kHz: count and weights exactly; eigenvalues within 1e-12 of the dense ones (measured 1.8e-14,
@@ -113,6 +143,12 @@ def test_modal_analysis_matches_dense_and_arpack(tr12, selection):
 
 
 @pytest.mark.filterwarnings("error")
+@pytest.mark.verifies(
+    section="modes",
+    claim="heavily damped ballast (1e6 N s/m per m): 72 of 80 kept 'pairs' are real (overdamped) eigenvalues; Krylov-Schur has the dense modes and weights",
+    reference="second solver (dense eig)",
+    tolerance="eigenvalues 1e-12 (7.9e-14 measured), backward error 1e-12 (2.9e-14)",
+)
 def test_overdamped_sleeper_modes_match_dense(short_model):
     """Ballast damping of 1e6 N s/m per m makes 72 of the 80 kept 'pairs' real (overdamped) eigenvalues:
     the same modes and weights as a dense solution, eigenvalues within 1e-12 (measured 7.9e-14),
@@ -128,6 +164,12 @@ def test_overdamped_sleeper_modes_match_dense(short_model):
 
 
 @pytest.mark.parametrize("method", ["krylov_schur", "arpack"])
+@pytest.mark.verifies(
+    section="modes",
+    claim="the balanced first-order state [u; u'/omega_0] is what makes both Arnoldi methods exact to round-off",
+    reference="ablation",
+    tolerance="backward error < 1e-14 scaled, > 100 x larger unscaled (1.1e-15 against 5.8e-10)",
+)
 def test_balanced_state_makes_the_modes_exact_to_round_off(short_model, monkeypatch, method):
     """Without the frequency scale of the velocity half (omega_0 = 1) both Arnoldi methods lose
     accuracy: backward errors 5.8e-10 (Krylov-Schur) and 8.5e-12 (ARPACK) on 4 bays, 20 pairs, against
@@ -161,6 +203,12 @@ def _tolerance_not_met(monkeypatch):
         (_tolerance_not_met, "backward error is .* computed again by ARPACK", "arpack (krylov_schur: backward error)"),
     ],
 )
+@pytest.mark.verifies(
+    section="modes",
+    claim="Krylov-Schur falls back to ARPACK, with a warning and a record in `info_modal_eigensolver`, when it does not converge, when its backward error exceeds 1e-10, or when the track is too small for its Krylov space",
+    reference="identity",
+    tolerance="exact (ARPACK's arrays)",
+)
 def test_krylov_schur_failure_falls_back_to_arpack_with_a_warning(tr12, monkeypatch, failure, message, marker):
     """No convergence, or a backward error above the tolerance: ARPACK's modes, a warning that says
     why, and the reason in info_modal_eigensolver."""
@@ -173,6 +221,12 @@ def test_krylov_schur_failure_falls_back_to_arpack_with_a_warning(tr12, monkeypa
     assert np.array_equal(b.lam, ref.lam)
 
 
+@pytest.mark.verifies(
+    section="modes",
+    claim="Krylov-Schur falls back to ARPACK, with a warning and a record in `info_modal_eigensolver`, when it does not converge, when its backward error exceeds 1e-10, or when the track is too small for its Krylov space",
+    reference="identity",
+    tolerance="exact (ARPACK's arrays)",
+)
 def test_too_small_a_track_uses_arpack(short_model):
     """All but a few modes of a 2-bay track: no room for a Krylov space, so ARPACK, recorded as such."""
     tr = TrackModel(parse_model(short_model(2)))

@@ -12,6 +12,12 @@ from railtrack.model.keys import MODEL_SPEC
 from railtrack.model.typed import parse_model
 
 
+@pytest.mark.verifies(
+    section="contact",
+    claim="every `wheel.contact` and `solver.method` choice has its registered class, for one wheel and a vehicle",
+    reference="identity",
+    tolerance="exact",
+)
 def test_every_method_and_contact_key_has_a_registered_class():
     """solver.method and wheel.contact choices of the model keys are exactly the registered classes."""
     methods_in_spec = set(MODEL_SPEC["solver"]["method"].choices)
@@ -22,6 +28,12 @@ def test_every_method_and_contact_key_has_a_registered_class():
         assert cls.name == name and issubclass(cls, ContactLaw)
 
 
+@pytest.mark.verifies(
+    section="contact",
+    claim="a solver is refused, naming the key, for a contact law, excitation or wheel count it does not support",
+    reference="identity",
+    tolerance="exact",
+)
 def test_solver_for_refuses_what_a_solver_does_not_support(monkeypatch):
     """A registered solver that supports less than the model asks for is refused with the key named."""
 
@@ -41,6 +53,12 @@ def test_solver_for_refuses_what_a_solver_does_not_support(monkeypatch):
         simulate({"solver": {"method": "direct"}})
 
 
+@pytest.mark.verifies(
+    section="contact",
+    claim="a nonlinear law with several wheels goes through its own scalar solve (Gauss-Seidel), not a linear solve",
+    reference="residual of the coupled equations",
+    tolerance="1e-9",
+)
 def test_a_new_nonlinear_law_is_solved_as_nonlinear_with_several_wheels():
     """solve_contacts asks the law for its linearity: a (test-only) cubic law goes through its own scalar
     solve in the Gauss-Seidel sweeps, never through the linear solve, and satisfies D - B F = delta(F)."""
@@ -71,6 +89,12 @@ def test_a_new_nonlinear_law_is_solved_as_nonlinear_with_several_wheels():
     assert np.all(np.abs(F - lin) > 0.01 * lin)
 
 
+@pytest.mark.verifies(
+    section="contact",
+    claim="the contact law of a wheel section and its stiffness linearised at F₀",
+    reference="analytical",
+    tolerance="1e-12",
+)
 def test_contact_law_of_a_wheel_section_and_its_stiffness():
     w = parse_model({}).wheel
     law = contact_law(w)

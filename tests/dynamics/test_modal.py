@@ -32,6 +32,12 @@ def _match(lam, ref):
 
 
 # --------------------------------------------------------------------------- eigenvalues
+@pytest.mark.verifies(
+    section="modes",
+    claim="sparse shift-invert Arnoldi gives the 30 lowest eigenvalues of a dense solve, none missed",
+    reference="second solver (dense eig)",
+    tolerance="1e-8 (7.0e-14 measured; ARPACK 3.3e-14)",
+)
 def test_sparse_shift_invert_equals_dense(small):
     """Sparse shift-invert Arnoldi (Krylov-Schur, on the balanced B^-1 A) against a dense eig of the
     pencil built independently by dense_eigenvalues (la.solve(B, A)): the 30 lowest pairs agree to
@@ -51,6 +57,12 @@ def test_sparse_shift_invert_equals_dense(small):
     assert _match(full.lam, up).max() < 1e-10
 
 
+@pytest.mark.verifies(
+    section="modes",
+    claim="`max_frequency` keeps exactly the dense modes below it",
+    reference="second solver",
+    tolerance="1e-8",
+)
 def test_max_frequency_selection_matches_dense(small):
     """max_frequency keeps exactly the dense modes below it (exercises the ARPACK enlargement loop)."""
     tr, full, _ = small
@@ -62,6 +74,12 @@ def test_max_frequency_selection_matches_dense(small):
     assert b.frequencies.max() <= f_max
 
 
+@pytest.mark.verifies(
+    section="modes",
+    claim="modes solve (λ²M + λC + K)φ = 0, bₙ = −λₙaₙ (eq. 4), distinct modes A-orthogonal",
+    reference="identity",
+    tolerance="residual 1e-10 (8.8e-13 measured), A-orthogonality 1e-9 (2.1e-11)",
+)
 def test_modes_satisfy_quadratic_eigenproblem_and_normalisation(small):
     """(lam^2 M + lam C + K) phi = 0, b = -lam a, and A-orthogonality of distinct modes
     (Krylov-Schur on the balanced state: measured residuals 8.8e-13, A-orthogonality 2.1e-11; ARPACK
@@ -83,6 +101,12 @@ def test_modes_satisfy_quadratic_eigenproblem_and_normalisation(small):
 
 
 # --------------------------------------------------------------------------- modal identities
+@pytest.mark.verifies(
+    section="modes",
+    claim="the complete expansion reproduces K⁻¹",
+    reference="identity",
+    tolerance="1e-10 rail block; 1e-4 whole matrix (near-degenerate sleeper modes)",
+)
 def test_complete_expansion_reproduces_flexibility(small):
     """K^-1 = -sum_n w_n Re(phi_n phi_n^T / (lam_n a_n)) over all 2N modes.
     Rail block: 1e-10 (measured 6e-14). Whole matrix (Frobenius): 1e-4 (measured 1.7e-5 with the
@@ -98,6 +122,12 @@ def test_complete_expansion_reproduces_flexibility(small):
     assert np.linalg.norm(G - Kinv) < 1e-4 * np.linalg.norm(Kinv)
 
 
+@pytest.mark.verifies(
+    section="modes",
+    claim="the complete expansion reproduces the direct receptance (K + iωC − ω²M)⁻¹ up to 5 kHz",
+    reference="second solver",
+    tolerance="1e-8",
+)
 def test_complete_expansion_reproduces_direct_receptance(small):
     """Full modal receptance vs (K + i w C - w^2 M)^-1 f from 0 to 5 kHz: 1e-8 (measured 1.9e-11)."""
     tr, full, _ = small
@@ -111,6 +141,12 @@ def test_complete_expansion_reproduces_direct_receptance(small):
 
 
 @pytest.mark.parametrize("n_modes", [10, 20])
+@pytest.mark.verifies(
+    section="modes",
+    claim="truncated modes + residual flexibility are statically exact; the residual equals the discarded modes' static part",
+    reference="identity",
+    tolerance="1e-12; 1e-7",
+)
 def test_truncated_plus_residual_is_exact_static(small, n_modes):
     """Truncated modes + residual flexibility give K^-1 f at w = 0 (to round-off, 1e-12), while the
     truncated set alone is far off (33 % / 12 %); and the residual flexibility equals the static
@@ -138,6 +174,12 @@ def test_truncated_plus_residual_is_exact_static(small, n_modes):
     np.testing.assert_allclose(g[:, 0], b.residual_static(e0), rtol=0, atol=1e-12 * np.abs(g).max())
 
 
+@pytest.mark.verifies(
+    section="modes",
+    claim="modal receptance converges to the direct one as modes are added; the residual term always helps",
+    reference="convergence; second solver",
+    tolerance="monotone; < 1e-4 with residual at 80 modes",
+)
 def test_modal_receptance_converges_to_direct(small):
     """Fixed band 5-400 Hz, load at a midspan: the error decreases as modes are added and the
     residual term always helps. Measured max relative error without / with residual:
@@ -193,6 +235,12 @@ def _lowest_modes(tr, k=10):
     return np.sqrt(w2[order]) / (2 * np.pi), V[:, order]
 
 
+@pytest.mark.verifies(
+    section="modes",
+    claim="pinned–pinned formula reproduces the reference values",
+    reference="publication",
+    tolerance="0.1 % (Timoshenko), 0.5 % (Euler)",
+)
 def test_pinned_pinned_formula_reproduces_reference():
     """docs/verification.md: UIC60, S = 0.6 m, kappa = 0.4: ~1068 Hz Timoshenko, 1423 Hz Euler
     (the reference's Euler value uses a slightly different I: 0.5 % allowed)."""
@@ -203,6 +251,12 @@ def test_pinned_pinned_formula_reproduces_reference():
 
 
 @pytest.mark.parametrize("theory", ["timoshenko", "euler-bernoulli"])
+@pytest.mark.verifies(
+    section="modes",
+    claim="rail on stiff supports: the first propagation band starts at the pinned–pinned frequency",
+    reference="analytical",
+    tolerance="3 % (+1.0 % measured)",
+)
 def test_pinned_pinned_frequency_of_rail_on_stiff_supports(theory):
     """Rail on 1e11 N/m pads over massless, rigidly supported sleepers: the lowest modes form the
     first propagation band (one mode per span), whose lower edge is the pinned-pinned frequency.
@@ -225,6 +279,12 @@ def test_pinned_pinned_frequency_of_rail_on_stiff_supports(theory):
     assert np.argmax(gaps) == tr.n_bays - 1 and gaps.max() > 1.5
 
 
+@pytest.mark.verifies(
+    section="modes",
+    claim="pinned rail ends: the alternating half-sine is a mode at the pinned–pinned frequency",
+    reference="analytical",
+    tolerance="MAC > 0.99; frequency 3 %",
+)
 def test_pinned_pinned_mode_shape():
     """With pinned rail ends the alternating half-sine over every span is an exact mode: the mode
     nearest it (MAC > 0.99, measured 0.995) lies within 3 % of the Timoshenko frequency (+0.99 %)."""
@@ -243,6 +303,12 @@ def test_pinned_pinned_mode_shape():
 
 
 # --------------------------------------------------------------------------- mesh convergence
+@pytest.mark.verifies(
+    section="modes",
+    claim="the 25 lowest frequencies and damping ratios of the default track are mesh-converged (4 → 8 elements per bay)",
+    reference="convergence",
+    tolerance="0.5 % (3.3e-5 measured); damping ratio 0.005",
+)
 def test_mesh_convergence_of_lowest_25_frequencies():
     """Centre-point default track: doubling elements per bay (4 -> 8) and per sleeper interval
     (2 -> 4) changes the 25 lowest |lambda|/2pi by < 0.5 % (measured 3.3e-5 max).
@@ -273,6 +339,9 @@ def test_mesh_convergence_of_lowest_25_frequencies():
 
 
 # --------------------------------------------------------------------------- determinism
+@pytest.mark.verifies(
+    section="modes", claim="two modal runs are bit-identical", reference="identity", tolerance="exact"
+)
 def test_modal_runs_are_bit_identical(short_model):
     """Two modal runs of the same model give identical arrays, bit for bit (ARPACK starts from a
     fixed vector; with its default random start the eigenvalues differed by ~2e-16 between runs)."""

@@ -17,6 +17,12 @@ def _match(lam, ref):
     return np.array([np.min(np.abs(ref - x)) / abs(x) for x in lam])
 
 
+@pytest.mark.verifies(
+    section="modes",
+    claim="the backward error is round-off for ARPACK's modes and bounds a perturbed eigenvalue",
+    reference="identity; first-order bound",
+    tolerance="1e-10 (5e-17..4e-16 measured); <= 2 delta",
+)
 def test_backward_error_of_exact_and_of_perturbed_modes(track_12):
     """ARPACK's modes satisfy the quadratic eigenproblem to round-off (eta <= 1e-10, measured 5e-17 ..
     4e-16); a relative eigenvalue error delta shows as at most 2 delta (first-order bound: the residual
@@ -33,6 +39,12 @@ def test_backward_error_of_exact_and_of_perturbed_modes(track_12):
 
 @pytest.mark.filterwarnings("error")  # no fallback to ARPACK here: the reduced modes themselves are checked
 @pytest.mark.parametrize("selection", [{"n_modes": 24}, {"n_modes": None, "max_frequency": 400.0}])
+@pytest.mark.verifies(
+    section="modes",
+    claim="the reduced eigensolver finds ARPACK's modes (count, weights) for n_modes and max_frequency",
+    reference="second solver",
+    tolerance="eigenvalues within 10 x the reported backward error (<= 1e-5)",
+)
 def test_reduced_modes_match_arpack(track_12, selection):
     """Same modes as ARPACK (count, weights), eigenvalues within 10 x the reported backward error
     (measured: relative eigenvalue error ~ eta), eta within the tolerance."""
@@ -48,6 +60,12 @@ def test_reduced_modes_match_arpack(track_12, selection):
     assert _match(ref.lam, red.lam).max() < 10 * eta
 
 
+@pytest.mark.verifies(
+    section="modes",
+    claim="a run with the reduced eigensolver has ARPACK's maxima",
+    reference="second solver",
+    tolerance="1e-4 (2e-6..5e-5 measured on 25-100 bays)",
+)
 def test_reduced_eigensolver_maxima_match_arpack(track_12):
     """A whole run with solver.eigensolver = reduced: maxima within 1e-4 of the ARPACK run's
     (measured 2e-6 .. 5e-5 on 25-100 bays), far inside the 0.5 % modal-against-direct tolerance."""
@@ -62,6 +80,12 @@ def test_reduced_eigensolver_maxima_match_arpack(track_12):
         assert b[name]["value"] == pytest.approx(a[name]["value"], rel=1e-4), name
 
 
+@pytest.mark.verifies(
+    section="modes",
+    claim="the reduced eigensolver falls back to the default (Krylov-Schur), with a warning, when it cannot meet its tolerance",
+    reference="identity",
+    tolerance="exact (Krylov-Schur's arrays)",
+)
 def test_reduced_eigensolver_falls_back_to_krylov_schur_with_a_warning(track_12, monkeypatch):
     """A backward error above the tolerance with every basis size: the default (Krylov-Schur) modes,
     and a warning that says so (no silently inaccurate modes)."""

@@ -57,6 +57,12 @@ def doubled_run_in(model):
     )  # same frequency coverage
 
 
+@pytest.mark.verifies(
+    section="start",
+    claim="the load ramp rises smoothly from 0 to 1, symmetric",
+    reference="analytical",
+    tolerance="slope < 1e-4 at the ends",
+)
 def test_load_ramp_is_smooth_and_complete():
     d = np.linspace(-1.0, 5.0, 601)
     s = load_ramp(d, 4.0)
@@ -69,6 +75,12 @@ def test_load_ramp_is_smooth_and_complete():
 
 
 @pytest.mark.parametrize("point", [{}, LOW_DAMPING_CORNER], ids=["centre", "low-damping-corner"])
+@pytest.mark.verifies(
+    section="start",
+    claim="the zone maxima do not depend on the run-in length (centre and low-damping corner)",
+    reference="convergence (doubled run-in)",
+    tolerance="0.3 %",
+)
 def test_maxima_independent_of_the_run_in(point):
     base = study.model_at(CONFIG, point)
     r1, r2 = simulate(base), simulate(doubled_run_in(base))
@@ -79,6 +91,12 @@ def test_maxima_independent_of_the_run_in(point):
         assert r1.info["steady"] and r2.info["steady"], (r1.info["steady_flags"], r2.info["steady_flags"])
 
 
+@pytest.mark.verifies(
+    section="start",
+    claim="the paper's start (at rest, zone 8–18) is flagged as transient",
+    reference="steadiness criterion",
+    tolerance="half difference > 0.5 %",
+)
 def test_papers_start_is_flagged_as_transient():
     """Static start, wheel at rest, zone sleepers 8-18: the wheel-on-track mode has not decayed."""
     m = _with(
@@ -94,6 +112,12 @@ def test_papers_start_is_flagged_as_transient():
     assert r.info["steady_contact_force_half_difference"] > 0.005  # measured 1.2 %
 
 
+@pytest.mark.verifies(
+    section="start",
+    claim="a zone next to the free end is flagged as edge",
+    reference="steadiness criterion",
+    tolerance="excess > 0.2 %",
+)
 def test_zone_at_the_free_end_is_flagged_as_edge():
     # sleeper 32, four bays from the free end at 36, carries about 0.6 % more than the uniform track
     m = _with(study.model_at(CONFIG, {}), wheel__exit_bay=34.0, evaluation__last_sleeper=32)
@@ -126,6 +150,12 @@ def rigid_runs():
     return runs
 
 
+@pytest.mark.verifies(
+    section="start",
+    claim="rigid contact on the Timoshenko rail converges in the number of modes (25 / 80 / 160 pairs); 200 pairs are refused as unstable",
+    reference="convergence",
+    tolerance="σA, σC 0.5 %, σB 1.5 %; F 0.5 % (25), 2 % (160)",
+)
 def test_rigid_contact_timoshenko_converges_in_modes(rigid_runs):
     """Rigid contact on the Timoshenko rail, 25 / 80 / 160 pairs (measured on the default track with the Sh1
     sleeper: 160 pairs sigma_A 2.830, sigma_B 1.605, sigma_C 40.30 MPa, force 102.0 kN). The stresses converge; the
@@ -144,12 +174,24 @@ def test_rigid_contact_timoshenko_converges_in_modes(rigid_runs):
         simulate(_with(rigid_runs["base"], solver__n_modes=200))
 
 
+@pytest.mark.verifies(
+    section="start",
+    claim="rigid against Hertz contact at 80 pairs",
+    reference="second contact law",
+    tolerance="1.2 % (≤ 0.95 % measured)",
+)
 def test_rigid_against_hertz(rigid_runs):
     """Measured at 80 pairs: sigma_A +0.23 %, sigma_B +0.95 %, sigma_C -0.15 %, force +0.17 %."""
     for key in KEYS:
         assert abs(rigid_runs[80][key]["value"] / rigid_runs["hertz"][key]["value"] - 1) < 0.012, key
 
 
+@pytest.mark.verifies(
+    section="start",
+    claim="rigid contact: LSODA against the exponential integrator",
+    reference="second solver",
+    tolerance="0.1 %",
+)
 def test_rigid_lsoda_matches_exponential():
     m = _with(
         study.model_at(CONFIG, {}),
@@ -194,6 +236,12 @@ def _with_config(wheel_contact, residual):
     return cfg
 
 
+@pytest.mark.verifies(
+    section="start",
+    claim="`solver.residual: false` warns with the bias it names",
+    reference="analytical (static ratio of kept modes)",
+    tolerance="8 %",
+)
 def test_no_residual_warns_with_the_bias():
     m = _with(study.model_at(CONFIG, {}), solver__residual=False)
     with pytest.warns(RailtrackAccuracyWarning, match="solver.residual = false"):
@@ -208,6 +256,12 @@ def test_no_residual_warns_with_the_bias():
 
 
 @pytest.mark.parametrize("start", ["moving", "ramp"])
+@pytest.mark.verifies(
+    section="start",
+    claim="the moving and ramp starts agree between the modal and the direct solver",
+    reference="second solver",
+    tolerance="1 % of F₀",
+)
 def test_start_options_agree_between_modal_and_direct(start):
     """The quasi-steady and the ramp start, implemented separately in both solvers, give the same run."""
     m = {

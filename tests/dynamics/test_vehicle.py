@@ -43,6 +43,12 @@ def bogie_runs():
     return {method: _run(_model(BOGIE, method=method)) for method in ("modal", "direct")}
 
 
+@pytest.mark.verifies(
+    section="vehicle",
+    claim="three-axle bogie: modal against direct for every wheel's force maximum and the zone's stresses",
+    reference="second solver",
+    tolerance="0.5 %",
+)
 def test_modal_matches_direct_for_a_three_axle_bogie(bogie_runs):
     """100 km/h, Hertz contact: every wheel's contact-force maximum and the zone's sigma maxima within 0.5 %."""
     modal, direct = bogie_runs["modal"], bogie_runs["direct"]
@@ -56,6 +62,12 @@ def test_modal_matches_direct_for_a_three_axle_bogie(bogie_runs):
     assert modal.sigma_rail_seat.max() > 1.05 * modal.static["sigma_rail_seat"].max() / 3
 
 
+@pytest.mark.verifies(
+    section="vehicle",
+    claim="a one-wheel vehicle is the single-wheel run",
+    reference="second implementation",
+    tolerance="1e-9",
+)
 def test_one_wheel_vehicle_is_the_single_wheel():
     """vehicle.wheels with one wheel at offset 0 runs the coupled code path and gives the wheel section's run."""
     m = _model(n_modes=40)
@@ -65,6 +77,12 @@ def test_one_wheel_vehicle_is_the_single_wheel():
         np.testing.assert_allclose(getattr(vehicle, name), getattr(single, name), rtol=1e-9, atol=1e-3)
 
 
+@pytest.mark.verifies(
+    section="vehicle",
+    claim="walking speed: maxima and rail deflections are the superposed static influence lines",
+    reference="analytical (superposition)",
+    tolerance="0.5 %",
+)
 def test_walking_speed_maxima_are_the_superposed_static_influence_lines():
     """v = 1 m/s: zone maxima and the wheels' rail deflections = superposition of single-wheel static lines (0.5 %)."""
     m = _model(BOGIE, time_step=1e-3, n_modes=40)
@@ -90,6 +108,12 @@ def test_walking_speed_maxima_are_the_superposed_static_influence_lines():
     np.testing.assert_allclose(res.vehicle["contact_force"][-1], 99e3, rtol=5e-3)
 
 
+@pytest.mark.verifies(
+    section="vehicle",
+    claim="wheels 10 m apart act as independent single wheels, stresses superposed",
+    reference="second implementation",
+    tolerance="2e-3 of F; 5e-3 of the stress scale",
+)
 def test_wheels_far_apart_are_independent_single_wheels():
     """Two wheels 10 m apart (far beyond the track's decay length): each as if alone, stresses superposed."""
     base = {
@@ -123,6 +147,12 @@ def test_a_vehicle_that_does_not_fit_the_track_is_refused():
         validate_model(_model([{"ofset": 0.0}]))
 
 
+@pytest.mark.verifies(
+    section="vehicle",
+    claim="bogie bounce and pitch frequencies, damping ratios and the body's static share",
+    reference="analytical",
+    tolerance="1e-12",
+)
 def test_bogie_frequencies_match_the_hand_calculation():
     """Frame on n primary springs, axles held: f_bounce = sqrt(n k / m) / 2 pi, f_pitch = sqrt(k sum a^2 / J) / 2 pi,
     zeta_bounce = n c / (2 sqrt(n k m)); the body's static share = sum F_0 - g (sum M_a + m_frame)."""
@@ -143,6 +173,12 @@ def test_bogie_frequencies_match_the_hand_calculation():
     assert gear.info["bogie_body_share"] == pytest.approx(3 * 99e3 - 9.81 * (3 * 1925.0 + 3000.0))
 
 
+@pytest.mark.verifies(
+    section="vehicle",
+    claim="bogie on primary suspension: modal against direct; frame loads the axles near statically",
+    reference="second solver",
+    tolerance="0.5 %; 1 % of F₀",
+)
 def test_bogie_modal_matches_direct_and_the_frame_loads_the_axles(bogie_runs):
     """With the primary suspension: modal vs direct within 0.5 % on every wheel; the frame stays near its
     static state, so the contact forces stay within 1 % of the wheels without it."""
@@ -161,6 +197,12 @@ def test_bogie_modal_matches_direct_and_the_frame_loads_the_axles(bogie_runs):
         )
 
 
+@pytest.mark.verifies(
+    section="guards",
+    claim="the modal step guard checks every wheel of a vehicle",
+    reference="guard thresholds",
+    tolerance="refusal",
+)
 def test_the_modal_step_guard_checks_every_wheel():
     from railtrack.dynamics.guards import NumericalGuardError
 

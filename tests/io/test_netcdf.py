@@ -107,6 +107,12 @@ def test_dataset_variables_and_units(small_run):
         assert "units" in var.attrs, name  # every variable and coordinate carries its unit
 
 
+@pytest.mark.verifies(
+    section="output",
+    claim="NetCDF maxima equal the run's maxima, with their sections",
+    reference="identity",
+    tolerance="exact; normalised 1e-12",
+)
 def test_dataset_maxima_match_the_run(small_run):
     result, ds = small_run
     mx = maxima(result)
@@ -125,6 +131,9 @@ def test_dataset_maxima_match_the_run(small_run):
     np.testing.assert_array_equal(ds["contact_force"].values, result.contact_force[::4])
 
 
+@pytest.mark.verifies(
+    section="output", claim="the model reads back from the NetCDF file exactly", reference="identity", tolerance="exact"
+)
 def test_dataset_attributes_hold_model_and_version(small_run):
     result, ds = small_run
     a = ds.attrs
@@ -181,6 +190,12 @@ def test_write_atomic_roundtrip(small_run, tmp_path):
     assert ds["in_contact"].dtype == back["in_contact"].dtype
 
 
+@pytest.mark.verifies(
+    section="output",
+    claim="the light netCDF4 writer gives the file xarray writes",
+    reference="second implementation",
+    tolerance="identical",
+)
 def test_write_run_equals_the_xarray_file(small_run, tmp_path):
     """The light netCDF4 writer (no xarray import) gives the file xarray writes from to_dataset:
     identical variables, attributes and on-disk dtypes after reading both back."""
@@ -229,6 +244,12 @@ CF_TABLES = Path(__file__).parents[1] / "data" / "cf"  # local copies of the CF 
     reason="cfchecker or the udunits2 library not installed (pip install cfchecker; libudunits2-0)",
 )
 @pytest.mark.parametrize("run", ["small_run", "vehicle_run"])
+@pytest.mark.verifies(
+    section="output",
+    claim="the files pass the CF checker with 0 errors and 0 warnings (when `cfchecker` is installed)",
+    reference="CF conventions 1.8",
+    tolerance="0 / 0",
+)
 def test_netcdf_passes_the_cf_checker(run, request, tmp_path):
     result, _ = request.getfixturevalue(run)
     path = write_run(result, tmp_path / "run.nc")

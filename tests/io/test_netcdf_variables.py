@@ -32,6 +32,12 @@ def _rows(page):
     return rows
 
 
+@pytest.mark.verifies(
+    section="model",
+    claim="docs/netcdf-variables.md lists what the writer writes, and every response history and maximum with its registry unit",
+    reference="identity (files written and read back)",
+    tolerance="exact",
+)
 def test_every_response_history_and_maximum_is_listed_with_its_registry_unit(page):
     rows = _rows(page)
     for r in RESPONSES.values():

@@ -16,6 +16,12 @@ def test_stresses_are_the_papers_three_in_order():
     assert MAIN_RESPONSES[-1] == "contact_force"
 
 
+@pytest.mark.verifies(
+    section="model",
+    claim="the response registry: the paper's three stresses in order, display scales match display units",
+    reference="identity",
+    tolerance="exact",
+)
 def test_display_scales_match_the_display_units():
     factor = {("Pa", "MPa"): 1e-6, ("N", "kN"): 1e-3, ("m", "mm"): 1e3}
     for r in RESPONSES.values():
@@ -27,6 +33,12 @@ def test_unknown_response_names_the_known_ones():
         response("sigma_D")
 
 
+@pytest.mark.verifies(
+    section="model",
+    claim="the workflow accepts exactly the registered responses",
+    reference="identity",
+    tolerance="exact",
+)
 def test_workflow_schema_accepts_exactly_the_registered_responses():
     schema = yaml.safe_load(SCHEMA.read_text())
     items = schema["properties"]["analysis"]["properties"]["responses"]["items"]

@@ -26,6 +26,12 @@ from railtrack.track.assembly import TrackModel
 PRIMARY = [f.name for f in fields(RailSection) if f.name != "name"]
 
 
+@pytest.mark.verifies(
+    section="sections",
+    claim="rail catalogue: mass, area, I, height of R65, R75; section moduli W_foot, W_head",
+    reference="publication (GOST 8161-75, GOST 16210-77; [data-sources.md](data-sources.md))",
+    tolerance="tabulated values 1e-6; derived W 0.5 % (1 % for R75's unverified W_head)",
+)
 def test_catalogue_names_and_values_match_track_data():
     """docs/data-sources.md table: mass, A, I, height and the derived W_foot, W_head (to the table's
     3 significant figures: 0.5 %; R75's W_head 432 cm^3 is quoted as unverified -> 1 %)."""
@@ -66,6 +72,12 @@ def test_unknown_rail_in_between_spec_is_an_error():
         rail_from_spec({"between": ["R65", "R75"], "fraction": "half"})
 
 
+@pytest.mark.verifies(
+    section="sections",
+    claim="centre level of A_rail: every property the mean of R65 and R75, W = I / c of the interpolated values",
+    reference="analytical",
+    tolerance="1e-14",
+)
 def test_centre_level_rail_is_linear_interpolation_of_every_property():
     """The coded-0 A_rail level: each tabulated property is the mean of R65 and R75; the derived
     section modulus is I/c of the interpolated I and c (0.4 % above the mean of the two W's)."""
@@ -89,6 +101,12 @@ def test_centre_level_rail_is_linear_interpolation_of_every_property():
         )
 
 
+@pytest.mark.verifies(
+    section="sections",
+    claim="the track uses the interpolated rail's EI and κGA",
+    reference="analytical",
+    tolerance="1e-14",
+)
 def test_track_model_uses_interpolated_rail():
     tr = TrackModel(parse_model({"track": {"rail": {"section": {"between": ["R65", "R75"], "fraction": 0.5}}}}))
     r65, r75 = rail_section("R65"), rail_section("R75")
@@ -113,6 +131,12 @@ def test_explicit_rail_properties_and_missing_ones():
         rail_from_spec({**spec, "area": -1.0})
 
 
+@pytest.mark.verifies(
+    section="sections",
+    claim="default Sh1 sleeper: half length 1.35 m, mean area 0.0405 m² (about 270 kg), wider base than top",
+    reference="publication (GOST 10629 outline, [sleeper-and-pads.md](sleeper-and-pads.md))",
+    tolerance="0.2 % (area), 1 % (mass)",
+)
 def test_default_sleeper_geometry():
     """Five Sh1 segments, half length 1.35 m, mean area 0.0405 m^2 (about 270 kg at 2450 kg/m^3),
     0.145 m high at the centre and 0.193 m at the rail seat, base 0.30 m under the rail seat and
@@ -129,6 +153,12 @@ def test_default_sleeper_geometry():
     assert mean_area(RECTANGULAR_SLEEPER_SEGMENTS) == pytest.approx(0.0405, rel=2e-3)
 
 
+@pytest.mark.verifies(
+    section="sections",
+    claim="trapezoid area, centroid, I and section moduli",
+    reference="analytical (rectangle + triangles, parallel-axis theorem)",
+    tolerance="1e-5 against the hand values; 1e-13 against the formula",
+)
 def test_trapezoid_section_against_hand_calculation():
     """b_top = 0.16 m, b_bottom = 0.28 m, h = 0.20 m, split by hand into a 0.16 x 0.20 rectangle
     and two side triangles (together 0.12 m wide) with the parallel-axis theorem:
@@ -154,6 +184,12 @@ def test_trapezoid_section_against_hand_calculation():
     assert flipped.second_moment == pytest.approx(g.second_moment, rel=1e-14)
 
 
+@pytest.mark.verifies(
+    section="sections",
+    claim="a trapezoid with equal widths is the rectangle",
+    reference="analytical",
+    tolerance="pytest.approx default (1e-6)",
+)
 def test_trapezoid_with_equal_widths_is_the_rectangle():
     b, h = 0.25, 0.2
     for g in (
@@ -173,6 +209,12 @@ def test_trapezoid_with_equal_widths_is_the_rectangle():
 
 @pytest.mark.parametrize("target", [0.035, 0.046])
 @pytest.mark.parametrize("rule, powers", [("height", (2, 3, 1.0)), ("width", (1, 1, 1)), ("both", (1.5, 2, 0.5))])
+@pytest.mark.verifies(
+    section="sections",
+    claim="A_sleeper scaling rules height / width / both: mean area exact; W, I and widths scale as c², c³ / c / c^1.5, c²",
+    reference="analytical",
+    tolerance="1e-14",
+)
 def test_a_sleeper_scaling_rules(target, rule, powers):
     """Factor A, c = target/mean: every rule gives the mean area c * mean at fixed lengths;
     height: W ~ c^2, I ~ c^3, widths fixed; width: W, I ~ c, widths ~ c; both: W ~ c^1.5,
@@ -198,6 +240,12 @@ def test_a_sleeper_scaling_rules(target, rule, powers):
         scale_segments(segs, target, "length")
 
 
+@pytest.mark.verifies(
+    section="sections",
+    claim="the track's half-sleeper mass is ρ × mean area × 1.35 m for each level and rule",
+    reference="analytical",
+    tolerance="1e-12",
+)
 def test_a_sleeper_acts_in_the_track_model():
     """The TrackModel's half-sleeper mass is density * mean_area * half length for each level and
     rule; the default rule scales the heights."""
@@ -213,6 +261,12 @@ def test_a_sleeper_acts_in_the_track_model():
 
 @pytest.mark.parametrize("rule, ratio", [("height", 1.0), ("width", 2.0), ("both", 2.0**0.5)])
 @pytest.mark.parametrize("follows", [True, False])
+@pytest.mark.verifies(
+    section="sections",
+    claim="the ballast bed's stiffness and damping follow the bearing width (or stay put when told)",
+    reference="analytical",
+    tolerance="1e-12 (1e-9 assembled)",
+)
 def test_ballast_bed_follows_the_sleeper_width(short_model, rule, ratio, follows):
     """Doubling the mean area: the bed stiffness and damping per metre (integrated over the rigid
     half sleeper, and assembled in the beam sleeper's K and C) scale with the bearing width when
@@ -239,6 +293,12 @@ def test_ballast_bed_follows_the_sleeper_width(short_model, rule, ratio, follows
     assert one @ (tr.C @ one) - 4e4 == pytest.approx(f * c_b * 1.35, rel=1e-9)
 
 
+@pytest.mark.verifies(
+    section="sections",
+    claim="σA uses the bottom fibre, σB the top fibre: ratios W_rect/W_bottom and W_rect/W_top",
+    reference="analytical",
+    tolerance="1e-9",
+)
 def test_sigma_a_and_sigma_b_use_the_bottom_and_top_fibre(short_model):
     """A trapezoidal sleeper and the rectangle with the same A and I have the same K, M, C, so the
     same deflection; sigma_A must then differ by W_rect / W_bottom at the rail seat and sigma_B by
@@ -308,6 +368,12 @@ def test_bad_trapezoidal_segments_name_the_key(bad, where):
 
 @pytest.mark.parametrize(
     "sleeper", [{"area_scaling": "width", "mean_area": 0.046}, {"area_scaling": "both", "mean_area": 0.035}]
+)
+@pytest.mark.verifies(
+    section="sections",
+    claim="the exact track follows the same scaling rule and bed",
+    reference="second solver (FE against exact dynamic stiffness)",
+    tolerance="2e-3 (7e-4 measured)",
 )
 def test_exact_track_follows_the_scaling_rule_and_the_bed(sleeper):
     """The exact dynamic-stiffness track builds its sleepers and beds from the same rule: its

@@ -22,6 +22,12 @@ MODEL_FILES = sorted((ROOT / "config" / "models").glob("*.yaml"))
 
 
 @pytest.mark.parametrize("path", MODEL_FILES, ids=lambda p: p.name)
+@pytest.mark.verifies(
+    section="model",
+    claim="the typed model gives back the validated mapping of every example model file, key order included",
+    reference="identity",
+    tolerance="exact",
+)
 def test_typed_model_round_trips_to_the_validated_mapping(path):
     d = load_model(path)
     m = parse_model(d)
@@ -64,12 +70,24 @@ def test_with_values_validates_the_new_value():
         m.with_values({"wheel.speed": -1.0})
 
 
+@pytest.mark.verifies(
+    section="model",
+    claim="parsing raises the same messages as validation (key, value, what is allowed)",
+    reference="identity",
+    tolerance="exact message",
+)
 def test_parse_model_raises_the_validation_messages():
     with pytest.raises(ModelError, match=r"track.pad.stiffness must be > 0 \[N/m\], got -5.0"):
         parse_model({"track": {"pad": {"stiffness": -5.0}}})
 
 
 @pytest.mark.parametrize("rel", list(spec.generated_files()), ids=str)
+@pytest.mark.verifies(
+    section="model",
+    claim="the model schema, `railtrack describe` and docs/model-keys.md are generated from the specification and up to date",
+    reference="identity (regenerated)",
+    tolerance="byte-identical",
+)
 def test_generated_files_are_up_to_date(rel):
     text = (ROOT / rel).read_text(encoding="utf-8")
     assert text == spec.generated_files()[rel], f"{rel} is stale: run python -m railtrack.model.spec --write"
@@ -127,6 +145,12 @@ def test_schema_accepts_the_model_files_and_their_completed_form(path):
     ],
     ids=str,
 )
+@pytest.mark.verifies(
+    section="model",
+    claim="the model schema refuses what the validator refuses, and Snakemake resolves it",
+    reference="second implementation (JSON schema)",
+    tolerance="same verdict",
+)
 def test_schema_refuses_what_validate_model_refuses(bad):
     with pytest.raises(ModelError):
         validate_model(bad)
@@ -155,6 +179,12 @@ def test_importing_the_model_package_stays_cheap():
     assert out.strip() == "[]"
 
 
+@pytest.mark.verifies(
+    section="model",
+    claim="the physics does not validate a parsed model again",
+    reference="identity (validator spied)",
+    tolerance="0 calls",
+)
 def test_the_physics_does_not_validate_a_parsed_model_again(monkeypatch):
     """simulate parses a mapping once; given a Model, nothing below validates."""
     from railtrack.dynamics.run import simulate
@@ -188,6 +218,12 @@ def test_describe_schema_prints_the_generated_schema(capsys):
     assert yaml.safe_load(out)["properties"]["wheel"]["properties"]["speed"]["maximum"] == 200.0
 
 
+@pytest.mark.verifies(
+    section="model",
+    claim="each key is declared once, on its section dataclass: every key of the specification is the parsed model's field holding the validated value, every field a key or a section",
+    reference="identity",
+    tolerance="exact",
+)
 def test_each_declared_key_is_a_field_of_the_parsed_model():
     """The keys are declared once, on the section dataclasses: every key of MODEL_SPEC (collected from them)
     is the field of the same name of the parsed model, holding the validated value (the rail section and

@@ -71,6 +71,12 @@ def design_study():
     return frac, x.loc[frac.factorial_runs], responses, analyse(frac, responses).effects
 
 
+@pytest.mark.verifies(
+    section="model",
+    claim="every figure function writes a PNG",
+    reference="smoke test",
+    tolerance="non-empty PNG above a minimum size",
+)
 def test_design_study_figures(design_study, tmp_path):
     frac, coded, responses, eff = design_study
     effects.main_effects(coded, responses, list(MAIN_RESPONSES), tmp_path / "main.png", {"A": "pad stiffness"})

@@ -34,6 +34,12 @@ def test_a_config_with_load_case_says_where_its_keys_went():
     assert "load_case.speed_kmh -> base_model.wheel.speed [m/s]" in msg
 
 
+@pytest.mark.verifies(
+    section="model",
+    claim="the study's factor levels are the DOE coded-to-physical conversion",
+    reference="second implementation",
+    tolerance="exact",
+)
 def test_factor_levels_are_the_doe_coded_to_physical_conversion():
     design = models.build_design(CONFIG)
     numeric = {k: f for k, f in CONFIG["factors"].items() if f["key"] != models.RAIL_KEY}

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+import pytest
 
 from railtrack.io.markdown import markdown_to_html
 from railtrack.study.report import verification_summary
@@ -46,6 +47,12 @@ def study_tables(resolution="IV", bad_run=False):
     return responses, aliases, predicted, curvature, optimum
 
 
+@pytest.mark.verifies(
+    section="output",
+    claim="the study's verification summary (resolution, fit, curvature, confirmation) and its failures",
+    reference="analytical (synthetic study)",
+    tolerance="exact",
+)
 def test_verification_summary_figures():
     responses, aliases, predicted, curvature, optimum = study_tables()
     t = verification_summary(responses, aliases, predicted, curvature, optimum, required_resolution=4)

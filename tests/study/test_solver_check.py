@@ -47,6 +47,12 @@ def test_direct_model_sets_the_solver_and_leaves_the_study_model_alone():
     assert model["solver"]["method"] == "modal" and out["track"] == model["track"]
 
 
+@pytest.mark.verifies(
+    section="output",
+    claim="the solver check's differences, tolerance and steadiness flags per run",
+    reference="analytical (synthetic runs)",
+    tolerance="1e-12",
+)
 def test_maxima_differences_against_the_run_and_the_centre_run(design):
     direct = responses(design, noise=0.003)
     modal = direct.copy()
@@ -69,6 +75,12 @@ def test_maxima_differences_against_the_run_and_the_centre_run(design):
         compare_maxima(modal.drop("r01"), direct, NAMES, "c1", 0.005)
 
 
+@pytest.mark.verifies(
+    section="output",
+    claim="a uniform 1e-4 error leaves the conclusions; one run's error moves every effect by 2 error / N",
+    reference="analytical",
+    tolerance="5 %; 1e-9",
+)
 def test_same_conclusions_from_a_small_uniform_error(design):
     direct = responses(design, noise=0.003)
     modal = direct.copy()
@@ -85,6 +97,12 @@ def test_same_conclusions_from_a_small_uniform_error(design):
     assert out["best_levels"].same.all()
 
 
+@pytest.mark.verifies(
+    section="output",
+    claim="a uniform 1e-4 error leaves the conclusions; one run's error moves every effect by 2 error / N",
+    reference="analytical",
+    tolerance="5 %; 1e-9",
+)
 def test_an_error_in_one_run_changes_the_significant_terms(design):
     direct = responses(design, noise=0.0005)
     modal = direct.copy()

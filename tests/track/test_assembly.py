@@ -47,6 +47,12 @@ def _dense_reference(tr):
 
 
 @pytest.mark.parametrize("theory", ["timoshenko", "euler-bernoulli"])
+@pytest.mark.verifies(
+    section="sections",
+    claim="the assembled M, C, K equal a dense block-by-block sum of the element matrices (rail, beam half sleepers with the end sleeper's bed, point pads), Timoshenko and Euler-Bernoulli rail",
+    reference="second solver (dense assembly)",
+    tolerance="1e-14 of the largest entry",
+)
 def test_assembly_equals_dense_block_sum(theory):
     """The small model (12 bays, beam sleepers on point pads); a 1e-14 tolerance allows the order of the sums."""
     tr = TrackModel(parse_model(set_value(SMALL, "track.rail.theory", theory)))

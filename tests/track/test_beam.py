@@ -36,6 +36,12 @@ def _assemble(n_el, length, EI=EI, kGA=KGA, rhoA=RHOA, rhoI=RHOI):
 
 @pytest.mark.parametrize("length", [0.05, 0.125, 0.6])
 @pytest.mark.parametrize("kGA", [KGA, np.inf])
+@pytest.mark.verifies(
+    section="beam",
+    claim="Timoshenko element stiffness by 5-point Gauss quadrature equals its closed form, symmetric",
+    reference="analytical",
+    tolerance="1e-12 relative",
+)
 def test_quadrature_stiffness_equals_closed_form(length, kGA):
     K, _, _, _ = element_matrices(length, EI, kGA, RHOA, RHOI)
     Kc = closed_form_stiffness(length, EI, kGA)
@@ -43,6 +49,12 @@ def test_quadrature_stiffness_equals_closed_form(length, kGA):
     np.testing.assert_allclose(K, K.T, rtol=0, atol=ROUNDOFF * np.abs(Kc).max())
 
 
+@pytest.mark.verifies(
+    section="beam",
+    claim="rigid-body translation and rotation carry no elastic force",
+    reference="identity",
+    tolerance="1e-12 of max stiffness",
+)
 def test_rigid_body_modes_carry_no_stiffness():
     L = 0.15
     K, _, _, _ = element_matrices(L, EI, KGA, RHOA, RHOI)
@@ -52,6 +64,12 @@ def test_rigid_body_modes_carry_no_stiffness():
         assert np.abs(K @ r).max() < ROUNDOFF * scale
 
 
+@pytest.mark.verifies(
+    section="beam",
+    claim="κGA → ∞ gives the Hermite stiffness, consistent mass and foundation matrix of the textbook",
+    reference="analytical",
+    tolerance="1e-12; 1e-6 at κGA × 1e8",
+)
 def test_euler_limit_is_hermite_element():
     """kGA -> inf gives phi = 0 and the Hermite stiffness/consistent mass of the textbook."""
     L = 0.2
@@ -89,6 +107,12 @@ def test_euler_limit_is_hermite_element():
     np.testing.assert_allclose(K_big, Kh, rtol=1e-6, atol=1e-6 * np.abs(Kh).max())
 
 
+@pytest.mark.verifies(
+    section="beam",
+    claim="element mass ρA L, foundation resultants k L and c L, rotary inertia ρI L",
+    reference="analytical",
+    tolerance="1e-12 (1e-10 for the rotation)",
+)
 def test_mass_and_foundation_resultants():
     """Rigid translation: total mass rhoA*L, total foundation force k*L; rotary inertia rhoI*L."""
     L, k, c = 0.3, 5.0e7, 4.0e4
@@ -104,6 +128,12 @@ def test_mass_and_foundation_resultants():
     assert np.all(la.eigvalsh(M) > 0)
 
 
+@pytest.mark.verifies(
+    section="beam",
+    claim="shape functions solve the static Timoshenko equations (constant shear strain) and interpolate the nodal values",
+    reference="analytical; finite differences",
+    tolerance="1e-10 (shear strain), 1e-6 (derivatives)",
+)
 def test_shape_functions_solve_static_timoshenko_equations():
     """IIE property: constant shear strain and EI psi'' + kGA (w' - psi) = 0 inside the element;
     interpolation (w(0)=w1, psi(0)=psi1, ...) and derivatives consistent with finite differences."""
@@ -128,6 +158,12 @@ def test_shape_functions_solve_static_timoshenko_equations():
 
 
 @pytest.mark.parametrize("kGA", [KGA, np.inf])
+@pytest.mark.verifies(
+    section="beam",
+    claim="one-element cantilever, tip force and tip moment: w = PL³/3EI + PL/κGA, ψ = PL²/2EI, …",
+    reference="analytical",
+    tolerance="1e-12",
+)
 def test_single_element_cantilever_closed_form(kGA):
     """Clamped at node 1: tip force P gives w = PL^3/3EI + PL/kGA, psi = PL^2/2EI;
     tip moment M0 gives w = M0 L^2/2EI, psi = M0 L/EI (exact for the IIE element)."""
@@ -145,6 +181,12 @@ def test_single_element_cantilever_closed_form(kGA):
         assert P * shear / (P * L**3 / (3 * EI)) > 0.1
 
 
+@pytest.mark.verifies(
+    section="beam",
+    claim="five-element cantilever: nodal and interior deflection and rotation with shear",
+    reference="analytical",
+    tolerance="1e-11",
+)
 def test_multi_element_cantilever_deflection_with_shear():
     """Five elements, tip load: nodal w(x) = P x^2 (3L - x) / 6EI + P x / kGA exactly, and the
     interpolated interior field too (the exact solution is a cubic plus a linear shear term)."""
@@ -173,6 +215,12 @@ def test_multi_element_cantilever_deflection_with_shear():
         np.testing.assert_allclose(Npsi @ d, exact_psi(xe), rtol=1e-11, atol=1e-14)
 
 
+@pytest.mark.verifies(
+    section="beam",
+    claim="simply supported beam, central load: w = PL³/48EI + PL/4κGA",
+    reference="analytical",
+    tolerance="1e-11",
+)
 def test_simply_supported_midspan_load_with_shear():
     """Pinned-pinned beam, central load: w_mid = PL^3/48EI + PL/4kGA (nodal exactness)."""
     n_el, L, P = 8, 0.6, 1.0e5
@@ -185,6 +233,12 @@ def test_simply_supported_midspan_load_with_shear():
     assert u[n_el] == pytest.approx(P * L**3 / (48 * EI) + P * L / (4 * KGA), rel=1e-11)
 
 
+@pytest.mark.verifies(
+    section="beam",
+    claim="lowest frequency of a pinned 0.6 m rail span (12 elements) is the lower root of the Timoshenko frequency equation, 33 % below Euler",
+    reference="analytical (Timoshenko 1921)",
+    tolerance="0.3 % (+0.11 % measured)",
+)
 def test_simply_supported_timoshenko_frequency():
     """Consistent mass incl. rotary inertia: the lowest frequency of a pinned 0.6 m rail span with
     12 elements matches the lower root of the Timoshenko frequency equation (docs/verification.md).

@@ -28,6 +28,12 @@ def _static_pad_forces(tr, x):
 
 @pytest.mark.parametrize("pad", [{"model": "point"}, {"model": "distributed", "width": 0.2}])
 @pytest.mark.parametrize("sleeper", ["beam", "rigid"])
+@pytest.mark.verifies(
+    section="pad_force",
+    claim="the pad forces of all sleepers carry a static point load far from the rail ends (point and distributed pads, beam and rigid sleepers)",
+    reference="equilibrium",
+    tolerance="1e-8 (clamp share 1e-9 on 60 bays)",
+)
 def test_pads_carry_the_static_load(short_model, pad, sleeper):
     """Sum of the pad forces = the load (to 1e-8), over a sleeper and at midspan; the pads next to the load carry
     the most (the linear pads further out are in slight tension where the rail lifts, as on a Winkler bed)."""
@@ -38,6 +44,12 @@ def test_pads_carry_the_static_load(short_model, pad, sleeper):
         assert 0.2 * P < f.max() < P and int(np.argmax(f)) + 1 in (30, 31)
 
 
+@pytest.mark.verifies(
+    section="pad_force",
+    claim="a rigid sleeper's pad force is its bed reaction k_s w_seat",
+    reference="equilibrium of the sleeper",
+    tolerance="1e-9",
+)
 def test_rigid_sleeper_pad_force_is_its_bed_reaction(short_model):
     """Rigid sleepers: the pad force on sleeper j equals k_s w_seat_j (the sleeper's static balance)."""
     tr = TrackModel(parse_model(short_model(36, {"sleeper": {"model": "rigid"}})))
@@ -48,6 +60,12 @@ def test_rigid_sleeper_pad_force_is_its_bed_reaction(short_model):
     np.testing.assert_allclose(f, k_s * factor * u[tr.seat_dofs], rtol=1e-9, atol=1e-9 * P)
 
 
+@pytest.mark.verifies(
+    section="pad_force",
+    claim="narrow distributed pads give the point pads' forces",
+    reference="limit",
+    tolerance="1e-4 of the load",
+)
 def test_narrow_distributed_pads_give_the_point_pad_forces(short_model):
     point = TrackModel(parse_model(short_model(36, {"pad": {"model": "point"}})))
     narrow = TrackModel(parse_model(short_model(36, {"pad": {"model": "distributed", "width": 1e-4}})))
@@ -55,6 +73,12 @@ def test_narrow_distributed_pads_give_the_point_pad_forces(short_model):
     np.testing.assert_allclose(_static_pad_forces(narrow, x)[0], _static_pad_forces(point, x)[0], rtol=0, atol=1e-4 * P)
 
 
+@pytest.mark.verifies(
+    section="pad_force",
+    claim="the pad force reaches the run file and the study's responses table",
+    reference="identity",
+    tolerance="exact",
+)
 def test_pad_force_reaches_the_run_file_and_the_study_table(tmp_path):
     """A run carries the zone's pad-force histories, its maximum lands in the NetCDF file and in the
     study's responses table (read_responses), and the static reference is the largest static pad force."""

@@ -33,6 +33,12 @@ def _receptance(tr, x, f):
     return complex(np.asarray(N) @ u[np.asarray(dofs)])
 
 
+@pytest.mark.verifies(
+    section="sections",
+    claim="the blocks of a distributed pad add up to k_pad and tend to the point spring",
+    reference="identity; convergence",
+    tolerance="1e-13; 1e-5 at width 1e-6 m",
+)
 def test_pad_blocks_carry_the_whole_pad_and_tend_to_the_point_spring():
     """The blocks of one pad add up to k_pad on the seat (any width, also when clipped at the rail
     end), their rail-seat coupling to -N(x) averaged over the width, and a vanishing width puts
@@ -51,6 +57,12 @@ def test_pad_blocks_carry_the_whole_pad_and_tend_to_the_point_spring():
 
 
 @pytest.mark.parametrize("theory, tol", [("euler-bernoulli", 1e-4), ("timoshenko", 2e-3)])
+@pytest.mark.verifies(
+    section="sections",
+    claim="pads tiling the rail are a continuous Winkler bed (βS = 0.96)",
+    reference="analytical (Zimmermann; Timoshenko–Winkler)",
+    tolerance="1e-4 Euler, 2e-3 Timoshenko (1.2e-5 and 1.35e-3 measured)",
+)
 def test_pads_tiling_the_rail_are_a_continuous_winkler_bed(short_model, theory, tol):
     """R65 on 60 bays of 0.5 m, pads 0.5 m wide on rigid sleepers held by nearly rigid ballast:
     a continuous bed k = k_pad / S (beta S = 0.96, far from close supports). Deflection under the
@@ -119,6 +131,12 @@ def _first_order(d, w):
     return d / np.asarray(w)
 
 
+@pytest.mark.verifies(
+    section="sections",
+    claim="distributed pads tend to point pads statically (w, σC, σA)",
+    reference="convergence in the pad width",
+    tolerance="0.1 % per cm of width (0.02–0.03 % measured)",
+)
 def test_distributed_pads_tend_to_point_pads_statically(vanishing_pads):
     """Static rail deflection under the load at midspan and over a sleeper, sigma_C of the loaded
     bay and sigma_A of the nearest sleeper: the relative difference to point pads goes to 0 like
@@ -150,6 +168,12 @@ def test_distributed_pads_tend_to_point_pads_statically(vanishing_pads):
 
 
 @pytest.mark.parametrize("f", [200.0, 1000.0])
+@pytest.mark.verifies(
+    section="sections",
+    claim="distributed pads tend to point pads dynamically (receptance at 200 Hz and 1000 Hz)",
+    reference="convergence in the pad width",
+    tolerance="1 % per cm (0.13 % and 0.48 % measured)",
+)
 def test_distributed_pads_tend_to_point_pads_dynamically(vanishing_pads, f):
     """Rail point receptance at midspan at 200 Hz and near the pinned-pinned frequency (1000 Hz):
     the relative difference goes to 0 like the width (measured 0.13 % and 0.48 % per cm; bound 1 %)."""

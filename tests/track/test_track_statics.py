@@ -49,6 +49,12 @@ def timoshenko_winkler(EI, kGA, k, P=P):
 
 
 # --------------------------------------------------------------------------- reference itself
+@pytest.mark.verifies(
+    section="beam",
+    claim="Timoshenko–Winkler reference reduces to Hetényi for κGA → ∞",
+    reference="analytical",
+    tolerance="1e-12; 1e-5 at κGA = 1e6 EI",
+)
 def test_timoshenko_reference_reduces_to_hetenyi():
     EI, k = 5.5e6, 6.0e7
     w0, M0 = hetenyi(EI, k)
@@ -87,6 +93,12 @@ K_BED = MODEL_SPEC["track"]["ballast"]["stiffness_end"].default  # 6e7 N/m per m
 
 
 @pytest.mark.parametrize("n_el", [200, 400])  # element 0.15 m and 0.075 m (beta L_e = 0.19, 0.10)
+@pytest.mark.verifies(
+    section="beam",
+    claim="30 m Euler beam on a Winkler bed: w₀ = Pβ/2k, M₀ = P/4β",
+    reference="analytical (Hetényi 1946)",
+    tolerance="1e-3 (6e-6 and 4e-7 measured)",
+)
 def test_long_sleeper_beam_euler_vs_hetenyi(n_el):
     """30 m free-free beam (12 pi/beta): the ends are e^-19 away from the load.
     1 % would do; the Hermite element is far better (measured 6e-6 and 4e-7),
@@ -98,6 +110,12 @@ def test_long_sleeper_beam_euler_vs_hetenyi(n_el):
     assert m0 == pytest.approx(m_ref, rel=1e-3)
 
 
+@pytest.mark.verifies(
+    section="beam",
+    claim="Timoshenko sleeper beam on a Winkler bed; its shear correction to Hetényi is +2.24 % in w₀, −0.74 % in M₀",
+    reference="analytical (exact infinite Timoshenko beam on Winkler)",
+    tolerance="1e-3; correction ±5e-4",
+)
 def test_long_sleeper_beam_timoshenko_vs_exact_and_shear_correction():
     """Timoshenko sleeper beam: against the exact Timoshenko-Winkler solution (measured 1.4e-4 in w0,
     4.9e-5 in M0 with 0.15 m elements; tolerance 1e-3 as above), and its difference from Hetényi must be
@@ -113,6 +131,12 @@ def test_long_sleeper_beam_timoshenko_vs_exact_and_shear_correction():
     assert m_t / m_h - 1 == pytest.approx(-0.0074, abs=5e-4)
 
 
+@pytest.mark.verifies(
+    section="beam",
+    claim="the TrackModel's own half-sleeper assembly and σA operator on a long uniform bed",
+    reference="analytical",
+    tolerance="1e-3 (1.4e-4 and 5e-5 measured)",
+)
 def test_trackmodel_long_sleeper_vs_timoshenko_winkler(short_model):
     """The TrackModel's own half-sleeper assembly and sigma_A operator: a 30 m 'half sleeper' of
     five identical 6 m segments on a uniform bed, rail seat at 15 m (far from the symmetry end and
@@ -188,6 +212,12 @@ def _rail_moment_at_node(tr, u, node):
 
 
 @pytest.mark.parametrize("theory", ["euler-bernoulli", "timoshenko"])
+@pytest.mark.verifies(
+    section="beam",
+    claim="rail on closely spaced discrete pads (βS = 0.19), load at midspan and over a sleeper, Euler and Timoshenko rail",
+    reference="analytical (Zimmermann; exact Timoshenko–Winkler)",
+    tolerance="2 % (≤ 0.83 % measured)",
+)
 def test_rail_on_close_discrete_supports_vs_continuous(short_model, theory):
     """w0 and M0 within 2 % of the continuous beam with k = k_pad/S, for the load at
     midspan of a middle bay (moment via rail_sigma * W_foot) and over a middle sleeper.
@@ -213,6 +243,12 @@ def test_rail_on_close_discrete_supports_vs_continuous(short_model, theory):
     assert _rail_moment_at_node(tr, u, tr.rail_seat_nodes[j]) == pytest.approx(m_ref, rel=0.02)
 
 
+@pytest.mark.verifies(
+    section="beam",
+    claim="the Timoshenko rail deflects 14.7 % more than Euler on that support",
+    reference="analytical",
+    tolerance="1 % of w₀",
+)
 def test_rail_shear_is_visible_on_stiff_support(short_model):
     """On this support (k = 4e8 N/m^2) the Timoshenko rail deflects 14.7 % more than Zimmermann:
     the Euler and Timoshenko assemblies must differ by that much (tolerance 1 % of w0)."""
@@ -225,6 +261,12 @@ def test_rail_shear_is_visible_on_stiff_support(short_model):
     assert w_t / w_e == pytest.approx(expected, abs=0.01)
 
 
+@pytest.mark.verifies(
+    section="beam",
+    claim="vertical equilibrium: the ballast springs carry the whole load",
+    reference="identity",
+    tolerance="1e-9",
+)
 def test_vertical_equilibrium_of_track(short_model):
     """Free rail ends, rigid sleepers: the ballast springs (end sleeper with its stiffness factor)
     carry the whole load, to round-off."""

@@ -42,6 +42,12 @@ def test_every_solver_job_writes_a_benchmark(smoke_study):
     assert {"s", "max_rss"} <= set(bench.columns) and 0 < bench["s"].iloc[0] < 600
 
 
+@pytest.mark.verifies(
+    section="output",
+    claim="the smoke study end to end: every output, plausible maxima",
+    reference="plausibility ranges",
+    tolerance="σC 10–150 MPa, F within 30 % of F₀",
+)
 def test_smoke_outputs_exist_and_make_sense(smoke_study):
     r = smoke_study / "results"
     design = pd.read_csv(r / "design" / "design.csv", index_col="run")
@@ -92,12 +98,21 @@ def test_smoke_outputs_exist_and_make_sense(smoke_study):
     assert model["track"]["rail"]["section"] == {"between": ["R65", "R75"], "fraction": 0.5}
 
 
+@pytest.mark.verifies(
+    section="output", claim="a second run does nothing", reference="Snakemake's plan", tolerance="exact"
+)
 def test_second_run_does_nothing(smoke_study):
     res = snakemake(smoke_study, "-n")
     assert res.returncode == 0
     assert "Nothing to be done" in res.stdout + res.stderr
 
 
+@pytest.mark.verifies(
+    section="output",
+    claim="one changed factor level reruns only its runs and the analysis",
+    reference="job counts",
+    tolerance="exact",
+)
 def test_one_factor_level_reruns_only_its_runs(smoke_study, tmp_path):
     cfg = yaml.safe_load(SMOKE.read_text())
     default = yaml.safe_load((REPO / "config" / "config.yaml").read_text())

@@ -43,6 +43,12 @@ def beyond(tmp_path_factory):
     return work
 
 
+@pytest.mark.verifies(
+    section="output",
+    claim="the speed sweep's sleeper-passing frequency, critical speed and time steps",
+    reference="analytical (v/S, f_res S)",
+    tolerance="1e-2 (step), 1e-5 (frequencies)",
+)
 def test_speed_sweep_table_and_figure(beyond):
     r = beyond / "results" / "speed"
     sweep = pd.read_csv(r / "sweep.csv")
@@ -61,6 +67,12 @@ def test_speed_sweep_table_and_figure(beyond):
     assert model["wheel"]["speed"] == pytest.approx(30 / 3.6)
 
 
+@pytest.mark.verifies(
+    section="output",
+    claim="the follow-up quadratic model fits and its optimum is confirmed",
+    reference="convergence (R²)",
+    tolerance="R² > 0.95",
+)
 def test_followup_quadratic_model_and_optimum(beyond):
     r = beyond / "results" / "followup"
     design = pd.read_csv(r / "design.csv", index_col="run")
@@ -82,6 +94,12 @@ def test_followup_quadratic_model_and_optimum(beyond):
     assert (r / "quadratic.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.verifies(
+    section="output",
+    claim="the solver check runs every design run with the direct solver; the contact force agrees on every run",
+    reference="second solver",
+    tolerance="0.5 % (0.18 % measured, smoke track)",
+)
 def test_solver_check_compares_every_design_run_with_the_direct_solver(beyond):
     r = beyond / "results"
     maxima = pd.read_csv(r / "solver_check" / "maxima.csv")
