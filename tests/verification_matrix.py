@@ -10,7 +10,8 @@ Each verification claim is stated once, on the test that asserts it::
 collecting them with pytest: that needs no import of the physics or of optional tools, sees tests that a
 missing tool would skip, and takes well under a second. So the marker's arguments must be literal strings.
 Rows are listed by section (in the order of ``SECTIONS``), then by test file and line. Several tests carrying
-the same claim, reference and tolerance in one section make one row.
+the same claim, reference and tolerance in one section make one row. The page's prose (introduction, section
+headings, the reference solutions) is kept here.
 """
 
 import argparse
