@@ -12,9 +12,9 @@ rule study_dataset:
         "results/study.nc",
     log:
         "logs/study_dataset.log",
-    params:
-        factors=lambda w: plain(config["factors"]),
     conda:
         RAILTRACK_ENV
+    params:
+        factors=lambda w: plain(config["factors"]),
     script:
         "../scripts/study_dataset.py"
