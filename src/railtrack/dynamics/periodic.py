@@ -1,0 +1,394 @@
+"""Steady state of a wheel at constant speed on an infinite periodic track (``solver.method: periodic``).
+
+On an infinite track of identical bays of length L a wheel at constant speed v has a steady state
+that repeats with the sleeper-passing period T = L / v in the frame that moves with the wheel. In the
+fixed frame every field then obeys f(x + L, t + T) = f(x, t), so its Fourier transform in time is
+Bloch-periodic in x with the phase e^{-i omega T} per bay: each frequency is one Bloch problem on one
+bay (:mod:`railtrack.dynamics.periodic_track`, exact members, no mesh, no modes).
+
+Discretisation (docs/periodic.md): the wheel is sampled at ``n_samples`` instants t_k = k T / n per
+period, at the rail nodes x_k = v t_k; the Brillouin zone by ``n_bays`` Bloch phases (the trapezoidal
+rule, exponentially convergent on a damped track; equivalently a ring of ``n_bays`` bays). The fixed-frame
+frequencies are then omega_r = r Omega / n_bays, |r| <= n_bays n_samples / 2, Omega = 2 pi / T, and the
+moving-frame receptance that maps the contact-force samples to the rail deflection under the wheel is
+
+    H[k, l] = (1 / N) sum_r H_r(x_k, x_l) e^{i omega_r (t_k - t_l)},   N = n_bays n_samples,
+
+H_r the Bloch receptance of the bay at omega_r. Over this full window the sum is exactly the static
+flexibility as v -> 0 (no truncation of the quasi-static part), and its dynamic part is the band the
+samples resolve. The wheel (M a'' + F = F_0) is diagonal in the harmonics of T; the contact law is
+applied at the samples, and the steady state is solved by Newton's method on the samples (harmonic
+balance with the alternation frequency/time done by the dense circulant matrices): Hertz with loss of
+contact, linear or rigid contact.
+"""
+
+from __future__ import annotations
+
+import time as _time
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from railtrack.dynamics.guards import RailtrackAccuracyWarning
+from railtrack.dynamics.periodic_track import BlochKernel, direct_cell, rail_beam, support
+from railtrack.errors import ModelError
+from railtrack.model.typed import Model, parse_model
+
+__all__ = ["PeriodicSteadyState", "steady_state", "refuse_unsupported", "DEFAULT_SAMPLES", "DEFAULT_BAYS"]
+
+#: samples of the wheel per bay (and exact rail members per bay)
+DEFAULT_SAMPLES = 64
+#: Bloch phases over the Brillouin zone (bays of the equivalent ring)
+DEFAULT_BAYS = 64
+#: largest share of the passage history left at the ends of the ring (the closure of the Brillouin sum)
+MAX_RING_RESIDUE = 1e-3
+#: largest relative round-off left by the support correction near a free-rail wave
+MAX_CANCELLATION = 1e-6
+#: largest amplitude of the upper quarter of the contact force's harmonics, relative to the static load
+MAX_SPECTRAL_TAIL = 2e-3
+
+
+@dataclass
+class PeriodicSteadyState:
+    """The periodic steady state (SI units).
+
+    ``time`` (n_samples,) spans one period T from the wheel over a sleeper (t = 0, x = 0);
+    ``passage_time`` (n_bays n_samples,) the passage of the wheel over a fixed section, centred on
+    it (t = 0: wheel over the section), at which the histories ``sigma_*`` of the sleeper at x = 0
+    (sigma_rail_seat, sigma_sleeper_centre) and of the rail section at x = L/2 (sigma_rail) are
+    given. ``static`` holds the same quantities for F_0 standing at each position.
+    """
+
+    speed: float
+    spacing: float
+    period: float
+    time: np.ndarray
+    contact_force: np.ndarray
+    wheel_displacement: np.ndarray
+    rail_displacement: np.ndarray
+    passage_time: np.ndarray
+    sigma_rail_seat: np.ndarray | None
+    sigma_sleeper_centre: np.ndarray | None
+    sigma_rail: np.ndarray
+    static: dict
+    info: dict = field(default_factory=dict)
+
+
+def refuse_unsupported(model: Model):
+    """ModelError for what the periodic steady state cannot represent, naming the key and the alternative."""
+    w, irr = model.wheel, model.irregularity
+    alt = "use solver.method = modal (or direct), the time-domain solvers"
+    if irr.kind != "none":
+        raise ModelError(
+            f"solver.method = periodic cannot run irregularity.kind = {irr.kind!r}: a rail dip, a random or measured "
+            f"profile is not periodic in the sleeper spacing, so there is no steady state periodic in T = L / v; {alt}"
+        )
+    if w.flat_length > 0:
+        raise ModelError(
+            f"solver.method = periodic cannot run wheel.flat_length = {w.flat_length:g} m: a wheel flat repeats with "
+            f"the wheel's circumference, not the sleeper spacing, so the response is not periodic in T = L / v; {alt}"
+        )
+    if model.vehicle.wheels is not None:
+        raise ModelError(
+            "solver.method = periodic runs one wheel: vehicle.wheels is not supported yet (several wheels at a fixed "
+            "spacing are T-periodic too, but the solver does not build the cross-receptances between the wheels' "
+            f"sample points, docs/periodic.md); {alt}"
+        )
+    if not w.speed > 0:
+        raise ModelError(f"solver.method = periodic needs wheel.speed > 0, got {w.speed!r}")
+
+
+def _circulant(eig):
+    """Real circulant matrix with eigenvalues ``eig`` (numpy FFT order): C[k, l] = ifft(eig)[k - l]."""
+    n = len(eig)
+    col = np.fft.ifft(eig)
+    idx = (np.arange(n)[:, None] - np.arange(n)[None, :]) % n
+    return col[idx].real
+
+
+def moving_receptance(rail, spacing, sup0, sup, ker, n_samples, N):
+    """The moving-frame receptance H[k, l] (rail under the wheel at t_k per force sample at t_l) [m/N].
+
+    ``ker`` and ``sup`` are the Bloch kernel and supports at the frequencies r != 0; ``sup0`` K_s(0).
+    """
+    Gw = ker.G[..., 0, 0]  # (R, n)
+    g00 = Gw.mean(axis=1)
+    c = sup / (1.0 + sup * g00)
+    A = Gw.sum(axis=0) / N
+    H = _circulant(A).astype(complex)
+    U = np.fft.ifft(Gw, axis=1)  # (R, n): U[r, k]
+    V = np.fft.fft(Gw, axis=1) / n_samples  # V[r, l]
+    H -= (U.T * (c / N)) @ V
+    H0 = direct_cell(rail, spacing, n_samples, 0.0, sup0)
+    H += H0[:, 0, :] / N
+    return H.real, c
+
+
+def _solve_contact(model: Model, H, P):
+    """Newton's method on the samples: delta = W0 + (P - H) f(delta), mean f(delta) = F0 (harmonic balance)."""
+    w = model.wheel
+    F0 = w.static_load
+    n = len(H)
+    D = P - H
+    if w.contact in ("rigid", "linear"):
+        comp = 0.0 if w.contact == "rigid" else 1.0 / w.contact_stiffness
+        # W0 + D F = comp F, mean F = F0 (bilateral contact: the force may be tensile, as in the time domain)
+        A = np.zeros((n + 1, n + 1))
+        A[:n, :n] = D - comp * np.eye(n)
+        A[:n, n] = 1.0
+        A[n, :n] = 1.0 / n
+        x = np.linalg.solve(A, np.r_[np.zeros(n), F0])
+        return x[:n], x[n], 1
+    CH = w.hertz_constant
+    d = np.full(n, (F0 / CH) ** (2.0 / 3.0))
+    W0 = d[0] - (D @ (CH * d**1.5))[0]
+    scale = d[0]
+    for it in range(1, 101):
+        dp = np.maximum(d, 0.0)
+        f = CH * dp**1.5
+        fp = 1.5 * CH * np.sqrt(dp)
+        res = np.r_[d - W0 - D @ f, (f.mean() - F0) / CH ** (2.0 / 3.0) / F0 ** (1.0 / 3.0)]
+        J = np.zeros((n + 1, n + 1))
+        J[:n, :n] = np.eye(n) - D * fp[None, :]
+        J[:n, n] = -1.0
+        J[n, :n] = fp / n / CH ** (2.0 / 3.0) / F0 ** (1.0 / 3.0)
+        step = np.linalg.solve(J, res)
+        d, W0 = d - step[:n], W0 - step[n]
+        if np.max(np.abs(step[:n])) <= 1e-12 * scale:
+            break
+    else:
+        raise ModelError("the periodic steady state's contact iteration did not converge in 100 Newton steps")
+    return CH * np.maximum(d, 0.0) ** 1.5, W0, it
+
+
+def _section_response(ker, Fhat, c, sup0_stiffness, H0, F, N, nodes):
+    """(w, psi) at ``nodes`` of bay 0 and the pad force at x = 0, at every frequency r (r = 0 last)."""
+    load = np.broadcast_to(Fhat / N, ker.G.shape[:2])
+    w0_free = ker.free_node(0, load)[:, 0]
+    pad = c * w0_free
+    out = {k: ker.free_node(k, load) - ker.free_column(k) * pad[:, None] for k in nodes}
+    u0 = np.einsum("kil,l->ki", H0, F) / N  # r = 0 (every bay alike, static)
+    return out, pad, u0, sup0_stiffness * u0[0, 0]
+
+
+def steady_state(model: Model | dict, n_samples: int = DEFAULT_SAMPLES, n_bays: int = DEFAULT_BAYS):
+    """The periodic steady state of the model's wheel on the infinite periodic version of its track.
+
+    Parameters
+    ----------
+    model : Model or mapping
+        Only the track's bay (rail, pad, sleeper, ballast), the wheel and its contact law are used:
+        the track is infinite (n_bays, the rail end conditions and the end sleeper do not enter).
+    n_samples : int
+        Samples per period (exact rail members per bay), even.
+    n_bays : int
+        Bloch phases over the Brillouin zone (the length of the equivalent ring of bays).
+
+    Returns
+    -------
+    PeriodicSteadyState
+    """
+    t0 = _time.perf_counter()
+    model = parse_model(model)
+    refuse_unsupported(model)
+    if n_samples < 8 or n_samples % 2:
+        raise ModelError(f"n_samples must be an even number >= 8, got {n_samples}")
+    track, w = model.track, model.wheel
+    L, v = track.sleeper_spacing, w.speed
+    T = L / v
+    Om = 2 * np.pi / T
+    rail = rail_beam(track)
+    N = n_bays * n_samples
+    r = np.fft.fftfreq(N, 1.0 / N)  # integer frequencies, FFT order; r = 0 first
+    omega = r * Om / n_bays
+    phi = -2 * np.pi * r / n_bays
+    nz = slice(1, None)
+    sup = support(track, omega)
+    ker = BlochKernel(rail, L, n_samples, omega[nz], phi[nz])
+    K_s0 = complex(sup.stiffness[0])
+    H, c = moving_receptance(rail, L, K_s0, sup.stiffness[nz], ker, n_samples, N)
+    t1 = _time.perf_counter()
+    m = np.fft.fftfreq(n_samples, 1.0 / n_samples)
+    with np.errstate(divide="ignore"):
+        wheel_eig = np.where(m != 0, 1.0 / (w.mass * (m * Om) ** 2), 0.0)
+    P = _circulant(wheel_eig)
+    F, W0, iterations = _solve_contact(model, H, P)
+    t2 = _time.perf_counter()
+    x_wheel = W0 + P @ F
+    w_rail = H @ F
+    # fixed sections: the sleeper at x = 0 and the rail at x = L/2 (node s), over one ring revolution
+    s = n_samples // 2
+    H0 = direct_cell(rail, L, n_samples, 0.0, K_s0)
+    Fhat = np.fft.fft(F)
+    u, pad, u0, pad0 = _section_response(ker, Fhat, c, K_s0, H0, F, N, (s, s + 1))
+    K0 = direct_cell_member(rail, L, n_samples)
+    sag = np.empty(N, complex)
+    sag[nz] = np.einsum("rj,rj->r", ker.K[:, 1, :], np.concatenate([u[s], u[s + 1]], axis=1))
+    sag[0] = K0[1] @ np.r_[u0[s], u0[s + 1]]
+    pads = np.r_[pad0, pad]
+
+    def history(spectrum, centre):
+        hist = (np.fft.ifft(spectrum) * N).real
+        return np.roll(hist, N // 2 - centre)
+
+    sigma_rail = history(sag / rail.foot_modulus, s)
+    sA = sB = None
+    if sup.sigma_rail_seat is not None:
+        sA = history(sup.sigma_rail_seat * pads, 0)
+        sB = history(sup.sigma_sleeper_centre * pads, 0)
+    dt = T / n_samples
+    passage_time = (np.arange(N) - N // 2) * dt
+    t3 = _time.perf_counter()
+    static = static_references(model, rail, n_samples, n_bays)
+    info = {
+        "solver": "periodic steady state (Floquet-Bloch, exact members, harmonic balance)",
+        "periodic_steady_state": True,
+        "periodic_samples": n_samples,
+        "periodic_bays": n_bays,
+        "periodic_frequencies": N,
+        "period": T,
+        "time_step": dt,
+        "contact_iterations": iterations,
+        "kernel_time": t1 - t0,
+        "contact_time": t2 - t1,
+        "sections_time": t3 - t2,
+        "static_time": _time.perf_counter() - t3,
+    }
+    info.update(_guards(F, w.static_load, [sigma_rail, sA, sB], ker, H))
+    info["solver_time"] = _time.perf_counter() - t0
+    return PeriodicSteadyState(
+        speed=v,
+        spacing=L,
+        period=T,
+        time=np.arange(n_samples) * dt,
+        contact_force=F,
+        wheel_displacement=x_wheel,
+        rail_displacement=w_rail,
+        passage_time=passage_time,
+        sigma_rail_seat=sA,
+        sigma_sleeper_centre=sB,
+        sigma_rail=sigma_rail,
+        static=static,
+        info=info,
+    )
+
+
+def direct_cell_member(rail, spacing, n_samples):
+    """Static stiffness of one rail member of the bay's chain."""
+    from railtrack.dynamics.exact import member_stiffness
+
+    h = spacing / n_samples
+    return member_stiffness(0j, h, rail.EI, rail.kGA, rail.rhoA, rail.rhoI, rail.k_f, rail.c_f)
+
+
+def static_references(model: Model, rail, n_samples: int, n_bays: int) -> dict:
+    """Static responses under F_0 standing at each sample position (the normalisers of the histories).
+
+    ``wheel_displacement`` (n_samples,): rail deflection under F_0 at x_k plus the contact deformation;
+    ``sigma_*`` (n_bays n_samples,): the influence lines of the fixed sections times F_0, against the
+    wheel position relative to the section (centred as ``passage_time``). From the Bloch kernel at
+    omega = 0, summed over the ``n_bays`` phases (phase 0 by the dense cell).
+    """
+    track, w = model.track, model.wheel
+    L, F0 = track.sleeper_spacing, w.static_load
+    n = n_samples
+    sup0 = support(track, np.zeros(1))
+    K_s0 = complex(sup0.stiffness[0])
+    phi = 2 * np.pi * np.arange(1, n_bays) / n_bays
+    ker = BlochKernel(rail, L, n, np.zeros(len(phi)), phi)
+    H0 = direct_cell(rail, L, n, 0.0, K_s0)
+    loads = np.exp(-1j * ker.theta[:, :, None] * np.arange(n)[None, None, :])  # (J, p, l)
+    Gl = ker.G[..., :, 0]  # (J, p, 2)
+    g00 = ker.G[..., 0, 0].mean(axis=1)
+    cJ = K_s0 / (1.0 + K_s0 * g00)
+
+    def node(k):  # (w, psi) at node k per unit force at node l: (J, l, 2)
+        return np.einsum("jp,jpi,jpl->jli", np.exp(1j * ker.theta * k), Gl, loads) / n
+
+    w0 = node(0)[..., 0]  # (J, l)
+    pad = cJ[:, None] * w0
+
+    def total(k):
+        col = np.einsum("jp,jpi->ji", np.exp(1j * ker.theta * k), Gl) / n  # per unit force at node 0
+        return node(k) - col[:, None, :] * pad[:, :, None]
+
+    # wheel: the deflection under the load, averaged over the phases (phase 0 from the dense cell)
+    diag = np.empty((n_bays, n), complex)
+    diag[0] = H0[np.arange(n), 0, np.arange(n)]
+    th = ker.theta
+    for k in range(n):
+        e = np.exp(1j * th * k)
+        col = np.einsum("jp,jp->j", e, Gl[..., 0]) / n
+        diag[1:, k] = ker.G[..., 0, 0].mean(axis=1) - col * cJ * w0[:, k]  # free rail: the same at every node
+    contact = (F0 / w.hertz_constant) ** (2.0 / 3.0) if w.contact == "hertz" else 0.0
+    if w.contact == "linear":
+        contact = F0 / w.contact_stiffness
+    out = {"wheel_displacement": diag.mean(axis=0).real * F0 + contact}
+    # influence lines: the section in bay 0, the load at node l of bay -b: (1/J) sum_j e^{i phi_j b} H_j
+    bays = np.arange(n_bays)
+    phase = np.exp(1j * np.r_[0.0, phi][:, None] * bays[None, :])  # (J+1, b)
+    s = n // 2
+    K0 = direct_cell_member(rail, L, n)
+    us, us1 = total(s), total(s + 1)
+    sag = np.einsum("i,jli->jl", K0[1, :2], us) + np.einsum("i,jli->jl", K0[1, 2:], us1)
+    sag0 = K0[1] @ np.concatenate([H0[s], H0[s + 1]], axis=0)
+    pad0 = K_s0 * H0[0, 0, :]
+
+    def line(per_phase, zero, centre):
+        full = np.vstack([zero[None, :], per_phase])  # (J+1, l)
+        vals = np.einsum("jb,jl->bl", phase, full).real / n_bays  # load at node l of bay -b
+        pos = (-bays[:, None] * n + np.arange(n)[None, :]).ravel()  # load position in samples
+        order = (pos - centre) % (n_bays * n)
+        lin = np.empty(n_bays * n)
+        lin[order] = vals.ravel()
+        return np.roll(lin, n_bays * n // 2) * F0
+
+    out["sigma_rail"] = line(sag / rail.foot_modulus, sag0 / rail.foot_modulus, s)
+    if sup0.sigma_rail_seat is not None:
+        padJ = np.vstack([pad0[None, :], pad])
+        out["sigma_rail_seat"] = line(padJ[1:] * sup0.sigma_rail_seat[0], padJ[0] * sup0.sigma_rail_seat[0], 0)
+        out["sigma_sleeper_centre"] = line(
+            padJ[1:] * sup0.sigma_sleeper_centre[0], padJ[0] * sup0.sigma_sleeper_centre[0], 0
+        )
+    return out
+
+
+def _guards(F, F0, histories, ker, H):
+    """Figures of the discretisation and the warnings when they exceed their limits."""
+    out = {}
+    spec = np.abs(np.fft.rfft(F)) / len(F)
+    q = max(1, len(spec) * 3 // 4)
+    out["periodic_spectral_tail"] = float(spec[q:].max() / F0)
+    ends = []
+    for h in histories:
+        if h is None:
+            continue
+        edge = max(abs(h[: len(h) // 16]).max(), abs(h[-len(h) // 16 :]).max())
+        ends.append(edge / abs(h).max())
+    out["periodic_ring_residue"] = float(max(ends))
+    out["periodic_cancellation"] = float(np.finfo(float).eps * ker.largest.max() / np.abs(np.diag(H)).min())
+    if out["periodic_spectral_tail"] > MAX_SPECTRAL_TAIL:
+        warnings.warn(
+            f"periodic steady state: the upper quarter of the contact force's harmonics reaches "
+            f"{out['periodic_spectral_tail']:.2g} F0 (more than {MAX_SPECTRAL_TAIL:g}): the {len(F)} samples per period "
+            "do not resolve the force; raise the samples per period",
+            RailtrackAccuracyWarning,
+            stacklevel=3,
+        )
+    if out["periodic_ring_residue"] > MAX_RING_RESIDUE:
+        warnings.warn(
+            f"periodic steady state: the passage histories keep {out['periodic_ring_residue']:.2g} of their maximum "
+            f"{len(histories[0]) // len(F) // 2} bays away (more than {MAX_RING_RESIDUE:g}): the waves along the track "
+            "decay too slowly for the Brillouin-zone sampling; raise the number of Bloch phases",
+            RailtrackAccuracyWarning,
+            stacklevel=3,
+        )
+    if out["periodic_cancellation"] > MAX_CANCELLATION:
+        warnings.warn(
+            f"periodic steady state: a frequency lies within {out['periodic_cancellation']:.2g} (relative) of a free-rail "
+            "wave, the support correction cancels that many digits",
+            RailtrackAccuracyWarning,
+            stacklevel=3,
+        )
+    return out

@@ -1,0 +1,239 @@
+"""The infinite periodic track in the frequency domain: one bay, exact members, Floquet-Bloch.
+
+The track is an infinite uniform rail on identical supports at x = j L (pad in series with a
+half sleeper on its two-zone Winkler bed). One bay is cut into ``n_samples`` equal exact rail
+members (:func:`railtrack.dynamics.exact.member_stiffness`, Timoshenko or Euler-Bernoulli) whose
+nodes x_k = k L / n_samples are the positions where the moving wheel is sampled. A field that is
+Bloch-periodic over a bay, u(x + L) = e^{i phi} u(x), is on this uniform chain of members a sum
+of the ``n_samples`` sub-Bloch waves e^{i theta_p k}, theta_p = (phi + 2 pi p) / n_samples, each
+carried by a 2 x 2 dynamic stiffness
+
+    K_p = K_11 + K_22 + K_12 e^{i theta_p} + K_21 e^{-i theta_p}
+
+(K_ab the 2 x 2 blocks of the member stiffness), so the free rail's Bloch receptance between
+nodes is a discrete Fourier sum, and the one support per bay is a rank-one (Sherman-Morrison)
+correction with its exact dynamic stiffness K_s(omega) = 1 / (1 / (k_pad + i omega c_pad) + alpha_s),
+alpha_s the rail-seat receptance of the exact half sleeper (:func:`support`).
+
+Nothing here is meshed: the members are exact at every frequency, the sleeper too (its own exact
+members, one per interval between the segment edges, the centre-portion edge and the rail seat).
+The sleeper's bending moments at the rail seat (sigma_A) and at the centre (sigma_B) come from
+the end forces of those exact members, so they include the members' inertia.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from railtrack.dynamics.exact import ExactStructure, member_stiffness
+from railtrack.errors import ModelError
+from railtrack.model.sections import sleeper_segments
+from railtrack.model.typed import Track
+from railtrack.track.assembly import rigid_sleeper_properties, sleeper_element_properties, sleeper_stations
+
+__all__ = ["RailBeam", "Support", "rail_beam", "support", "BlochKernel", "point_receptance"]
+
+
+@dataclass(frozen=True)
+class RailBeam:
+    """Rail properties per length (``kGA = inf``: Euler-Bernoulli) and an optional uniform foundation
+    (``k_f`` [N/m^2], ``c_f`` [N s/m^2]; zero on the railway track, used for the closed-form check)."""
+
+    EI: float
+    kGA: float
+    rhoA: float
+    rhoI: float
+    k_f: float = 0.0
+    c_f: float = 0.0
+    foot_modulus: float = np.inf  # W_foot [m^3]
+
+
+def rail_beam(track: Track) -> RailBeam:
+    """The rail of a typed track as a :class:`RailBeam` (same properties as the FE and exact tracks)."""
+    r = track.rail
+    sec = r.section
+    timo = r.theory == "timoshenko"
+    return RailBeam(
+        EI=r.youngs_modulus * sec.second_moment,
+        kGA=r.shear_coefficient * r.shear_modulus * sec.area if timo else np.inf,
+        rhoA=sec.mass_per_length,
+        rhoI=sec.density * sec.second_moment if timo else 0.0,
+        foot_modulus=sec.section_modulus_foot,
+    )
+
+
+@dataclass
+class Support:
+    """One support (pad on a half sleeper) as seen from the rail, at a set of angular frequencies.
+
+    ``stiffness`` K_s(omega) [N/m] relates the pad force to the rail deflection over the sleeper;
+    ``sigma_rail_seat`` and ``sigma_sleeper_centre`` [Pa/N] are the sleeper's stresses per unit
+    (downward) pad force (None for rigid sleepers or no sleepers).
+    """
+
+    stiffness: np.ndarray
+    sigma_rail_seat: np.ndarray | None
+    sigma_sleeper_centre: np.ndarray | None
+
+
+class SleeperModel:
+    """The exact half sleeper of a typed track: members between its stations, centre rotation fixed."""
+
+    def __init__(self, track: Track):
+        self.track = track
+        segments = sleeper_segments(track)[0]
+        s_ = track.sleeper
+        self.beam = s_.model == "beam"
+        if not self.beam:
+            self.rigid = rigid_sleeper_properties(track, segments)
+            return
+        y = sleeper_stations(track, segments, 1)
+        self.props = sleeper_element_properties(track, segments, y)
+        n = len(y)
+        self.structure = st = ExactStructure(2 * n)
+        for e, (L, EIs, kGAs, rA, rI, kf, cf, _seg) in enumerate(self.props):
+            st.add_member([2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3], L, EIs, kGAs, rA, rI, kf, cf)
+        st.fix(1)  # symmetry plane at the sleeper centre: no rotation
+        st.finalise()
+        self.seat = int(np.argmin(abs(y - s_.rail_seat)))
+        self.seat_dof = int(st.free_index[2 * self.seat])
+
+    def _member(self, e, s):
+        L, EIs, kGAs, rA, rI, kf, cf, _ = self.props[e]
+        return member_stiffness(s, L, EIs, kGAs, rA, rI, kf, cf)
+
+    def _end_dofs(self, e):
+        return self.structure.free_index[np.arange(2 * e, 2 * e + 4)]
+
+    def response(self, omega):
+        """Rail-seat receptance [m/N] and the stresses [Pa/N] per unit seat force at ``omega``."""
+        omega = np.asarray(omega, float)
+        s = 1j * omega
+        if not self.beam:
+            m_s, k_s, c_s = self.rigid
+            return 1.0 / (k_s + s * c_s + s * s * m_s), None, None
+        E = self.structure.matrix(s)
+        f = np.zeros(self.structure.n_dof, complex)
+        f[self.seat_dof] = 1.0
+        u = np.linalg.solve(E, np.broadcast_to(f, E.shape[:-1])[..., None])[..., 0]
+
+        def nodal(e):  # member DOF values (0 where fixed)
+            d = self._end_dofs(e)
+            return np.where(d >= 0, u[..., np.maximum(d, 0)], 0.0)
+
+        def moment(e, row):
+            return np.einsum("...j,...j->...", self._member(e, s)[..., row, :], nodal(e))
+
+        i = self.seat
+        # sagging moment at the seat: the average of -(end moment) on its left and +(start moment) on its right
+        sag_seat = 0.5 * (-moment(i - 1, 3) + moment(i, 1))
+        sigma_A = sag_seat / self.props[i][7].section_modulus_bottom
+        sigma_B = -moment(0, 1) / self.props[0][7].section_modulus_top  # top fibre tension = -sagging / W_top
+        return u[..., self.seat_dof], sigma_A, sigma_B
+
+
+def support(track: Track, omega) -> Support:
+    """Dynamic stiffness of the pad on the half sleeper, and the sleeper stresses per pad force."""
+    if track.pad.model != "point":
+        raise ModelError(
+            f"solver.method = periodic supports track.pad.model = point only, got {track.pad.model!r}: a distributed "
+            "pad spreads the support over the rail seat width, which the periodic cell's exact members (point "
+            "supports at x = j L) do not model; use solver.method = modal or direct for distributed pads"
+        )
+    alpha, sA, sB = SleeperModel(track).response(omega)
+    pad = track.pad.stiffness + 1j * np.asarray(omega, float) * track.pad.damping
+    return Support(1.0 / (1.0 / pad + alpha), sA, sB)
+
+
+class BlochKernel:
+    """The free rail's sub-Bloch stiffnesses K_p of one bay at frequencies ``omega`` and Bloch phases ``phi``.
+
+    Parameters
+    ----------
+    rail : RailBeam
+    spacing : float
+        Bay length L [m].
+    n_samples : int
+        Exact rail members (and sample nodes) per bay.
+    omega, phi : ndarray, shape (n,)
+        Angular frequency [rad/s] and Bloch phase per bay [rad] of each evaluation.
+
+    Attributes
+    ----------
+    G : ndarray, complex, shape (n, n_samples, 2, 2)
+        K_p^-1 for every sub-Bloch wave p: the (w, psi) response per unit (force, moment).
+    K : ndarray, shape (n, 4, 4)
+        The member stiffness (for end moments).
+    theta : ndarray, shape (n, n_samples)
+    """
+
+    def __init__(self, rail: RailBeam, spacing: float, n_samples: int, omega, phi):
+        self.n = int(n_samples)
+        self.h = spacing / self.n
+        omega = np.asarray(omega, float)
+        K = member_stiffness(1j * omega, self.h, rail.EI, rail.kGA, rail.rhoA, rail.rhoI, rail.k_f, rail.c_f)
+        self.K = K
+        p = np.arange(self.n)
+        self.theta = (np.asarray(phi, float)[:, None] + 2 * np.pi * p[None, :]) / self.n
+        e = np.exp(1j * self.theta)[..., None, None]
+        Kp = (K[:, None, :2, :2] + K[:, None, 2:, 2:]) + K[:, None, :2, 2:] * e + K[:, None, 2:, :2] / e
+        a, b, c, d = Kp[..., 0, 0], Kp[..., 0, 1], Kp[..., 1, 0], Kp[..., 1, 1]
+        det = a * d - b * c
+        G = np.empty_like(Kp)
+        G[..., 0, 0], G[..., 0, 1], G[..., 1, 0], G[..., 1, 1] = d / det, -b / det, -c / det, a / det
+        self.G = G
+        # size of the free rail's response against its Bloch sum: the digits the support correction may cancel
+        self.largest = np.abs(G[..., 0, 0]).max(axis=-1)
+
+    def free_node(self, k, load_hat):
+        """Free-rail (w, psi) at node k for the sub-Bloch load amplitudes ``load_hat`` (n, n_samples)."""
+        ph = np.exp(1j * self.theta * k)
+        return np.einsum("np,npi,np->ni", ph, self.G[..., :, 0], load_hat) / self.n
+
+    def free_column(self, k):
+        """Free-rail (w, psi) at node k per unit force at node 0 of the same bay: shape (n, 2)."""
+        return self.free_node(k, np.ones(self.G.shape[:2]))
+
+
+def direct_cell(rail: RailBeam, spacing: float, n_samples: int, omega: float, K_s: complex):
+    """Bloch-periodic bay with phase 0 (every bay alike) at one frequency by a dense solve.
+
+    Returns the (w, psi) at every node per unit force at every node, shape (n_samples, 2, n_samples).
+    Used at omega = 0, where the free rail's uniform translation (p = 0) is singular and only the
+    support holds the bay.
+    """
+    n, h = n_samples, spacing / n_samples
+    K = member_stiffness(1j * omega, h, rail.EI, rail.kGA, rail.rhoA, rail.rhoI, rail.k_f, rail.c_f)
+    A = np.zeros((2 * n, 2 * n), complex)
+    for k in range(n):
+        idx = np.r_[2 * k, 2 * k + 1, (2 * k + 2) % (2 * n), (2 * k + 3) % (2 * n)]
+        A[np.ix_(idx, idx)] += K
+    A[0, 0] += K_s
+    F = np.zeros((2 * n, n), complex)
+    F[2 * np.arange(n), np.arange(n)] = 1.0
+    return np.linalg.solve(A, F).reshape(n, 2, n)
+
+
+def point_receptance(rail: RailBeam, spacing: float, sup_stiffness, omega, node: int, n_samples=64, n_phases=256):
+    """Point receptance w(x_k)/F(x_k) [m/N] of the infinite periodic track at x_k = node L / n_samples.
+
+    The Bloch receptance of the bay integrated over the Brillouin zone (trapezoidal rule on ``n_phases``
+    phases, exponentially convergent for a damped track): the exact receptance of the infinite track,
+    against which a long finite track is compared. ``sup_stiffness`` holds K_s at each ``omega``.
+    """
+    omega = np.atleast_1d(np.asarray(omega, float))
+    if np.any(omega <= 0):
+        raise ModelError("point_receptance needs omega > 0 (the free rail's translation is singular at omega = 0)")
+    phi = 2 * np.pi * np.arange(n_phases) / n_phases
+    W, P = np.repeat(omega, n_phases), np.tile(phi, len(omega))
+    ker = BlochKernel(rail, spacing, n_samples, W, P)
+    Ks = np.repeat(np.asarray(sup_stiffness), n_phases)
+    load = np.exp(-1j * ker.theta * node)  # unit force at node `node`
+    w_k = ker.free_node(node, load)[:, 0]
+    g_k0 = ker.free_node(node, np.ones_like(load))[:, 0]  # w(node) per unit force at 0
+    g_0k = ker.free_node(0, load)[:, 0]  # w(0) per unit force at node
+    g00 = ker.free_column(0)[:, 0]
+    H = w_k - g_k0 * Ks / (1.0 + Ks * g00) * g_0k
+    return H.reshape(len(omega), n_phases).mean(axis=1)
