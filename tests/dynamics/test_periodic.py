@@ -1,0 +1,150 @@
+"""The periodic steady state (solver.method: periodic) against independent references.
+
+- v -> 0: the static solution of a long finite exact track (railtrack.dynamics.exact, sparse
+  global assembly with its own ends) under the wheel: deflection and sigma_A/B/C (asked: 0.1 %;
+  measured <= 2.5e-6, the finite track's ends; held to 2e-5);
+- the Brillouin-zone receptance of the periodic kernel against the exact receptance of a long
+  finite track, over a sleeper and at midspan;
+- the moving-frame receptance on a uniform beam on a viscoelastic foundation against the closed
+  form of a moving constant load (residues), below, near and above the critical speed.
+"""
+
+import numpy as np
+import pytest
+
+from railtrack.dynamics.exact import ExactTrack, member_stiffness
+from railtrack.dynamics.periodic import moving_receptance, steady_state
+from railtrack.dynamics.periodic_track import BlochKernel, RailBeam, point_receptance, rail_beam, support
+from railtrack.errors import ModelError
+from railtrack.model.typed import parse_model
+
+N_FINITE = 60  # bays of the finite reference track; the load stands at its middle
+
+
+def finite_static(model, x):
+    """Static deflection at x and sigma_C / sigma_A / sigma_B of the section under x on a long exact track."""
+    t = model.track
+    m = parse_model(
+        {
+            "track": {**model.to_dict()["track"], "n_bays": N_FINITE},
+            "wheel": {"entry_bay": 0.0, "exit_bay": float(N_FINITE)},
+            "evaluation": {"first_sleeper": 1, "last_sleeper": N_FINITE},
+        }
+    )
+    ex = ExactTrack(m, rail_points=[x])
+    f = np.zeros(ex.n_dof, complex)
+    f[ex.rail_dof(x)] = 1.0
+    u = ex.solve(0.0, f).real
+    rail = rail_beam(t)
+    i = ex._node_at(x)
+    h = ex.rail_x[i + 1] - ex.rail_x[i]
+    K = member_stiffness(0.0, h, rail.EI, rail.kGA, rail.rhoA, rail.rhoI).real
+    dofs = ex.free_index[[2 * i, 2 * i + 1, 2 * i + 2, 2 * i + 3]]
+    sigma_C = K[1] @ np.where(dofs >= 0, u[dofs], 0.0) / rail.foot_modulus
+    # the sleeper under x (x = j S): its exact members' end moments
+    j = int(round(x / t.sleeper_spacing)) - 1
+    n_sn, nr = len(ex.sleeper_y), len(ex.rail_x)
+    base = 2 * nr + j * 2 * n_sn
+    from railtrack.dynamics.periodic_track import SleeperModel
+
+    sl = SleeperModel(t)
+
+    def moment(e, row):
+        d = ex.free_index[base + np.arange(2 * e, 2 * e + 4)]
+        return (sl._member(e, 0.0).real[row] @ np.where(d >= 0, u[np.maximum(d, 0)], 0.0)).real
+
+    s = sl.seat
+    sigma_A = 0.5 * (-moment(s - 1, 3) + moment(s, 1)) / sl.props[s][7].section_modulus_bottom
+    sigma_B = -moment(0, 1) / sl.props[0][7].section_modulus_top
+    return u[ex.rail_dof(x)], sigma_C, sigma_A, sigma_B
+
+
+@pytest.mark.parametrize("theory", ["timoshenko", "euler-bernoulli"])
+def test_slow_wheel_is_the_static_solution_of_a_long_track(theory):
+    model = parse_model({"track": {"rail": {"theory": theory}}, "wheel": {"speed": 0.05}})
+    F0, S = model.wheel.static_load, model.track.sleeper_spacing
+    res = steady_state(model)
+    n = len(res.time)
+    contact = (F0 / model.wheel.hertz_constant) ** (2 / 3)
+    mid = N_FINITE // 2
+    w_sl, _, sA, sB = finite_static(model, mid * S)
+    w_mid, sC, _, _ = finite_static(model, (mid + 0.5) * S)
+    # the wheel over a sleeper (sample 0) and at midspan (sample n/2): deflection under the wheel
+    assert res.wheel_displacement[0] - contact == pytest.approx(F0 * w_sl, rel=2e-5)
+    assert res.wheel_displacement[n // 2] - contact == pytest.approx(F0 * w_mid, rel=2e-5)
+    assert res.rail_displacement[0] == pytest.approx(F0 * w_sl, rel=2e-5)
+    # the fixed sections' passage histories at the instant the wheel stands over them
+    c = len(res.passage_time) // 2
+    assert res.sigma_rail[c] == pytest.approx(F0 * sC, rel=2e-5)
+    assert res.sigma_rail_seat[c] == pytest.approx(F0 * sA, rel=2e-5)
+    assert res.sigma_sleeper_centre[c] == pytest.approx(F0 * sB, rel=2e-5)
+    # and the static influence lines the result is normalised by
+    assert res.static["sigma_rail"][c] == pytest.approx(F0 * sC, rel=2e-5)
+    assert res.static["sigma_rail_seat"][c] == pytest.approx(F0 * sA, rel=2e-5)
+    assert res.contact_force == pytest.approx(np.full(n, F0), rel=1e-5)
+
+
+def test_brillouin_receptance_is_the_long_track_receptance():
+    """Bloch kernel integrated over the Brillouin zone against the exact receptance of a long finite track."""
+    model = parse_model({})
+    t = model.track
+    S = t.sleeper_spacing
+    f = np.array([30.0, 100.0, 250.0, 500.0, 800.0, 1200.0])
+    w = 2 * np.pi * f
+    n_long = 120
+    long = parse_model(
+        {
+            "track": {"n_bays": n_long},
+            "wheel": {"entry_bay": 0.0, "exit_bay": float(n_long)},
+            "evaluation": {"first_sleeper": 1, "last_sleeper": n_long},
+        }
+    )
+    ex = ExactTrack(long)
+    j = n_long // 2
+    sup = support(t, w).stiffness
+    for node, x in ((0, j * S), (32, (j + 0.5) * S)):
+        H_per = point_receptance(rail_beam(t), S, sup, w, node, n_samples=64, n_phases=512)
+        H_fin = ex.receptance(w, x)
+        err = np.abs(H_per - H_fin) / np.abs(H_fin)
+        assert err.max() < 1e-6, (node, err)  # measured <= 7e-8
+
+
+def beam_on_foundation(EI, rhoA, k_f, c_f, v):
+    """Deflection under a unit constant load moving at v on an infinite Euler beam on a viscoelastic
+    foundation: (1/2pi) int dk / (EI k^4 - rhoA v^2 k^2 - i c_f v k + k_f), by residues (upper half plane)."""
+    roots = np.roots([EI, 0.0, -rhoA * v * v, -1j * c_f * v, k_f])
+    up = roots[roots.imag > 0]
+    dD = 4 * EI * up**3 - 2 * rhoA * v * v * up - 1j * c_f * v
+    return (1j * np.sum(1.0 / dD)).real
+
+
+@pytest.mark.parametrize("ratio", [0.05, 0.5, 0.9, 1.0, 1.3])
+def test_moving_load_on_uniform_foundation_closed_form(ratio):
+    EI, rhoA, k_f = 6.4e6, 60.0, 6.0e7
+    v_cr = (4 * k_f * EI / rhoA**2) ** 0.25
+    c_f = 0.1 * 2 * np.sqrt(k_f * rhoA)  # 10 % of critical damping of the foundation
+    rail = RailBeam(EI=EI, kGA=np.inf, rhoA=rhoA, rhoI=0.0, k_f=k_f, c_f=c_f)
+    L, n, nb = 0.6, 16, 256
+    v = ratio * v_cr
+    T = L / v
+    N = n * nb
+    r = np.fft.fftfreq(N, 1.0 / N)[1:]
+    ker = BlochKernel(rail, L, n, r * 2 * np.pi / T / nb, -2 * np.pi * r / nb)
+    H, _ = moving_receptance(rail, L, 0.0, np.zeros(len(r)), ker, n, N)
+    w = H.sum(axis=1)  # constant unit load
+    ref = beam_on_foundation(EI, rhoA, k_f, c_f, v)
+    assert np.ptp(w) < 1e-9 * abs(ref)  # uniform track: the same under the load at every sample
+    assert w.mean() == pytest.approx(ref, rel=1e-5)  # measured <= 4e-7
+
+
+@pytest.mark.parametrize(
+    "values, key",
+    [
+        ({"irregularity": {"kind": "dip"}}, "irregularity.kind"),
+        ({"wheel": {"flat_length": 0.05}}, "wheel.flat_length"),
+        ({"track": {"pad": {"model": "distributed"}}}, "track.pad.model"),
+    ],
+)
+def test_refuses_what_is_not_periodic(values, key):
+    with pytest.raises(ModelError, match=key.replace(".", r"\.")):
+        steady_state(parse_model(values))
