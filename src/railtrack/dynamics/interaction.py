@@ -285,6 +285,10 @@ def simulate(model: Model | dict, steps: int | None = None) -> InteractionResult
     InteractionResult
     """
     model = parse_model(model)
+    if model.solver.method == "periodic":  # steady state on the infinite periodic track, no time stepping
+        from railtrack.dynamics.periodic_result import simulate_periodic
+
+        return simulate_periodic(model)
     if model.vehicle.wheels is not None:
         from railtrack.dynamics.vehicle import simulate_vehicle
 

@@ -402,8 +402,10 @@ MODEL_SPEC: dict = {
             "choice",
             "modal",
             "",
-            "complex modal superposition (paper) or direct Newmark integration of the full FE model",
-            choices=("modal", "direct"),
+            "complex modal superposition (paper), direct Newmark integration of the full FE model, or periodic: the "
+            "steady state on the infinite periodic track (Floquet-Bloch, exact members, no modes, mesh or run-in; "
+            "docs/periodic.md)",
+            choices=("modal", "direct", "periodic"),
         ),
         "n_modes": P("integer", 80, "1", "number of complex mode pairs kept (modal method)", minimum=1),
         "max_frequency": P(
