@@ -1,0 +1,89 @@
+"""solver.method: periodic through simulate: the same result as every other run, and against the time domain."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from railtrack.dynamics.interaction import simulate
+from railtrack.dynamics.stresses import maxima
+from railtrack.errors import ModelError
+from railtrack.model.parameters import set_value
+
+CENTRE = Path(__file__).parents[2] / "config" / "models" / "centre_point.yaml"
+COMPARED = ("sigma_rail_seat", "sigma_rail", "contact_force", "wheel_displacement")
+
+
+def centre_point(**values):
+    m = yaml.safe_load(CENTRE.read_text())
+    for key, value in values.items():
+        m = set_value(m, key.replace("__", "."), value)
+    return m
+
+
+@pytest.fixture(scope="module")
+def periodic_run():
+    return simulate(centre_point(solver__method="periodic"))
+
+
+def test_periodic_run_is_an_ordinary_result(periodic_run, tmp_path):
+    from railtrack.io.netcdf import write_run
+
+    res = periodic_run
+    assert res.info["periodic_steady_state"] and "periodic steady state" in res.info["solver"]
+    assert res.info["steady"]  # every sleeper of the zone carries the same maximum by construction
+    mx = maxima(res)
+    # the zone maxima are the maxima of the one passage history / one period
+    assert mx["contact_force"]["value"] == pytest.approx(res.contact_force.max())
+    assert mx["sigma_rail_seat"]["normalised"] > 1.0  # dynamic over static
+    import xarray as xr
+
+    path = write_run(res, tmp_path / "run.nc")
+    with xr.open_dataset(path) as ds:
+        for name in ("max_sigma_rail_seat", "max_sigma_sleeper_centre", "max_sigma_rail", "max_contact_force"):
+            assert name in ds
+        assert ds["sigma_rail_seat"].dims == ("time", "sleeper")
+        assert ds.attrs["info_periodic_steady_state"] in (1, True, "true", "True")
+
+
+def test_periodic_against_the_time_domain_at_the_centre_point(periodic_run):
+    """sigma_A, sigma_C, the contact force and the wheel displacement within 0.3 % of the modal run's
+    steady zone maxima (measured: +0.14, +0.017, -0.036, +0.006 %)."""
+    td = maxima(simulate(centre_point()))
+    per = maxima(periodic_run)
+    for name in COMPARED:
+        assert per[name]["value"] == pytest.approx(td[name]["value"], rel=3e-3), name
+    # sigma_B: the time domain's 116 modes and 2 elements per sleeper segment against the exact sleeper
+    assert per["sigma_sleeper_centre"]["value"] == pytest.approx(td["sigma_sleeper_centre"]["value"], rel=1e-2)
+
+
+def test_periodic_against_the_time_domain_euler_rail_linear_contact():
+    values = {"track__rail__theory": "euler-bernoulli", "wheel__contact": "linear", "wheel__contact_stiffness": 1.5e9}
+    td = maxima(simulate(centre_point(**values)))
+    per = maxima(simulate(centre_point(solver__method="periodic", **values)))
+    for name in COMPARED:
+        assert per[name]["value"] == pytest.approx(td[name]["value"], rel=3e-3), name
+
+
+@pytest.mark.parametrize(
+    "values, key",
+    [
+        (
+            {"wheel.entry_bay": 5.0, "wheel.exit_bay": 33.0, "vehicle.wheels": [{"offset": 0.0}, {"offset": 2.4}]},
+            "vehicle.wheels",
+        ),
+        ({"irregularity.kind": "random"}, "irregularity.kind"),
+    ],
+)
+def test_simulate_refuses_with_the_key(values, key):
+    m = centre_point(solver__method="periodic")
+    for k, v in values.items():
+        m = set_value(m, k, v)
+    with pytest.raises(ModelError, match=key.replace(".", r"\.")):
+        simulate(m)
+
+
+def test_rigid_contact_follows_the_rail():
+    res = simulate(centre_point(solver__method="periodic", wheel__contact="rigid"))
+    assert np.allclose(res.wheel_displacement, res.rail_displacement, rtol=0, atol=1e-9 * res.rail_displacement.max())
