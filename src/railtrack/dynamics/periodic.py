@@ -107,19 +107,22 @@ def _circulant(eig):
     return col[idx].real
 
 
-def moving_receptance(rail, spacing, sup0, sup, ker, n_samples, N):
+def moving_receptance(rail, spacing, sup0, sup, ker, n_samples, N, weight=1.0):
     """The moving-frame receptance H[k, l] (rail under the wheel at t_k per force sample at t_l) [m/N].
 
-    ``ker`` and ``sup`` are the Bloch kernel and supports at the frequencies r != 0; ``sup0`` K_s(0).
+    ``ker`` and ``sup`` are the Bloch kernel and supports at the frequencies r != 0 of the window
+    (or at r > 0 only, with ``weight`` 2 for a conjugate pair, 1 for the Nyquist frequency: the
+    structure is real, so the contribution of -r is the conjugate of that of r); ``sup0`` K_s(0).
     """
-    Gw = ker.G[..., 0, 0]  # (R, n)
+    Gw = ker.Gw  # (R, n)
     g00 = Gw.mean(axis=1)
     c = sup / (1.0 + sup * g00)
-    A = Gw.sum(axis=0) / N
+    weight = np.broadcast_to(np.asarray(weight, float), c.shape)
+    A = (weight[:, None] * Gw).sum(axis=0) / N
     H = _circulant(A).astype(complex)
     U = np.fft.ifft(Gw, axis=1)  # (R, n): U[r, k]
     V = np.fft.fft(Gw, axis=1) / n_samples  # V[r, l]
-    H -= (U.T * (c / N)) @ V
+    H -= (U.T * (weight * c / N)) @ V
     H0 = direct_cell(rail, spacing, n_samples, 0.0, sup0)
     H += H0[:, 0, :] / N
     return H.real, c
@@ -164,10 +167,11 @@ def _solve_contact(model: Model, H, P):
 
 def _section_response(ker, Fhat, c, sup0_stiffness, H0, F, N, nodes):
     """(w, psi) at ``nodes`` of bay 0 and the pad force at x = 0, at every frequency r (r = 0 last)."""
-    load = np.broadcast_to(Fhat / N, ker.G.shape[:2])
-    w0_free = ker.free_node(0, load)[:, 0]
-    pad = c * w0_free
-    out = {k: ker.free_node(k, load) - ker.free_column(k) * pad[:, None] for k in nodes}
+    load = np.broadcast_to(Fhat / N, ker.Gw.shape)
+    free = ker.free_all(load)
+    green = ker.green()
+    pad = c * free[:, 0, 0]
+    out = {k: free[:, k] - green[:, k] * pad[:, None] for k in nodes}
     u0 = np.einsum("kil,l->ki", H0, F) / N  # r = 0 (every bay alike, static)
     return out, pad, u0, sup0_stiffness * u0[0, 0]
 
@@ -200,14 +204,15 @@ def steady_state(model: Model | dict, n_samples: int = DEFAULT_SAMPLES, n_bays: 
     Om = 2 * np.pi / T
     rail = rail_beam(track)
     N = n_bays * n_samples
-    r = np.fft.fftfreq(N, 1.0 / N)  # integer frequencies, FFT order; r = 0 first
+    r = np.arange(N // 2 + 1)  # r = 0, the pairs +-r (conjugate) and the Nyquist frequency N/2
+    weight = np.where(r[1:] < N // 2, 2.0, 1.0)
     omega = r * Om / n_bays
     phi = -2 * np.pi * r / n_bays
     nz = slice(1, None)
     sup = support(track, omega)
     ker = BlochKernel(rail, L, n_samples, omega[nz], phi[nz])
     K_s0 = complex(sup.stiffness[0])
-    H, c = moving_receptance(rail, L, K_s0, sup.stiffness[nz], ker, n_samples, N)
+    H, c = moving_receptance(rail, L, K_s0, sup.stiffness[nz], ker, n_samples, N, weight)
     t1 = _time.perf_counter()
     m = np.fft.fftfreq(n_samples, 1.0 / n_samples)
     with np.errstate(divide="ignore"):
@@ -223,13 +228,13 @@ def steady_state(model: Model | dict, n_samples: int = DEFAULT_SAMPLES, n_bays: 
     Fhat = np.fft.fft(F)
     u, pad, u0, pad0 = _section_response(ker, Fhat, c, K_s0, H0, F, N, (s, s + 1))
     K0 = direct_cell_member(rail, L, n_samples)
-    sag = np.empty(N, complex)
+    sag = np.empty(len(r), complex)
     sag[nz] = np.einsum("rj,rj->r", ker.K[:, 1, :], np.concatenate([u[s], u[s + 1]], axis=1))
     sag[0] = K0[1] @ np.r_[u0[s], u0[s + 1]]
     pads = np.r_[pad0, pad]
 
     def history(spectrum, centre):
-        hist = (np.fft.ifft(spectrum) * N).real
+        hist = np.fft.irfft(spectrum, n=N) * N  # the -r half is the conjugate of the +r one
         return np.roll(hist, N // 2 - centre)
 
     sigma_rail = history(sag / rail.foot_modulus, s)
@@ -298,29 +303,22 @@ def static_references(model: Model, rail, n_samples: int, n_bays: int) -> dict:
     phi = 2 * np.pi * np.arange(1, n_bays) / n_bays
     ker = BlochKernel(rail, L, n, np.zeros(len(phi)), phi)
     H0 = direct_cell(rail, L, n, 0.0, K_s0)
-    loads = np.exp(-1j * ker.theta[:, :, None] * np.arange(n)[None, None, :])  # (J, p, l)
-    Gl = ker.G[..., :, 0]  # (J, p, 2)
-    g00 = ker.G[..., 0, 0].mean(axis=1)
+    g00 = ker.Gw.mean(axis=1)
     cJ = K_s0 / (1.0 + K_s0 * g00)
+    # the free rail depends on k - l only: g(d), d = 0..n-1, and g(d - n) = e^{-i phi} g(d)
+    g = ker.green()  # (J, d, 2)
+    d = np.arange(n)[:, None] - np.arange(n)[None, :]  # k - l
+    wrap = np.where(d < 0, np.exp(-1j * phi)[:, None, None], 1.0)  # (J, k, l)
+    Gf = g[:, d % n, :] * wrap[..., None]  # (J, k, l, 2): (w, psi) at node k per unit force at node l
+    pad = cJ[:, None] * Gf[:, 0, :, 0]  # pad force at x = 0 per unit force at node l
 
-    def node(k):  # (w, psi) at node k per unit force at node l: (J, l, 2)
-        return np.einsum("jp,jpi,jpl->jli", np.exp(1j * ker.theta * k), Gl, loads) / n
-
-    w0 = node(0)[..., 0]  # (J, l)
-    pad = cJ[:, None] * w0
-
-    def total(k):
-        col = np.einsum("jp,jpi->ji", np.exp(1j * ker.theta * k), Gl) / n  # per unit force at node 0
-        return node(k) - col[:, None, :] * pad[:, :, None]
+    def total(k):  # (w, psi) at node k per unit force at node l: (J, l, 2)
+        return Gf[:, k] - g[:, k][:, None, :] * pad[:, :, None]
 
     # wheel: the deflection under the load, averaged over the phases (phase 0 from the dense cell)
     diag = np.empty((n_bays, n), complex)
     diag[0] = H0[np.arange(n), 0, np.arange(n)]
-    th = ker.theta
-    for k in range(n):
-        e = np.exp(1j * th * k)
-        col = np.einsum("jp,jp->j", e, Gl[..., 0]) / n
-        diag[1:, k] = ker.G[..., 0, 0].mean(axis=1) - col * cJ * w0[:, k]  # free rail: the same at every node
+    diag[1:] = Gf[:, np.arange(n), np.arange(n), 0] - g[:, :, 0] * pad
     contact = (F0 / w.hertz_constant) ** (2.0 / 3.0) if w.contact == "hertz" else 0.0
     if w.contact == "linear":
         contact = F0 / w.contact_stiffness

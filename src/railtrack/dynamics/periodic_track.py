@@ -170,31 +170,55 @@ class BlochKernel:
     """
 
     def __init__(self, rail: RailBeam, spacing: float, n_samples: int, omega, phi):
-        self.n = int(n_samples)
-        self.h = spacing / self.n
+        self.n = n = int(n_samples)
+        self.h = spacing / n
         omega = np.asarray(omega, float)
+        self.phi = np.asarray(phi, float)
         K = member_stiffness(1j * omega, self.h, rail.EI, rail.kGA, rail.rhoA, rail.rhoI, rail.k_f, rail.c_f)
         self.K = K
-        p = np.arange(self.n)
-        self.theta = (np.asarray(phi, float)[:, None] + 2 * np.pi * p[None, :]) / self.n
-        e = np.exp(1j * self.theta)[..., None, None]
-        Kp = (K[:, None, :2, :2] + K[:, None, 2:, 2:]) + K[:, None, :2, 2:] * e + K[:, None, 2:, :2] / e
-        a, b, c, d = Kp[..., 0, 0], Kp[..., 0, 1], Kp[..., 1, 0], Kp[..., 1, 1]
+        self.theta = (self.phi[:, None] + 2 * np.pi * np.arange(n)[None, :]) / n
+        e = np.exp(1j * self.theta)
+        ie = 1.0 / e
+
+        def entry(i, j):  # entry (i, j) of K_p = K11 + K22 + K12 e^{i theta} + K21 e^{-i theta}
+            k = K[:, None, :, :]
+            return k[..., i, j] + k[..., 2 + i, 2 + j] + k[..., i, 2 + j] * e + k[..., 2 + i, j] * ie
+
+        a, b, c, d = entry(0, 0), entry(0, 1), entry(1, 0), entry(1, 1)
         det = a * d - b * c
-        G = np.empty_like(Kp)
-        G[..., 0, 0], G[..., 0, 1], G[..., 1, 0], G[..., 1, 1] = d / det, -b / det, -c / det, a / det
-        self.G = G
+        # only the response to a force is needed: the first column of K_p^-1 and its (psi, force) entry
+        self.Gw = d / det
+        self.Gpsi = -c / det
         # size of the free rail's response against its Bloch sum: the digits the support correction may cancel
-        self.largest = np.abs(G[..., 0, 0]).max(axis=-1)
+        self.largest = np.abs(self.Gw).max(axis=-1)
+
+    @property
+    def G(self):
+        """K_p^-1[:, 0] as shape (n_freq, n_samples, 2, 1)-compatible view: ``G[..., i, 0]``."""
+        return np.stack([self.Gw, self.Gpsi], axis=-1)[..., None]
+
+    def free_all(self, load_hat):
+        """Free-rail (w, psi) at every node for the sub-Bloch load amplitudes ``load_hat`` (n_freq, n_samples).
+
+        u_k = (1/n) sum_p e^{i theta_p k} K_p^-1 f_p, with e^{i theta_p k} = e^{i phi k / n} e^{2 pi i p k / n}:
+        one inverse FFT over p. Returns shape (n_freq, n_samples, 2).
+        """
+        X = np.stack([self.Gw * load_hat, self.Gpsi * load_hat], axis=-1)
+        twist = np.exp(1j * self.phi[:, None] * np.arange(self.n)[None, :] / self.n)
+        return np.fft.ifft(X, axis=1) * twist[..., None]
+
+    def green(self):
+        """Free-rail (w, psi) at node k per unit force at node 0 of the same bay, every k: (n_freq, n_samples, 2)."""
+        return self.free_all(np.ones_like(self.Gw))
 
     def free_node(self, k, load_hat):
-        """Free-rail (w, psi) at node k for the sub-Bloch load amplitudes ``load_hat`` (n, n_samples)."""
-        ph = np.exp(1j * self.theta * k)
-        return np.einsum("np,npi,np->ni", ph, self.G[..., :, 0], load_hat) / self.n
+        """Free-rail (w, psi) at node k for the sub-Bloch load amplitudes ``load_hat`` (n_freq, n_samples)."""
+        ph = np.exp(1j * self.theta * k) / self.n
+        return np.stack([(ph * self.Gw * load_hat).sum(axis=1), (ph * self.Gpsi * load_hat).sum(axis=1)], axis=-1)
 
     def free_column(self, k):
-        """Free-rail (w, psi) at node k per unit force at node 0 of the same bay: shape (n, 2)."""
-        return self.free_node(k, np.ones(self.G.shape[:2]))
+        """Free-rail (w, psi) at node k per unit force at node 0 of the same bay: shape (n_freq, 2)."""
+        return self.free_node(k, np.ones_like(self.Gw))
 
 
 def direct_cell(rail: RailBeam, spacing: float, n_samples: int, omega: float, K_s: complex):
