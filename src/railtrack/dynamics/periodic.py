@@ -40,7 +40,7 @@ __all__ = ["PeriodicSteadyState", "steady_state", "refuse_unsupported", "DEFAULT
 #: samples of the wheel per bay (and exact rail members per bay)
 DEFAULT_SAMPLES = 64
 #: Bloch phases over the Brillouin zone (bays of the equivalent ring)
-DEFAULT_BAYS = 64
+DEFAULT_BAYS = 32
 #: largest share of the passage history left at the ends of the ring (the closure of the Brillouin sum)
 MAX_RING_RESIDUE = 1e-3
 #: largest relative round-off left by the support correction near a free-rail wave

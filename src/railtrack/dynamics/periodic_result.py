@@ -18,7 +18,6 @@ import numpy as np
 
 from railtrack.dynamics.periodic import PeriodicSteadyState, steady_state
 from railtrack.dynamics.stresses import zone_sections
-from railtrack.errors import ModelError
 from railtrack.model.typed import Model, parse_model
 
 __all__ = ["simulate_periodic", "to_interaction_result", "MARGIN_BAYS"]
@@ -61,16 +60,12 @@ def to_interaction_result(model: Model, steady: PeriodicSteadyState):
     x = first * S + steps * h
     sample = steps % n  # x = first S + steps h: the wheel over sample (steps mod n) of its bay
     centre = len(steady.passage_time) // 2
-    if (last - first) * n >= centre:
-        raise ModelError(
-            f"evaluation.first_sleeper..last_sleeper ({sleepers[0]}..{sleepers[-1]}) with {MARGIN_BAYS} bays either side "
-            f"spans more than half the {len(steady.passage_time) // n} bays of the periodic steady state's Bloch ring: "
-            "evaluate fewer sleepers (every sleeper of an infinite periodic track carries the same steady maxima)"
-        )
 
     def along(history, positions):  # history of the sections at `positions` [m] while the wheel runs
         offset = np.rint((x[:, None] - positions[None, :]) / h).astype(int)
-        return history[centre + offset]
+        # farther than half the Bloch ring the response has decayed to the ring's far end, where it is at
+        # most info["periodic_ring_residue"] of its maximum (guarded): hold that value there
+        return history[np.clip(centre + offset, 0, len(history) - 1)]
 
     static = steady.static
     out_static = {"wheel_displacement": static["wheel_displacement"][sample]}

@@ -1,0 +1,168 @@
+"""Speed and accuracy of the periodic steady state (solver.method: periodic); prints its figures.
+
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py            # everything
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py --only solver,sweep,peer,compare,convergence
+
+- solver: time inside the solver per run (best of 5) on the model default track and the centre
+  point, with the share of each stage (kernel = Bloch kernel and supports at every frequency,
+  contact = harmonic balance, sections = passage histories, static = static influence lines);
+- sweep: 200 speeds 10..400 km/h on the centre point, on 2 worker processes (wall time);
+- peer: benchmarks/models/peer_uic60.yaml as a whole process (`railtrack simulate`, wall time,
+  best of 3), periodic against the time domain;
+- compare: the centre point against the modal time domain (maxima and differences);
+- convergence: the maxima against the samples per period and the Bloch phases.
+
+The machine may be shared: the timings are inflated by its load; the figures say how much CPU the
+process got (process time / wall time).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+import warnings
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from railtrack.dynamics.periodic import steady_state
+from railtrack.model.parameters import set_value
+from railtrack.model.typed import parse_model
+
+ROOT = Path(__file__).resolve().parents[1]
+CENTRE = ROOT / "config" / "models" / "centre_point.yaml"
+PEER = ROOT / "benchmarks" / "models" / "peer_uic60.yaml"
+
+
+def centre(**values):
+    m = yaml.safe_load(CENTRE.read_text())
+    for k, v in values.items():
+        m = set_value(m, k, v)
+    return parse_model(m)
+
+
+def maxima(p):
+    out = {"contact_force": p.contact_force.max(), "sigma_rail": p.sigma_rail.max()}
+    if p.sigma_rail_seat is not None:
+        out["sigma_rail_seat"] = p.sigma_rail_seat.max()
+        out["sigma_sleeper_centre"] = p.sigma_sleeper_centre.max()
+    return out
+
+
+def bench_solver():
+    print("== time inside the solver per run (best of 5; wall and process time)")
+    for name, model in (("model default track", parse_model({})), ("centre point", centre())):
+        steady_state(model)
+        best = None
+        for _ in range(5):
+            w, c = time.perf_counter(), time.process_time()
+            p = steady_state(model)
+            w, c = time.perf_counter() - w, time.process_time() - c
+            if best is None or w < best[0]:
+                best = (w, c, p.info)
+        w, c, info = best
+        stages = ", ".join(
+            f"{k[:-5]} {1e3 * info[k]:.1f} ms" for k in ("kernel_time", "contact_time", "sections_time", "static_time")
+        )
+        print(
+            f"{name:22s} {1e3 * w:7.1f} ms wall ({1e3 * c:.1f} ms CPU, {info['periodic_frequencies'] // 2 + 1} "
+            f"frequencies, {info['periodic_samples']} samples x {info['periodic_bays']} phases): {stages}"
+        )
+
+
+def _one_speed(v):
+    warnings.simplefilter("ignore")
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    p = steady_state(centre(**{"wheel.speed": v}))
+    return v, maxima(p), p.info["periodic_ring_residue"]
+
+
+def bench_sweep(n=200, workers=2):
+    speeds = np.linspace(10, 400, n) / 3.6
+    print(f"== speed sweep: {n} speeds 10..400 km/h, centre point, {workers} worker processes")
+    w = time.perf_counter()
+    with ProcessPoolExecutor(workers) as ex:
+        rows = list(ex.map(_one_speed, speeds, chunksize=max(1, n // (4 * workers))))
+    w = time.perf_counter() - w
+    F = np.array([r[1]["contact_force"] for r in rows])
+    k = int(np.argmax(F))
+    print(
+        f"wall {w:.2f} s ({1e3 * w / n:.1f} ms per speed); largest contact force {F[k] / 1e3:.2f} kN at "
+        f"{3.6 * speeds[k]:.0f} km/h; largest ring residue {max(r[2] for r in rows):.2g}"
+    )
+
+
+def _run(model_file, sets, out):
+    cmd = [sys.executable, "-m", "railtrack", "simulate", str(model_file), "-o", str(out), "-q"]
+    for s in sets:
+        cmd += ["--set", s]
+    w = time.perf_counter()
+    subprocess.run(cmd, check=True, env={**os.environ, "OPENBLAS_NUM_THREADS": "1"}, capture_output=True)
+    return time.perf_counter() - w
+
+
+def bench_peer():
+    import xarray as xr
+
+    print("== peer case benchmarks/models/peer_uic60.yaml as a whole process (best of 3)")
+    w = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "import railtrack.cli, railtrack.io.netcdf"], check=True)
+    print(f"python + railtrack imports alone: {time.perf_counter() - w:.2f} s")
+    with tempfile.TemporaryDirectory() as tmp:
+        for label, sets in (("periodic", ["solver.method=periodic"]), ("modal (41 bays)", [])):
+            out = Path(tmp) / f"{label.split()[0]}.nc"
+            t = min(_run(PEER, sets, out) for _ in range(3))
+            with xr.open_dataset(out) as ds:
+                F, Fmin, sC = (float(ds[k]) for k in ("max_contact_force", "min_contact_force", "max_sigma_rail"))
+            print(
+                f"{label:16s} {t:.2f} s   contact force {F / 1e3:.2f}/{Fmin / 1e3:.2f} kN, sigma_C {sC / 1e6:.2f} MPa"
+            )
+
+
+def bench_compare():
+    from railtrack.dynamics.interaction import simulate
+    from railtrack.dynamics.stresses import maxima as zone_maxima
+
+    print("== centre point: periodic against the modal time domain (36 bays, 116 modes)")
+    td = zone_maxima(simulate(centre()))
+    per = zone_maxima(simulate(centre(**{"solver.method": "periodic"})))
+    for k in ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "contact_force", "wheel_displacement"):
+        a, b = td[k]["value"], per[k]["value"]
+        print(f"{k:22s} modal {a:.6g}  periodic {b:.6g}  {100 * (b / a - 1):+.3f} %")
+
+
+def bench_convergence():
+    print("== centre point: maxima against samples per period x Bloch phases (relative to 256 x 64)")
+    model = centre()
+    ref = maxima(steady_state(model, 256, 64))
+    for ns, nb in ((32, 32), (64, 16), (64, 32), (64, 64), (128, 32), (192, 32)):
+        p = steady_state(model, ns, nb)
+        m = maxima(p)
+        diffs = "  ".join(f"{k} {100 * (m[k] / ref[k] - 1):+.3f} %" for k in m)
+        print(f"{ns:4d} x {nb:3d}: {diffs}  (ring residue {p.info['periodic_ring_residue']:.1g})")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--only", default="solver,sweep,peer,compare,convergence")
+    args = ap.parse_args(argv)
+    warnings.simplefilter("ignore")
+    jobs = {
+        "solver": bench_solver,
+        "sweep": bench_sweep,
+        "peer": bench_peer,
+        "compare": bench_compare,
+        "convergence": bench_convergence,
+    }
+    for name in args.only.split(","):
+        jobs[name.strip()]()
+
+
+if __name__ == "__main__":
+    main()
