@@ -1,7 +1,7 @@
 """Speed and accuracy of the periodic steady state (solver.method: periodic); prints its figures.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py            # everything
-    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py --only solver,sweep,peer,compare,convergence
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py --only solver,sweep,peer,compare,convergence,design [--runs r06,r22,r28]
 
 - solver: time inside the solver per run (best of 5) on the model default track and the centre
   point, with the share of each stage (kernel = Bloch kernel and supports at every frequency,
@@ -10,7 +10,8 @@
 - peer: benchmarks/models/peer_uic60.yaml as a whole process (`railtrack simulate`, wall time,
   best of 3), periodic against the time domain;
 - compare: the centre point against the modal time domain (maxima and differences);
-- convergence: the maxima against the samples per period and the Bloch phases.
+- convergence: the maxima against the samples per period and the Bloch phases;
+- design: every run of the default design (config/config.yaml), modal time domain against periodic.
 
 The machine may be shared: the timings are inflated by its load; the figures say how much CPU the
 process got (process time / wall time).
@@ -148,9 +149,49 @@ def bench_convergence():
         print(f"{ns:4d} x {nb:3d}: {diffs}  (ring residue {p.info['periodic_ring_residue']:.1g})")
 
 
+def _design_run(item):
+    warnings.simplefilter("ignore")
+    from railtrack.dynamics.interaction import simulate
+    from railtrack.dynamics.stresses import maxima as zone_maxima
+
+    run, m = item
+    model = parse_model(m)
+    td = zone_maxima(simulate(model))
+    per = maxima(steady_state(model))
+    fine = maxima(steady_state(model, 256, 32))
+    return run, {k: td[k]["value"] for k in per}, per, fine
+
+
+def bench_design(runs=None, workers=2):
+    """Every run of the default design (config/config.yaml): modal time domain against periodic."""
+    from railtrack.study.models import run_models
+
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    models = run_models(config)
+    items = [(r, m) for r, m in models.items() if runs is None or r in runs]
+    print(
+        f"== design runs: modal (116 modes, 36 bays) against periodic (64 x 32, and 256 x 32 for sigma_B), {len(items)} runs"
+    )
+    with ProcessPoolExecutor(workers) as ex:
+        rows = list(ex.map(_design_run, items))
+    worst = {}
+    for run, td, per, fine in rows:
+        d = {k: 100 * (per[k] / td[k] - 1) for k in per}
+        dB = 100 * (fine["sigma_sleeper_centre"] / td["sigma_sleeper_centre"] - 1)
+        for k, v in d.items():
+            worst[k] = max(worst.get(k, 0.0), abs(v))
+        print(
+            f"{run}: " + "  ".join(f"{k} {v:+.3f} %" for k, v in d.items()) + f"  sigma_B(256) {dB:+.3f} %"
+            f"  [sigma_B modal {td['sigma_sleeper_centre'] / 1e6:.4f}, periodic {per['sigma_sleeper_centre'] / 1e6:.4f}, "
+            f"256: {fine['sigma_sleeper_centre'] / 1e6:.4f} MPa]"
+        )
+    print("largest |difference|: " + "  ".join(f"{k} {v:.3f} %" for k, v in worst.items()))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--only", default="solver,sweep,peer,compare,convergence")
+    ap.add_argument("--only", default="solver,sweep,peer,compare,convergence,design")
+    ap.add_argument("--runs", default=None, help="design runs to compare, e.g. r06,r22,r28 (default: all)")
     args = ap.parse_args(argv)
     warnings.simplefilter("ignore")
     jobs = {
@@ -159,6 +200,7 @@ def main(argv=None):
         "peer": bench_peer,
         "compare": bench_compare,
         "convergence": bench_convergence,
+        "design": lambda: bench_design(args.runs.split(",") if args.runs else None),
     }
     for name in args.only.split(","):
         jobs[name.strip()]()

@@ -491,7 +491,9 @@ properties:
         enum:
         - modal
         - direct
-        description: complex modal superposition (paper) or direct Newmark integration of the full FE model
+        - periodic
+        description: 'complex modal superposition (paper), direct Newmark integration of the full FE model, or periodic: the
+          steady state on the infinite periodic track (Floquet-Bloch, exact members, no modes, mesh or run-in; docs/periodic.md)'
         default: modal
       n_modes:
         type: integer
