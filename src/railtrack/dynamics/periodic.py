@@ -245,7 +245,7 @@ def steady_state(model: Model | dict, n_samples: int = DEFAULT_SAMPLES, n_bays: 
     dt = T / n_samples
     passage_time = (np.arange(N) - N // 2) * dt
     t3 = _time.perf_counter()
-    static = static_references(model, rail, n_samples, n_bays)
+    static = _cached_static(model, rail, n_samples, n_bays)
     info = {
         "solver": "periodic steady state (Floquet-Bloch, exact members, harmonic balance)",
         "periodic_steady_state": True,
@@ -285,6 +285,23 @@ def direct_cell_member(rail, spacing, n_samples):
 
     h = spacing / n_samples
     return member_stiffness(0j, h, rail.EI, rail.kGA, rail.rhoA, rail.rhoI, rail.k_f, rail.c_f)
+
+
+_STATIC_CACHE: dict = {}
+
+
+def _cached_static(model: Model, rail, n_samples: int, n_bays: int) -> dict:
+    """:func:`static_references`, once per track and wheel load (a speed sweep changes neither)."""
+    m = model.to_dict()
+    w = m["wheel"]
+    key = repr(
+        (m["track"], w["static_load"], w["contact"], w["hertz_constant"], w["contact_stiffness"], n_samples, n_bays)
+    )
+    if key not in _STATIC_CACHE:
+        if len(_STATIC_CACHE) >= 8:
+            _STATIC_CACHE.pop(next(iter(_STATIC_CACHE)))
+        _STATIC_CACHE[key] = static_references(model, rail, n_samples, n_bays)
+    return {k: v.copy() for k, v in _STATIC_CACHE[key].items()}
 
 
 def static_references(model: Model, rail, n_samples: int, n_bays: int) -> dict:

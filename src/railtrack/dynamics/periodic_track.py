@@ -107,24 +107,37 @@ class SleeperModel:
     def _end_dofs(self, e):
         return self.structure.free_index[np.arange(2 * e, 2 * e + 4)]
 
-    def response(self, omega):
-        """Rail-seat receptance [m/N] and the stresses [Pa/N] per unit seat force at ``omega``."""
+    def response(self, omega, recovery: str = "exact"):
+        """Rail-seat receptance [m/N] and the stresses [Pa/N] per unit seat force at ``omega``.
+
+        ``recovery``: ``exact`` takes the moments from the exact members' dynamic end forces;
+        ``static`` from their static stiffness times the same displacements, i.e. without the members'
+        inertia loads (as the FE stress operators do; for the sigma_B diagnosis, docs/periodic.md).
+        """
         omega = np.asarray(omega, float)
         s = 1j * omega
         if not self.beam:
             m_s, k_s, c_s = self.rigid
             return 1.0 / (k_s + s * c_s + s * s * m_s), None, None
-        E = self.structure.matrix(s)
-        f = np.zeros(self.structure.n_dof, complex)
+        st = self.structure
+        # every member's exact stiffness once: assembled into E(s) and reused for the end moments
+        p = np.array([q[:7] for q in self.props], float)
+        Km = member_stiffness(s[..., None], *p.T)  # (..., n_members, 4, 4)
+        n = st.n_dof
+        E = np.zeros(s.shape + (n, n), complex)
+        for e in range(len(self.props)):
+            d = self._end_dofs(e)
+            ok = np.flatnonzero(d >= 0)
+            E[..., d[ok][:, None], d[ok][None, :]] += Km[..., e, ok[:, None], ok[None, :]]
+        f = np.zeros(n, complex)
         f[self.seat_dof] = 1.0
         u = np.linalg.solve(E, np.broadcast_to(f, E.shape[:-1])[..., None])[..., 0]
-
-        def nodal(e):  # member DOF values (0 where fixed)
-            d = self._end_dofs(e)
-            return np.where(d >= 0, u[..., np.maximum(d, 0)], 0.0)
+        Kr = Km if recovery == "exact" else np.broadcast_to(member_stiffness(0.0, *p.T), Km.shape)
 
         def moment(e, row):
-            return np.einsum("...j,...j->...", self._member(e, s)[..., row, :], nodal(e))
+            d = self._end_dofs(e)
+            vals = np.where(d >= 0, u[..., np.maximum(d, 0)], 0.0)
+            return np.einsum("...j,...j->...", Kr[..., e, row, :], vals)
 
         i = self.seat
         # sagging moment at the seat: the average of -(end moment) on its left and +(start moment) on its right
@@ -134,7 +147,7 @@ class SleeperModel:
         return u[..., self.seat_dof], sigma_A, sigma_B
 
 
-def support(track: Track, omega) -> Support:
+def support(track: Track, omega, recovery: str = "exact") -> Support:
     """Dynamic stiffness of the pad on the half sleeper, and the sleeper stresses per pad force."""
     if track.pad.model != "point":
         raise ModelError(
@@ -142,7 +155,7 @@ def support(track: Track, omega) -> Support:
             "pad spreads the support over the rail seat width, which the periodic cell's exact members (point "
             "supports at x = j L) do not model; use solver.method = modal or direct for distributed pads"
         )
-    alpha, sA, sB = SleeperModel(track).response(omega)
+    alpha, sA, sB = SleeperModel(track).response(omega, recovery)
     pad = track.pad.stiffness + 1j * np.asarray(omega, float) * track.pad.damping
     return Support(1.0 / (1.0 / pad + alpha), sA, sB)
 
