@@ -176,7 +176,9 @@ def _section_response(ker, Fhat, c, sup0_stiffness, H0, F, N, nodes):
     return out, pad, u0, sup0_stiffness * u0[0, 0]
 
 
-def steady_state(model: Model | dict, n_samples: int = DEFAULT_SAMPLES, n_bays: int = DEFAULT_BAYS):
+def steady_state(
+    model: Model | dict, n_samples: int = DEFAULT_SAMPLES, n_bays: int = DEFAULT_BAYS, recovery: str = "exact"
+):
     """The periodic steady state of the model's wheel on the infinite periodic version of its track.
 
     Parameters
@@ -188,6 +190,9 @@ def steady_state(model: Model | dict, n_samples: int = DEFAULT_SAMPLES, n_bays: 
         Samples per period (exact rail members per bay), even.
     n_bays : int
         Bloch phases over the Brillouin zone (the length of the equivalent ring of bays).
+    recovery : {"exact", "static"}
+        Sleeper moments from the exact members' dynamic end forces (default) or from their static
+        stiffness, without the members' inertia loads (as the FE stress operators; a diagnosis only).
 
     Returns
     -------
@@ -209,7 +214,7 @@ def steady_state(model: Model | dict, n_samples: int = DEFAULT_SAMPLES, n_bays: 
     omega = r * Om / n_bays
     phi = -2 * np.pi * r / n_bays
     nz = slice(1, None)
-    sup = support(track, omega)
+    sup = support(track, omega, recovery)
     ker = BlochKernel(rail, L, n_samples, omega[nz], phi[nz])
     K_s0 = complex(sup.stiffness[0])
     H, c = moving_receptance(rail, L, K_s0, sup.stiffness[nz], ker, n_samples, N, weight)
