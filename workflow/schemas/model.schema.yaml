@@ -568,6 +568,19 @@ properties:
         exclusiveMinimum: 0
         description: absolute tolerance of LSODA on displacements [m]
         default: 1.0e-12
+      periodic_samples:
+        type: integer
+        minimum: 8
+        maximum: 1024
+        description: 'samples of the wheel per sleeper-passing period, even (periodic method): the band resolved is periodic_samples
+          v / (2 S); sigma_A, sigma_C and the force converge at 64, sigma_B needs 256 for 0.1 % (docs/periodic.md) [1]'
+        default: 64
+      periodic_bays:
+        type: integer
+        minimum: 8
+        maximum: 1024
+        description: 'Bloch phases over the Brillouin zone (periodic method): the bays of the equivalent ring of track [1]'
+        default: 32
   evaluation:
     type: object
     description: the evaluation keys

@@ -35,12 +35,8 @@ from railtrack.dynamics.periodic_track import BlochKernel, direct_cell, rail_bea
 from railtrack.errors import ModelError
 from railtrack.model.typed import Model, parse_model
 
-__all__ = ["PeriodicSteadyState", "steady_state", "refuse_unsupported", "DEFAULT_SAMPLES", "DEFAULT_BAYS"]
+__all__ = ["PeriodicSteadyState", "steady_state", "refuse_unsupported"]
 
-#: samples of the wheel per bay (and exact rail members per bay)
-DEFAULT_SAMPLES = 64
-#: Bloch phases over the Brillouin zone (bays of the equivalent ring)
-DEFAULT_BAYS = 32
 #: largest share of the passage history left at the ends of the ring (the closure of the Brillouin sum)
 MAX_RING_RESIDUE = 1e-3
 #: largest relative round-off left by the support correction near a free-rail wave
@@ -176,9 +172,7 @@ def _section_response(ker, Fhat, c, sup0_stiffness, H0, F, N, nodes):
     return out, pad, u0, sup0_stiffness * u0[0, 0]
 
 
-def steady_state(
-    model: Model | dict, n_samples: int = DEFAULT_SAMPLES, n_bays: int = DEFAULT_BAYS, recovery: str = "exact"
-):
+def steady_state(model: Model | dict, n_samples: int | None = None, n_bays: int | None = None, recovery: str = "exact"):
     """The periodic steady state of the model's wheel on the infinite periodic version of its track.
 
     Parameters
@@ -186,10 +180,11 @@ def steady_state(
     model : Model or mapping
         Only the track's bay (rail, pad, sleeper, ballast), the wheel and its contact law are used:
         the track is infinite (n_bays, the rail end conditions and the end sleeper do not enter).
-    n_samples : int
-        Samples per period (exact rail members per bay), even.
-    n_bays : int
-        Bloch phases over the Brillouin zone (the length of the equivalent ring of bays).
+    n_samples : int, optional
+        Samples per period (exact rail members per bay), even; default ``solver.periodic_samples``.
+    n_bays : int, optional
+        Bloch phases over the Brillouin zone (the length of the equivalent ring of bays); default
+        ``solver.periodic_bays``.
     recovery : {"exact", "static"}
         Sleeper moments from the exact members' dynamic end forces (default) or from their static
         stiffness, without the members' inertia loads (as the FE stress operators; a diagnosis only).
@@ -201,8 +196,10 @@ def steady_state(
     t0 = _time.perf_counter()
     model = parse_model(model)
     refuse_unsupported(model)
+    n_samples = model.solver.periodic_samples if n_samples is None else int(n_samples)
+    n_bays = model.solver.periodic_bays if n_bays is None else int(n_bays)
     if n_samples < 8 or n_samples % 2:
-        raise ModelError(f"n_samples must be an even number >= 8, got {n_samples}")
+        raise ModelError(f"solver.periodic_samples must be an even number >= 8, got {n_samples}")
     track, w = model.track, model.wheel
     L, v = track.sleeper_spacing, w.speed
     T = L / v
@@ -257,6 +254,7 @@ def steady_state(
         "periodic_samples": n_samples,
         "periodic_bays": n_bays,
         "periodic_frequencies": N,
+        "periodic_band_frequency": n_samples / (2 * T),  # Hz: the fixed-frame band the samples resolve
         "period": T,
         "time_step": dt,
         "contact_iterations": iterations,

@@ -467,6 +467,24 @@ MODEL_SPEC: dict = {
         "atol": P(
             "number", 1.0e-12, "m", "absolute tolerance of LSODA on displacements", minimum=0, exclusive_minimum=True
         ),
+        "periodic_samples": P(
+            "integer",
+            64,
+            "1",
+            "samples of the wheel per sleeper-passing period, even (periodic method): the band resolved is "
+            "periodic_samples v / (2 S); sigma_A, sigma_C and the force converge at 64, sigma_B needs 256 for 0.1 % "
+            "(docs/periodic.md)",
+            minimum=8,
+            maximum=1024,
+        ),
+        "periodic_bays": P(
+            "integer",
+            32,
+            "1",
+            "Bloch phases over the Brillouin zone (periodic method): the bays of the equivalent ring of track",
+            minimum=8,
+            maximum=1024,
+        ),
     },
     "evaluation": {
         "first_sleeper": P(

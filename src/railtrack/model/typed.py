@@ -176,6 +176,8 @@ class Solver:
     time_step: float
     rtol: float
     atol: float
+    periodic_samples: int
+    periodic_bays: int
 
 
 @dataclass(frozen=True)
