@@ -24,6 +24,7 @@ the end forces of those exact members, so they include the members' inertia.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -234,23 +235,26 @@ class BlochKernel:
         return self.free_node(k, np.ones_like(self.Gw))
 
 
+@lru_cache(maxsize=16)
 def direct_cell(rail: RailBeam, spacing: float, n_samples: int, omega: float, K_s: complex):
     """Bloch-periodic bay with phase 0 (every bay alike) at one frequency by a dense solve.
 
-    Returns the (w, psi) at every node per unit force at every node, shape (n_samples, 2, n_samples).
-    Used at omega = 0, where the free rail's uniform translation (p = 0) is singular and only the
-    support holds the bay.
+    Returns the (w, psi) at every node per unit force at every node, shape (n_samples, 2, n_samples)
+    (cached: read only). Used at omega = 0, where the free rail's uniform translation (p = 0) is
+    singular and only the support holds the bay.
     """
     n, h = n_samples, spacing / n_samples
     K = member_stiffness(1j * omega, h, rail.EI, rail.kGA, rail.rhoA, rail.rhoI, rail.k_f, rail.c_f)
+    k = np.arange(n)
+    idx = np.stack([2 * k, 2 * k + 1, (2 * k + 2) % (2 * n), (2 * k + 3) % (2 * n)], axis=1)  # (n, 4)
     A = np.zeros((2 * n, 2 * n), complex)
-    for k in range(n):
-        idx = np.r_[2 * k, 2 * k + 1, (2 * k + 2) % (2 * n), (2 * k + 3) % (2 * n)]
-        A[np.ix_(idx, idx)] += K
+    np.add.at(A, (idx[:, :, None], idx[:, None, :]), np.broadcast_to(K, (n, 4, 4)))
     A[0, 0] += K_s
     F = np.zeros((2 * n, n), complex)
-    F[2 * np.arange(n), np.arange(n)] = 1.0
-    return np.linalg.solve(A, F).reshape(n, 2, n)
+    F[2 * k, k] = 1.0
+    out = np.linalg.solve(A, F).reshape(n, 2, n)
+    out.setflags(write=False)
+    return out
 
 
 def point_receptance(rail: RailBeam, spacing: float, sup_stiffness, omega, node: int, n_samples=64, n_phases=256):
