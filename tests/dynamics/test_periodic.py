@@ -5,6 +5,8 @@
   measured <= 2.5e-6, the finite track's ends; held to 2e-5);
 - the Brillouin-zone receptance of the periodic kernel against the exact receptance of a long
   finite track, over a sleeper and at midspan;
+- a harmonic load moving at v -> 0 through the moving-frame receptance (the code path of the wheel)
+  against the point receptance of a long finite track, over a sleeper and at midspan;
 - the moving-frame receptance on a uniform beam on a viscoelastic foundation against the closed
   form of a moving constant load (residues), below, near and above the critical speed.
 """
@@ -13,7 +15,7 @@ import numpy as np
 import pytest
 
 from railtrack.dynamics.exact import ExactTrack, member_stiffness
-from railtrack.dynamics.periodic import moving_receptance, steady_state
+from railtrack.dynamics.periodic import moving_frame, moving_receptance, steady_state
 from railtrack.dynamics.periodic_track import BlochKernel, RailBeam, point_receptance, rail_beam, support
 from railtrack.errors import ModelError
 from railtrack.model.typed import parse_model
@@ -84,13 +86,23 @@ def test_slow_wheel_is_the_static_solution_of_a_long_track(theory):
     assert res.contact_force == pytest.approx(np.full(n, F0), rel=1e-5)
 
 
-def test_brillouin_receptance_is_the_long_track_receptance():
+def test_brillouin_receptance_is_the_long_track_receptance(long_track):
     """Bloch kernel integrated over the Brillouin zone against the exact receptance of a long finite track."""
-    model = parse_model({})
-    t = model.track
+    t = parse_model({}).track
     S = t.sleeper_spacing
     f = np.array([30.0, 100.0, 250.0, 500.0, 800.0, 1200.0])
     w = 2 * np.pi * f
+    ex, j = long_track
+    sup = support(t, w).stiffness
+    for node, x in ((0, j * S), (32, (j + 0.5) * S)):
+        H_per = point_receptance(rail_beam(t), S, sup, w, node, n_samples=64, n_phases=512)
+        H_fin = ex.receptance(w, x)
+        err = np.abs(H_per - H_fin) / np.abs(H_fin)
+        assert err.max() < 1e-6, (node, err)  # measured <= 7e-8
+
+
+@pytest.fixture(scope="module")
+def long_track():
     n_long = 120
     long = parse_model(
         {
@@ -99,14 +111,29 @@ def test_brillouin_receptance_is_the_long_track_receptance():
             "evaluation": {"first_sleeper": 1, "last_sleeper": n_long},
         }
     )
-    ex = ExactTrack(long)
-    j = n_long // 2
-    sup = support(t, w).stiffness
-    for node, x in ((0, j * S), (32, (j + 0.5) * S)):
-        H_per = point_receptance(rail_beam(t), S, sup, w, node, n_samples=64, n_phases=512)
-        H_fin = ex.receptance(w, x)
-        err = np.abs(H_per - H_fin) / np.abs(H_fin)
-        assert err.max() < 1e-6, (node, err)  # measured <= 7e-8
+    return ExactTrack(long), n_long // 2
+
+
+@pytest.mark.parametrize("f", [100.0, 400.0, 1000.0])
+def test_slow_harmonic_load_is_the_point_receptance_of_a_long_track(f, long_track):
+    """A load F e^{i 2 pi f t} moving at v: as v -> 0 the deflection under it at x = v t is the point receptance
+    at x, over a sleeper (sample 0) and at midspan (sample n/2). The load is harmonic m of the sleeper-passing
+    period (v = f S / m), so it is exact on the samples; the moving-frame receptance is the one the wheel's
+    harmonic balance uses. The difference is the motion of the load: it shrinks as v at the sleeper (the
+    Timoshenko rail's receptance has a kink in x there) and as v^2 at midspan (measured at m = 32, 128 samples:
+    100 Hz 1.8e-5 / 2.0e-5, 400 Hz 3.5e-3 / 3.6e-4, 1000 Hz 3.1e-3 / 5.9e-5)."""
+    ex, j = long_track
+    t = parse_model({}).track
+    S, n = t.sleeper_spacing, 128
+    ref = np.array([ex.receptance(np.array([2 * np.pi * f]), x)[0] for x in (j * S, (j + 0.5) * S)])
+    err = {}
+    for m in (8, 32):
+        H = moving_frame(t, f * S / m, n, 64).H
+        load = np.exp(2j * np.pi * m * np.arange(n) / n)
+        w = (H @ load / load)[[0, n // 2]]
+        err[m] = np.abs(w - ref) / np.abs(ref)
+    assert np.all(err[32] < [5e-3, 5e-4]), err  # sleeper, midspan at v = f S / 32
+    assert np.all(err[32] < 0.5 * err[8]), err  # and the v -> 0 limit: a quarter of the speed, under half the error
 
 
 def beam_on_foundation(EI, rhoA, k_f, c_f, v):

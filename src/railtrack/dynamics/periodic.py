@@ -35,7 +35,7 @@ from railtrack.dynamics.periodic_track import BlochKernel, direct_cell, rail_bea
 from railtrack.errors import ModelError
 from railtrack.model.typed import Model, parse_model
 
-__all__ = ["PeriodicSteadyState", "steady_state", "refuse_unsupported"]
+__all__ = ["PeriodicSteadyState", "steady_state", "refuse_unsupported", "moving_frame", "MovingFrame"]
 
 #: largest share of the passage history left at the ends of the ring (the closure of the Brillouin sum)
 MAX_RING_RESIDUE = 1e-3
@@ -124,6 +124,46 @@ def moving_receptance(rail, spacing, sup0, sup, ker, n_samples, N, weight=1.0):
     return H.real, c
 
 
+@dataclass
+class MovingFrame:
+    """The track seen from a load moving at ``speed``: the window of frequencies and its receptance.
+
+    ``H`` (n_samples, n_samples) [m/N] maps force samples at t_l = l T / n_samples (the load at
+    x_l = v t_l) to the rail deflection under the load at t_k; ``r`` the frequency indices 0..N/2 of
+    the window (omega_r = r Omega / n_bays, Bloch phase -2 pi r / n_bays), ``support`` and
+    ``kernel`` the supports and the free rail at them (``kernel`` at r > 0), ``c`` the support
+    corrections at r > 0.
+    """
+
+    period: float
+    rail: object
+    N: int
+    r: np.ndarray
+    omega: np.ndarray
+    support: object
+    kernel: BlochKernel
+    K_s0: complex
+    H: np.ndarray
+    c: np.ndarray
+
+
+def moving_frame(track, speed: float, n_samples: int, n_bays: int, recovery: str = "exact") -> MovingFrame:
+    """The moving-frame receptance of a load at ``speed`` [m/s] on the infinite periodic ``track``."""
+    L = track.sleeper_spacing
+    T = L / speed
+    rail = rail_beam(track)
+    N = n_bays * n_samples
+    r = np.arange(N // 2 + 1)  # r = 0, the pairs +-r (conjugate) and the Nyquist frequency N/2
+    weight = np.where(r[1:] < N // 2, 2.0, 1.0)
+    omega = r * (2 * np.pi / T) / n_bays
+    phi = -2 * np.pi * r / n_bays
+    sup = support(track, omega, recovery)
+    ker = BlochKernel(rail, L, n_samples, omega[1:], phi[1:])
+    K_s0 = complex(sup.stiffness[0])
+    H, c = moving_receptance(rail, L, K_s0, sup.stiffness[1:], ker, n_samples, N, weight)
+    return MovingFrame(T, rail, N, r, omega, sup, ker, K_s0, H, c)
+
+
 def _solve_contact(model: Model, H, P):
     """Newton's method on the samples: delta = W0 + (P - H) f(delta), mean f(delta) = F0 (harmonic balance)."""
     w = model.wheel
@@ -202,19 +242,20 @@ def steady_state(model: Model | dict, n_samples: int | None = None, n_bays: int 
         raise ModelError(f"solver.periodic_samples must be an even number >= 8, got {n_samples}")
     track, w = model.track, model.wheel
     L, v = track.sleeper_spacing, w.speed
-    T = L / v
-    Om = 2 * np.pi / T
-    rail = rail_beam(track)
-    N = n_bays * n_samples
-    r = np.arange(N // 2 + 1)  # r = 0, the pairs +-r (conjugate) and the Nyquist frequency N/2
-    weight = np.where(r[1:] < N // 2, 2.0, 1.0)
-    omega = r * Om / n_bays
-    phi = -2 * np.pi * r / n_bays
+    mf = moving_frame(track, v, n_samples, n_bays, recovery)
+    T, Om, rail, N, r, sup, ker, K_s0, H, c = (
+        mf.period,
+        2 * np.pi / mf.period,
+        mf.rail,
+        mf.N,
+        mf.r,
+        mf.support,
+        mf.kernel,
+        mf.K_s0,
+        mf.H,
+        mf.c,
+    )
     nz = slice(1, None)
-    sup = support(track, omega, recovery)
-    ker = BlochKernel(rail, L, n_samples, omega[nz], phi[nz])
-    K_s0 = complex(sup.stiffness[0])
-    H, c = moving_receptance(rail, L, K_s0, sup.stiffness[nz], ker, n_samples, N, weight)
     t1 = _time.perf_counter()
     m = np.fft.fftfreq(n_samples, 1.0 / n_samples)
     with np.errstate(divide="ignore"):
