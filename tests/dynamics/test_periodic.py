@@ -175,3 +175,26 @@ def test_moving_load_on_uniform_foundation_closed_form(ratio):
 def test_refuses_what_is_not_periodic(values, key):
     with pytest.raises(ModelError, match=key.replace(".", r"\.")):
         steady_state(parse_model(values))
+
+
+@pytest.mark.parametrize("d_hz", [0.1, 0.5, 1.5])
+def test_interpolated_sleeper_is_the_exact_sleeper(d_hz):
+    """The sleeper on a fine frequency grid (a slow wheel) is interpolated from a coarse one; within its stated
+    tolerance of the exact response at every frequency, or evaluated exactly (error 0) when the check fails."""
+    from railtrack.dynamics.periodic_track import SLEEPER_INTERPOLATION_TOLERANCE, support_on_grid
+
+    t = parse_model({}).track
+    n = 1025
+    d_omega = 2 * np.pi * d_hz
+    grid = support_on_grid(t, d_omega, n)
+    exact = support(t, np.arange(n) * d_omega)
+    assert (grid.interpolation_error > 0) == (d_hz < 1.0)  # 1.5 Hz: no room for a 2 Hz grid, exact
+    for a, b in (
+        (grid.sigma_rail_seat, exact.sigma_rail_seat),
+        (grid.sigma_sleeper_centre, exact.sigma_sleeper_centre),
+    ):
+        assert np.abs(a - b).max() <= 2 * SLEEPER_INTERPOLATION_TOLERANCE * np.abs(b).max()
+    assert (
+        np.abs(grid.stiffness - exact.stiffness).max()
+        <= 2 * SLEEPER_INTERPOLATION_TOLERANCE * np.abs(exact.stiffness).max()
+    )

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from railtrack.dynamics.guards import RailtrackAccuracyWarning
-from railtrack.dynamics.periodic_track import BlochKernel, direct_cell, rail_beam, support
+from railtrack.dynamics.periodic_track import BlochKernel, direct_cell, rail_beam, support, support_on_grid
 from railtrack.errors import ModelError
 from railtrack.model.typed import Model, parse_model
 
@@ -157,7 +157,7 @@ def moving_frame(track, speed: float, n_samples: int, n_bays: int, recovery: str
     weight = np.where(r[1:] < N // 2, 2.0, 1.0)
     omega = r * (2 * np.pi / T) / n_bays
     phi = -2 * np.pi * r / n_bays
-    sup = support(track, omega, recovery)
+    sup = support_on_grid(track, omega[1], len(r), recovery)
     ker = BlochKernel(rail, L, n_samples, omega[1:], phi[1:])
     K_s0 = complex(sup.stiffness[0])
     H, c = moving_receptance(rail, L, K_s0, sup.stiffness[1:], ker, n_samples, N, weight)
@@ -243,18 +243,9 @@ def steady_state(model: Model | dict, n_samples: int | None = None, n_bays: int 
     track, w = model.track, model.wheel
     L, v = track.sleeper_spacing, w.speed
     mf = moving_frame(track, v, n_samples, n_bays, recovery)
-    T, Om, rail, N, r, sup, ker, K_s0, H, c = (
-        mf.period,
-        2 * np.pi / mf.period,
-        mf.rail,
-        mf.N,
-        mf.r,
-        mf.support,
-        mf.kernel,
-        mf.K_s0,
-        mf.H,
-        mf.c,
-    )
+    T, rail, N, r = mf.period, mf.rail, mf.N, mf.r
+    sup, ker, K_s0, H, c = mf.support, mf.kernel, mf.K_s0, mf.H, mf.c
+    Om = 2 * np.pi / T
     nz = slice(1, None)
     t1 = _time.perf_counter()
     m = np.fft.fftfreq(n_samples, 1.0 / n_samples)
@@ -296,6 +287,7 @@ def steady_state(model: Model | dict, n_samples: int | None = None, n_bays: int 
         "periodic_bays": n_bays,
         "periodic_frequencies": N,
         "periodic_band_frequency": n_samples / (2 * T),  # Hz: the fixed-frame band the samples resolve
+        "periodic_sleeper_interpolation_error": sup.interpolation_error,  # 0: the sleeper exact at every frequency
         "period": T,
         "time_step": dt,
         "contact_iterations": iterations,

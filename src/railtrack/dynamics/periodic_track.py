@@ -34,7 +34,7 @@ from railtrack.model.sections import sleeper_segments
 from railtrack.model.typed import Track
 from railtrack.track.assembly import rigid_sleeper_properties, sleeper_element_properties, sleeper_stations
 
-__all__ = ["RailBeam", "Support", "rail_beam", "support", "BlochKernel", "point_receptance"]
+__all__ = ["RailBeam", "Support", "rail_beam", "support", "support_on_grid", "BlochKernel", "point_receptance"]
 
 
 @dataclass(frozen=True)
@@ -77,6 +77,8 @@ class Support:
     stiffness: np.ndarray
     sigma_rail_seat: np.ndarray | None
     sigma_sleeper_centre: np.ndarray | None
+    #: largest relative error of the interpolated sleeper response at its check frequencies (0: exact everywhere)
+    interpolation_error: float = 0.0
 
 
 class SleeperModel:
@@ -123,7 +125,8 @@ class SleeperModel:
         st = self.structure
         # every member's exact stiffness once: assembled into E(s) and reused for the end moments
         p = np.array([q[:7] for q in self.props], float)
-        Km = member_stiffness(s[..., None], *p.T)  # (..., n_members, 4, 4)
+        unique, which = np.unique(p, axis=0, return_inverse=True)  # equal segments: one evaluation
+        Km = member_stiffness(s[..., None], *unique.T)[..., which.ravel(), :, :]  # (..., n_members, 4, 4)
         n = st.n_dof
         E = np.zeros(s.shape + (n, n), complex)
         for e in range(len(self.props)):
@@ -159,6 +162,70 @@ def support(track: Track, omega, recovery: str = "exact") -> Support:
     alpha, sA, sB = SleeperModel(track).response(omega, recovery)
     pad = track.pad.stiffness + 1j * np.asarray(omega, float) * track.pad.damping
     return Support(1.0 / (1.0 / pad + alpha), sA, sB)
+
+
+#: spacing of the frequencies [Hz] at which the sleeper is evaluated exactly when it is interpolated
+SLEEPER_GRID_HZ = 2.0
+#: largest relative error of the interpolated sleeper response (at its check frequencies) kept; above: exact
+SLEEPER_INTERPOLATION_TOLERANCE = 1e-5
+
+
+def _cubic_weights(step):
+    """Lagrange weights of the nodes j-1, j, j+1, j+2 for the points j + q/step, q = 0..step-1: (step, 4)."""
+    u = np.arange(step)[:, None] / step
+    return np.hstack(
+        [
+            -u * (u - 1) * (u - 2) / 6,
+            (u + 1) * (u - 1) * (u - 2) / 2,
+            -(u + 1) * u * (u - 2) / 2,
+            (u + 1) * u * (u - 1) / 6,
+        ]
+    )
+
+
+def support_on_grid(track: Track, d_omega: float, n: int, recovery: str = "exact") -> Support:
+    """:func:`support` at omega_r = r d_omega, r = 0..n-1, with the sleeper interpolated where that is safe.
+
+    The half sleeper's response (rail-seat receptance and stresses per unit force) is smooth in frequency
+    (its modes are damped by the ballast). When the grid is finer than ``SLEEPER_GRID_HZ``, the sleeper
+    is evaluated exactly on every ``step``-th frequency (step a power of two, the coarse spacing at most
+    ``SLEEPER_GRID_HZ``) and interpolated by local cubics (four nodes; the response at -omega is the
+    conjugate). The interpolation is checked against the exact response at the midpoints of every fourth
+    coarse interval; if any quantity is off there by more than ``SLEEPER_INTERPOLATION_TOLERANCE`` of its
+    largest magnitude, the sleeper is evaluated exactly at every frequency. The pad enters exactly.
+    """
+    step = 1
+    while 2 * step * d_omega <= 2 * np.pi * SLEEPER_GRID_HZ and 2 * step < n:
+        step *= 2
+    omega = np.arange(n) * d_omega
+    sleeper = SleeperModel(track) if track.pad.model == "point" else None
+    if step < 2 or sleeper is None or not sleeper.beam:  # a rigid sleeper costs nothing to evaluate exactly
+        return support(track, omega, recovery)
+    J = -(-n // step)  # intervals 0..J-1 cover r = 0..n-1; nodes 0..J+1 (the stencil reaches j + 2)
+    nodes = np.arange(J + 2) * step
+    checks = np.arange(0, J, 4) * step + step // 2
+    exact = sleeper.response(np.r_[nodes, checks] * d_omega, recovery)
+    W = _cubic_weights(step)
+
+    def interpolate(values):
+        v = np.r_[np.conj(values[1]), values]  # node -1: the response at -omega is the conjugate
+        stencil = np.stack([v[i : i + J] for i in range(4)], axis=1)  # (J, 4): nodes j-1..j+2 of interval j
+        return (stencil @ W.T).ravel()  # r = j step + q, r = 0..J step - 1
+
+    out, error = [], 0.0
+    for q in exact:
+        if q is None:
+            out.append(None)
+            continue
+        full = interpolate(q[: J + 2])
+        err = np.abs(full[checks] - q[J + 2 :]).max() / np.abs(q[: J + 2]).max()
+        error = max(error, float(err))
+        out.append(full[:n])
+    if error > SLEEPER_INTERPOLATION_TOLERANCE:
+        return support(track, omega, recovery)
+    alpha, sA, sB = out
+    pad = track.pad.stiffness + 1j * omega * track.pad.damping
+    return Support(1.0 / (1.0 / pad + alpha), sA, sB, interpolation_error=error)
 
 
 class BlochKernel:
