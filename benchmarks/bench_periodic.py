@@ -80,8 +80,9 @@ def bench_solver():
 def _one_speed(v):
     warnings.simplefilter("ignore")
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    c = time.process_time()
     p = steady_state(centre(**{"wheel.speed": v}))
-    return v, maxima(p), p.info["periodic_ring_residue"]
+    return v, maxima(p), p.info["periodic_ring_residue"], time.process_time() - c
 
 
 def bench_sweep(n=200, workers=2):
@@ -94,9 +95,15 @@ def bench_sweep(n=200, workers=2):
     F = np.array([r[1]["contact_force"] for r in rows])
     k = int(np.argmax(F))
     print(
-        f"wall {w:.2f} s ({1e3 * w / n:.1f} ms per speed); largest contact force {F[k] / 1e3:.2f} kN at "
+        f"wall {w:.2f} s ({1e3 * w / n:.1f} ms per speed; {1e3 * sum(r[3] for r in rows) / n:.0f} ms CPU per speed, "
+        f"model parsing included); largest contact force {F[k] / 1e3:.2f} kN at "
         f"{3.6 * speeds[k]:.0f} km/h; largest ring residue {max(r[2] for r in rows):.2g}"
     )
+    # the local maxima of each response over speed: the resonances the sleeper passing meets
+    for name in rows[0][1]:
+        y = np.array([r[1][name] for r in rows])
+        peaks = [i for i in range(1, n - 1) if y[i] >= y[i - 1] and y[i] > y[i + 1]]
+        print(f"  {name:22s} local maxima at " + ", ".join(f"{3.6 * speeds[i]:.0f} km/h ({y[i]:.4g})" for i in peaks))
 
 
 def _run(model_file, sets, out):
