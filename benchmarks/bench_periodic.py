@@ -1,7 +1,7 @@
 """Speed and accuracy of the periodic steady state (solver.method: periodic); prints its figures.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py            # everything
-    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py --only solver,sweep,peer,compare,convergence,design [--runs r06,r22,r28]
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py --only solver,sweep,peer,study,compare,convergence,design [--runs r06,r22,r28]
 
 - solver: time inside the solver per run (best of 5) on the model default track and the centre
   point, with the share of each stage (kernel = Bloch kernel and supports at every frequency,
@@ -9,6 +9,7 @@
 - sweep: 200 speeds 10..400 km/h on the centre point, on 2 worker processes (wall time);
 - peer: benchmarks/models/peer_uic60.yaml as a whole process (`railtrack simulate`, wall time,
   best of 3), periodic against the time domain;
+- study: the default study with config/periodic.yaml from clean at -c2 (wall and CPU);
 - compare: the centre point against the modal time domain (maxima and differences);
 - convergence: the maxima against the samples per period and the Bloch phases;
 - design: every run of the default design (config/config.yaml), modal time domain against periodic.
@@ -133,6 +134,22 @@ def bench_peer():
             )
 
 
+def bench_study():
+    """The default study with config/periodic.yaml from clean at -c2 in a temporary directory."""
+    print("== the default study with the periodic solver, from clean, snakemake -c2 (wall, CPU of the children)")
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-c2", "--directory", tmp]
+        cmd += ["--configfile", str(ROOT / "config" / "periodic.yaml")]
+        before = os.times()
+        w = time.perf_counter()
+        subprocess.run(cmd, check=True, env={**os.environ, "OPENBLAS_NUM_THREADS": "1"}, capture_output=True)
+        w = time.perf_counter() - w
+        after = os.times()
+        cpu = (after.children_user - before.children_user) + (after.children_system - before.children_system)
+        jobs = len(list(Path(tmp, "results", "runs").glob("*.nc")))
+    print(f"wall {w:.1f} s, CPU {cpu:.1f} s ({jobs} runs)")
+
+
 def bench_compare():
     from railtrack.dynamics.interaction import simulate
     from railtrack.dynamics.stresses import maxima as zone_maxima
@@ -205,6 +222,7 @@ def main(argv=None):
         "solver": bench_solver,
         "sweep": bench_sweep,
         "peer": bench_peer,
+        "study": bench_study,
         "compare": bench_compare,
         "convergence": bench_convergence,
         "design": lambda: bench_design(args.runs.split(",") if args.runs else None),
