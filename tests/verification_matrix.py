@@ -62,6 +62,11 @@ SECTIONS = {
         "Start, steadiness and the paper's method (`railtrack.dynamics.solvers`, `railtrack.dynamics.guards`)",
         "",
     ),
+    "periodic": (
+        "Periodic steady state (`railtrack.dynamics.periodic`, `railtrack.dynamics.periodic_solver`, "
+        "[periodic.md](periodic.md))",
+        "",
+    ),
     "irregularity": ("Irregularities and wheel flats (`railtrack.dynamics.irregularity`)", ""),
     "vehicle": ("Several wheels and the bogie (`railtrack.dynamics.vehicle`)", ""),
     "guards": ("Guards (`railtrack.dynamics.guards`, [guards.md](guards.md))", ""),

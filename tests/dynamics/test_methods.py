@@ -14,15 +14,21 @@ from railtrack.model.typed import parse_model
 
 @pytest.mark.verifies(
     section="contact",
-    claim="every `wheel.contact` and `solver.method` choice has its registered class, for one wheel and a vehicle",
+    claim="every `wheel.contact` and `solver.method` choice has its registered class for one wheel; a vehicle "
+    "runs with the time-domain methods, the others are refused naming vehicle.wheels",
     reference="identity",
     tolerance="exact",
 )
 def test_every_method_and_contact_key_has_a_registered_class():
     """solver.method and wheel.contact choices of the model keys are exactly the registered classes."""
     methods_in_spec = set(MODEL_SPEC["solver"]["method"].choices)
-    for vehicle in (False, True):
-        assert {m for m, v in methods.SOLVERS if v == vehicle} == methods_in_spec
+    assert {m for m, v in methods.SOLVERS if not v} == methods_in_spec
+    with_vehicle = {m for m, v in methods.SOLVERS if v}
+    assert with_vehicle == {"modal", "direct"}
+    two = {"wheel": {"entry_bay": 5.0, "exit_bay": 33.0}, "vehicle": {"wheels": [{"offset": 0.0}, {"offset": 2.4}]}}
+    for method in methods_in_spec - with_vehicle:  # periodic: one wheel only
+        with pytest.raises(ModelError, match=r"does not run several wheels \(vehicle.wheels\)"):
+            methods.solver_for(parse_model({**two, "solver": {"method": method}}))
     assert set(CONTACT_LAWS) == set(MODEL_SPEC["wheel"]["contact"].choices)
     for name, cls in CONTACT_LAWS.items():
         assert cls.name == name and issubclass(cls, ContactLaw)

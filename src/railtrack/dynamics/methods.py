@@ -37,7 +37,11 @@ class Solver:
     ``contact_laws``
         the ``wheel.contact`` laws it solves;
     ``excitations``
-        the ``irregularity.kind`` values it handles, plus ``"flat"`` for a wheel flat.
+        the ``irregularity.kind`` values it handles, plus ``"flat"`` for a wheel flat;
+    ``finite_track``
+        True: it integrates the finite track in time and gets the pieces below; False: it needs none
+        of them (the periodic steady state on the infinite track) and the driver calls
+        :meth:`run_model` with the parsed model instead.
 
     The constructor takes ``(track, path, model, contact, info, ops, flexes)``: the
     :class:`~railtrack.track.assembly.TrackModel`, the wheel path
@@ -52,6 +56,12 @@ class Solver:
     vehicle: ClassVar[bool] = False
     contact_laws: ClassVar[frozenset] = ALL_CONTACT_LAWS
     excitations: ClassVar[frozenset] = ALL_EXCITATIONS
+    finite_track: ClassVar[bool] = True
+
+    @classmethod
+    def run_model(cls, model):
+        """``finite_track = False``: the whole run from the parsed model; an InteractionResult."""
+        raise NotImplementedError
 
     def __init__(self, track, path, model, contact, info, ops, flexes):
         self.track, self.path, self.model, self.contact, self.info = track, path, model, contact, info

@@ -13,6 +13,7 @@ import warnings
 
 import numpy as np
 
+import railtrack.dynamics.periodic_solver  # noqa: F401  (registers solver.method: periodic)
 import railtrack.dynamics.solvers  # noqa: F401  (registers the single-wheel solvers; a new solver's module goes here)
 from railtrack.dynamics import guards
 from railtrack.dynamics.contact import ContactLaw, contact_law
@@ -62,6 +63,10 @@ def simulate(model: Model | dict, steps: int | None = None) -> InteractionResult
     """
     model = parse_model(model)
     solver_class = solver_for(model)
+    if not solver_class.finite_track:  # no finite track, path or modes to build: nothing to cut for a check
+        res = solver_class.run_model(model)
+        check_run(res)
+        return res
     t0 = _time.perf_counter()
     track = TrackModel(model)
     if solver_class.vehicle:

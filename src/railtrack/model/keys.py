@@ -219,8 +219,10 @@ class Solver:
         "choice",
         "modal",
         "",
-        "complex modal superposition (paper) or direct Newmark integration of the full FE model",
-        choices=("modal", "direct"),
+        "complex modal superposition (paper), direct Newmark integration of the full FE model, or periodic: the "
+        "steady state on the infinite periodic track (Floquet-Bloch, exact members, no modes, mesh or run-in; "
+        "docs/periodic.md)",
+        choices=("modal", "direct", "periodic"),
     )
     n_modes: int = key("integer", 80, "1", "number of complex mode pairs kept (modal method)", minimum=1)
     max_frequency: float | None = key(
@@ -281,6 +283,24 @@ class Solver:
     )
     atol: float = key(
         "number", 1.0e-12, "m", "absolute tolerance of LSODA on displacements", minimum=0, exclusive_minimum=True
+    )
+    periodic_samples: int = key(
+        "integer",
+        64,
+        "1",
+        "samples of the wheel per sleeper-passing period, even (periodic method): the band resolved is "
+        "periodic_samples v / (2 S); sigma_A, sigma_C and the force converge at 64, sigma_B needs 256 for 0.1 % "
+        "(docs/periodic.md)",
+        minimum=8,
+        maximum=1024,
+    )
+    periodic_bays: int = key(
+        "integer",
+        32,
+        "1",
+        "Bloch phases over the Brillouin zone (periodic method): the bays of the equivalent ring of track",
+        minimum=8,
+        maximum=1024,
     )
 
 
