@@ -171,6 +171,13 @@ def main(argv=None) -> int:
             result = simulate(model, steps=1)  # the same checks as simulate, and one time step
             print(yaml.safe_dump(model.to_dict(), sort_keys=False), end="")
             pairs = result.info.get("n_mode_pairs")
+            if result.info.get("periodic_steady_state"):  # no finite track or time steps: run whole
+                info = result.info
+                print(
+                    f"# checked: periodic steady state, {info['periodic_samples']} samples per period, "
+                    f"{info['periodic_bays']} Bloch phases, band {info['periodic_band_frequency']:.4g} Hz, run whole"
+                )
+                return 0
             print(
                 f"# checked: {result.info['n_dof']} DOFs, {'no' if pairs is None else f'{pairs:g}'} mode pairs, "
                 f"{result.info['n_steps']} time steps of {result.info['time_step']:.3g} s, one of them run"

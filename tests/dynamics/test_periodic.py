@@ -191,20 +191,21 @@ def test_moving_load_on_uniform_foundation_closed_form(ratio):
 
 @pytest.mark.verifies(
     section="periodic",
-    claim="a dip, a wheel flat and distributed pads are refused naming the key",
+    claim="a sinusoidal irregularity, a wheel flat and distributed pads are refused naming the key",
     reference="identity",
     tolerance="error",
 )
 @pytest.mark.parametrize(
     "values, key",
     [
-        ({"irregularity": {"kind": "dip"}}, "irregularity.kind"),
+        ({"irregularity": {"kind": "sinusoidal"}}, "irregularity.kind"),
         ({"wheel": {"flat_length": 0.05}}, "wheel.flat_length"),
         ({"track": {"pad": {"model": "distributed"}}}, "track.pad.model"),
     ],
 )
 def test_refuses_what_is_not_periodic(values, key):
-    with pytest.raises(ModelError, match=key.replace(".", r"\.")):
+    # the periodic solver's own refusal (the model itself is valid), naming the key
+    with pytest.raises(ModelError, match=r"solver\.method = periodic .*" + key.replace(".", r"\.")):
         steady_state(parse_model(values))
 
 

@@ -120,3 +120,18 @@ def test_simulate_refuses_with_the_key(values, key):
 def test_rigid_contact_follows_the_rail():
     res = simulate(centre_point(solver__method="periodic", wheel__contact="rigid"))
     assert np.allclose(res.wheel_displacement, res.rail_displacement, rtol=0, atol=1e-9 * res.rail_displacement.max())
+
+
+def test_railtrack_check_runs_the_periodic_solver_and_refuses_through_the_registry(tmp_path, capsys):
+    """`railtrack check` asks the registry: a periodic model is run whole (no time steps to cut) and says so;
+    a wheel flat, which the periodic solver does not support, is refused naming the key (exit code 2)."""
+    from railtrack.cli import main
+
+    model = tmp_path / "periodic.yaml"
+    model.write_text(yaml.safe_dump(centre_point(solver__method="periodic")))
+    assert main(["check", str(model)]) == 0
+    assert "# checked: periodic steady state, 64 samples per period, 32 Bloch phases" in capsys.readouterr().out
+    flat = tmp_path / "flat.yaml"
+    flat.write_text(yaml.safe_dump(centre_point(solver__method="periodic", wheel__flat_length=0.05)))
+    assert main(["check", str(flat)]) == 2
+    assert "wheel.flat_length" in capsys.readouterr().err

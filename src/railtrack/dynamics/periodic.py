@@ -87,8 +87,8 @@ def refuse_unsupported(model: Model):
         )
     if irr.kind not in EXCITATIONS:
         raise ModelError(
-            f"solver.method = periodic cannot run irregularity.kind = {irr.kind!r}: a rail dip, a random or measured "
-            f"profile is not periodic in the sleeper spacing, so there is no steady state periodic in T = L / v; {alt}"
+            f"solver.method = periodic cannot run irregularity.kind = {irr.kind!r}: a sinusoidal, random or measured "
+            f"profile is in general not periodic in the sleeper spacing, so there is no steady state periodic in T = L / v; {alt}"
         )
     if w.flat_length > 0 and "flat" not in EXCITATIONS:
         raise ModelError(
