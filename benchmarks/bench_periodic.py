@@ -50,7 +50,7 @@ def centre(**values):
 
 
 def maxima(p):
-    out = {"contact_force": p.contact_force.max(), "sigma_rail": p.sigma_rail.max()}
+    out = {"contact_force": p.contact_force.max(), "sigma_rail": p.sigma_rail.max(), "pad_force": p.pad_force.max()}
     if p.sigma_rail_seat is not None:
         out["sigma_rail_seat"] = p.sigma_rail_seat.max()
         out["sigma_sleeper_centre"] = p.sigma_sleeper_centre.max()
@@ -157,7 +157,14 @@ def bench_compare():
     print("== centre point: periodic against the modal time domain (36 bays, 116 modes)")
     td = zone_maxima(simulate(centre()))
     per = zone_maxima(simulate(centre(**{"solver.method": "periodic"})))
-    for k in ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "contact_force", "wheel_displacement"):
+    for k in (
+        "sigma_rail_seat",
+        "sigma_sleeper_centre",
+        "sigma_rail",
+        "pad_force",
+        "contact_force",
+        "wheel_displacement",
+    ):
         a, b = td[k]["value"], per[k]["value"]
         print(f"{k:22s} modal {a:.6g}  periodic {b:.6g}  {100 * (b / a - 1):+.3f} %")
 

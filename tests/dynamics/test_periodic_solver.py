@@ -47,9 +47,15 @@ def test_periodic_run_is_an_ordinary_result(periodic_run, tmp_path):
 
     path = write_run(res, tmp_path / "run.nc")
     with xr.open_dataset(path) as ds:
-        for name in ("max_sigma_rail_seat", "max_sigma_sleeper_centre", "max_sigma_rail", "max_contact_force"):
+        for name in (
+            "max_sigma_rail_seat",
+            "max_sigma_sleeper_centre",
+            "max_sigma_rail",
+            "max_contact_force",
+            "max_pad_force",
+        ):
             assert name in ds
-        assert ds["sigma_rail_seat"].dims == ("time", "sleeper")
+        assert ds["sigma_rail_seat"].dims == ds["pad_force"].dims == ("time", "sleeper")
         assert ds.attrs["info_periodic_steady_state"] in (1, True, "true", "True")
 
 
