@@ -162,6 +162,7 @@ def main(argv=None) -> int:
             return 0
         import warnings
 
+        from railtrack.dynamics.methods import solver_for
         from railtrack.dynamics.run import simulate
         from railtrack.io.atomic import check_output_path
 
@@ -171,12 +172,8 @@ def main(argv=None) -> int:
             result = simulate(model, steps=1)  # the same checks as simulate, and one time step
             print(yaml.safe_dump(model.to_dict(), sort_keys=False), end="")
             pairs = result.info.get("n_mode_pairs")
-            if result.info.get("periodic_steady_state"):  # no finite track or time steps: run whole
-                info = result.info
-                print(
-                    f"# checked: periodic steady state, {info['periodic_samples']} samples per period, "
-                    f"{info['periodic_bays']} Bloch phases, band {info['periodic_band_frequency']:.4g} Hz, run whole"
-                )
+            if not solver_for(model).finite_track:  # e.g. the periodic steady state: nothing to cut, run whole
+                print(f"# checked: {result.info['solver']}, run whole (no finite track or time steps)")
                 return 0
             print(
                 f"# checked: {result.info['n_dof']} DOFs, {'no' if pairs is None else f'{pairs:g}'} mode pairs, "

@@ -136,7 +136,7 @@ def test_railtrack_check_runs_the_periodic_solver_and_refuses_through_the_regist
     model = tmp_path / "periodic.yaml"
     model.write_text(yaml.safe_dump(centre_point(solver__method="periodic")))
     assert main(["check", str(model)]) == 0
-    assert "# checked: periodic steady state, 64 samples per period, 32 Bloch phases" in capsys.readouterr().out
+    assert "# checked: periodic steady state (Floquet-Bloch" in capsys.readouterr().out
     flat = tmp_path / "flat.yaml"
     flat.write_text(yaml.safe_dump(centre_point(solver__method="periodic", wheel__flat_length=0.05)))
     assert main(["check", str(flat)]) == 2

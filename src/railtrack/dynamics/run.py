@@ -3,7 +3,9 @@
 The prologue (track model, wheel paths, contact law, zone operators, path flexibilities,
 guards) and the epilogue (static references, contact-loss bookkeeping, the checks after the
 run) are written here once; the solvers beneath (:mod:`railtrack.dynamics.solvers` for one
-wheel, :mod:`railtrack.dynamics.vehicle` for several) only integrate.
+wheel, :mod:`railtrack.dynamics.vehicle` for several) only integrate. A solver without a finite
+track (:mod:`railtrack.dynamics.periodic_solver`, ``finite_track = False``) gets the parsed model
+only; its result gets the same checks after the run.
 """
 
 from __future__ import annotations
