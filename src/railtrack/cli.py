@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from pathlib import Path
 
 import yaml
 
@@ -36,13 +35,46 @@ def _load(args):
     return read_model(args.model, _parse_set(args.set))
 
 
-def _make_parent(path) -> None:
-    """Create the folder of an output file, or say why it cannot be made."""
-    parent = Path(path).expanduser().parent
+#: variables each kind of figure reads from a run file
+PLOT_VARIABLES = {
+    "contact": ("wheel_position", "contact_force", "in_contact", "irregularity"),
+    "stresses": ("wheel_position",),
+    "wheel": ("wheel_position", "wheel_displacement_normalised", "contact_force_normalised", "sleeper"),
+}
+
+
+def _plot(args) -> int:
+    """``railtrack plot``: the run file verified (:mod:`railtrack.io.verify`), the figure path checked, then drawn."""
+    from railtrack.io.atomic import check_output_path
+    from railtrack.io.verify import verify_run
+
+    verify_run(args.run)  # checksums, possible values, the model of a workflow's rNN.yaml beside it
+    check_output_path(args.output, [args.run], what="figure")
+    import xarray as xr
+
+    from railtrack.plotting import histories
+
     try:
-        parent.mkdir(parents=True, exist_ok=True)
+        with xr.open_dataset(args.run, decode_timedelta=False) as ds:
+            ds.load()
+    except (OSError, ValueError, RuntimeError) as exc:
+        raise ModelError(f"cannot read run file {args.run}: {exc}") from None
+    missing = [v for v in PLOT_VARIABLES[args.kind] if v not in ds.variables]
+    if missing:
+        raise ModelError(
+            f"run file {args.run} has no variable {', '.join(missing)}, which `plot --kind {args.kind}` draws; "
+            "it is not a complete railtrack run file"
+        )
+    draw = {
+        "contact": histories.contact_force_history,
+        "stresses": histories.stress_histories,
+        "wheel": histories.wheel_histories,
+    }[args.kind]
+    try:
+        draw(ds, args.output)
     except OSError as exc:
-        raise ModelError(f"cannot create the output folder {parent}: {exc.strerror or exc}") from None
+        raise ModelError(f"cannot write figure {args.output}: {exc.strerror or exc}") from None
+    return 0
 
 
 def main(argv=None) -> int:
@@ -97,22 +129,7 @@ def main(argv=None) -> int:
             sys.stdout.flush()
             return 0
         if args.command == "plot":
-            import xarray as xr
-
-            from railtrack.plotting import histories
-
-            try:
-                with xr.open_dataset(args.run) as ds:
-                    ds.load()
-            except (FileNotFoundError, OSError, ValueError) as exc:
-                raise ModelError(f"cannot read run file {args.run}: {exc}") from None
-            _make_parent(args.output)
-            {
-                "contact": histories.contact_force_history,
-                "stresses": histories.stress_histories,
-                "wheel": histories.wheel_histories,
-            }[args.kind](ds, args.output)
-            return 0
+            return _plot(args)
         import warnings
 
         from railtrack.dynamics.interaction import simulate

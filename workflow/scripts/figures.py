@@ -6,6 +6,7 @@ import pandas as pd
 import xarray as xr
 
 from railtrack.io.atomic import log_to
+from railtrack.io.verify import verify_run
 from railtrack.model.responses import STRESSES
 from railtrack.plotting.effects import half_normal, interaction, main_effects, predicted_vs_simulated
 from railtrack.plotting.histories import stress_histories, wheel_histories
@@ -20,6 +21,7 @@ names = [r for r in STRESSES if r in responses]
 out = {Path(p).stem: p for p in snakemake.output}
 coded = design.coded.loc[design.factorial_runs]
 if snakemake.input.centre:
+    verify_run(snakemake.input.centre)
     with xr.open_dataset(snakemake.input.centre) as ds:
         ds.load()
     stress_histories(ds, out["stress_histories"])

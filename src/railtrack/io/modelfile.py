@@ -151,7 +151,11 @@ def load_model(path, overrides=()) -> dict:
     return read_model(path, overrides).to_dict()
 
 
+#: first line of a model file written by railtrack (how :mod:`railtrack.io.verify` knows a run's intended model)
+MODEL_HEADER = "# railtrack model file (SI units; see `railtrack describe`)"
+
+
 def dump_model(model: dict, path) -> Path:
     """Write a model to YAML atomically."""
-    text = "# railtrack model file (SI units; see `railtrack describe`)\n" + yaml.safe_dump(model, sort_keys=False)
+    text = MODEL_HEADER + "\n" + yaml.safe_dump(model, sort_keys=False)
     return write_text(text, path)

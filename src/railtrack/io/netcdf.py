@@ -21,6 +21,7 @@ from railtrack import __version__
 from railtrack.dynamics.stresses import maxima, section_columns, zone, zone_histories
 from railtrack.errors import ModelError
 from railtrack.io.atomic import atomic_path
+from railtrack.io.verify import CHECKSUM_ATTR, value_checksums
 from railtrack.model.parameters import flatten, spec_leaf
 from railtrack.model.responses import RESPONSES
 
@@ -230,6 +231,7 @@ def run_variables(result):
     for key, value in result.info.items():
         if isinstance(value, (bool, int, float, str, np.integer, np.floating)):
             attrs[f"info_{key}"] = _attr(value)
+    attrs[CHECKSUM_ATTR] = value_checksums({**coords, **data}, attrs[MODEL_ATTR])  # checked by railtrack.io.verify
     return coords, data, attrs
 
 
@@ -292,7 +294,8 @@ def write_run(result, path) -> Path:
             values = np.asarray(values)
             dims = (dims,) if isinstance(dims, str) else dims
             fill = np.nan if values.dtype.kind == "f" else None  # as xarray writes floats
-            var = nc.createVariable(name, values.dtype, dims, fill_value=fill)
+            # Fletcher-32: HDF5 refuses to read a damaged chunk (railtrack.io.verify); scalars cannot be chunked
+            var = nc.createVariable(name, values.dtype, dims, fill_value=fill, fletcher32=values.ndim > 0)
             var.setncatts(var_attrs)
             var[...] = values
         nc.setncatts(attrs)

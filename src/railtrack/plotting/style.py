@@ -16,7 +16,15 @@ def label(name: str) -> str:
 
 
 def save(fig, path, dpi: int = 110) -> None:
-    """Lay out ``fig``, write it to ``path`` (PNG) and close it."""
-    fig.tight_layout()
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
+    """Lay out ``fig``, write it to exactly ``path`` as PNG, atomically, and close it.
+
+    The format is given, so matplotlib never appends ``.png`` to a name without a suffix (``-o DIR``
+    would otherwise write ``DIR.png`` beside a directory)."""
+    from railtrack.io.atomic import atomic_path
+
+    try:
+        fig.tight_layout()
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=dpi, format="png")
+    finally:
+        plt.close(fig)

@@ -58,8 +58,11 @@ def read_responses(paths) -> pd.DataFrame:
     (0.5 s of the 33 runs' table, on the study's critical path)."""
     import netCDF4
 
+    from railtrack.io.verify import verify_run
+
     rows = []
     for p in paths:
+        verify_run(p)  # checksums, possible values, and the model of the rNN.yaml beside it
         with netCDF4.Dataset(p) as ds:
             row = {"run": Path(p).stem}
             glob = {k: ds.getncattr(k) for k in ds.ncattrs()}

@@ -132,6 +132,9 @@ def read_sweep_maxima(path) -> dict:
     """Maxima, their normalised values (max / static) and the minimum contact force of one run."""
     import xarray as xr
 
+    from railtrack.io.verify import verify_run
+
+    verify_run(path)  # checksums, possible values, and the model of the run's .yaml beside it
     row = {}
     with xr.open_dataset(path) as ds:
         for name, r in RESPONSES.items():
