@@ -178,7 +178,7 @@ def test_block_length_bounds_the_powers_of_strongly_damped_modes(monkeypatch):
 
     monkeypatch.setattr(_ModalSolver, "block_length", spy)
     small = run(model, monkeypatch, BLOCK_DECAY=1e-9)  # any damping at all: one-step blocks
-    assert seen == [1]
+    assert set(seen) == {1}  # the run and its second solution at twice the step (railtrack.dynamics.accuracy)
     assert_same_histories(ref, small)
 
 

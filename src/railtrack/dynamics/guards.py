@@ -371,12 +371,13 @@ def check_modal_step(solver) -> dict:
     check_deflection(
         model, (flex + (0.0 if math.isinf(k) else 1.0 / k)) * w.static_load, solver.track.rail.height, info
     )
-    growth, f_res, unstable = [], 0.0, 0
+    growth, f_res, unstable, f_grow = [], 0.0, 0, []
     G, C = np.array([g[j] for j in samples]), np.array([c[j] for j in samples])
     for mu in coupled_eigenvalues_along(mb.lam, G, C, solver.g_res[samples], w.mass, k):
         mu = mu[np.abs(mu) > 0]
         light = -mu.real / np.abs(mu) < MAX_RESONANCE_DAMPING
         growth.append(float(mu.real.max()))
+        f_grow.append(float(abs(mu[np.argmax(mu.real)].imag)) / (2 * math.pi))
         unstable += growth[-1] > GROWTH_TOLERANCE * float(np.abs(mu).max())
         f_res = max(f_res, float(np.abs(mu[light]).max() / (2 * math.pi)) if light.any() else 0.0)
     info["guard_coupled_resonance"] = f_res
@@ -392,9 +393,11 @@ def check_modal_step(solver) -> dict:
         f"residual flexibility"
     )
     advice = "raise solver.n_modes (or solver.max_frequency) or use solver.method = direct"
-    if fraction > MAX_UNSTABLE_FRACTION[0]:
+    if math.isinf(k) and unstable:  # rigid contact: its own band and reason
+        info.update(check_rigid_contact(model, mb, growth, f_grow, f_top, fraction))
+    elif fraction > MAX_UNSTABLE_FRACTION[0]:
         raise NumericalGuardError(f"{reason}; {advice}")
-    if fraction > MAX_UNSTABLE_FRACTION[1]:
+    elif fraction > MAX_UNSTABLE_FRACTION[1]:
         _warn(
             f"{reason}; the growth is local, the results may still hold: compare with solver.method = direct or {advice}"
         )
@@ -431,6 +434,43 @@ def check_modal_step(solver) -> dict:
             )
     check_mode_band(model, path, info, f_top, flex + (0.0 if math.isinf(k) else 1.0 / k), k)
     return info
+
+
+#: a rigid contact is refused when its coupled model grows at this fraction of the sampled positions or more
+#: (the general guard refuses above MAX_UNSTABLE_FRACTION[0]; 170 pairs on the centre-point track grew at exactly
+#: half and rang at 1.6 kHz, 160 pairs on 25 bays grew at a fifth and converged within 0.5 % / 2 %)
+MAX_RIGID_UNSTABLE_FRACTION = 0.5
+
+
+def check_rigid_contact(model, mb, growth, f_grow, f_top, fraction) -> dict:
+    """Refuse a rigid contact whose coupled model grows along much of the path; warn where it grows at all
+    (docs/transient-and-paper-mode.md).
+
+    A wheel rigidly attached to a passive track cannot gain energy: the full finite-element track with the
+    wheel mass attached at the contact is stable at every position (``tests/dynamics/test_rigid_contact.py``).
+    The growth comes from the formulation: the kept complex modes plus their *static* residual flexibility
+    stand for the truncated modes also near and above the top of the kept band, where those are not
+    quasi-static, and the rigid constraint puts the whole wheel mass there. With a contact spring (Hertz)
+    the wheel is isolated from that band; with a rigid contact it is not.
+    """
+    worst = int(np.argmax(growth))
+    s = model.solver
+    what = (
+        f"wheel.contact = rigid with solver.n_modes = {s.n_modes} ({mb.n_pairs:g} pairs, up to {f_top:.4g} Hz): the "
+        f"wheel attached to the kept modes and their static residual flexibility is unstable, an eigenvalue near "
+        f"{f_grow[worst]:.4g} Hz growing at up to {growth[worst]:.3g} 1/s at {100 * fraction:.0f} % of the sampled "
+        "wheel positions. This is the truncated formulation, not the track (the full finite-element track with the "
+        "wheel attached is stable): the static residual cannot stand for the truncated modes at that frequency"
+    )
+    advice = (
+        "rigid contact holds only at mode counts where this coupled model grows nowhere or at few positions "
+        "(on the 36-bay centre-point track 116 pairs, not 140 or 170); use wheel.contact = hertz (within 1 % of "
+        "rigid where both hold) or another solver.n_modes, checked with `railtrack check`"
+    )
+    if fraction >= MAX_RIGID_UNSTABLE_FRACTION:
+        raise NumericalGuardError(f"{what}, so the run would ring or diverge; {advice}")
+    _warn(f"{what}; the growth is local here and the maxima may hold, but {advice}")
+    return {"guard_rigid_growth_frequency": f_grow[worst]}
 
 
 def check_path(model, path) -> dict:

@@ -57,11 +57,12 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
-from railtrack.dynamics import guards
+from railtrack.dynamics import accuracy, guards
 from railtrack.dynamics.contact import ContactLaw
 from railtrack.dynamics.irregularity import contact_irregularity
 from railtrack.dynamics.modal import modal_analysis
 from railtrack.dynamics.stresses import zone_sections
+from railtrack.model.budget import check_budget
 from railtrack.model.typed import Model, parse_model
 from railtrack.runtime.progress import Progress
 from railtrack.runtime.threads import with_limited_blas
@@ -285,6 +286,7 @@ def simulate(model: Model | dict, steps: int | None = None) -> InteractionResult
     InteractionResult
     """
     model = parse_model(model)
+    check_budget(model)  # memory and time estimated before anything is allocated
     if model.vehicle.wheels is not None:
         from railtrack.dynamics.vehicle import simulate_vehicle
 
@@ -309,12 +311,15 @@ def simulate(model: Model | dict, steps: int | None = None) -> InteractionResult
     if method == "modal":
         solver = _ModalSolver(track, path, model, contact, info, ops, flex)
         info.update(guards.check_modal_step(solver))  # refuses an unstable step or coupled model
+        info.update(accuracy.check_lsoda_tolerances(model, info["guard_static_deflection"]))
     else:
         solver = _DirectSolver(track, path, model, contact, info, ops, flex)
     if steps is not None:  # railtrack check: a short run through the same code
         guards.keep_first_steps(steps + 1, path, solver, flex)
     res = solver.run()
     res.sections = sections
+    if method == "modal" and steps is None:
+        info.update(accuracy.check_second_solution(solver, res))  # a cheap second solution, compared
     t1 = _time.perf_counter()
     res.static = static_references(track, path, contact, w.static_load, flex)
     info["static_time"] = _time.perf_counter() - t1

@@ -32,6 +32,7 @@ import numpy as np
 import scipy.sparse.linalg as sla
 
 from railtrack.dynamics import guards
+from railtrack.dynamics.accuracy import check_running_gear
 from railtrack.dynamics.contact import ContactLaw
 from railtrack.dynamics.interaction import (
     InteractionResult,
@@ -142,6 +143,7 @@ class RunningGear:
             K += b.primary_stiffness * T.T @ T
             C += b.primary_damping * T.T @ T
             self.info.update(frame_frequencies(M, K, C, n))
+            self.info.update(check_running_gear(model, self.info, h, vp.mass))  # the step against the springs
             carried = vp.static_load.sum() - GRAVITY * (vp.mass.sum() + b.frame_mass)
             if carried <= 0.0:
                 raise ModelError(

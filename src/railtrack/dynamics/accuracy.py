@@ -1,0 +1,173 @@
+"""A-posteriori accuracy checks: a cheap second solution of the same run, compared with the first.
+
+The guards of :mod:`railtrack.dynamics.guards` check the regimes they know (step against the contact
+resonance, the irregularity, the rail mesh; the mode band; stability). A solver can leave its accuracy
+regime in ways no list foresees, so after every modal run a second solution is computed and compared:
+
+- **exponential integrator**: the same run at twice the step (every other step of the same path, so
+  no new flexibilities: about half the solve's cost). The integrator is second order, so the error of
+  the run at h is estimated as |M_h - M_2h| / 3 (Richardson) for every zone maximum (contact force,
+  sigma_A, sigma_B, sigma_C). Above :data:`MAX_STEP_ERROR` of the maximum: a warning naming
+  ``solver.time_step``, with the estimate.
+- **LSODA**: the exponential integrator on the same time grid (an independent second solver). If a
+  zone maximum differs by more than :data:`MAX_SOLVER_DIFFERENCE`: a warning naming ``solver.rtol`` and
+  ``solver.atol``.
+
+Before the run, :func:`check_lsoda_tolerances` bounds ``solver.atol`` by the static wheel displacement
+and :func:`check_running_gear` refuses a primary suspension the step cannot follow. The figures land in
+``result.info`` as ``accuracy_*`` (and so in the NetCDF attributes ``info_accuracy_*``).
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import time
+import warnings
+
+import numpy as np
+
+from railtrack.dynamics.guards import NumericalGuardError, RailtrackAccuracyWarning
+
+#: estimated relative step error of a zone maximum above which the run is warned about
+MAX_STEP_ERROR = 0.005
+#: relative difference between the run and the run at twice the step beyond which the second is outside the
+#: asymptotic (second-order) regime and the Richardson estimate means nothing
+MAX_ASYMPTOTIC_DIFFERENCE = 0.1
+#: relative difference of a zone maximum between LSODA and the exponential integrator: warn above
+MAX_SOLVER_DIFFERENCE = 0.01
+#: solver.atol / static wheel displacement: refuse above (LSODA's error test then accepts errors of the
+#: size of the deflection itself; measured on the centre-point track in docs/guards.md)
+MAX_ATOL_PER_DEFLECTION = 1.0e-3
+#: time steps per period of the running gear's fastest mode (wheel on its primary spring, frame on the
+#: springs): refuse below the first (the trapezoidal rule maps such a mode to a wrong frequency and the
+#: modal and direct solvers disagree), warn below the second
+MIN_STEPS_PER_GEAR_PERIOD = (2.0, 8.0)
+
+
+def _warn(message):
+    warnings.warn(message, RailtrackAccuracyWarning, stacklevel=4)
+
+
+def check_lsoda_tolerances(model, x_static: float) -> dict:
+    """Refuse an LSODA ``solver.atol`` that is not small against the static wheel displacement ``x_static`` [m]."""
+    s = model.solver
+    if s.integrator != "lsoda":
+        return {}
+    ratio = s.atol / max(abs(x_static), 1e-300)
+    if ratio > MAX_ATOL_PER_DEFLECTION:
+        raise NumericalGuardError(
+            f"solver.atol = {s.atol:g} m is {ratio:.3g} times the static wheel displacement ({x_static:.3g} m): "
+            f"LSODA then accepts errors of the size of the deflection (measured: atol = rtol = 1e-3 gives sigma_A "
+            f"9.2 MPa instead of 2.8 on the centre-point track); use solver.atol <= "
+            f"{MAX_ATOL_PER_DEFLECTION * abs(x_static):.3g} m (the default 1e-12 m is safe)"
+        )
+    return {"accuracy_atol_per_deflection": ratio}
+
+
+def check_running_gear(model, info: dict, h: float, wheel_masses) -> dict:
+    """The running gear's fastest mode against the step: the frame on its primary springs (``info``'s
+    ``bogie_*_frequency``) and each wheel on its primary spring with the frame held."""
+    b = model.vehicle.bogie
+    f_wheel = math.sqrt(b.primary_stiffness / float(np.min(wheel_masses))) / (2 * math.pi)
+    f = max([f_wheel] + [v for k, v in info.items() if k.startswith("bogie_") and k.endswith("_frequency")])
+    steps = 1.0 / (f * h)
+    out = {"accuracy_gear_frequency": f, "accuracy_steps_per_gear_period": steps}
+    what = (
+        f"vehicle.bogie.primary_stiffness = {b.primary_stiffness:g} N/m makes the running gear vibrate at "
+        f"{f:.4g} Hz (a wheel on its primary spring or the frame on the springs), {steps:.3g} steps of "
+        f"solver.time_step = {h:.3g} s per period"
+    )
+    if steps < MIN_STEPS_PER_GEAR_PERIOD[0]:
+        raise NumericalGuardError(
+            f"{what}: the trapezoidal rule cannot follow that mode (a reported 1e15 N/m case gave 111 kN modal "
+            f"against 139-148 kN direct); a real primary suspension is 0.5e6..5e6 N/m "
+            f"(docs/vehicle.md): lower vehicle.bogie.primary_stiffness, or solver.time_step below "
+            f"{1.0 / (MIN_STEPS_PER_GEAR_PERIOD[1] * f):.3g} s"
+        )
+    if steps < MIN_STEPS_PER_GEAR_PERIOD[1]:
+        _warn(
+            f"{what}: its period is resolved by fewer than {MIN_STEPS_PER_GEAR_PERIOD[1]:g} steps; lower solver.time_step"
+        )
+    return out
+
+
+def _strided(obj, n_full: int, stride: int):
+    """A shallow copy of ``obj`` with every per-step array (leading length ``n_full``) at every ``stride``-th step."""
+    new = copy.copy(obj)
+    for name, value in vars(obj).items():
+        if isinstance(value, np.ndarray) and value.ndim and value.shape[0] == n_full:
+            setattr(new, name, value[::stride])
+        elif isinstance(value, dict) and value and all(isinstance(v, np.ndarray) for v in value.values()):
+            if all(v.ndim and v.shape[0] == n_full for v in value.values()):
+                setattr(new, name, {k: v[::stride] for k, v in value.items()})
+    return new
+
+
+def _second_solution(solver, stride: int):
+    """The exponential integrator over every ``stride``-th step of ``solver``'s path (a modal solver)."""
+    path = solver.path
+    n_full = len(path.time)
+    comp = _strided(solver, n_full, stride)
+    comp.path = _strided(path, n_full, stride)
+    comp.path.dt = path.dt * stride
+    comp.flex = _strided(solver.flex, n_full, stride)
+    comp.info = {"stress_time": 0.0}
+    n = len(comp.path.time)
+    comp.x_a, comp.F, comp.w_rail = np.empty(n), np.empty(n), np.empty(n)
+    comp.sig = {name: np.empty((n, op.D.shape[0])) for name, op in solver.ops.items()}
+    comp._exponential()
+    from railtrack.dynamics.interaction import _result
+
+    res = _result(comp.track, comp.path, comp.model, comp.x_a, comp.w_rail, comp.F, comp.sig, comp.info, comp.flex.side)
+    return res
+
+
+def _zone_maxima(result, sections) -> dict:
+    from railtrack.dynamics.stresses import zone, zone_histories
+
+    result.sections = sections
+    _, _, in_zone = zone(result)
+    out = {"contact_force": float(np.max(result.contact_force[in_zone]))}
+    for name, (_, arr) in zone_histories(result).items():
+        out[name] = float(np.max(arr[in_zone]))
+    return out
+
+
+def check_second_solution(solver, result) -> dict:
+    """Compare the run with its second solution (module docstring); warn naming the key to change."""
+    t0 = time.perf_counter()
+    sections = result.sections
+    first = _zone_maxima(result, sections)
+    lsoda = solver.model.solver.integrator == "lsoda"
+    other = _zone_maxima(_second_solution(solver, 1 if lsoda else 2), sections)
+    diff = {k: abs(first[k] - other[k]) / max(abs(first[k]), 1e-300) for k in first}
+    worst = max(diff, key=diff.get)
+    result.info["accuracy_time"] = time.perf_counter() - t0
+    if lsoda:
+        info = {"accuracy_lsoda_vs_exponential": diff[worst], "accuracy_lsoda_vs_exponential_response": worst}
+        if diff[worst] > MAX_SOLVER_DIFFERENCE or not math.isfinite(diff[worst]):
+            _warn(
+                f"LSODA and the exponential integrator on the same time grid differ by {100 * diff[worst]:.3g} % "
+                f"in the zone maximum of {worst} ({first[worst]:.6g} against {other[worst]:.6g}): LSODA left its "
+                f"accuracy regime; tighten solver.rtol (now {solver.model.solver.rtol:g}) and solver.atol (now "
+                f"{solver.model.solver.atol:g} m), or use solver.integrator = exponential"
+            )
+        return info
+    err = {k: v / 3.0 for k, v in diff.items()}  # second order: e(h) = |M_h - M_2h| / (2^2 - 1)
+    info = {"accuracy_step_error": err[worst], "accuracy_step_error_response": worst}
+    h = solver.path.dt
+    if not math.isfinite(err[worst]) or diff[worst] > MAX_ASYMPTOTIC_DIFFERENCE:
+        _warn(
+            f"the same run at twice the step differs by {100 * diff[worst]:.3g} % in the zone maximum of {worst} "
+            f"({other[worst]:.6g} against {first[worst]:.6g}): solver.time_step = {h:.3g} s is near the edge of "
+            f"the integrator's accuracy regime and its error cannot be estimated; use solver.time_step <= "
+            f"{h / 2:.3g} s and compare"
+        )
+    elif err[worst] > MAX_STEP_ERROR:
+        _warn(
+            f"the step error of the zone maximum of {worst} is about {100 * err[worst]:.3g} % (the same run at "
+            f"twice the step gives {other[worst]:.6g} against {first[worst]:.6g}; second order): solver.time_step = "
+            f"{h:.3g} s is too coarse for this run; use solver.time_step <= {h / 2:.3g} s"
+        )
+    return info
