@@ -6,8 +6,9 @@
 Each case runs the command line in a subprocess (2 GB address-space limit, 120 s timeout) or the
 study function the workflow calls; outcomes: ``clear`` (exit 2 / ModelError with the expected
 words, no traceback), ``wrong`` (accepted though bad, refused though good, or a message without
-the expected words), ``traceback`` (a Python traceback, a crash, out of memory or a hang).
-Prints one row per category: tried / clear / wrong / traceback.
+the expected words), ``traceback`` (a Python traceback, a crash, out of memory or a hang), ``lost``
+(a file that was there before the command, an earlier result or the input, changed or gone).
+Prints one row per category: tried / clear / wrong / traceback / lost.
 
 ``--skip-device`` leaves out writing to ``/dev/null``: an installation without the output check
 running as root would replace the device node.
@@ -24,7 +25,7 @@ from collections import Counter, defaultdict
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parents[1] / "tests"))
-from bad_inputs import CASES, materialise, words_ok  # noqa: E402
+from bad_inputs import CASES, materialise, snapshot, words_ok  # noqa: E402
 
 LIMIT_BYTES = 2 * 1024**3
 
@@ -36,6 +37,7 @@ def _limit():
 def run_case(case: str) -> str:
     with tempfile.TemporaryDirectory() as d:
         call, argv, (outcome, words) = materialise(case, Path(d))
+        before = snapshot(d)
         if call is not None:
             code = (
                 "import sys; sys.path.insert(0, %r); import bad_inputs; "
@@ -51,6 +53,8 @@ def run_case(case: str) -> str:
         except subprocess.TimeoutExpired:
             return "traceback"
         text = p.stdout + p.stderr
+        if {k: v for k, v in snapshot(d).items() if k in before} != before:
+            return "lost"
         if "Traceback" in text or p.returncode not in (0, 2):
             return "traceback"
         if outcome == "ok":
@@ -73,12 +77,15 @@ def main():
         table[category][result] += 1
         if args.verbose:
             print(f"{case:40s} {result}", flush=True)
-    print(f"{'category':24s} tried clear wrong traceback")
+    print(f"{'category':24s} tried clear wrong traceback lost")
     total = Counter()
     for category, c in table.items():
         total.update(c)
-        print(f"{category:24s} {sum(c.values()):5d} {c['clear']:5d} {c['wrong']:5d} {c['traceback']:9d}")
-    print(f"{'total':24s} {sum(total.values()):5d} {total['clear']:5d} {total['wrong']:5d} {total['traceback']:9d}")
+        print(f"{category:24s} {sum(c.values()):5d} {c['clear']:5d} {c['wrong']:5d} {c['traceback']:9d} {c['lost']:4d}")
+    print(
+        f"{'total':24s} {sum(total.values()):5d} {total['clear']:5d} {total['wrong']:5d} {total['traceback']:9d} "
+        f"{total['lost']:4d}"
+    )
 
 
 if __name__ == "__main__":

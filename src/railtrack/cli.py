@@ -31,8 +31,12 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
 
 def _load(args):
     from railtrack.io.modelfile import read_model
+    from railtrack.model.inert import check_overrides
 
-    return read_model(args.model, _parse_set(args.set))
+    overrides = _parse_set(args.set)
+    model = read_model(args.model, overrides)
+    check_overrides(model, [key for key, _ in overrides])  # an override the model's options ignore is refused
+    return model
 
 
 #: variables each kind of figure reads from a run file
@@ -72,8 +76,11 @@ def _plot(args) -> int:
     }[args.kind]
     try:
         draw(ds, args.output)
-    except OSError as exc:
-        raise ModelError(f"cannot write figure {args.output}: {exc.strerror or exc}") from None
+    except (OSError, RuntimeError) as exc:
+        from railtrack.io.atomic import disk_full_hint
+
+        reason = getattr(exc, "strerror", None) or str(exc)
+        raise ModelError(f"cannot write figure {args.output}: {reason}{disk_full_hint(args.output)}") from None
     return 0
 
 
@@ -154,8 +161,11 @@ def main(argv=None) -> int:
         result = simulate(model)
         try:
             write_run(result, args.output)
-        except OSError as exc:
-            raise ModelError(f"cannot write {args.output}: {exc.strerror or exc}") from None
+        except (OSError, RuntimeError) as exc:  # netCDF4 reports a full disk as RuntimeError "NetCDF: HDF error"
+            from railtrack.io.atomic import disk_full_hint
+
+            reason = getattr(exc, "strerror", None) or str(exc)
+            raise ModelError(f"cannot write {args.output}: {reason}{disk_full_hint(args.output)}") from None
         if not args.quiet:
             for name, m in maxima(result).items():
                 extra = f" at section {m['section']}" if "section" in m else ""

@@ -51,6 +51,44 @@ def log_to(path):
     return fh
 
 
+#: characters the temporary file of :func:`atomic_path` adds to the target's name (".", ".", 8 random, ".tmp")
+TEMP_NAME_EXTRA = 14
+
+
+def _check_name_length(path: Path, label: str) -> None:
+    """A name the file system (or the atomic write's temporary name) cannot hold gets a message, not an OSError."""
+    name_max = 255
+    for parent in path.parents:
+        try:
+            if parent.exists():
+                name_max = os.pathconf(parent, "PC_NAME_MAX")
+                break
+        except (OSError, ValueError):
+            continue
+    for part in path.parts:
+        if len(part.encode()) > name_max:
+            raise ModelError(
+                f"{label}: the name {part[:40]}... has {len(part.encode())} bytes, more than the {name_max} the file "
+                "system allows; choose a shorter name"
+            )
+    if len(path.name.encode()) + TEMP_NAME_EXTRA > name_max:
+        raise ModelError(
+            f"{label}: the file name has {len(path.name.encode())} bytes; at most {name_max - TEMP_NAME_EXTRA} are "
+            f"allowed (the file system's {name_max} less the {TEMP_NAME_EXTRA} of the temporary file written first)"
+        )
+
+
+def disk_full_hint(path) -> str:
+    """' (the disk holding X has N bytes free)' when it is nearly full, else ''."""
+    import shutil
+
+    try:
+        free = shutil.disk_usage(next((p for p in Path(path).absolute().parents if p.exists()), Path("."))).free
+    except OSError:
+        return ""
+    return f" (the disk holding it has only {free / 1e6:.3g} MB free: the disk is full)" if free < 50e6 else ""
+
+
 def check_output_path(path, inputs=(), what="output") -> Path:
     """Refuse an output that is one of the inputs, not a regular file, or not writable, before any work.
 
@@ -59,6 +97,7 @@ def check_output_path(path, inputs=(), what="output") -> Path:
     """
     path = Path(path)
     label = f"{what} {path}"
+    _check_name_length(path, label)
     for inp in inputs:
         if inp is not None and path.exists() and Path(inp).exists() and os.path.samefile(path, inp):
             raise ModelError(

@@ -87,6 +87,8 @@ def parse_yaml(text: str, what: str):
         return yaml.load(text, Loader=StrictLoader)
     except yaml.YAMLError as exc:
         raise ModelError(f"{what} is not valid YAML: {exc}") from None
+    except RecursionError:  # PyYAML composes nested collections recursively
+        raise ModelError(f"{what} is nested too deeply (lists or mappings inside each other); refused") from None
 
 
 def read_text_file(path, label: str, max_bytes: int, kind: str) -> str:
@@ -135,6 +137,10 @@ def read_model(path, overrides=()) -> Model:
     data = read_yaml(path, "model file")
     if data is None:
         raise ModelError(f"model file {path} is empty; write {{}} in it to run the default model on purpose")
+    irr = data.get("irregularity") if isinstance(data, dict) else None
+    if isinstance(irr, dict) and isinstance(irr.get("file"), str) and not Path(irr["file"]).expanduser().is_absolute():
+        # a profile named in a model file is found beside that file, not in the current directory
+        irr["file"] = str(Path(path).parent / irr["file"])
     for key, value in overrides:
         data = set_value(data, key, value)
     try:

@@ -31,8 +31,30 @@ class RailtrackCostWarning(UserWarning):
     """A run that will take long (the message gives the estimate and the keys that drive it)."""
 
 
+def _limits() -> list[float]:
+    """The process's address-space limit and its cgroup's memory limit [bytes], where set."""
+    out = []
+    try:
+        import resource
+
+        soft = resource.getrlimit(resource.RLIMIT_AS)[0]
+        if soft not in (resource.RLIM_INFINITY, -1) and soft > 0:
+            out.append(float(soft))
+    except (ImportError, OSError, ValueError):
+        pass
+    try:
+        with open("/sys/fs/cgroup/memory.max") as fh:
+            text = fh.read().strip()
+        if text.isdigit():
+            out.append(float(text))
+    except OSError:
+        pass
+    return out
+
+
 def machine_memory() -> tuple[float, float]:
-    """(total, available) memory of the machine [bytes]; from /proc/meminfo, else sysconf."""
+    """(total, available) memory of the machine [bytes], at most the process's address-space and cgroup
+    limits; from /proc/meminfo, else sysconf."""
     total = avail = float("nan")
     try:
         with open("/proc/meminfo") as fh:
@@ -43,6 +65,8 @@ def machine_memory() -> tuple[float, float]:
             total = avail = float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
         except (ValueError, OSError, AttributeError):
             pass
+    for limit in _limits():
+        total, avail = min(total, limit), min(avail, limit)
     return total, avail
 
 

@@ -528,6 +528,8 @@ def _check_leaf(key: str, p: Param, value):
                 else ""
             )
             raise ModelError(f"{key} must be a number [{p.unit}], got {value!r}{hint}")
+        if isinstance(value, int) and value.bit_length() > 1000:  # math.isfinite would raise OverflowError
+            raise ModelError(f"{key} must be finite, got an integer of {value.bit_length() * 0.30103:.0f} digits")
         if not math.isfinite(value):
             raise ModelError(f"{key} must be finite, got {value!r}")
         if p.kind == "integer":

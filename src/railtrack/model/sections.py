@@ -6,6 +6,7 @@ shape and its sources are described in ``docs/sleeper-and-pads.md``. SI units th
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields, replace
 from functools import lru_cache
 from importlib import resources
@@ -114,6 +115,18 @@ def rail_from_spec(spec) -> RailSection:
             rail_section(pair[0]), rail_section(pair[1]), _number(spec, "fraction", "track.rail.section")
         )
     if isinstance(spec, dict):
+        unknown = sorted(set(spec) - set(_RAIL_KEYS) - {"name"}, key=str)
+        if unknown:
+            import difflib
+
+            hints = [
+                f"{k!r}"
+                + (f" (did you mean {m[0]}?)" if (m := difflib.get_close_matches(str(k), _RAIL_KEYS, 1)) else "")
+                for k in unknown
+            ]
+            raise ModelError(
+                f"track.rail.section has unknown key(s) {', '.join(hints)}; allowed: name, {', '.join(_RAIL_KEYS)}"
+            )
         missing = [k for k in _RAIL_KEYS if k not in spec]
         if missing:
             raise ModelError(
@@ -121,6 +134,11 @@ def rail_from_spec(spec) -> RailSection:
                 f"({', '.join(rail_names())}), {{between: [R65, R75], fraction: f}}, or all of {', '.join(_RAIL_KEYS)}"
             )
         vals = {k: _number(spec, k, "track.rail.section", positive=True) for k in _RAIL_KEYS}
+        if not vals["neutral_axis_to_foot"] < vals["height"]:
+            raise ModelError(
+                f"track.rail.section.neutral_axis_to_foot = {vals['neutral_axis_to_foot']:g} m is not less than "
+                f"track.rail.section.height = {vals['height']:g} m: the neutral axis must lie inside the rail"
+            )
         return RailSection(name=str(spec.get("name", "custom")), **vals)
     raise ModelError(f"track.rail.section must be a rail name or a mapping, got {spec!r}")
 
@@ -131,6 +149,8 @@ def _number(d: dict, key: str, where: str, positive: bool = False) -> float:
         raise ModelError(f"{where}.{key} must be a number, got {v!r}")
     if positive and not v > 0:
         raise ModelError(f"{where}.{key} must be > 0, got {v!r}")
+    if not math.isfinite(float(v)):
+        raise ModelError(f"{where}.{key} must be a finite number, got {v!r}")
     return float(v)
 
 

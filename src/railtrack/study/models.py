@@ -163,6 +163,9 @@ def model_at(config: dict, coded: dict) -> dict:
 
     model = parse_model(m)
     check_load_ramp(model)  # before any job runs: the wheel path of every run of the study
+    from railtrack.model.inert import check_factor_keys
+
+    check_factor_keys(model, config["factors"])  # a factor on a key this model ignores would have effect 0
     return plain(model.to_dict())
 
 
