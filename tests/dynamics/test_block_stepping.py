@@ -148,7 +148,8 @@ def test_block_integrator_matches_step_by_step(contact, monkeypatch):
 def test_block_integrator_with_loss_of_contact(monkeypatch):
     """Hertz contact lost and regained five times (stiff, wide supports at 200 km/h): the contact
     solve switches to F = 0 and back inside blocks; 60 mode pairs with the residual terms."""
-    model = short_track(**LOSS_OF_CONTACT)
+    # the short track's dip (x = 2 m) lies before this wheel path (x = 3..12 m on 1.5 m bays): no irregularity
+    model = short_track(**LOSS_OF_CONTACT, irregularity__kind="none")
     ref = run(model, monkeypatch, exponential=step_by_step)
     assert ref.info["contact_loss_steps"] > 0
     blocked = run(model, monkeypatch, BLOCK_STEPS=13)

@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 
 import pytest
+from short_tracks import with_settings
 
 from railtrack.dynamics.interaction import simulate
 from railtrack.errors import ModelError
@@ -18,14 +19,7 @@ CENTRE = read_yaml(Path(__file__).parents[2] / "config" / "models" / "centre_poi
 
 
 def _with(**keys):
-    m = copy.deepcopy(CENTRE)
-    for key, value in keys.items():
-        *parents, leaf = key.split("__")
-        node = m
-        for p in parents:
-            node = node.setdefault(p, {})
-        node[leaf] = value
-    return m
+    return with_settings(copy.deepcopy(CENTRE), keys)
 
 
 @pytest.fixture

@@ -483,10 +483,35 @@ def check_path(model, path) -> dict:
     info = {"guard_contact_stiffness": k}
     check_load_ramp(model)
     check_step_accuracy(model, path, k, info)
-    from railtrack.model.inert import check_excitation_reaches
-
     check_excitation_reaches(model, path)  # a dip or profile the wheel never meets is refused
     return info
+
+
+def check_excitation_reaches(model, path) -> None:
+    """Refuse an irregularity (dip, random profile, profile file) that is zero all along the wheel's path."""
+    from railtrack.dynamics.irregularity import rail_profile
+
+    irr = model.irregularity
+    if irr.kind == "none":
+        return
+    if np.any(np.asarray(rail_profile(model, path.x)) != 0.0):
+        return
+    where = f"the wheel runs from x = {path.x[0]:.4g} to {path.x[-1]:.4g} m (wheel.entry_bay..wheel.exit_bay)"
+    if irr.kind == "sinusoidal":
+        if irr.amplitude == 0.0:
+            return  # a zero dip is the default smooth rail
+        detail = (
+            f"the dip of irregularity.start = {irr.start:g} m, {irr.n_wavelengths} x irregularity.wavelength = "
+            f"{irr.wavelength:g} m, lies outside it"
+        )
+    elif irr.kind == "profile":
+        detail = f"the profile of irregularity.file = {irr.file} is zero (or undefined) there"
+    else:
+        detail = "the random profile is zero there"
+    raise ModelError(
+        f"irregularity.kind = {irr.kind}: {detail}; {where}, so the run would be that of a smooth rail: move the "
+        "irregularity onto the path or set irregularity.kind = none"
+    )
 
 
 def check_load_ramp(model):

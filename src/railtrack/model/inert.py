@@ -4,14 +4,12 @@ and excitations outside the wheel's path.
 A value set on a key that the chosen options never read (a bogie key without a bogie, the pad width of point
 pads, the contact stiffness of a Hertz contact) changes nothing: a study factor on it has an effect of exactly
 0 and an override on it silently does nothing. :func:`inert_reason` says why a key is ignored by a parsed
-model; :func:`check_overrides` refuses ``--set`` overrides on such keys, :func:`check_factor_keys` study
-factors on them and on numerical settings (the time step, tolerances), and :func:`check_excitation_reaches`
-an irregularity that never reaches the wheel's path.
+model; :func:`check_overrides` refuses ``--set`` overrides on such keys and :func:`check_factor_keys` study
+factors on them and on numerical settings (the time step, tolerances). An irregularity that never reaches the
+wheel's path is refused by :func:`railtrack.dynamics.guards.check_excitation_reaches` (it needs the path).
 """
 
 from __future__ import annotations
-
-import numpy as np
 
 from railtrack.errors import ModelError
 
@@ -94,30 +92,3 @@ def check_factor_keys(model, factors: dict) -> None:
                 f"factors.{letter}.key = {key!r} has no effect in this study's models: {reason}; its effect would "
                 "come out exactly 0; change that option in base_model or choose another key"
             )
-
-
-def check_excitation_reaches(model, path) -> None:
-    """Refuse an irregularity (dip, random profile, profile file) that is zero all along the wheel's path."""
-    from railtrack.dynamics.irregularity import rail_profile
-
-    irr = model.irregularity
-    if irr.kind == "none":
-        return
-    if np.any(np.asarray(rail_profile(model, path.x)) != 0.0):
-        return
-    where = f"the wheel runs from x = {path.x[0]:.4g} to {path.x[-1]:.4g} m (wheel.entry_bay..wheel.exit_bay)"
-    if irr.kind == "sinusoidal":
-        if irr.amplitude == 0.0:
-            return  # a zero dip is the default smooth rail
-        detail = (
-            f"the dip of irregularity.start = {irr.start:g} m, {irr.n_wavelengths} x irregularity.wavelength = "
-            f"{irr.wavelength:g} m, lies outside it"
-        )
-    elif irr.kind == "profile":
-        detail = f"the profile of irregularity.file = {irr.file} is zero (or undefined) there"
-    else:
-        detail = "the random profile is zero there"
-    raise ModelError(
-        f"irregularity.kind = {irr.kind}: {detail}; {where}, so the run would be that of a smooth rail: move the "
-        "irregularity onto the path or set irregularity.kind = none"
-    )
