@@ -7,6 +7,7 @@ import warnings
 
 import pytest
 
+from railtrack.dynamics.accuracy import MAX_STEP_ERROR
 from railtrack.dynamics.guards import NumericalGuardError, RailtrackAccuracyWarning
 from railtrack.dynamics.interaction import simulate
 from railtrack.dynamics.stresses import maxima
@@ -88,3 +89,18 @@ def test_rigid_primary_suspension_is_refused_naming_the_key():
     m["evaluation"] = {"first_sleeper": 4, "last_sleeper": 8}
     with pytest.raises(NumericalGuardError, match=r"vehicle\.bogie\.primary_stiffness = 1e\+15 N/m"):
         simulate(m)
+
+
+def test_direct_solver_step_error_is_estimated_too():
+    """The direct (Newmark) solver gets the same second solution: at 2.5e-4 s on the dip its estimate bounds the
+    error against 5e-5 s from above and stays below the warning threshold (measured: 0.087 % estimated,
+    0.008 % true for sigma_A: conservative, no false alarm).
+    On the centre-point track at 300 km/h on undamped 1e9 N/m pads it warned at 2.5e-5 s (2.4 % estimated;
+    sigma_B 2.166 MPa against 2.067 at 1.25e-5 s and 2.057 modal)."""
+    runs = {}
+    for h in (2.5e-4, 5e-5):
+        runs[h], _ = _run(method="direct", time_step=h)
+    coarse, fine = runs[2.5e-4], runs[5e-5]
+    name = coarse.info["accuracy_step_error_response"]
+    true = abs(maxima(coarse)[name]["value"] / maxima(fine)[name]["value"] - 1)
+    assert true <= coarse.info["accuracy_step_error"] < MAX_STEP_ERROR

@@ -1,7 +1,10 @@
 """The runs' maxima in one table; effects, curvature check, empirical functions and best levels."""
 
+import sys
+
 import pandas as pd
 
+from railtrack.errors import ModelError
 from railtrack.io.atomic import log_to
 from railtrack.io.tables import dump_json, write_csv
 from railtrack.study.design_study import analyse_study, read_responses
@@ -10,7 +13,13 @@ from railtrack.study.models import build_design
 log_to(snakemake.log[0])
 config = {"design": snakemake.params.design, "factors": snakemake.params.factors, "analysis": snakemake.params.analysis}
 design = build_design(config)
-write_csv(read_responses(snakemake.input.runs), snakemake.output.responses)
+try:
+    table = read_responses(snakemake.input.runs)  # every run file verified first (railtrack.io.verify)
+except ModelError as exc:
+    print(f"railtrack: analysis refused: {exc}")
+    print(f"railtrack: analysis refused: {exc}", file=sys.__stderr__)
+    sys.exit(1)
+write_csv(table, snakemake.output.responses)
 # analysed as written, so that the analysis of a given responses.csv does not depend on how it was made
 responses = pd.read_csv(snakemake.output.responses, index_col="run")
 out = analyse_study(config, design, responses)

@@ -4,8 +4,8 @@ The guards of :mod:`railtrack.dynamics.guards` check the regimes they know (step
 resonance, the irregularity, the rail mesh; the mode band; stability). A solver can leave its accuracy
 regime in ways no list foresees, so after every modal run a second solution is computed and compared:
 
-- **exponential integrator**: the same run at twice the step (every other step of the same path, so
-  no new flexibilities: about half the solve's cost). The integrator is second order, so the error of
+- **exponential integrator and direct (Newmark) solver**: the same run at twice the step (every other step of the same path, so
+  no new flexibilities: about half the solve's cost). Both integrators are second order, so the error of
   the run at h is estimated as |M_h - M_2h| / 3 (Richardson) for every zone maximum (contact force,
   sigma_A, sigma_B, sigma_C). Above :data:`MAX_STEP_ERROR` of the maximum: a warning naming
   ``solver.time_step``, with the estimate.
@@ -105,7 +105,8 @@ def _strided(obj, n_full: int, stride: int):
 
 
 def _second_solution(solver, stride: int):
-    """The exponential integrator over every ``stride``-th step of ``solver``'s path (a modal solver)."""
+    """The exponential integrator (modal solver) or Newmark (direct solver) over every ``stride``-th step of
+    ``solver``'s path."""
     path = solver.path
     n_full = len(path.time)
     comp = _strided(solver, n_full, stride)
@@ -113,6 +114,8 @@ def _second_solution(solver, stride: int):
     comp.path.dt = path.dt * stride
     comp.flex = _strided(solver.flex, n_full, stride)
     comp.info = {"stress_time": 0.0}
+    if not hasattr(solver, "_exponential"):  # the direct solver: its own run on the strided path
+        return comp.run()
     n = len(comp.path.time)
     comp.x_a, comp.F, comp.w_rail = np.empty(n), np.empty(n), np.empty(n)
     comp.sig = {name: np.empty((n, op.D.shape[0])) for name, op in solver.ops.items()}
@@ -139,7 +142,7 @@ def check_second_solution(solver, result) -> dict:
     t0 = time.perf_counter()
     sections = result.sections
     first = _zone_maxima(result, sections)
-    lsoda = solver.model.solver.integrator == "lsoda"
+    lsoda = solver.model.solver.method == "modal" and solver.model.solver.integrator == "lsoda"
     other = _zone_maxima(_second_solution(solver, 1 if lsoda else 2), sections)
     diff = {k: abs(first[k] - other[k]) / max(abs(first[k]), 1e-300) for k in first}
     worst = max(diff, key=diff.get)

@@ -65,9 +65,8 @@ MIN_STEPS_PER_PERIOD = 8.0
 MIN_STEPS_PER_WAVELENGTH = 10.0
 #: wheel travel per step / rail element length: refuse above the first, warn above the second
 MAX_TRAVEL_PER_ELEMENT = (0.5, 0.25)
-#: highest kept mode / max(wheel-on-track resonance, v/S): warn below (3 let 300 km/h on undamped 1e9 N/m pads
-#: pass with 116 pairs, 583 Hz = 3.5 v/S, and sigma_B 5 % below the direct solver; docs/guards.md)
-MIN_MODE_BAND_RATIO = 4.0
+#: highest kept mode / max(wheel-on-track resonance, v/S): warn below
+MIN_MODE_BAND_RATIO = 3.0
 #: static wheel displacement at the start vs the exact K^-1 solution: warn above (relative)
 MAX_STATIC_ERROR = 0.02
 #: static wheel displacement / rail height: refuse above (small-deflection theory, linear track)

@@ -318,7 +318,7 @@ def simulate(model: Model | dict, steps: int | None = None) -> InteractionResult
         guards.keep_first_steps(steps + 1, path, solver, flex)
     res = solver.run()
     res.sections = sections
-    if method == "modal" and steps is None:
+    if steps is None:
         info.update(accuracy.check_second_solution(solver, res))  # a cheap second solution, compared
     t1 = _time.perf_counter()
     res.static = static_references(track, path, contact, w.static_load, flex)
