@@ -135,12 +135,13 @@ def check_modal_step(solver) -> dict:
     check_deflection(
         model, (flex + (0.0 if math.isinf(k) else 1.0 / k)) * w.static_load, solver.track.rail.height, info
     )
-    growth, f_res, unstable = [], 0.0, 0
+    growth, f_res, unstable, f_grow = [], 0.0, 0, []
     G, C = np.array([g[j] for j in samples]), np.array([c[j] for j in samples])
     for mu in coupled_eigenvalues_along(mb.lam, G, C, solver.g_res[samples], w.mass, k):
         mu = mu[np.abs(mu) > 0]
         light = -mu.real / np.abs(mu) < MAX_RESONANCE_DAMPING
         growth.append(float(mu.real.max()))
+        f_grow.append(float(abs(mu[np.argmax(mu.real)].imag)) / (2 * math.pi))
         unstable += growth[-1] > GROWTH_TOLERANCE * float(np.abs(mu).max())
         f_res = max(f_res, float(np.abs(mu[light]).max() / (2 * math.pi)) if light.any() else 0.0)
     info["guard_coupled_resonance"] = f_res
@@ -156,9 +157,11 @@ def check_modal_step(solver) -> dict:
         f"residual flexibility"
     )
     advice = "raise solver.n_modes (or solver.max_frequency) or use solver.method = direct"
-    if fraction > MAX_UNSTABLE_FRACTION[0]:
+    if math.isinf(k) and unstable:  # rigid contact: its own band and reason
+        info.update(check_rigid_contact(model, mb, growth, f_grow, f_top, fraction))
+    elif fraction > MAX_UNSTABLE_FRACTION[0]:
         raise NumericalGuardError(f"{reason}; {advice}")
-    if fraction > MAX_UNSTABLE_FRACTION[1]:
+    elif fraction > MAX_UNSTABLE_FRACTION[1]:
         _warn(
             f"{reason}; the growth is local, the results may still hold: compare with solver.method = direct or {advice}"
         )
@@ -197,6 +200,43 @@ def check_modal_step(solver) -> dict:
     return info
 
 
+#: a rigid contact is refused when its coupled model grows at this fraction of the sampled positions or more
+#: (the general guard refuses above MAX_UNSTABLE_FRACTION[0]; 170 pairs on the centre-point track grew at exactly
+#: half and rang at 1.6 kHz, 160 pairs on 25 bays grew at a fifth and converged within 0.5 % / 2 %)
+MAX_RIGID_UNSTABLE_FRACTION = 0.5
+
+
+def check_rigid_contact(model, mb, growth, f_grow, f_top, fraction) -> dict:
+    """Refuse a rigid contact whose coupled model grows along much of the path; warn where it grows at all
+    (docs/transient-and-paper-mode.md).
+
+    A wheel rigidly attached to a passive track cannot gain energy: the full finite-element track with the
+    wheel mass attached at the contact is stable at every position (``tests/dynamics/test_rigid_contact.py``).
+    The growth comes from the formulation: the kept complex modes plus their *static* residual flexibility
+    stand for the truncated modes also near and above the top of the kept band, where those are not
+    quasi-static, and the rigid constraint puts the whole wheel mass there. With a contact spring (Hertz)
+    the wheel is isolated from that band; with a rigid contact it is not.
+    """
+    worst = int(np.argmax(growth))
+    s = model.solver
+    what = (
+        f"wheel.contact = rigid with solver.n_modes = {s.n_modes} ({mb.n_pairs:g} pairs, up to {f_top:.4g} Hz): the "
+        f"wheel attached to the kept modes and their static residual flexibility is unstable, an eigenvalue near "
+        f"{f_grow[worst]:.4g} Hz growing at up to {growth[worst]:.3g} 1/s at {100 * fraction:.0f} % of the sampled "
+        "wheel positions. This is the truncated formulation, not the track (the full finite-element track with the "
+        "wheel attached is stable): the static residual cannot stand for the truncated modes at that frequency"
+    )
+    advice = (
+        "rigid contact holds only at mode counts where this coupled model grows nowhere or at few positions "
+        "(on the 36-bay centre-point track 116 pairs, not 140 or 170); use wheel.contact = hertz (within 1 % of "
+        "rigid where both hold) or another solver.n_modes, checked with `railtrack check`"
+    )
+    if fraction >= MAX_RIGID_UNSTABLE_FRACTION:
+        raise NumericalGuardError(f"{what}, so the run would ring or diverge; {advice}")
+    _warn(f"{what}; the growth is local here and the maxima may hold, but {advice}")
+    return {"guard_rigid_growth_frequency": f_grow[worst]}
+
+
 def check_path(model, path) -> dict:
     """Before any solver work, for both methods: the step against the contact, the irregularity and the rail mesh.
 
@@ -206,7 +246,35 @@ def check_path(model, path) -> dict:
     info = {"guard_contact_stiffness": k}
     check_load_ramp(model)
     check_step_accuracy(model, path, k, info)
+    check_excitation_reaches(model, path)  # a dip or profile the wheel never meets is refused
     return info
+
+
+def check_excitation_reaches(model, path) -> None:
+    """Refuse an irregularity (dip, random profile, profile file) that is zero all along the wheel's path."""
+    from railtrack.dynamics.irregularity import rail_profile
+
+    irr = model.irregularity
+    if irr.kind == "none":
+        return
+    if np.any(np.asarray(rail_profile(model, path.x)) != 0.0):
+        return
+    where = f"the wheel runs from x = {path.x[0]:.4g} to {path.x[-1]:.4g} m (wheel.entry_bay..wheel.exit_bay)"
+    if irr.kind == "sinusoidal":
+        if irr.amplitude == 0.0:
+            return  # a zero dip is the default smooth rail
+        detail = (
+            f"the dip of irregularity.start = {irr.start:g} m, {irr.n_wavelengths} x irregularity.wavelength = "
+            f"{irr.wavelength:g} m, lies outside it"
+        )
+    elif irr.kind == "profile":
+        detail = f"the profile of irregularity.file = {irr.file} is zero (or undefined) there"
+    else:
+        detail = "the random profile is zero there"
+    raise ModelError(
+        f"irregularity.kind = {irr.kind}: {detail}; {where}, so the run would be that of a smooth rail: move the "
+        "irregularity onto the path or set irregularity.kind = none"
+    )
 
 
 def check_load_ramp(model):

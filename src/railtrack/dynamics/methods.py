@@ -66,6 +66,10 @@ class Solver:
         """``railtrack check``: cut every per-step array to the first ``n`` steps."""
         keep_first_steps(n, self.path, self, *self.flexes)
 
+    def check_accuracy(self, result) -> dict:
+        """After a full run: an a-posteriori accuracy check of ``result`` (warn); figures for ``info``."""
+        return {}
+
     def run(self):
         """Integrate; returns the :class:`~railtrack.dynamics.result.InteractionResult`."""
         raise NotImplementedError
