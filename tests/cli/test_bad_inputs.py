@@ -62,7 +62,7 @@ def test_a_full_disk_gets_a_message_and_leaves_no_file(tmp_path, capsys, monkeyp
 
 def test_a_real_enospc_from_the_atomic_write_gets_a_message(tmp_path, capsys, monkeypatch):
     """An OSError ENOSPC from the rename / write of the figure becomes a message naming the file."""
-    from bad_inputs import run_file
+    from bad_run_files import run_file
 
     import railtrack.plotting.style as style
 
