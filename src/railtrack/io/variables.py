@@ -101,7 +101,7 @@ def variables_markdown() -> str:
         "and every scalar solver statistic as `info_<key>`. `railtrack_model` holds the model as JSON",
         "(read it back with `railtrack.io.netcdf.model_of`), `railtrack_model_units` the units of its",
         "keys and `railtrack_info` every solver statistic as JSON (`railtrack.io.netcdf.info_of`).",
-        "`railtrack_checksums` holds a SHA-256 digest of every variable's values and of the model, and",
+        "`railtrack_checksums` holds a SHA-256 digest of every variable's values (coordinates included) and of the model, and",
         "every array is written with the HDF5 Fletcher-32 filter: readers verify both",
         "(`railtrack.io.verify`, [guards.md](guards.md)).",
         "The modal runs' statistics include `info_modal_eigensolver`, the method that gave the modes",
