@@ -8,6 +8,7 @@ import struct
 import netCDF4
 import numpy as np
 import pytest
+from small_models import SMALL
 
 from railtrack import cli
 from railtrack.dynamics.run import simulate
@@ -15,13 +16,6 @@ from railtrack.io.modelfile import dump_model
 from railtrack.io.netcdf import write_run
 from railtrack.io.verify import CorruptRunError, verify_run
 from railtrack.study.design_study import read_responses
-
-SMALL = {
-    "track": {"n_bays": 12, "pad": {"stiffness": 1.5e8}},
-    "wheel": {"entry_bay": 2, "exit_bay": 10},
-    "solver": {"n_modes": 30, "start": "rest"},
-    "evaluation": {"first_sleeper": 4, "last_sleeper": 9},
-}
 
 
 @pytest.fixture(scope="module")
@@ -78,6 +72,17 @@ def test_flipped_bytes_in_a_history_are_detected_by_the_checksum(two_runs, tmp_p
     d = _copy(two_runs, tmp_path)
     _flip_history_bytes(d / "r01.nc", "sigma_sleeper_centre")
     with pytest.raises(CorruptRunError, match="corrupt.*sigma_sleeper_centre"):
+        verify_run(d / "r01.nc")
+
+
+def test_an_edited_auxiliary_coordinate_is_detected_by_the_checksum(two_runs, tmp_path):
+    d = _copy(two_runs, tmp_path)
+    with netCDF4.Dataset(
+        d / "r01.nc", "a"
+    ) as nc:  # rewritten through HDF5: Fletcher-32 is recomputed, only the digest sees it
+        assert "wheel_position" in nc.variables and "wheel_position" not in nc.dimensions  # auxiliary, not a dimension
+        nc["wheel_position"][10] = nc["wheel_position"][10] + 0.25
+    with pytest.raises(CorruptRunError, match="corrupt.*wheel_position"):
         verify_run(d / "r01.nc")
 
 
