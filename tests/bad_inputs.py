@@ -10,60 +10,13 @@ cases (``argv`` a callable name) call :mod:`railtrack.study.models` (or :mod:`ra
 from __future__ import annotations
 
 import yaml
+from small_models import CHECK, RAIL, SIM, SMALL, small, study  # noqa: F401  (SMALL: re-exported for other tests)
 
-SMALL = {
-    "track": {"n_bays": 12, "pad": {"stiffness": 1.5e8}},
-    "wheel": {"entry_bay": 2, "exit_bay": 10},
-    "solver": {"n_modes": 30, "start": "rest"},  # a short track: no room for the default 16-bay load ramp
-    "evaluation": {"first_sleeper": 4, "last_sleeper": 9},
-}
-
-
-def small(**changes) -> str:
-    """The small model as YAML text with dotted-key changes."""
-    import copy
-
-    m = copy.deepcopy(SMALL)
-    for key, value in changes.items():
-        node = m
-        parts = key.split("__")
-        for p in parts[:-1]:
-            node = node.setdefault(p, {})
-        node[parts[-1]] = value
-    return yaml.safe_dump(m, sort_keys=False)
-
-
-SIM = ["simulate", "{d}/m.yaml", "-o", "{d}/out.nc", "-q"]
-CHECK = ["check", "{d}/m.yaml"]
 _BOMB = (
     "a: &a [x, x, x, x, x, x, x, x, x, x]\n"
     + "".join(f"{c}: &{c} [{', '.join(['*' + p] * 10)}]\n" for p, c in zip("abcdefgh", "bcdefghi"))
     + "track: {n_bays: 12}\n"
 )
-_STUDY = {
-    "design": {"generators": ["C=AB"], "center_points": 0},
-    "factors": {
-        "A": {"name": "k_pad", "key": "track.pad.stiffness", "low": 1.0e8, "high": 3.0e8},
-        "B": {"name": "c_pad", "key": "track.pad.damping", "low": 2.0e4, "high": 6.0e4},
-        "C": {"name": "S", "key": "track.sleeper_spacing", "low": 0.42, "high": 0.58},
-    },
-    "speed_sweep": {"speeds_kmh": [50, 100], "points": ["centre"]},
-}
-
-
-def _study(**changes) -> str:
-    import copy
-
-    c = copy.deepcopy(_STUDY)
-    for key, value in changes.items():
-        node = c
-        parts = key.split("__")
-        for p in parts[:-1]:
-            node = node[p]
-        node[parts[-1]] = value
-    return yaml.safe_dump(c, sort_keys=False)
-
-
 _DUP_LETTER = (
     "design: {generators: ['C=AB'], center_points: 0}\nfactors:\n"
     "  A: {name: k_pad, key: track.pad.stiffness, low: 1.0e+8, high: 3.0e+8}\n"
@@ -135,20 +88,20 @@ CASES = {
     # ---- factors
     "two factors one key": (
         "factors on one key",
-        {"c.yaml": _study(factors__B__key="track.pad.stiffness", factors__B__low=1.0e8, factors__B__high=2.0e8)},
+        {"c.yaml": study(factors__B__key="track.pad.stiffness", factors__B__low=1.0e8, factors__B__high=2.0e8)},
         "factors",
         ("error", ["factors.B.key", "track.pad.stiffness", "factor A"]),
     ),
     # ---- speed sweep
     "repeated sweep speed": (
         "sweep speeds",
-        {"c.yaml": _study(speed_sweep__speeds_kmh=[50, 100, 50])},
+        {"c.yaml": study(speed_sweep__speeds_kmh=[50, 100, 50])},
         "speeds",
         ("error", ["speed_sweep.speeds_kmh", "50"]),
     ),
     "near-repeated sweep speed": (
         "sweep speeds",
-        {"c.yaml": _study(speed_sweep__speeds_kmh=[50, 100, 100.000001])},
+        {"c.yaml": study(speed_sweep__speeds_kmh=[50, 100, 100.000001])},
         "speeds",
         ("error", ["speed_sweep.speeds_kmh", "100"]),
     ),
@@ -226,6 +179,13 @@ CASES = {
     "empty model file": ("empty model", {"m.yaml": ""}, SIM, ("error", ["empty", "{}"])),
     "comments only": ("empty model", {"m.yaml": "# nothing here\n"}, SIM, ("error", ["empty"])),
     "explicit {} runs the defaults": ("empty model", {"m.yaml": "{}\n"}, CHECK, ("ok", [])),
+    # YAML 1.1 read 1:30 as the base-60 integer 90; railtrack.io.yaml12 (YAML 1.2) keeps it a string, refused
+    "base-60 mass": (
+        "yaml 1.1 scalars",
+        {"m.yaml": "wheel:\n  mass: 1:30\n"},
+        CHECK,
+        ("error", ["wheel.mass", "1:30"]),
+    ),
     # ---- check = simulate's validation
     "check: more modes than DOFs": (
         "check parity",
@@ -346,6 +306,12 @@ CASES = {
 }
 
 
+from bad_run_files import RUN_FILE_CASES, every_key_cases  # noqa: E402
+
+CASES.update(RUN_FILE_CASES)
+CASES.update(every_key_cases())
+
+
 def config_file_check(path):
     """What the workflow does with a config file: the strict re-read (if any), then the factor checks."""
     from railtrack.study import models
@@ -366,7 +332,19 @@ def speeds_check(path):
     speed_sweep.speed_runs(yaml.safe_load(open(path)))
 
 
-STUDY_CALLS = {"config_file": config_file_check, "factors": factors_check, "speeds": speeds_check}
+def run_models_check(path):
+    """What the workflow does at parse time with a study config: one validated model per run."""
+    from railtrack.study import models
+
+    models.run_models(yaml.safe_load(open(path)))
+
+
+STUDY_CALLS = {
+    "config_file": config_file_check,
+    "factors": factors_check,
+    "speeds": speeds_check,
+    "run_models": run_models_check,
+}
 
 
 def materialise(case, folder):
@@ -374,13 +352,23 @@ def materialise(case, folder):
     _, files, argv, expect = CASES[case]
     for name, content in files.items():
         p = folder / name
-        if isinstance(content, bytes):
+        p.parent.mkdir(parents=True, exist_ok=True)
+        if callable(content):
+            content(p)  # a run file, a model record, a FIFO
+        elif isinstance(content, bytes):
             p.write_bytes(content)
         else:
             p.write_text(content.replace("{d}", str(folder)))
     if isinstance(argv, str):
         return STUDY_CALLS[argv], [str(folder / "c.yaml")], expect
     return None, [a.replace("{d}", str(folder)) for a in argv], expect
+
+
+def snapshot(folder) -> dict:
+    """Every regular file under ``folder`` with its bytes (to check that a case lost nothing)."""
+    from pathlib import Path
+
+    return {str(p.relative_to(folder)): p.read_bytes() for p in Path(folder).rglob("*") if p.is_file()}
 
 
 def words_ok(message: str, words) -> bool:

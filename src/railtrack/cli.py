@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from pathlib import Path
 
 import yaml
 
@@ -32,17 +31,57 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
 
 def _load(args):
     from railtrack.io.modelfile import read_model
+    from railtrack.model.inert import check_overrides
 
-    return read_model(args.model, _parse_set(args.set))
+    overrides = _parse_set(args.set)
+    model = read_model(args.model, overrides)
+    check_overrides(model, [key for key, _ in overrides])  # an override the model's options ignore is refused
+    return model
 
 
-def _make_parent(path) -> None:
-    """Create the folder of an output file, or say why it cannot be made."""
-    parent = Path(path).expanduser().parent
+#: variables each kind of figure reads from a run file
+PLOT_VARIABLES = {
+    "contact": ("wheel_position", "contact_force", "in_contact", "irregularity"),
+    "stresses": ("wheel_position",),
+    "wheel": ("wheel_position", "wheel_displacement_normalised", "contact_force_normalised", "sleeper"),
+}
+
+
+def _plot(args) -> int:
+    """``railtrack plot``: the run file verified (:mod:`railtrack.io.verify`), the figure path checked, then drawn."""
+    from railtrack.io.atomic import check_output_path
+    from railtrack.io.verify import verify_run
+
+    verify_run(args.run)  # checksums, possible values, the model of a workflow's rNN.yaml beside it
+    check_output_path(args.output, [args.run], what="figure")
+    import xarray as xr
+
+    from railtrack.plotting import histories
+
     try:
-        parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ModelError(f"cannot create the output folder {parent}: {exc.strerror or exc}") from None
+        with xr.open_dataset(args.run, decode_timedelta=False) as ds:
+            ds.load()
+    except (OSError, ValueError, RuntimeError) as exc:
+        raise ModelError(f"cannot read run file {args.run}: {exc}") from None
+    missing = [v for v in PLOT_VARIABLES[args.kind] if v not in ds.variables]
+    if missing:
+        raise ModelError(
+            f"run file {args.run} has no variable {', '.join(missing)}, which `plot --kind {args.kind}` draws; "
+            "it is not a complete railtrack run file"
+        )
+    draw = {
+        "contact": histories.contact_force_history,
+        "stresses": histories.stress_histories,
+        "wheel": histories.wheel_histories,
+    }[args.kind]
+    try:
+        draw(ds, args.output)
+    except (OSError, RuntimeError) as exc:
+        from railtrack.io.atomic import disk_full_hint
+
+        reason = getattr(exc, "strerror", None) or str(exc)
+        raise ModelError(f"cannot write figure {args.output}: {reason}{disk_full_hint(args.output)}") from None
+    return 0
 
 
 def _maximum_line(name: str, m: dict) -> str:
@@ -67,11 +106,11 @@ def _example(args, parser) -> int:
     if not args.output:
         sys.stdout.write(text)
         return 0
-    from railtrack.io.atomic import write_text
+    from railtrack.io.atomic import check_output_path, write_text
 
-    _make_parent(args.output)
-    write_text(text, args.output)
-    print(f"{args.name} -> {args.output} (run it: railtrack simulate {args.output} -o {Path(args.output).stem}.nc)")
+    out = check_output_path(args.output, what="model file")  # its folder made, a name too long or a directory refused
+    write_text(text, out)
+    print(f"{args.name} -> {args.output} (run it: railtrack simulate {args.output} -o {out.stem}.nc)")
     return 0
 
 
@@ -144,22 +183,7 @@ def main(argv=None) -> int:
         if args.command == "example":
             return _example(args, e)
         if args.command == "plot":
-            import xarray as xr
-
-            from railtrack.plotting import histories
-
-            try:
-                with xr.open_dataset(args.run) as ds:
-                    ds.load()
-            except (FileNotFoundError, OSError, ValueError) as exc:
-                raise ModelError(f"cannot read run file {args.run}: {exc}") from None
-            _make_parent(args.output)
-            {
-                "contact": histories.contact_force_history,
-                "stresses": histories.stress_histories,
-                "wheel": histories.wheel_histories,
-            }[args.kind](ds, args.output)
-            return 0
+            return _plot(args)
         import warnings
 
         from railtrack.dynamics.methods import solver_for
@@ -188,8 +212,11 @@ def main(argv=None) -> int:
         result = simulate(model)
         try:
             write_run(result, args.output)
-        except OSError as exc:
-            raise ModelError(f"cannot write {args.output}: {exc.strerror or exc}") from None
+        except (OSError, RuntimeError) as exc:  # netCDF4 reports a full disk as RuntimeError "NetCDF: HDF error"
+            from railtrack.io.atomic import disk_full_hint
+
+            reason = getattr(exc, "strerror", None) or str(exc)
+            raise ModelError(f"cannot write {args.output}: {reason}{disk_full_hint(args.output)}") from None
         if not args.quiet:
             for name, m in maxima(result).items():
                 print(_maximum_line(name, m))

@@ -162,7 +162,8 @@ def test_block_integrator_matches_step_by_step(contact, monkeypatch):
 def test_block_integrator_with_loss_of_contact(monkeypatch):
     """Hertz contact lost and regained five times (stiff, wide supports at 200 km/h): the contact
     solve switches to F = 0 and back inside blocks; 60 mode pairs with the residual terms."""
-    model = short_track(**LOSS_OF_CONTACT)
+    # the short track's dip (x = 2 m) lies before this wheel path (x = 3..12 m on 1.5 m bays): no irregularity
+    model = short_track(**LOSS_OF_CONTACT, irregularity__kind="none")
     ref = run(model, monkeypatch, exponential=step_by_step)
     assert ref.info["contact_loss_steps"] > 0
     blocked = run(model, monkeypatch, BLOCK_STEPS=13)
@@ -198,7 +199,7 @@ def test_block_length_bounds_the_powers_of_strongly_damped_modes(monkeypatch):
 
     monkeypatch.setattr(ModalSolver, "block_length", spy)
     small = run(model, monkeypatch, BLOCK_DECAY=1e-9)  # any damping at all: one-step blocks
-    assert seen == [1]
+    assert set(seen) == {1}  # the run and its second solution at twice the step (railtrack.dynamics.accuracy)
     assert_same_histories(ref, small)
 
 

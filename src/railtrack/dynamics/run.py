@@ -24,6 +24,7 @@ from railtrack.dynamics.path import PathFlexibility, WheelPath
 from railtrack.dynamics.result import InteractionResult
 from railtrack.dynamics.stresses import section_histories, steadiness, zone_operators
 from railtrack.dynamics.vehicle import VehiclePath, static_vehicle_references
+from railtrack.model.budget import check_budget
 from railtrack.model.typed import Model, parse_model
 from railtrack.runtime.threads import with_limited_blas
 from railtrack.track.assembly import TrackModel
@@ -64,6 +65,7 @@ def simulate(model: Model | dict, steps: int | None = None) -> InteractionResult
         references are those of all wheels together.
     """
     model = parse_model(model)
+    check_budget(model)  # memory and time estimated before anything is allocated
     solver_class = solver_for(model)
     if not solver_class.finite_track:  # no finite track, path or modes to build: nothing to cut for a check
         res = solver_class.run_model(model)
@@ -98,6 +100,8 @@ def simulate(model: Model | dict, steps: int | None = None) -> InteractionResult
         solver.keep_first_steps(steps + 1)
     res = solver.run()
     res.sections = sections
+    if steps is None:
+        info.update(solver.check_accuracy(res))  # a cheap second solution, compared
     t1 = _time.perf_counter()
     if solver_class.vehicle:
         res.static = static_vehicle_references(track, path, contact, flexes)

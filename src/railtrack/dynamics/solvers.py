@@ -41,7 +41,7 @@ import time as _time
 import numpy as np
 import scipy.sparse.linalg as sla
 
-from railtrack.dynamics import guards
+from railtrack.dynamics import accuracy, guards
 from railtrack.dynamics.methods import Solver, register_solver
 from railtrack.dynamics.modal import modal_analysis
 from railtrack.dynamics.path import chunks, contact_vectors, element_flexibility, load_ramp, on_path, path_interpolation
@@ -103,8 +103,15 @@ def track_modes(track, model, info):
     return mb
 
 
+class SecondSolution:
+    """A single-wheel solver checked after its run by a cheap second solution (:mod:`railtrack.dynamics.accuracy`)."""
+
+    def check_accuracy(self, result) -> dict:
+        return accuracy.check_second_solution(self, result)
+
+
 @register_solver
-class ModalSolver(Solver):
+class ModalSolver(SecondSolution, Solver):
     """Modal time stepping; the per-step modal vectors are formed in chunks of steps.
 
     N^T phi at every step (and what follows from it) would be (n_steps, n_modes) complex
@@ -138,7 +145,9 @@ class ModalSolver(Solver):
         info["precompute_time"] = _time.perf_counter() - t
 
     def guard(self):
-        return guards.check_modal_step(self)  # refuses an unstable step or coupled model
+        info = guards.check_modal_step(self)  # refuses an unstable step or coupled model
+        info.update(accuracy.check_lsoda_tolerances(self.model, info["guard_static_deflection"]))
+        return info
 
     def vectors(self, k0, k1):
         """Modal vectors of steps k0..k1-1: g (modal load per unit contact force), c (rail
@@ -412,7 +421,7 @@ class ModalSolver(Solver):
 
 
 @register_solver
-class DirectSolver(Solver):
+class DirectSolver(SecondSolution, Solver):
     """Newmark average acceleration on the full FE model, one factorisation."""
 
     method = "direct"

@@ -83,6 +83,8 @@ def parse_yaml(text: str, what: str):
         return yaml.load(text, Loader=StrictLoader)
     except yaml.YAMLError as exc:
         raise ModelError(f"{what} is not valid YAML: {exc}") from None
+    except RecursionError:  # PyYAML composes nested collections recursively
+        raise ModelError(f"{what} is nested too deeply (lists or mappings inside each other); refused") from None
 
 
 def read_yaml(path, what: str = "file"):
@@ -108,7 +110,7 @@ def read_model(path, overrides=()) -> Model:
         raise ModelError(f"model file {path} is empty; write {{}} in it to run the default model on purpose")
     irr = data.get("irregularity") if isinstance(data, dict) else None
     if isinstance(irr, dict) and isinstance(irr.get("file"), str):  # a profile file relative to the model file
-        irr["file"] = str(Path(path).parent / irr["file"])
+        irr["file"] = str(Path(path).parent / Path(irr["file"]).expanduser())  # an absolute one stays as it is
     for key, value in overrides:
         data = set_value(data, key, value)
     try:
@@ -125,6 +127,10 @@ def load_model(path, overrides=()) -> dict:
     return read_model(path, overrides).to_dict()
 
 
+#: first line of a model file written by railtrack (how :mod:`railtrack.io.verify` knows a run's intended model)
+MODEL_HEADER = "# railtrack model file (SI units; see `railtrack describe`)"
+
+
 def dump_model(model: dict, path) -> Path:
     """Write a model to YAML atomically. A relative ``irregularity.file`` (relative to the working
     directory of the run) is written as an absolute path, so that :func:`read_model`, which takes it
@@ -132,5 +138,5 @@ def dump_model(model: dict, path) -> Path:
     irr = model.get("irregularity") or {}
     if isinstance(irr.get("file"), str) and not Path(irr["file"]).is_absolute():
         model = {**model, "irregularity": {**irr, "file": str(Path(irr["file"]).resolve())}}
-    text = "# railtrack model file (SI units; see `railtrack describe`)\n" + yaml.safe_dump(model, sort_keys=False)
+    text = MODEL_HEADER + "\n" + yaml.safe_dump(model, sort_keys=False)
     return write_text(text, path)

@@ -21,6 +21,7 @@ from railtrack import __version__
 from railtrack.dynamics.stresses import maxima, section_columns, zone, zone_histories
 from railtrack.errors import ModelError
 from railtrack.io.atomic import atomic_path
+from railtrack.io.verify import CHECKSUM_ATTR, value_checksums
 from railtrack.model.parameters import flatten, spec_leaf
 from railtrack.model.responses import RESPONSES
 
@@ -229,6 +230,7 @@ def run_variables(result):
     for key, value in result.info.items():
         if isinstance(value, (bool, int, float, str, np.integer, np.floating)):
             attrs[f"info_{key}"] = _attr(value)
+    attrs[CHECKSUM_ATTR] = value_checksums({**coords, **data}, attrs[MODEL_ATTR])  # checked by railtrack.io.verify
     return coords, data, attrs
 
 
@@ -324,7 +326,8 @@ def write_run(result, path) -> Path:
             dims = (dims,) if isinstance(dims, str) else dims
             # NaN marks a missing value in a result (as xarray writes floats); coordinates have none (CF)
             fill = np.nan if values.dtype.kind == "f" and name not in coords else False
-            var = nc.createVariable(name, values.dtype, dims, fill_value=fill)
+            # Fletcher-32: HDF5 refuses to read a damaged chunk (railtrack.io.verify); scalars cannot be chunked
+            var = nc.createVariable(name, values.dtype, dims, fill_value=fill, fletcher32=values.ndim > 0)
             aux = _coordinates_attr(dims, coords) if name not in coords else None
             var.setncatts({**var_attrs, **({"coordinates": aux} if aux else {})})
             var[...] = values
