@@ -160,5 +160,5 @@ def test_speed_sweep_best_and_worst_points_run_the_study_first(tmp_path):
     )
     assert res.returncode == 0, res.stderr[-2000:]
     counts = res.jobs
-    # the study (16 + 1 runs and its optimum with the confirmation run), then the checkpoint of both points
-    assert counts.get("simulate") == 17 and counts.get("confirm") == 1 and counts.get("speed_points") == 1
+    # the study (16 + 1 runs and its optimum with one confirmation run per criterion), then the checkpoint of both points
+    assert counts.get("simulate") == 17 and counts.get("confirm") == 4 and counts.get("speed_points") == 1

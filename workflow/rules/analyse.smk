@@ -1,3 +1,6 @@
+from railtrack.study import confirmation as confirmation_study
+
+
 rule analyse:
     """The runs' maxima in one table, then effects, curvature check, empirical functions and best levels
     (one job: it is on the chain after the last run)."""
@@ -22,16 +25,24 @@ rule analyse:
         "../scripts/analyse.py"
 
 
+# the criteria of the optimum table: each stress of analysis.responses, then the combined criterion
+CRITERIA = confirmation_study.criteria(config["analysis"]["responses"])
+CONFIRM = config["analysis"]["confirm"]
+
+
 rule confirm:
-    """The best combination of levels (combined criterion) through the solver."""
+    """The best combination of levels of one criterion through the solver (one job per criterion, in
+    parallel)."""
     input:
         optimum="results/analysis/optimum_predicted.csv",
         code=SOLVER_CODE,
     output:
-        nc="results/confirmation/optimum.nc",
-        model="results/confirmation/optimum.yaml",
+        nc="results/confirmation/{criterion}.nc",
+        model="results/confirmation/{criterion}.yaml",
     log:
-        "logs/confirm.log",
+        "logs/confirm/{criterion}.log",
+    wildcard_constraints:
+        criterion="|".join(CRITERIA),
     params:
         factors=lambda w: plain(config["factors"]),
         base_model=lambda w: plain(config["base_model"]),
@@ -40,9 +51,15 @@ rule confirm:
 
 
 rule optimum:
+    """Each criterion's prediction beside its confirmation run: difference in % and in Lenth margins,
+    verdict, whether the levels are a run of the fraction."""
     input:
         optimum="results/analysis/optimum_predicted.csv",
-        confirmation="results/confirmation/optimum.nc" if config.get("analysis", {}).get("confirm", True) else [],
+        confirmation=expand("results/confirmation/{criterion}.nc", criterion=CRITERIA) if CONFIRM else [],
+        effects="results/effects.csv",
+        responses="results/responses.csv",
+        design="results/design/design.csv",
+        code=package_files("study/confirmation.py"),
     output:
         report("results/optimum.csv", category="Analysis", caption="../report/optimum.rst"),
     log:

@@ -155,19 +155,7 @@ def study_findings(directory, paper_directory=None, title="What the default stud
     ]
 
     if "optimum" in st:
-        lines += ["## Best levels", ""]
-        op = st["optimum"]
-        rows = []
-        for _, row in op.iterrows():
-            levels = " ".join(f"{k}{'+' if row[k] > 0 else '−' if row[k] < 0 else '0'}" for k in letters if k in row)
-            vals = []
-            for r in STRESSES:
-                p, s_ = row.get(f"predicted_{r}", np.nan), row.get(f"simulated_{r}", np.nan)
-                vals.append(f"{_fmt(p, r)} / {_fmt(s_, r)}")
-            rows.append([row["criterion"], levels] + vals)
-        first = RESPONSES[STRESSES[0]]
-        header = [f"{first.symbol} pred. / run [{first.display_unit}]"] + [RESPONSES[r].symbol for r in STRESSES[1:]]
-        lines += [_md_table(["criterion", "levels"] + header, rows), ""]
+        lines += best_levels_section(st["optimum"], letters)
 
     lines += ["## Steadiness of the zone maxima (start-up transient, end effects)", ""]
     if "steady" in resp:
@@ -191,6 +179,67 @@ def study_findings(directory, paper_directory=None, title="What the default stud
             title="## The M62 bogie against the single wheel",
         )
     return "\n".join(lines) + "\n"
+
+
+def _criterion_label(criterion):
+    return RESPONSES[criterion].symbol if criterion in RESPONSES else "largest σ / centre σ"
+
+
+def best_levels_section(op: pd.DataFrame, letters) -> list[str]:
+    """Markdown lines: each criterion's best levels, prediction beside its confirmation run, the verdict and
+    which rows rest on extrapolation to corners outside the fraction."""
+    from railtrack.study.confirmation import levels_text
+
+    lines = ["## Best levels: predicted and simulated", ""]
+    rows, unphysical = [], []
+    for _, row in op.iterrows():
+        vals = []
+        for r in STRESSES:
+            p, s_ = row.get(f"predicted_{r}", np.nan), row.get(f"simulated_{r}", np.nan)
+            if not np.isfinite(p) and f"predicted_{r}" in row:
+                unphysical.append(f"{_criterion_label(row['criterion'])} row, {RESPONSES[r].symbol}")
+                vals.append(f"no prediction¹ / {_fmt(s_, r)}")
+            else:
+                vals.append(f"{_fmt(p, r)} / {_fmt(s_, r)}")
+        where = row.get("design_run", "")
+        where = f"run {where}" if isinstance(where, str) and where else "outside the fraction"
+        diff = row.get("objective_difference_percent", np.nan)
+        me = row.get("objective_difference_me", np.nan)
+        rows.append(
+            [_criterion_label(row["criterion"]), levels_text(row, [k for k in letters if k in row]), where]
+            + vals
+            + [f"{diff:+.1f} %" if np.isfinite(diff) else "–", f"{me:+.1f}" if np.isfinite(me) else "–"]
+            + [row.get("verdict", "")]
+        )
+    first = RESPONSES[STRESSES[0]]
+    header = [f"{first.symbol} pred. / run [{first.display_unit}]"] + [RESPONSES[r].symbol for r in STRESSES[1:]]
+    lines += [
+        _md_table(["criterion", "levels", "levels are"] + header + ["run − pred.", "in Lenth ME", "verdict"], rows),
+        "",
+        "Each row's levels went through the solver (the confirmation run). *run − pred.* compares the criterion "
+        "itself (its stress, or the largest normalised stress); *in Lenth ME* divides that difference by the "
+        "response's Lenth margin of error (`effects.csv`); *confirmed* means within one margin.",
+        "",
+    ]
+    outside = [
+        _criterion_label(c)
+        for c, w in zip(op["criterion"], op.get("design_run", [""] * len(op)))
+        if not (isinstance(w, str) and w)
+    ]
+    if outside:
+        lines += [
+            f"Rows resting on extrapolation to corners outside the fraction: {', '.join(outside)}. Their predictions "
+            "assume that every interaction aliased away is zero and that the response is linear between the levels; "
+            "the simulated values are the answer.",
+            "",
+        ]
+    if unphysical:
+        lines += [
+            f"¹ {'; '.join(unphysical)}: the linear fit falls below zero there, which the maximum of a tension "
+            "cannot; it has left its range of validity, so no prediction is printed.",
+            "",
+        ]
+    return lines
 
 
 def paper_comparison(

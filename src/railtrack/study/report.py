@@ -91,6 +91,8 @@ def verification_summary(
         for r in stresses:
             if row is None or f"simulated_{r}" not in row or pd.isna(row[f"simulated_{r}"]):
                 continue
+            if pd.isna(row[f"predicted_{r}"]):  # below the physical range: no prediction (optimum.csv note)
+                continue
             pred, sim = float(row[f"predicted_{r}"]), float(row[f"simulated_{r}"])
             scale = float(responses[r].max() - responses[r].min())
             add(

@@ -1,0 +1,64 @@
+"""The study's optimum stage on the small (smoke) design: every printed criterion is simulated, no
+negative maximum is printed as a prediction."""
+
+from __future__ import annotations
+
+import importlib.util
+import re
+
+import numpy as np
+import pandas as pd
+import pytest
+from snakemake_jobs import SMOKE, study
+
+from railtrack.model.responses import STRESSES
+from railtrack.study.confirmation import COMBINED
+
+pytestmark = pytest.mark.skipif(importlib.util.find_spec("snakemake") is None, reason="snakemake not installed")
+
+
+@pytest.fixture(scope="module")
+def optimum_stage(tmp_path_factory):
+    work = tmp_path_factory.mktemp("optimum")
+    res = study(work, SMOKE, targets=["results/optimum.csv", "results/findings.md"])
+    assert res.returncode == 0, res.stderr[-3000:]
+    return work, res.jobs
+
+
+def test_every_printed_criterion_has_its_own_confirmation_run(optimum_stage):
+    work, jobs = optimum_stage
+    optimum = pd.read_csv(work / "results" / "optimum.csv").set_index("criterion")
+    assert list(optimum.index) == list(STRESSES) + [COMBINED]
+    assert jobs.get("confirm") == len(optimum)  # one solver job per criterion, run in parallel by Snakemake
+    for crit in optimum.index:
+        assert (work / "results" / "confirmation" / f"{crit}.nc").exists()
+    sim = optimum[[f"simulated_{r}" for r in STRESSES]]
+    assert np.isfinite(sim.to_numpy()).all() and (sim.to_numpy() > 0).all()
+    # the confirmation run of each criterion is that criterion's levels: its simulated objective
+    for crit in STRESSES:
+        assert optimum.loc[crit, "simulated_objective"] == optimum.loc[crit, f"simulated_{crit}"]
+    assert optimum["verdict"].notna().all() and not (optimum["verdict"] == "not simulated").any()
+
+
+def test_no_negative_maximum_is_printed_as_a_prediction(optimum_stage):
+    work, _ = optimum_stage
+    optimum = pd.read_csv(work / "results" / "optimum.csv").set_index("criterion")
+    pred = optimum[[f"predicted_{r}" for r in STRESSES]]
+    assert not (pred < 0).any().any()
+    for crit in STRESSES:
+        if np.isnan(optimum.loc[crit, f"predicted_{crit}"]):
+            assert np.isnan(optimum.loc[crit, "objective"]) and "below 0" in optimum.loc[crit, "note"]
+    # the findings page: each row of the best-levels table, its predicted values are not negative
+    page = (work / "results" / "findings.md").read_text()
+    table = page.split("## Best levels: predicted and simulated")[1].split("\n\n")[1]
+    rows = [line for line in table.splitlines()[2:]]
+    assert len(rows) == len(optimum)
+    for line in rows:
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        for cell in cells[3:6]:  # "pred. / run" of the three stresses
+            pred = cell.split(" / ")[0]
+            assert pred == "no prediction¹" or float(pred) >= 0, line
+    # the rows at corners outside the fraction are named
+    outside = optimum["design_run"].isna().sum()
+    if outside:
+        assert re.search(r"Rows resting on extrapolation to corners outside the fraction: .+\.", page)
