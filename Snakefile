@@ -21,11 +21,12 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analyse.smk"
 include: "workflow/rules/figures.smk"
 # opt-in targets beyond the paper (docs/workflow.md "Beyond the paper"): speed_sweep, alias_check, followup,
-# solver_check
+# solver_check, corner_search
 include: "workflow/rules/speed_sweep.smk"
 include: "workflow/rules/alias_check.smk"
 include: "workflow/rules/followup.smk"
 include: "workflow/rules/solver_check.smk"
+include: "workflow/rules/corners.smk"
 # opt-in figures: load_cases (wheel flat, random profile), receptance (exact vs FE)
 include: "workflow/rules/extras.smk"
 # report pages: verification summary, findings (after the other rule files: it looks for their outputs)

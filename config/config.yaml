@@ -49,6 +49,8 @@ speed_sweep:                # snakemake -c2 speed_sweep -> results/speed/sweep.c
   max_time_step: 5.0e-4     # s, cap of the scaled step at low speed (converged: see docs/workflow.md)
 alias_check:                # snakemake -c2 alias_check -> results/alias_check/alias_check.csv, .png (2^8 = 256 runs)
   reuse_study_runs: true    # the design's own runs stand in for the full-factorial points they share
+corner_search:              # snakemake -c2 corner_search -> results/corners/corner_search.csv (best corner per criterion)
+  max_rounds: 20            # rounds of parallel runs before the search stops with an error
 solver_check:               # snakemake -c2 solver_check -> results/solver_check/ (every design run with the direct solver)
   time_step: 2.5e-5         # s, of the direct runs (converged to 0.1 % on the smallest sigma_sleeper_centre)
   tolerance: 0.005          # |modal - direct| / |direct| accepted for a run's maximum

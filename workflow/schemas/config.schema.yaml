@@ -99,6 +99,18 @@ properties:
         type: boolean
         description: "take the design's own runs (results/runs) for the full-factorial points they share instead of running them again"
         default: true
+  corner_search:
+    type: object
+    description: "opt-in target corner_search: each criterion's best corner of the 2^k, by a local search with the solver from the predicted best corner"
+    additionalProperties: false
+    default: {}
+    properties:
+      max_rounds:
+        type: integer
+        minimum: 1
+        maximum: 256
+        description: "rounds of parallel runs the search may take before it stops with an error (each round flips one factor of every criterion's corner)"
+        default: 20
   solver_check:
     type: object
     description: "opt-in target solver_check: every design run again with the direct Newmark solver, its maxima and the study's conclusions against the modal runs'"
