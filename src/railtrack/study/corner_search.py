@@ -129,7 +129,7 @@ def summary(state: dict, full: pd.DataFrame | None = None, n_prior: int = 0) -> 
                 {
                     "full_best": true,
                     "full_objective": float(f.min()),
-                    "found_true_best": best == true,
+                    "found_true_best": bool(f[best] <= f.min()),  # a tie (a factor without effect) counts
                     "rank_in_full": int((f < f[best]).sum()) + 1,
                 }
             )
