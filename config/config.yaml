@@ -39,7 +39,12 @@ analysis:
   responses: [sigma_rail_seat, sigma_sleeper_centre, sigma_rail, contact_force, wheel_displacement]
   significance: me          # Lenth margin of error (me) or simultaneous margin (sme)
   empirical_terms: significant
-  confirm: true             # run the best combination through the solver
+  confirm: true             # run each criterion's best combination through the solver
+
+discretisation:             # refined runs: each response's discretisation uncertainty (effects.csv: decision)
+  runs: [r06, r28]          # design runs where it is largest (soft centre, stiff end; docs/findings.md); [] = none
+  mode_factor: 1.5          # wider mode band: solver.n_modes (or max_frequency) x this
+  mesh_factor: 2            # finer mesh: rail elements per bay and sleeper elements per segment x this
 
 # ---- opt-in targets beyond the paper (docs/workflow.md "Beyond the paper"); `snakemake -c2` alone ignores them
 speed_sweep:                # snakemake -c2 speed_sweep -> results/speed/sweep.csv, sweep.png

@@ -12,3 +12,4 @@ base_model:
   wheel: {entry_bay: 2.0, exit_bay: 9.0}
   solver: {method: modal, n_modes: 40, residual: true, integrator: exponential, time_step: 1.0e-4, start: rest}   # short track: no room for the load ramp
   evaluation: {first_sleeper: 5, last_sleeper: 8, output_time_step: 5.0e-4}
+discretisation: {runs: [r06]}   # the discretisation uncertainty from one refined pair (the 16-run design)

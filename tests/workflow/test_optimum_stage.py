@@ -57,7 +57,7 @@ def test_no_negative_maximum_is_printed_as_a_prediction(optimum_stage):
         cells = [c.strip() for c in line.strip("|").split("|")]
         for cell in cells[3:6]:  # "pred. / run" of the three stresses
             pred = cell.split(" / ")[0]
-            assert pred == "no prediction¹" or float(pred) >= 0, line
+            assert pred == "no prediction¹" or float(pred) >= 0, line  # the run may carry "± u"
     # the rows at corners outside the fraction are named
     outside = optimum["design_run"].isna().sum()
     if outside:

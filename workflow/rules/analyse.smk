@@ -1,4 +1,13 @@
 from railtrack.study import confirmation as confirmation_study
+from railtrack.study import discretisation as discretisation_study
+
+# the discretisation uncertainty: a few design runs again with a wider mode band and a finer mesh
+DISC = config["discretisation"]
+try:
+    discretisation_study.check_runs(DISC["runs"], DESIGN.factorial_runs)
+except ModelError as _error:
+    sys.exit(f"railtrack: config error: {_error}")
+DISC_FILES = expand("results/discretisation/runs/{run}_{kind}.nc", run=DISC["runs"], kind=discretisation_study.KINDS)
 
 
 rule analyse:
@@ -6,7 +15,8 @@ rule analyse:
     (one job: it is on the chain after the last run)."""
     input:
         runs=expand("results/runs/{run}.nc", run=RUNS),
-        code=ANALYSIS_CODE,
+        uncertainty="results/discretisation/uncertainty.csv" if DISC["runs"] else [],
+        code=ANALYSIS_CODE + package_files("study/discretisation.py"),
     output:
         responses="results/responses.csv",
         effects=report("results/effects.csv", category="Analysis", caption="../report/effects.rst"),
@@ -23,6 +33,41 @@ rule analyse:
         analysis=lambda w: plain(config["analysis"]),
     script:
         "../scripts/analyse.py"
+
+
+use rule simulate as simulate_refined with:
+    output:
+        nc="results/discretisation/runs/{run}_{kind}.nc",
+        model="results/discretisation/runs/{run}_{kind}.yaml",
+    log:
+        "logs/discretisation/{run}_{kind}.log",
+    benchmark:
+        "logs/benchmarks/discretisation/{run}_{kind}.tsv"
+    wildcard_constraints:
+        kind="|".join(discretisation_study.KINDS),
+    params:
+        model=lambda w: discretisation_study.refined_model(
+            MODELS[w.run], w.kind, DISC["mode_factor"], DISC["mesh_factor"]
+        ),
+
+
+rule discretisation:
+    """The refined runs against the design's: each response's relative discretisation uncertainty."""
+    input:
+        base=expand("results/runs/{run}.nc", run=DISC["runs"]),
+        refined=DISC_FILES,
+        code=package_files("study/discretisation.py"),
+    output:
+        table="results/discretisation/refined_runs.csv",
+        uncertainty=report(
+            "results/discretisation/uncertainty.csv", category="Analysis", caption="../report/discretisation.rst"
+        ),
+    log:
+        "logs/discretisation/uncertainty.log",
+    params:
+        responses=lambda w: plain(config["analysis"]["responses"]),
+    script:
+        "../scripts/discretisation.py"
 
 
 # the criteria of the optimum table: each stress of analysis.responses, then the combined criterion
@@ -81,6 +126,7 @@ rule findings:
         "results/effects.csv",
         "results/curvature.csv",
         "results/optimum.csv",
+        "results/discretisation/uncertainty.csv" if DISC["runs"] else [],
         code=package_files("study/findings.py"),
         # once `snakemake -c2 paper` has run, its responses join the page (and a newer paper run refreshes it)
         paper=lambda w: [PAPER_RESPONSES] if Path(PAPER_RESPONSES).exists() else [],

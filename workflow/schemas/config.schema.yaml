@@ -62,6 +62,29 @@ properties:
       significance: {enum: [me, sme], description: "Lenth margin of error (me) or simultaneous margin (sme)", default: me}
       empirical_terms: {enum: [significant, all, main], description: terms kept in the empirical functions, default: significant}
       confirm: {type: boolean, description: run the best combination of levels through the solver, default: true}
+  discretisation:
+    type: object
+    description: "the discretisation uncertainty of each response: design runs again with a wider mode band and a finer mesh"
+    additionalProperties: false
+    default: {}
+    properties:
+      runs:
+        type: array
+        items: {type: string}
+        description: "factorial design runs rerun refined (where the discretisation error is largest); empty: no uncertainty measured"
+        default: []
+      mode_factor:
+        type: number
+        minimum: 1.1
+        maximum: 4
+        description: "the wider mode band: solver.n_modes (or solver.max_frequency) times this"
+        default: 1.5
+      mesh_factor:
+        type: integer
+        minimum: 2
+        maximum: 4
+        description: "the finer mesh: track.rail.elements_per_bay and track.sleeper.elements_per_segment times this"
+        default: 2
   speed_sweep:
     type: object
     description: "opt-in target speed_sweep: selected points of the design over a list of speeds"

@@ -10,10 +10,17 @@ from railtrack.study.models import build_design
 log_to(snakemake.log[0])
 config = {"design": snakemake.params.design, "factors": snakemake.params.factors, "analysis": snakemake.params.analysis}
 design = build_design(config)
-write_csv(read_responses(snakemake.input.runs), snakemake.output.responses)
+responses = read_responses(snakemake.input.runs)
+relative = None
+if snakemake.input.uncertainty:  # each run's maximum +- the response's relative discretisation uncertainty
+    u = pd.read_csv(snakemake.input.uncertainty, index_col="response")["relative_uncertainty"]
+    relative = {r: float(v) for r, v in u.items()}
+    for r, v in relative.items():
+        responses[f"{r}_uncertainty"] = v * responses[r]
+write_csv(responses, snakemake.output.responses)
 # analysed as written, so that the analysis of a given responses.csv does not depend on how it was made
 responses = pd.read_csv(snakemake.output.responses, index_col="run")
-out = analyse_study(config, design, responses)
+out = analyse_study(config, design, responses, relative)
 write_csv(out["effects"], snakemake.output.effects, index=False)
 write_csv(out["curvature"], snakemake.output.curvature, index=False)
 write_csv(out["empirical"], snakemake.output.empirical, index=False)

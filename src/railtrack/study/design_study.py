@@ -85,8 +85,13 @@ def read_responses(paths) -> pd.DataFrame:
     return df
 
 
-def analyse_study(config: dict, design: FactorialDesign, responses: pd.DataFrame) -> dict:
+def analyse_study(
+    config: dict, design: FactorialDesign, responses: pd.DataFrame, relative_uncertainty: dict | None = None
+) -> dict:
     """Effects, curvature, empirical functions, best levels for every response.
+
+    ``relative_uncertainty`` (response -> fraction, :mod:`railtrack.study.discretisation`) adds the
+    effects' ``discretisation_uncertainty`` and ``decision`` columns.
 
     Returns a dict of DataFrames (``effects``, ``curvature``, ``empirical``,
     ``predicted_vs_simulated``, ``optimum``) and ``functions`` (JSON-ready dicts).
@@ -105,9 +110,15 @@ def analyse_study(config: dict, design: FactorialDesign, responses: pd.DataFrame
         normalise_by={r: float(centre[r]) for r in stresses},
     )
     pvs = analysis.predicted_vs_simulated_for(a_cfg["empirical_terms"])
+    effects = analysis.effects
+    if relative_uncertainty:
+        from railtrack.study.discretisation import decide
+
+        rel = {r: u for r, u in relative_uncertainty.items() if r in names}
+        effects = decide(effects, y, design.factorial_runs, rel, a_cfg["significance"])
     return {
         "analysis": analysis,
-        "effects": analysis.effects,
+        "effects": effects,
         "curvature": analysis.curvature.reset_index(),
         "empirical": empirical,
         "functions": {r: f.to_dict() for r, f in functions.items()},

@@ -30,6 +30,8 @@ def read_study(directory) -> dict:
     }
     if (d / "optimum.csv").exists():
         out["optimum"] = pd.read_csv(d / "optimum.csv")
+    if (d / "discretisation" / "uncertainty.csv").exists():
+        out["uncertainty"] = pd.read_csv(d / "discretisation" / "uncertainty.csv")
     return out
 
 
@@ -111,9 +113,10 @@ def study_findings(directory, paper_directory=None, title="What the default stud
         )
     )
     factorial = [r for r in resp.index if r not in centre_runs(st["design"]) and r in st["design"].index]
+    rel = st["uncertainty"].set_index("response")["relative_uncertainty"] if "uncertainty" in st else {}
     spans = [
         f"{RESPONSES[r].symbol} {_fmt(resp.loc[factorial, r].min(), r)}–{_fmt(resp.loc[factorial, r].max(), r)} "
-        f"{RESPONSES[r].display_unit}"
+        f"{RESPONSES[r].display_unit}" + (f" (each ± {100 * rel[r]:.2g} %)" if r in rel else "")
         for r in MAIN_RESPONSES
         if r in resp
     ]
@@ -133,10 +136,14 @@ def study_findings(directory, paper_directory=None, title="What the default stud
                     f"{t.effect * scale:+.4g} {unit}",
                     f"{t.lenth_pse * scale:.3g}",
                     f"{t.lenth_me * scale:.3g}",
-                    "yes" if t.significant_me else "no",
+                    ("yes" if t.significant_me else "no")
+                    if not isinstance(getattr(t, "decision", None), str)
+                    else {"significant": "yes", "not significant": "no"}.get(t.decision, t.decision),
                 ]
             )
     lines += [_md_table(["response", "term (alias chain)", "effect", "Lenth PSE", "ME", "significant"], rows), ""]
+    if "uncertainty" in st:
+        lines += discretisation_section(st)
 
     lines += ["## Curvature check (factorial mean against the centre run)", ""]
     cu = st["curvature"]
@@ -155,7 +162,7 @@ def study_findings(directory, paper_directory=None, title="What the default stud
     ]
 
     if "optimum" in st:
-        lines += best_levels_section(st["optimum"], letters)
+        lines += best_levels_section(st["optimum"], letters, dict(rel))
 
     lines += ["## Steadiness of the zone maxima (start-up transient, end effects)", ""]
     if "steady" in resp:
@@ -181,13 +188,66 @@ def study_findings(directory, paper_directory=None, title="What the default stud
     return "\n".join(lines) + "\n"
 
 
+def discretisation_section(st: dict) -> list[str]:
+    """Markdown lines: each response's discretisation uncertainty and the terms it leaves undecided."""
+    u = st["uncertainty"]
+    e = st["effects"]
+    lines = ["## Discretisation uncertainty (wider mode band, finer mesh)", ""]
+    rows = []
+    for t in u.itertuples(index=False):
+        if t.response not in RESPONSES:
+            continue
+        g = e[(e["response"] == t.response) & (e["kind"] != "mean")] if "decision" in e else e.iloc[:0]
+        band = g["discretisation_uncertainty"].dropna()
+        undecided = list(g.loc[g["decision"] == "undecided", "aliases"]) if "decision" in g else []
+        r = RESPONSES[t.response]
+        rows.append(
+            [
+                r.symbol,
+                f"± {100 * t.relative_uncertainty:.2g} %",
+                f"{100 * t.largest_modes_change:.2g} %",
+                f"{100 * t.largest_mesh_change:.2g} %",
+                f"± {band.iloc[0] * r.scale:.3g} {r.display_unit}" if len(band) else "–",
+                ", ".join(undecided) or "none",
+            ]
+        )
+    runs = ", ".join(sorted(set(u["run"]))) if "run" in u else ""
+    lines += [
+        _md_table(
+            [
+                "response",
+                "each run",
+                "mode band",
+                "mesh",
+                "each effect",
+                "undecided terms (significance flips within it)",
+            ],
+            rows,
+        ),
+        "",
+        "*each run*: the largest change of a run's maximum (the two refinements in quadrature) over the refined "
+        f"design runs (largest at {runs}); *mode band* and *mesh*: the largest change from each refinement alone; "
+        "*each effect*: the uncertainty of an effect (a contrast of the factorial runs, the runs' uncertainties "
+        "taken as independent). `effects.csv` columns `discretisation_uncertainty` and `decision`.",
+        "",
+    ]
+    return lines
+
+
 def _criterion_label(criterion):
     return RESPONSES[criterion].symbol if criterion in RESPONSES else "largest σ / centre σ"
 
 
-def best_levels_section(op: pd.DataFrame, letters) -> list[str]:
-    """Markdown lines: each criterion's best levels, prediction beside its confirmation run, the verdict and
-    which rows rest on extrapolation to corners outside the fraction."""
+def best_levels_section(op: pd.DataFrame, letters, relative_uncertainty=None) -> list[str]:
+    """Markdown lines: each criterion's best levels, prediction beside its confirmation run (± its
+    discretisation uncertainty where it exceeds 1 %), the verdict and which rows rest on extrapolation to
+    corners outside the fraction."""
+    rel = relative_uncertainty or {}
+
+    def run_value(v, r):
+        u = rel.get(r, 0.0)
+        return f"{_fmt(v, r)} ± {_fmt(u * v, r)}" if u > 0.01 and np.isfinite(v) else _fmt(v, r)
+
     from railtrack.study.confirmation import levels_text
 
     lines = ["## Best levels: predicted and simulated", ""]
@@ -198,9 +258,9 @@ def best_levels_section(op: pd.DataFrame, letters) -> list[str]:
             p, s_ = row.get(f"predicted_{r}", np.nan), row.get(f"simulated_{r}", np.nan)
             if not np.isfinite(p) and f"predicted_{r}" in row:
                 unphysical.append(f"{_criterion_label(row['criterion'])} row, {RESPONSES[r].symbol}")
-                vals.append(f"no prediction¹ / {_fmt(s_, r)}")
+                vals.append(f"no prediction¹ / {run_value(s_, r)}")
             else:
-                vals.append(f"{_fmt(p, r)} / {_fmt(s_, r)}")
+                vals.append(f"{_fmt(p, r)} / {run_value(s_, r)}")
         where = row.get("design_run", "")
         where = f"run {where}" if isinstance(where, str) and where else "outside the fraction"
         diff = row.get("objective_difference_percent", np.nan)
