@@ -114,6 +114,7 @@ rule optimum:
 
 
 PAPER_RESPONSES = "results/paper/results/responses.csv"
+BEYOND_TABLES = ["results/corners/corner_search.csv", "results/followup/optimum.csv"]
 BOGIE_RESPONSES = "results/bogie/results/responses.csv"
 
 
@@ -131,6 +132,8 @@ rule findings:
         # once `snakemake -c2 paper` has run, its responses join the page (and a newer paper run refreshes it)
         paper=lambda w: [PAPER_RESPONSES] if Path(PAPER_RESPONSES).exists() else [],
         bogie=lambda w: [BOGIE_RESPONSES] if Path(BOGIE_RESPONSES).exists() else [],
+        # the corner search and the follow-up's box optimum join the page once run (opt-in targets)
+        beyond=lambda w: [p for p in BEYOND_TABLES if Path(p).exists()],
     output:
         report("results/findings.md", category="Analysis", caption="../report/findings.rst"),
     log:

@@ -30,6 +30,9 @@ def read_study(directory) -> dict:
     }
     if (d / "optimum.csv").exists():
         out["optimum"] = pd.read_csv(d / "optimum.csv")
+    for key, path in (("corners", d / "corners" / "corner_search.csv"), ("followup", d / "followup" / "optimum.csv")):
+        if path.exists():
+            out[key] = pd.read_csv(path)
     if (d / "discretisation" / "uncertainty.csv").exists():
         out["uncertainty"] = pd.read_csv(d / "discretisation" / "uncertainty.csv")
     return out
@@ -164,6 +167,11 @@ def study_findings(directory, paper_directory=None, title="What the default stud
     if "optimum" in st:
         lines += best_levels_section(st["optimum"], letters, dict(rel))
 
+    if "corners" in st:
+        lines += corner_search_section(st["corners"], st, letters)
+    if "followup" in st:
+        lines += box_optimum_section(st["followup"], letters)
+
     lines += ["## Steadiness of the zone maxima (start-up transient, end effects)", ""]
     if "steady" in resp:
         bad = resp[~resp["steady"].astype(bool)]
@@ -232,6 +240,82 @@ def discretisation_section(st: dict) -> list[str]:
         "",
     ]
     return lines
+
+
+def corner_search_section(cs: pd.DataFrame, st: dict, letters) -> list[str]:
+    """Markdown lines: the corner search's best corner per criterion, its runs, and the full 2^k if run."""
+    from railtrack.study.confirmation import corner_levels, levels_text
+
+    n_design = int((st["design"]["kind"] == "factorial").sum()) if "kind" in st["design"] else 0
+    n_confirm = len(st.get("optimum", []))
+    runs = int(cs["search_runs"].iloc[0])
+    n_corners = 2 ** len(letters)
+    rel = dict(st["uncertainty"].set_index("response")["relative_uncertainty"]) if "uncertainty" in st else {}
+    lines = ["## Best corner found with the solver (`snakemake -c2 corner_search`)", ""]
+    has_full = "full_best" in cs
+    rows = []
+    for _, row in cs.iterrows():
+        crit = row["criterion"]
+        scale = RESPONSES[crit].scale if crit in RESPONSES else 1.0
+        unit = RESPONSES[crit].display_unit if crit in RESPONSES else ""
+        cells = [
+            _criterion_label(crit),
+            levels_text(corner_levels(row["start"], letters), letters),
+            levels_text(corner_levels(row["best"], letters), letters),
+            f"{row['start_objective'] * scale:.4g} → {row['objective'] * scale:.4g} {unit}".strip(),
+            str(int(row["moves"])),
+        ]
+        u = rel.get(crit, np.nan) if crit in RESPONSES else max(rel.values(), default=np.nan)
+        gain = 1 - row["objective"] / row["start_objective"]
+        cells.append(
+            "–"
+            if not np.isfinite(u) or gain == 0
+            else f"{100 * gain:.2g} % {'<' if gain < u else '>'} ± {100 * u:.2g} %"
+        )
+        if has_full:
+            cells += [
+                levels_text(corner_levels(row["full_best"], letters), letters),
+                f"{row['full_objective'] * scale:.4g} {unit}".strip(),
+                "yes" if bool(row["found_true_best"]) else f"no (rank {int(row['rank_in_full'])})",
+            ]
+        rows.append(cells)
+    header = ["criterion", "start (predicted best)", "best found", "simulated", "moves", "gain vs discretisation"]
+    if has_full:
+        header += [f"best of all {n_corners} (full factorial)", "its value", "same"]
+    lines += [
+        _md_table(header, rows),
+        "",
+        f"The search took {runs} runs beyond the {n_design} design runs and the {n_confirm} confirmation runs "
+        f"({int(cs['corners_known'].iloc[0])} corners simulated, {int(cs['rounds'].iloc[0])} rounds of parallel runs) "
+        f"against {n_corners} for the full factorial. The best corner found is a local best: no single factor "
+        "flip improves it. *gain vs discretisation*: the search's gain over the predicted corner's run against "
+        "the response's discretisation uncertainty (for the combined criterion the largest of the stresses'; a gain "
+        "below it is not resolved by the model).",
+        "",
+    ]
+    if has_full:
+        found = int(cs["found_true_best"].astype(bool).sum())
+        lines += [f"Against the full factorial: {found} of {len(cs)} criteria found the true best corner.", ""]
+    return lines
+
+
+def box_optimum_section(fu: pd.DataFrame, letters) -> list[str]:
+    """Markdown lines: the follow-up's best point inside the box (quadratic response surface), confirmed."""
+    from railtrack.study.confirmation import levels_text
+
+    row = fu.set_index("criterion").loc["max_normalised"]
+    cells = [
+        f"{_fmt(row.get(f'predicted_{r}', np.nan), r)} / {_fmt(row.get(f'simulated_{r}', np.nan), r)}" for r in STRESSES
+    ]
+    return [
+        "## Best point inside the box (`snakemake -c2 followup`: quadratic response surface)",
+        "",
+        _md_table(
+            ["criterion", "levels", "σA pred. / run [MPa]", "σB", "σC", "verdict"],
+            [[_criterion_label("max_normalised"), levels_text(row, letters), *cells, row.get("verdict", "")]],
+        ),
+        "",
+    ]
 
 
 def _criterion_label(criterion):
