@@ -525,6 +525,11 @@ properties:
         type: boolean
         description: add the static residual flexibility of the truncated modes (modal method)
         default: true
+      residual_interaction:
+        type: boolean
+        description: 'with solver.residual: use the residual flexibility in the wheel-rail interaction too; false is the paper''s
+          hybrid (interaction from the kept modes only, residual terms in the stresses only: x_a/x_stat below 1)'
+        default: true
       integrator:
         type: string
         enum:

@@ -6,6 +6,10 @@ from railtrack.study import findings
 log_to(snakemake.log[0])
 print(
     findings.write_findings(
-        snakemake.params.results, snakemake.output[0], snakemake.params.paper, snakemake.params.bogie
+        snakemake.params.results,
+        snakemake.output[0],
+        snakemake.params.paper,
+        snakemake.params.bogie,
+        snakemake.params.paper_residual,
     )
 )

@@ -509,13 +509,16 @@ class _ModalSolver:
         t = _time.perf_counter()
         self.chunk = max(64, self.CHUNK_BYTES // (16 * len(mb.lam)))
         self.residual = s.residual
+        # the paper's hybrid (solver.residual_interaction = false): residual terms in the stresses, not the contact
+        self.residual_contact = s.residual and s.residual_interaction
         if self.residual:
             self.G_blocks, GDT = flex.residual(mb)
-            self.g_res = flex.point(self.G_blocks) + path.g_elem
             self.stress_residual = {name: flex.influence(GDT[name]) for name in ops}  # (n_t, n_sec) per unit F
+        if self.residual_contact:
+            self.g_res = flex.point(self.G_blocks) + path.g_elem
         else:
             self.g_res = path.g_elem.copy()
-        self.accel_form = contact.kind == "rigid" and not self.residual
+        self.accel_form = contact.kind == "rigid" and not self.residual_contact
         # modal stress operators: sigma = Re(z . SZ) + Re(g . SV) F (see _stresses)
         self.SZ, self.SV = {}, {}
         for name, op in ops.items():
@@ -724,7 +727,7 @@ class _ModalSolver:
                 inst = (cN @ (lam * gk)).real
                 f = (F0 * load_ramp(v * t, ramp) / m - rhs.real) / (1.0 / m + inst)
             else:
-                gr = N @ self.flex.residual_block_at(dofs, self.G_blocks, mb) @ N if self.residual else 0.0
+                gr = N @ self.flex.residual_block_at(dofs, self.G_blocks, mb) @ N if self.residual_contact else 0.0
                 gr += element_flexibility(track, X)[0]
                 f = self.contact.solve(xa - (cN @ z).real - path.irregularity(X), 0.0, gr)
             return f, gk

@@ -423,6 +423,13 @@ MODEL_SPEC: dict = {
             choices=("krylov_schur", "arpack", "reduced"),
         ),
         "residual": P("bool", True, "", "add the static residual flexibility of the truncated modes (modal method)"),
+        "residual_interaction": P(
+            "bool",
+            True,
+            "",
+            "with solver.residual: use the residual flexibility in the wheel-rail interaction too; false is the paper's "
+            "hybrid (interaction from the kept modes only, residual terms in the stresses only: x_a/x_stat below 1)",
+        ),
         "integrator": P(
             "choice",
             "exponential",
@@ -630,6 +637,10 @@ def _check_vehicle(m: dict) -> None:
         if m["vehicle"]["bogie"]["enabled"]:
             raise ModelError("vehicle.bogie.enabled = true needs vehicle.wheels (the wheels the bogie frame rests on)")
         return
+    if not m["solver"]["residual_interaction"]:
+        raise ModelError(
+            "solver.residual_interaction = false (the paper's hybrid) is for one wheel: leave vehicle.wheels out"
+        )
     t, w, e = m["track"], m["wheel"], m["evaluation"]
     S, n = t["sleeper_spacing"], t["n_bays"]
     wheels = vehicle_wheels(m)
@@ -740,11 +751,12 @@ def validate_model(data: dict | None) -> dict:
     if (
         w["contact"] == "rigid"
         and t["rail"]["theory"] == "timoshenko"
-        and not m["solver"]["residual"]
+        and not (m["solver"]["residual"] and m["solver"]["residual_interaction"])
         and m["solver"]["method"] == "modal"
     ):
         raise ModelError(
-            "wheel.contact = rigid with track.rail.theory = timoshenko needs solver.residual = true: without the residual "
+            "wheel.contact = rigid with track.rail.theory = timoshenko needs solver.residual = true and "
+            "solver.residual_interaction = true: without the residual "
             "terms the rigid contact is the acceleration form of eq. 6, which misses the finite force jump Z v dtheta at "
             "every pad's slope kink (dtheta = shear-force jump / kappa G A); with the residual terms the constraint is "
             "solved on displacements and follows the kinks"

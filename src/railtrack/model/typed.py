@@ -170,6 +170,7 @@ class Solver:
     max_frequency: float | None
     eigensolver: str
     residual: bool
+    residual_interaction: bool
     integrator: str
     start: str
     ramp_length: float

@@ -97,7 +97,13 @@ def _best_levels(optimum: pd.DataFrame, letters, criterion="max_normalised"):
     return " ".join(f"{k}{'+' if row[k] > 0 else '−' if row[k] < 0 else '0'}" for k in letters if k in row)
 
 
-def study_findings(directory, paper_directory=None, title="What the default study finds", bogie_directory=None) -> str:
+def study_findings(
+    directory,
+    paper_directory=None,
+    title="What the default study finds",
+    bogie_directory=None,
+    paper_residual_directory=None,
+) -> str:
     """Markdown findings of the study in ``directory`` (and, if given and present, the paper's method)."""
     st = read_study(directory)
     letters = _letters(st["design"])
@@ -185,6 +191,21 @@ def study_findings(directory, paper_directory=None, title="What the default stud
 
     if paper_directory is not None and (Path(paper_directory) / "responses.csv").exists():
         lines += paper_comparison(st, read_study(paper_directory), letters)
+    if (
+        paper_directory is not None
+        and paper_residual_directory is not None
+        and (Path(paper_directory) / "responses.csv").exists()
+        and (Path(paper_residual_directory) / "responses.csv").exists()
+    ):
+        lines += paper_comparison(
+            read_study(paper_residual_directory),
+            read_study(paper_directory),
+            letters,
+            label="hybrid (paper.yaml)",
+            title="## The paper's hybrid (residual terms in the stresses only) against the residual terms in the "
+            "interaction too",
+            base_label="residual in the interaction",
+        )
     if bogie_directory is not None and (Path(bogie_directory) / "responses.csv").exists():
         lines += paper_comparison(
             st,
@@ -387,7 +408,12 @@ def best_levels_section(op: pd.DataFrame, letters, relative_uncertainty=None) ->
 
 
 def paper_comparison(
-    default: dict, paper: dict, letters, label="paper's method", title="## The paper's method against the default"
+    default: dict,
+    paper: dict,
+    letters,
+    label="paper's method",
+    title="## The paper's method against the default",
+    base_label="default",
 ) -> list[str]:
     """Markdown lines: another study (the paper's method, the bogie) against the default: maxima, main
     effects, best levels; ``label`` names the other study's column."""
@@ -403,7 +429,7 @@ def paper_comparison(
         for r in MAIN_RESPONSES
         if r in cd.index and r in cp.index
     ]
-    lines += ["Centre run maxima:", "", _md_table(["response", "default", label, "difference"], rows), ""]
+    lines += ["Centre run maxima:", "", _md_table(["response", base_label, label, "difference"], rows), ""]
     ed, ep = main_effects(default), main_effects(paper)
     rows = []
     for r in MAIN_RESPONSES:
@@ -415,23 +441,27 @@ def paper_comparison(
     lines += [
         "Main effects (low → high level):",
         "",
-        _md_table(["response", "factor", "default", label, "unit"], rows),
+        _md_table(["response", "factor", base_label, label, "unit"], rows),
         "",
     ]
     if "optimum" in default and "optimum" in paper:
         lines += [
-            f"Best levels (largest stress / centre value): default {_best_levels(default['optimum'], letters)}; "
+            f"Best levels (largest stress / centre value): {base_label} {_best_levels(default['optimum'], letters)}; "
             f"{label} {_best_levels(paper['optimum'], letters)}.",
             "",
         ]
     return lines
 
 
-def write_findings(directory, out_path, paper_directory=None, bogie_directory=None) -> str:
+def write_findings(
+    directory, out_path, paper_directory=None, bogie_directory=None, paper_residual_directory=None
+) -> str:
     """Write :func:`study_findings` to ``out_path`` atomically; returns the text."""
     from railtrack.io.atomic import write_text
 
-    text = study_findings(directory, paper_directory, bogie_directory=bogie_directory)
+    text = study_findings(
+        directory, paper_directory, bogie_directory=bogie_directory, paper_residual_directory=paper_residual_directory
+    )
     write_text(text, out_path)
     return text
 
