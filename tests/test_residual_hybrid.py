@@ -64,8 +64,10 @@ def test_the_hybrid_stresses_carry_the_residual_terms(runs):
 
 def test_the_hybrid_is_refused_where_it_is_not_defined():
     rigid = {**MODEL, "wheel": {**MODEL["wheel"], "contact": "rigid"}}
-    with pytest.raises(ModelError, match="solver.residual_interaction = true"):
-        validate_model({**rigid, "solver": {**MODEL["solver"], "residual_interaction": False}})
+    for theory in ("timoshenko", "euler-bernoulli"):
+        track = {**MODEL["track"], "rail": {**MODEL["track"]["rail"], "theory": theory}}
+        with pytest.raises(ModelError, match="use wheel.contact = hertz for the hybrid"):
+            validate_model({**rigid, "track": track, "solver": {**MODEL["solver"], "residual_interaction": False}})
     two = {**MODEL, "vehicle": {"wheels": [{"offset": 0.0}, {"offset": 2.4}]}}
     with pytest.raises(ModelError, match="is for one wheel"):
         validate_model({**two, "solver": {**MODEL["solver"], "residual_interaction": False}})

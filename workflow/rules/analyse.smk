@@ -116,7 +116,7 @@ rule optimum:
 PAPER_RESPONSES = "results/paper/results/responses.csv"
 BEYOND_TABLES = ["results/corners/corner_search.csv", "results/followup/optimum.csv"]
 BOGIE_RESPONSES = "results/bogie/results/responses.csv"
-PAPER_RESIDUAL_RESPONSES = "results/paper_residual/results/responses.csv"
+PAPER_HYBRID_RESPONSES = "results/paper_hybrid/results/responses.csv"
 
 
 rule findings:
@@ -133,7 +133,7 @@ rule findings:
         # once `snakemake -c2 paper` has run, its responses join the page (and a newer paper run refreshes it)
         paper=lambda w: [PAPER_RESPONSES] if Path(PAPER_RESPONSES).exists() else [],
         bogie=lambda w: [BOGIE_RESPONSES] if Path(BOGIE_RESPONSES).exists() else [],
-        paper_residual=lambda w: [PAPER_RESIDUAL_RESPONSES] if Path(PAPER_RESIDUAL_RESPONSES).exists() else [],
+        paper_hybrid=lambda w: [PAPER_HYBRID_RESPONSES] if Path(PAPER_HYBRID_RESPONSES).exists() else [],
         # the corner search and the follow-up's box optimum join the page once run (opt-in targets)
         beyond=lambda w: [p for p in BEYOND_TABLES if Path(p).exists()],
     output:
@@ -144,7 +144,7 @@ rule findings:
         results="results",
         paper="results/paper/results",
         bogie="results/bogie/results",
-        paper_residual="results/paper_residual/results",
+        paper_hybrid="results/paper_hybrid/results",
     script:
         "../scripts/findings.py"
 
@@ -167,22 +167,23 @@ rule paper:
         "--directory results/paper -c{threads} > {log} 2>&1"
 
 
-rule paper_residual:
-    """Opt-in: the paper's method without the seed's hybrid (config/paper.yaml + config/paper_residual.yaml: the
-    residual terms in the interaction too) under results/paper_residual/; the findings page compares both."""
+rule paper_hybrid:
+    """Opt-in: the paper's method with the seed's hybrid (config/paper.yaml + config/paper_hybrid.yaml: the
+    residual terms in the stresses only, Hertz contact) under results/paper_hybrid/; the findings page compares
+    it with the paper's method."""
     input:
         code=SOLVER_CODE,
     output:
-        "results/paper_residual/results/responses.csv",
-        "results/paper_residual/results/findings.md",
+        "results/paper_hybrid/results/responses.csv",
+        "results/paper_hybrid/results/findings.md",
     log:
-        "logs/paper_residual.log",
+        "logs/paper_hybrid.log",
     threads: 2
     params:
         snakemake=f"{sys.executable} -m snakemake",
     shell:
         "{params.snakemake} --snakefile {workflow.main_snakefile} --configfile {workflow.basedir}/config/paper.yaml "
-        "{workflow.basedir}/config/paper_residual.yaml --directory results/paper_residual -c{threads} > {log} 2>&1"
+        "{workflow.basedir}/config/paper_hybrid.yaml --directory results/paper_hybrid -c{threads} > {log} 2>&1"
 
 
 rule bogie:

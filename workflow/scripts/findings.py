@@ -10,6 +10,6 @@ print(
         snakemake.output[0],
         snakemake.params.paper,
         snakemake.params.bogie,
-        snakemake.params.paper_residual,
+        snakemake.params.paper_hybrid,
     )
 )

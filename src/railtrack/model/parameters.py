@@ -741,6 +741,12 @@ def validate_model(data: dict | None) -> dict:
         raise ModelError(
             f"track.pad.width = {pad['width']} m must not exceed track.sleeper_spacing = {t['sleeper_spacing']} m (neighbouring distributed pads would overlap)"
         )
+    if w["contact"] == "rigid" and m["solver"]["method"] == "modal" and not m["solver"]["residual_interaction"]:
+        raise ModelError(
+            "wheel.contact = rigid with solver.residual_interaction = false: without the residual flexibility in the "
+            "interaction the rigid contact is the acceleration form of eq. 6, which grows without bound at corners of "
+            "the paper's design (7 of 33 runs, maxima up to 1e23 Pa); use wheel.contact = hertz for the hybrid"
+        )
     if w["contact"] == "rigid" and t["rail"]["theory"] == "timoshenko" and m["solver"]["method"] == "direct":
         raise ModelError(
             "wheel.contact = rigid with track.rail.theory = timoshenko needs solver.method = modal: on the full "
@@ -751,12 +757,11 @@ def validate_model(data: dict | None) -> dict:
     if (
         w["contact"] == "rigid"
         and t["rail"]["theory"] == "timoshenko"
-        and not (m["solver"]["residual"] and m["solver"]["residual_interaction"])
+        and not m["solver"]["residual"]
         and m["solver"]["method"] == "modal"
     ):
         raise ModelError(
-            "wheel.contact = rigid with track.rail.theory = timoshenko needs solver.residual = true and "
-            "solver.residual_interaction = true: without the residual "
+            "wheel.contact = rigid with track.rail.theory = timoshenko needs solver.residual = true: without the residual "
             "terms the rigid contact is the acceleration form of eq. 6, which misses the finite force jump Z v dtheta at "
             "every pad's slope kink (dtheta = shear-force jump / kappa G A); with the residual terms the constraint is "
             "solved on displacements and follows the kinks"

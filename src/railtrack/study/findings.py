@@ -102,7 +102,7 @@ def study_findings(
     paper_directory=None,
     title="What the default study finds",
     bogie_directory=None,
-    paper_residual_directory=None,
+    paper_hybrid_directory=None,
 ) -> str:
     """Markdown findings of the study in ``directory`` (and, if given and present, the paper's method)."""
     st = read_study(directory)
@@ -193,18 +193,17 @@ def study_findings(
         lines += paper_comparison(st, read_study(paper_directory), letters)
     if (
         paper_directory is not None
-        and paper_residual_directory is not None
+        and paper_hybrid_directory is not None
         and (Path(paper_directory) / "responses.csv").exists()
-        and (Path(paper_residual_directory) / "responses.csv").exists()
+        and (Path(paper_hybrid_directory) / "responses.csv").exists()
     ):
         lines += paper_comparison(
-            read_study(paper_residual_directory),
             read_study(paper_directory),
+            read_study(paper_hybrid_directory),
             letters,
-            label="hybrid (paper.yaml)",
-            title="## The paper's hybrid (residual terms in the stresses only) against the residual terms in the "
-            "interaction too",
-            base_label="residual in the interaction",
+            label="seed's hybrid (paper_hybrid.yaml)",
+            title="## The seed's hybrid (residual terms in the stresses only, Hertz contact) against the paper's method",
+            base_label="paper's method",
         )
     if bogie_directory is not None and (Path(bogie_directory) / "responses.csv").exists():
         lines += paper_comparison(
@@ -453,14 +452,12 @@ def paper_comparison(
     return lines
 
 
-def write_findings(
-    directory, out_path, paper_directory=None, bogie_directory=None, paper_residual_directory=None
-) -> str:
+def write_findings(directory, out_path, paper_directory=None, bogie_directory=None, paper_hybrid_directory=None) -> str:
     """Write :func:`study_findings` to ``out_path`` atomically; returns the text."""
     from railtrack.io.atomic import write_text
 
     text = study_findings(
-        directory, paper_directory, bogie_directory=bogie_directory, paper_residual_directory=paper_residual_directory
+        directory, paper_directory, bogie_directory=bogie_directory, paper_hybrid_directory=paper_hybrid_directory
     )
     write_text(text, out_path)
     return text
