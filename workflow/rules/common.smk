@@ -14,6 +14,8 @@ from railtrack.io import studyconfig
 from railtrack.io.tables import plain
 from railtrack.runtime import slurm, snakemake_locks
 from railtrack.study import alias_check as alias_study
+from railtrack.study import confirmation as confirmation_study
+from railtrack.study import discretisation as discretisation_study
 from railtrack.study import followup as followup_study
 from railtrack.study import models as study_models
 from railtrack.study import solver_check as solver_check_study
@@ -119,12 +121,38 @@ RAILTRACK_ENV = str(Path(workflow.basedir) / "workflow" / "envs" / "railtrack.ya
 
 # Jobs of a second or so run in the main Snakemake process, not as cluster jobs waiting in the queue and the
 # status poll: everything but the solver runs (and the opt-in targets' own short tables).
-LOCAL_RULES = ["design", "analyse", "figures", "optimum", "findings", "verification", "findings_page", "study_dataset"]
+LOCAL_RULES = [
+    "design",
+    "analyse",
+    "figures",
+    "optimum",
+    "findings",
+    "verification",
+    "findings_page",
+    "study_dataset",
+    "discretisation",
+    "corner_round",
+    "corner_search_table",
+]
 workflow.localrules(*map(workflow.modifier.modify_rulename, LOCAL_RULES))  # paper_design etc. in a sub-study
+
+# the discretisation uncertainty (analyse.smk): a few design runs again with a wider mode band and a finer mesh
+DISC = config["discretisation"]
+try:
+    discretisation_study.check_runs(DISC["runs"], DESIGN.factorial_runs)
+except ModelError as _error:
+    sys.exit(f"railtrack: config error: {_error}")
+DISC_FILES = expand("results/discretisation/runs/{run}_{kind}.nc", run=DISC["runs"], kind=discretisation_study.KINDS)
+# the criteria of the optimum table: each stress of analysis.responses, then the combined criterion; one
+# confirmation run each (analyse.smk: confirm)
+CRITERIA = confirmation_study.criteria(config["analysis"]["responses"])
+CONFIRM = config["analysis"]["confirm"]
+CONFIRMATIONS = expand("results/confirmation/{criterion}.nc", criterion=CRITERIA) if CONFIRM else []
 
 
 def study_targets():
-    """The files of the default target `all`: the design, the tables, the figures and the report pages."""
+    """The files of the default target `all`: the design, the tables, the figures, the report pages, the
+    confirmation runs and the discretisation runs."""
     tables = ["responses", "effects", "curvature", "empirical", "optimum"]
     return [
         "results/design/design.csv",
@@ -135,20 +163,27 @@ def study_targets():
         *FIGURES,
         "results/verification.csv",
         "results/report/findings.html",
+        *CONFIRMATIONS,  # every printed optimum simulated
+        *DISC_FILES,  # the refined runs of the discretisation uncertainty
     ]
 
 
 # ---- sub-studies (substudies.smk): this workflow again as a Snakemake module, with a configfile of
 # config/ merged on top of this study's config; results/NAME/ and logs/NAME/ instead of results/, logs/
-SUBSTUDIES = {"paper": "config/paper.yaml", "bogie": "config/bogie.yaml"}
+# (each sub-study's configfiles merged in order: paper_hybrid is the paper's study with the seed's hybrid)
+SUBSTUDIES = {
+    "paper": ["config/paper.yaml"],
+    "bogie": ["config/bogie.yaml"],
+    "paper_hybrid": ["config/paper.yaml", "config/paper_hybrid.yaml"],
+}
 
 
 def substudy_config(name):
-    """This study's config with the sub-study's configfile merged on top (checked like any configfile)."""
-    path = Path(workflow.basedir) / SUBSTUDIES[name]
+    """This study's config with the sub-study's configfiles merged on top (checked like any configfile)."""
     merged = copy.deepcopy(config)
     try:
-        studyconfig.deep_update(merged, studyconfig.read_config_file(path))
+        for path in SUBSTUDIES[name]:
+            studyconfig.deep_update(merged, studyconfig.read_config_file(Path(workflow.basedir) / path))
     except ModelError as error:
         sys.exit(f"railtrack: config error: {error}")
     return merged
@@ -221,3 +256,36 @@ def full_run_model(wildcards):
 def direct_run_model(wildcards):
     """A design run's model with the direct Newmark solver (solver_check.smk)."""
     return solver_check_study.direct_model(MODELS[wildcards.run], config["solver_check"]["time_step"])
+
+
+# ---- opt-in corner search (corners.smk): round n is a checkpoint naming the next batch of corners
+CORNER_LETTERS = study_models.factor_letters(config)
+
+
+def corner_round_input(wildcards):
+    n = int(wildcards.round)
+    if n == 0:
+        return {
+            "optimum": "results/analysis/optimum_predicted.csv",
+            "responses": "results/responses.csv",
+            "design": "results/design/design.csv",
+            "confirmation": expand("results/confirmation/{criterion}.nc", criterion=CRITERIA),
+        }
+    previous = checkpoints.corner_round.get(round=str(n - 1)).output[0]
+    import json
+
+    with open(previous) as fh:
+        to_run = json.load(fh)["to_run"]
+    return {"previous": previous, "runs": [f"results/corners/runs/{c}.nc" for c in to_run]}
+
+
+def corner_last_round(wildcards):
+    import json
+
+    n = 0
+    while True:
+        path = checkpoints.corner_round.get(round=str(n)).output[0]
+        with open(path) as fh:
+            if json.load(fh)["done"]:
+                return path
+        n += 1

@@ -152,6 +152,10 @@ def _check_vehicle(m: dict) -> None:
         if m["vehicle"]["bogie"]["enabled"]:
             raise ModelError("vehicle.bogie.enabled = true needs vehicle.wheels (the wheels the bogie frame rests on)")
         return
+    if not m["solver"]["residual_interaction"]:
+        raise ModelError(
+            "solver.residual_interaction = false (the paper's hybrid) is for one wheel: leave vehicle.wheels out"
+        )
     t, w, e = m["track"], m["wheel"], m["evaluation"]
     S, n = t["sleeper_spacing"], t["n_bays"]
     wheels = vehicle_wheels(m)
@@ -251,6 +255,12 @@ def validate_model(data: dict | None) -> dict:
     if pad["model"] == "distributed" and pad["width"] > t["sleeper_spacing"]:
         raise ModelError(
             f"track.pad.width = {pad['width']} m must not exceed track.sleeper_spacing = {t['sleeper_spacing']} m (neighbouring distributed pads would overlap)"
+        )
+    if w["contact"] == "rigid" and m["solver"]["method"] == "modal" and not m["solver"]["residual_interaction"]:
+        raise ModelError(
+            "wheel.contact = rigid with solver.residual_interaction = false: without the residual flexibility in the "
+            "interaction the rigid contact is the acceleration form of eq. 6, which grows without bound at corners of "
+            "the paper's design (7 of 33 runs, maxima up to 1e23 Pa); use wheel.contact = hertz for the hybrid"
         )
     if w["contact"] == "rigid" and t["rail"]["theory"] == "timoshenko" and m["solver"]["method"] == "direct":
         raise ModelError(

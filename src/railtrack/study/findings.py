@@ -30,6 +30,11 @@ def read_study(directory) -> dict:
     }
     if (d / "optimum.csv").exists():
         out["optimum"] = pd.read_csv(d / "optimum.csv")
+    for key, path in (("corners", d / "corners" / "corner_search.csv"), ("followup", d / "followup" / "optimum.csv")):
+        if path.exists():
+            out[key] = pd.read_csv(path)
+    if (d / "discretisation" / "uncertainty.csv").exists():
+        out["uncertainty"] = pd.read_csv(d / "discretisation" / "uncertainty.csv")
     return out
 
 
@@ -92,7 +97,13 @@ def _best_levels(optimum: pd.DataFrame, letters, criterion="max_normalised"):
     return " ".join(f"{k}{'+' if row[k] > 0 else '−' if row[k] < 0 else '0'}" for k in letters if k in row)
 
 
-def study_findings(directory, paper_directory=None, title="What the default study finds", bogie_directory=None) -> str:
+def study_findings(
+    directory,
+    paper_directory=None,
+    title="What the default study finds",
+    bogie_directory=None,
+    paper_hybrid_directory=None,
+) -> str:
     """Markdown findings of the study in ``directory`` (and, if given and present, the paper's method)."""
     st = read_study(directory)
     letters = _letters(st["design"])
@@ -111,9 +122,10 @@ def study_findings(directory, paper_directory=None, title="What the default stud
         )
     )
     factorial = [r for r in resp.index if r not in centre_runs(st["design"]) and r in st["design"].index]
+    rel = st["uncertainty"].set_index("response")["relative_uncertainty"] if "uncertainty" in st else {}
     spans = [
         f"{RESPONSES[r].symbol} {_fmt(resp.loc[factorial, r].min(), r)}–{_fmt(resp.loc[factorial, r].max(), r)} "
-        f"{RESPONSES[r].display_unit}"
+        f"{RESPONSES[r].display_unit}" + (f" (each ± {100 * rel[r]:.2g} %)" if r in rel else "")
         for r in MAIN_RESPONSES
         if r in resp
     ]
@@ -133,10 +145,14 @@ def study_findings(directory, paper_directory=None, title="What the default stud
                     f"{t.effect * scale:+.4g} {unit}",
                     f"{t.lenth_pse * scale:.3g}",
                     f"{t.lenth_me * scale:.3g}",
-                    "yes" if t.significant_me else "no",
+                    ("yes" if t.significant_me else "no")
+                    if not isinstance(getattr(t, "decision", None), str)
+                    else {"significant": "yes", "not significant": "no"}.get(t.decision, t.decision),
                 ]
             )
     lines += [_md_table(["response", "term (alias chain)", "effect", "Lenth PSE", "ME", "significant"], rows), ""]
+    if "uncertainty" in st:
+        lines += discretisation_section(st)
 
     lines += ["## Curvature check (factorial mean against the centre run)", ""]
     cu = st["curvature"]
@@ -155,19 +171,12 @@ def study_findings(directory, paper_directory=None, title="What the default stud
     ]
 
     if "optimum" in st:
-        lines += ["## Best levels", ""]
-        op = st["optimum"]
-        rows = []
-        for _, row in op.iterrows():
-            levels = " ".join(f"{k}{'+' if row[k] > 0 else '−' if row[k] < 0 else '0'}" for k in letters if k in row)
-            vals = []
-            for r in STRESSES:
-                p, s_ = row.get(f"predicted_{r}", np.nan), row.get(f"simulated_{r}", np.nan)
-                vals.append(f"{_fmt(p, r)} / {_fmt(s_, r)}")
-            rows.append([row["criterion"], levels] + vals)
-        first = RESPONSES[STRESSES[0]]
-        header = [f"{first.symbol} pred. / run [{first.display_unit}]"] + [RESPONSES[r].symbol for r in STRESSES[1:]]
-        lines += [_md_table(["criterion", "levels"] + header, rows), ""]
+        lines += best_levels_section(st["optimum"], letters, dict(rel))
+
+    if "corners" in st:
+        lines += corner_search_section(st["corners"], st, letters)
+    if "followup" in st:
+        lines += box_optimum_section(st["followup"], letters)
 
     lines += ["## Steadiness of the zone maxima (start-up transient, end effects)", ""]
     if "steady" in resp:
@@ -182,6 +191,20 @@ def study_findings(directory, paper_directory=None, title="What the default stud
 
     if paper_directory is not None and (Path(paper_directory) / "responses.csv").exists():
         lines += paper_comparison(st, read_study(paper_directory), letters)
+    if (
+        paper_directory is not None
+        and paper_hybrid_directory is not None
+        and (Path(paper_directory) / "responses.csv").exists()
+        and (Path(paper_hybrid_directory) / "responses.csv").exists()
+    ):
+        lines += paper_comparison(
+            read_study(paper_directory),
+            read_study(paper_hybrid_directory),
+            letters,
+            label="seed's hybrid (paper_hybrid.yaml)",
+            title="## The seed's hybrid (residual terms in the stresses only, Hertz contact) against the paper's method",
+            base_label="paper's method",
+        )
     if bogie_directory is not None and (Path(bogie_directory) / "responses.csv").exists():
         lines += paper_comparison(
             st,
@@ -193,8 +216,203 @@ def study_findings(directory, paper_directory=None, title="What the default stud
     return "\n".join(lines) + "\n"
 
 
+def discretisation_section(st: dict) -> list[str]:
+    """Markdown lines: each response's discretisation uncertainty and the terms it leaves undecided."""
+    u = st["uncertainty"]
+    e = st["effects"]
+    lines = ["## Discretisation uncertainty (wider mode band, finer mesh)", ""]
+    rows = []
+    for t in u.itertuples(index=False):
+        if t.response not in RESPONSES:
+            continue
+        g = e[(e["response"] == t.response) & (e["kind"] != "mean")] if "decision" in e else e.iloc[:0]
+        band = g["discretisation_uncertainty"].dropna()
+        undecided = list(g.loc[g["decision"] == "undecided", "aliases"]) if "decision" in g else []
+        r = RESPONSES[t.response]
+        rows.append(
+            [
+                r.symbol,
+                f"± {100 * t.relative_uncertainty:.2g} %",
+                f"{100 * t.largest_modes_change:.2g} %",
+                f"{100 * t.largest_mesh_change:.2g} %",
+                f"± {band.iloc[0] * r.scale:.3g} {r.display_unit}" if len(band) else "–",
+                ", ".join(undecided) or "none",
+            ]
+        )
+    runs = ", ".join(sorted(set(u["run"]))) if "run" in u else ""
+    lines += [
+        _md_table(
+            [
+                "response",
+                "each run",
+                "mode band",
+                "mesh",
+                "each effect",
+                "undecided terms (significance flips within it)",
+            ],
+            rows,
+        ),
+        "",
+        "*each run*: the largest change of a run's maximum (the two refinements in quadrature) over the refined "
+        f"design runs (largest at {runs}); *mode band* and *mesh*: the largest change from each refinement alone; "
+        "*each effect*: the uncertainty of an effect (a contrast of the factorial runs, the runs' uncertainties "
+        "taken as independent). `effects.csv` columns `discretisation_uncertainty` and `decision`.",
+        "",
+    ]
+    return lines
+
+
+def corner_search_section(cs: pd.DataFrame, st: dict, letters) -> list[str]:
+    """Markdown lines: the corner search's best corner per criterion, its runs, and the full 2^k if run."""
+    from railtrack.study.confirmation import corner_levels, levels_text
+
+    n_design = int((st["design"]["kind"] == "factorial").sum()) if "kind" in st["design"] else 0
+    n_confirm = len(st.get("optimum", []))
+    runs = int(cs["search_runs"].iloc[0])
+    n_corners = 2 ** len(letters)
+    rel = dict(st["uncertainty"].set_index("response")["relative_uncertainty"]) if "uncertainty" in st else {}
+    lines = ["## Best corner found with the solver (`snakemake -c2 corner_search`)", ""]
+    has_full = "full_best" in cs
+    rows = []
+    for _, row in cs.iterrows():
+        crit = row["criterion"]
+        scale = RESPONSES[crit].scale if crit in RESPONSES else 1.0
+        unit = RESPONSES[crit].display_unit if crit in RESPONSES else ""
+        cells = [
+            _criterion_label(crit),
+            levels_text(corner_levels(row["start"], letters), letters),
+            levels_text(corner_levels(row["best"], letters), letters),
+            f"{row['start_objective'] * scale:.4g} → {row['objective'] * scale:.4g} {unit}".strip(),
+            str(int(row["moves"])),
+        ]
+        u = rel.get(crit, np.nan) if crit in RESPONSES else max(rel.values(), default=np.nan)
+        gain = 1 - row["objective"] / row["start_objective"]
+        cells.append(
+            "–"
+            if not np.isfinite(u) or gain == 0
+            else f"{100 * gain:.2g} % {'<' if gain < u else '>'} ± {100 * u:.2g} %"
+        )
+        if has_full:
+            cells += [
+                levels_text(corner_levels(row["full_best"], letters), letters),
+                f"{row['full_objective'] * scale:.4g} {unit}".strip(),
+                "yes" if bool(row["found_true_best"]) else f"no (rank {int(row['rank_in_full'])})",
+            ]
+        rows.append(cells)
+    header = ["criterion", "start (predicted best)", "best found", "simulated", "moves", "gain vs discretisation"]
+    if has_full:
+        header += [f"best of all {n_corners} (full factorial)", "its value", "same"]
+    lines += [
+        _md_table(header, rows),
+        "",
+        f"The search took {runs} runs beyond the {n_design} design runs and the {n_confirm} confirmation runs "
+        f"({int(cs['corners_known'].iloc[0])} corners simulated, {int(cs['rounds'].iloc[0])} rounds of parallel runs) "
+        f"against {n_corners} for the full factorial. The best corner found is a local best: no single factor "
+        "flip improves it. *gain vs discretisation*: the search's gain over the predicted corner's run against "
+        "the response's discretisation uncertainty (for the combined criterion the largest of the stresses'; a gain "
+        "below it is not resolved by the model).",
+        "",
+    ]
+    if has_full:
+        found = int(cs["found_true_best"].astype(bool).sum())
+        lines += [f"Against the full factorial: {found} of {len(cs)} criteria found the true best corner.", ""]
+    return lines
+
+
+def box_optimum_section(fu: pd.DataFrame, letters) -> list[str]:
+    """Markdown lines: the follow-up's best point inside the box (quadratic response surface), confirmed."""
+    from railtrack.study.confirmation import levels_text
+
+    row = fu.set_index("criterion").loc["max_normalised"]
+    cells = [
+        f"{_fmt(row.get(f'predicted_{r}', np.nan), r)} / {_fmt(row.get(f'simulated_{r}', np.nan), r)}" for r in STRESSES
+    ]
+    return [
+        "## Best point inside the box (`snakemake -c2 followup`: quadratic response surface)",
+        "",
+        _md_table(
+            ["criterion", "levels", "σA pred. / run [MPa]", "σB", "σC", "verdict"],
+            [[_criterion_label("max_normalised"), levels_text(row, letters), *cells, row.get("verdict", "")]],
+        ),
+        "",
+    ]
+
+
+def _criterion_label(criterion):
+    return RESPONSES[criterion].symbol if criterion in RESPONSES else "largest σ / centre σ"
+
+
+def best_levels_section(op: pd.DataFrame, letters, relative_uncertainty=None) -> list[str]:
+    """Markdown lines: each criterion's best levels, prediction beside its confirmation run (± its
+    discretisation uncertainty where it exceeds 1 %), the verdict and which rows rest on extrapolation to
+    corners outside the fraction."""
+    rel = relative_uncertainty or {}
+
+    def run_value(v, r):
+        u = rel.get(r, 0.0)
+        return f"{_fmt(v, r)} ± {_fmt(u * v, r)}" if u > 0.01 and np.isfinite(v) else _fmt(v, r)
+
+    from railtrack.study.confirmation import levels_text
+
+    lines = ["## Best levels: predicted and simulated", ""]
+    rows, unphysical = [], []
+    for _, row in op.iterrows():
+        vals = []
+        for r in STRESSES:
+            p, s_ = row.get(f"predicted_{r}", np.nan), row.get(f"simulated_{r}", np.nan)
+            if not np.isfinite(p) and f"predicted_{r}" in row:
+                unphysical.append(f"{_criterion_label(row['criterion'])} row, {RESPONSES[r].symbol}")
+                vals.append(f"no prediction¹ / {run_value(s_, r)}")
+            else:
+                vals.append(f"{_fmt(p, r)} / {run_value(s_, r)}")
+        where = row.get("design_run", "")
+        where = f"run {where}" if isinstance(where, str) and where else "outside the fraction"
+        diff = row.get("objective_difference_percent", np.nan)
+        me = row.get("objective_difference_me", np.nan)
+        rows.append(
+            [_criterion_label(row["criterion"]), levels_text(row, [k for k in letters if k in row]), where]
+            + vals
+            + [f"{diff:+.1f} %" if np.isfinite(diff) else "–", f"{me:+.1f}" if np.isfinite(me) else "–"]
+            + [row.get("verdict", "")]
+        )
+    first = RESPONSES[STRESSES[0]]
+    header = [f"{first.symbol} pred. / run [{first.display_unit}]"] + [RESPONSES[r].symbol for r in STRESSES[1:]]
+    lines += [
+        _md_table(["criterion", "levels", "levels are"] + header + ["run − pred.", "in Lenth ME", "verdict"], rows),
+        "",
+        "Each row's levels went through the solver (the confirmation run). *run − pred.* compares the criterion "
+        "itself (its stress, or the largest normalised stress); *in Lenth ME* divides that difference by the "
+        "response's Lenth margin of error (`effects.csv`); *confirmed* means within one margin.",
+        "",
+    ]
+    outside = [
+        _criterion_label(c)
+        for c, w in zip(op["criterion"], op.get("design_run", [""] * len(op)))
+        if not (isinstance(w, str) and w)
+    ]
+    if outside:
+        lines += [
+            f"Rows resting on extrapolation to corners outside the fraction: {', '.join(outside)}. Their predictions "
+            "assume that every interaction aliased away is zero and that the response is linear between the levels; "
+            "the simulated values are the answer.",
+            "",
+        ]
+    if unphysical:
+        lines += [
+            f"¹ {'; '.join(unphysical)}: the linear fit falls below zero there, which the maximum of a tension "
+            "cannot; it has left its range of validity, so no prediction is printed.",
+            "",
+        ]
+    return lines
+
+
 def paper_comparison(
-    default: dict, paper: dict, letters, label="paper's method", title="## The paper's method against the default"
+    default: dict,
+    paper: dict,
+    letters,
+    label="paper's method",
+    title="## The paper's method against the default",
+    base_label="default",
 ) -> list[str]:
     """Markdown lines: another study (the paper's method, the bogie) against the default: maxima, main
     effects, best levels; ``label`` names the other study's column."""
@@ -210,7 +428,7 @@ def paper_comparison(
         for r in MAIN_RESPONSES
         if r in cd.index and r in cp.index
     ]
-    lines += ["Centre run maxima:", "", _md_table(["response", "default", label, "difference"], rows), ""]
+    lines += ["Centre run maxima:", "", _md_table(["response", base_label, label, "difference"], rows), ""]
     ed, ep = main_effects(default), main_effects(paper)
     rows = []
     for r in MAIN_RESPONSES:
@@ -222,23 +440,25 @@ def paper_comparison(
     lines += [
         "Main effects (low → high level):",
         "",
-        _md_table(["response", "factor", "default", label, "unit"], rows),
+        _md_table(["response", "factor", base_label, label, "unit"], rows),
         "",
     ]
     if "optimum" in default and "optimum" in paper:
         lines += [
-            f"Best levels (largest stress / centre value): default {_best_levels(default['optimum'], letters)}; "
+            f"Best levels (largest stress / centre value): {base_label} {_best_levels(default['optimum'], letters)}; "
             f"{label} {_best_levels(paper['optimum'], letters)}.",
             "",
         ]
     return lines
 
 
-def write_findings(directory, out_path, paper_directory=None, bogie_directory=None) -> str:
+def write_findings(directory, out_path, paper_directory=None, bogie_directory=None, paper_hybrid_directory=None) -> str:
     """Write :func:`study_findings` to ``out_path`` atomically; returns the text."""
     from railtrack.io.atomic import write_text
 
-    text = study_findings(directory, paper_directory, bogie_directory=bogie_directory)
+    text = study_findings(
+        directory, paper_directory, bogie_directory=bogie_directory, paper_hybrid_directory=paper_hybrid_directory
+    )
     write_text(text, out_path)
     return text
 
