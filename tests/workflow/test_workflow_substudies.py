@@ -1,4 +1,4 @@
-"""The sub-studies (paper, bogie) as Snakemake modules of the workflow: one DAG, every run its own job,
+"""The sub-studies (paper, bogie, paper_hybrid) as Snakemake modules of the workflow: one DAG, every run its own job,
 outputs under results/NAME/ (not results/NAME/results/); the study config read with the YAML 1.2 rule.
 
 Dry runs only (``-n``): the job counts are Snakemake's own plan (snakemake_jobs.py).
@@ -35,6 +35,20 @@ def test_a_substudy_run_gets_the_substudy_model(tmp_path):
     model = yaml.safe_load((tmp_path / "results" / "paper" / "runs" / "c1.yaml").read_text())
     assert model["track"]["n_bays"] == 25 and model["wheel"]["contact"] == "rigid"
     assert not (tmp_path / "results" / "runs").exists()
+
+
+def test_the_paper_hybrid_substudy_gets_both_configfiles(tmp_path):
+    """paper_hybrid is config/paper.yaml, then config/paper_hybrid.yaml: the paper's track and the seed's hybrid
+    (residual terms out of the interaction, Hertz contact), its runs and confirmation runs under results/paper_hybrid/."""
+    res = study(tmp_path, options=["-n"], targets=["paper_hybrid"])
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert res.jobs["paper_hybrid_simulate"] == 17 and res.jobs["paper_hybrid_confirm"] == 4, res.jobs
+    target = "results/paper_hybrid/runs/c1.yaml"
+    res = study(tmp_path, targets=[target], options=["--allowed-rules", "paper_hybrid_simulate"])
+    assert res.returncode == 0, res.stderr[-3000:]
+    model = yaml.safe_load((tmp_path / target).read_text())
+    assert model["track"]["n_bays"] == 25 and model["wheel"]["contact"] == "hertz"
+    assert model["solver"]["residual_interaction"] is False
 
 
 def test_study_config_numbers_follow_yaml_1_2_in_files_and_overrides(tmp_path):
