@@ -6,10 +6,12 @@ import warnings
 import numpy as np
 import pytest
 
+from railtrack.dynamics.methods import solver_for
 from railtrack.dynamics.run import simulate
 from railtrack.dynamics.stresses import maxima
 from railtrack.errors import ModelError
 from railtrack.model.parameters import validate_model
+from railtrack.model.typed import parse_model
 
 # the smoke study's short track with a narrow mode band: the truncated modes carry a visible static share
 MODEL = {
@@ -68,6 +70,18 @@ def test_the_hybrid_is_refused_where_it_is_not_defined():
         track = {**MODEL["track"], "rail": {**MODEL["track"]["rail"], "theory": theory}}
         with pytest.raises(ModelError, match="use wheel.contact = hertz for the hybrid"):
             validate_model({**rigid, "track": track, "solver": {**MODEL["solver"], "residual_interaction": False}})
-    two = {**MODEL, "vehicle": {"wheels": [{"offset": 0.0}, {"offset": 2.4}]}}
-    with pytest.raises(ModelError, match="is for one wheel"):
-        validate_model({**two, "solver": {**MODEL["solver"], "residual_interaction": False}})
+    # the solver registry states which solvers honour it: the single-wheel modal solver only
+    hybrid = {**MODEL["solver"], "residual_interaction": False}
+    two = {
+        **MODEL,
+        "track": {**MODEL["track"], "n_bays": 24},  # room for both wheels over the zone
+        "wheel": {"entry_bay": 5.0, "exit_bay": 19.0},
+        "evaluation": {**MODEL["evaluation"], "first_sleeper": 9, "last_sleeper": 12},
+        "vehicle": {"wheels": [{"offset": 0.0}, {"offset": 2.4}]},
+        "solver": hybrid,
+    }
+    direct = {**MODEL, "solver": {**hybrid, "method": "direct"}}
+    for data, which in ((two, "'modal' with several wheels"), (direct, "'direct' with one wheel")):
+        with pytest.raises(ModelError, match=f"not supported by solver.method = {which}"):
+            solver_for(parse_model(data))
+    assert solver_for(parse_model({**MODEL, "solver": hybrid})).hybrid_interaction

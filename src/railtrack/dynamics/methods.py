@@ -38,6 +38,9 @@ class Solver:
         the ``wheel.contact`` laws it solves;
     ``excitations``
         the ``irregularity.kind`` values it handles, plus ``"flat"`` for a wheel flat;
+    ``hybrid_interaction``
+        True: it honours ``solver.residual_interaction = false`` (the paper's hybrid: the residual
+        flexibility in the stresses, not in the wheel-rail interaction); False: it refuses it;
     ``finite_track``
         True: it integrates the finite track in time and gets the pieces below; False: it needs none
         of them (the periodic steady state on the infinite track) and the driver calls
@@ -56,6 +59,7 @@ class Solver:
     vehicle: ClassVar[bool] = False
     contact_laws: ClassVar[frozenset] = ALL_CONTACT_LAWS
     excitations: ClassVar[frozenset] = ALL_EXCITATIONS
+    hybrid_interaction: ClassVar[bool] = False
     finite_track: ClassVar[bool] = True
 
     @classmethod
@@ -118,6 +122,17 @@ def solver_for(model) -> type[Solver]:
         raise ModelError(
             f"solver.method = {method!r} does not support wheel.contact = {model.wheel.contact!r}: "
             f"use one of {sorted(cls.contact_laws)}"
+        )
+    if not model.solver.residual_interaction and not cls.hybrid_interaction:
+        which = "several wheels (vehicle.wheels)" if vehicle else "one wheel"
+        have = sorted(
+            f"{c.method} ({'several wheels' if v else 'one wheel'})"
+            for (m, v), c in SOLVERS.items()
+            if c.hybrid_interaction
+        )
+        raise ModelError(
+            f"solver.residual_interaction = false (the paper's hybrid) is not supported by solver.method = {method!r} "
+            f"with {which}: only {have}; leave vehicle.wheels out or set solver.residual_interaction = true"
         )
     missing = excitations_of(model) - cls.excitations
     if missing:

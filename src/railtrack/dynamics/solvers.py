@@ -114,6 +114,7 @@ class ModalSolver(Solver):
     """
 
     method = "modal"
+    hybrid_interaction = True  # solver.residual_interaction = false: see __init__
     CHUNK_BYTES = 2**20  # per (chunk, n_modes) complex array: 1 MB, so that a chunk's arrays stay in cache
     BLOCK_STEPS = 32  # steps per block of the exponential integrator (_exponential)
     BLOCK_DECAY = 230.0  # largest -ln |E|^p within a block: E^(+-p) stays within 1e(+-100)

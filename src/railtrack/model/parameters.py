@@ -152,10 +152,6 @@ def _check_vehicle(m: dict) -> None:
         if m["vehicle"]["bogie"]["enabled"]:
             raise ModelError("vehicle.bogie.enabled = true needs vehicle.wheels (the wheels the bogie frame rests on)")
         return
-    if not m["solver"]["residual_interaction"]:
-        raise ModelError(
-            "solver.residual_interaction = false (the paper's hybrid) is for one wheel: leave vehicle.wheels out"
-        )
     t, w, e = m["track"], m["wheel"], m["evaluation"]
     S, n = t["sleeper_spacing"], t["n_bays"]
     wheels = vehicle_wheels(m)
