@@ -15,3 +15,4 @@ base_model:
   # and end effects are 0.4-12 % of the maxima (the 17 runs, measured 2026-12-20). The smoke tolerance
   # flags a run only beyond that; the default study keeps 0.1 %.
   evaluation: {first_sleeper: 5, last_sleeper: 8, output_time_step: 5.0e-4, steady_tolerance: 0.15}
+discretisation: {runs: [r06]}   # the discretisation uncertainty from one refined pair (the 16-run design)

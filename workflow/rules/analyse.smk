@@ -3,7 +3,8 @@ rule analyse:
     (one job: it is on the chain after the last run)."""
     input:
         runs=expand("results/runs/{run}.nc", run=RUNS),
-        code=ANALYSIS_CODE,
+        uncertainty="results/discretisation/uncertainty.csv" if DISC["runs"] else [],
+        code=ANALYSIS_CODE + package_files("study/discretisation.py"),
     output:
         responses="results/responses.csv",
         effects=report("results/effects.csv", category="Analysis", caption="../report/effects.rst"),
@@ -24,16 +25,56 @@ rule analyse:
         "../scripts/analyse.py"
 
 
+use rule simulate as simulate_refined with:
+    output:
+        nc="results/discretisation/runs/{run}_{kind}.nc",
+        model="results/discretisation/runs/{run}_{kind}.yaml",
+    log:
+        "logs/discretisation/{run}_{kind}.log",
+    benchmark:
+        "logs/benchmarks/discretisation/{run}_{kind}.tsv"
+    wildcard_constraints:
+        kind="|".join(discretisation_study.KINDS),
+    params:
+        model=lambda w: discretisation_study.refined_model(
+            MODELS[w.run], w.kind, DISC["mode_factor"], DISC["mesh_factor"]
+        ),
+
+
+rule discretisation:
+    """The refined runs against the design's: each response's relative discretisation uncertainty."""
+    input:
+        base=expand("results/runs/{run}.nc", run=DISC["runs"]),
+        refined=DISC_FILES,
+        code=package_files("study/discretisation.py"),
+    output:
+        table="results/discretisation/refined_runs.csv",
+        uncertainty=report(
+            "results/discretisation/uncertainty.csv", category="Analysis", caption="../report/discretisation.rst"
+        ),
+    log:
+        "logs/discretisation/uncertainty.log",
+    conda:
+        RAILTRACK_ENV
+    params:
+        responses=lambda w: plain(config["analysis"]["responses"]),
+    script:
+        "../scripts/discretisation.py"
+
+
 rule confirm:
-    """The best combination of levels (combined criterion) through the solver."""
+    """The best combination of levels of one criterion through the solver (one job per criterion, in
+    parallel)."""
     input:
         optimum="results/analysis/optimum_predicted.csv",
         code=SOLVER_CODE,
     output:
-        nc="results/confirmation/optimum.nc",
-        model="results/confirmation/optimum.yaml",
+        nc="results/confirmation/{criterion}.nc",
+        model="results/confirmation/{criterion}.yaml",
     log:
-        "logs/confirm.log",
+        "logs/confirm/{criterion}.log",
+    wildcard_constraints:
+        criterion="|".join(CRITERIA),
     conda:
         RAILTRACK_ENV
     params:
@@ -44,9 +85,15 @@ rule confirm:
 
 
 rule optimum:
+    """Each criterion's prediction beside its confirmation run: difference in % and in Lenth margins,
+    verdict, whether the levels are a run of the fraction."""
     input:
         optimum="results/analysis/optimum_predicted.csv",
-        confirmation="results/confirmation/optimum.nc" if config.get("analysis", {}).get("confirm", True) else [],
+        confirmation=CONFIRMATIONS,
+        effects="results/effects.csv",
+        responses="results/responses.csv",
+        design="results/design/design.csv",
+        code=package_files("study/confirmation.py"),
     output:
         report("results/optimum.csv", category="Analysis", caption="../report/optimum.rst"),
     log:
@@ -55,6 +102,10 @@ rule optimum:
         RAILTRACK_ENV
     script:
         "../scripts/optimum.py"
+
+
+# the corner search and the follow-up's box optimum join the default's page once run (opt-in targets)
+BEYOND_TABLES = ["results/corners/corner_search.csv", "results/followup/optimum.csv"]
 
 
 rule findings:
@@ -66,10 +117,13 @@ rule findings:
         "results/effects.csv",
         "results/curvature.csv",
         "results/optimum.csv",
+        "results/discretisation/uncertainty.csv" if DISC["runs"] else [],
         code=package_files("study/findings.py"),
         # once `snakemake -c2 paper` has run, its responses join the page (and a newer paper run refreshes it)
         paper=lambda w: substudy_responses("paper"),
         bogie=lambda w: substudy_responses("bogie"),
+        paper_hybrid=lambda w: substudy_responses("paper_hybrid"),
+        beyond=lambda w: [p for p in BEYOND_TABLES if MAIN_STUDY and Path(p).exists()],
     output:
         report("results/findings.md", category="Analysis", caption="../report/findings.rst"),
     log:
@@ -80,5 +134,6 @@ rule findings:
         results=lambda w, output: str(Path(output[0]).parent),  # results/, or results/paper/ in a sub-study
         paper=substudy_results("paper"),
         bogie=substudy_results("bogie"),
+        paper_hybrid=substudy_results("paper_hybrid"),
     script:
         "../scripts/findings.py"

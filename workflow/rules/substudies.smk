@@ -3,6 +3,8 @@
 # them; on SLURM each is its own job); the report shows their figures and tables.
 #   snakemake -c2 paper     the paper's method (config/paper.yaml)   -> results/paper/, logs/paper/
 #   snakemake -c2 bogie     one M62 bogie (config/bogie.yaml)        -> results/bogie/, logs/bogie/
+#   snakemake -c2 paper_hybrid   the paper's method with the seed's hybrid (config/paper.yaml, then
+#                                config/paper_hybrid.yaml) -> results/paper_hybrid/, logs/paper_hybrid/
 # Once a sub-study has run, the next `snakemake -c2` puts its responses beside the default's on the
 # findings page (substudy_responses in common.smk). Inside a sub-study, MAIN_STUDY is False: sub-studies
 # do not nest.
@@ -29,6 +31,16 @@ if MAIN_STUDY:
 
     use rule * from bogie as bogie_*
 
+    module paper_hybrid:
+        snakefile:
+            str(Path(workflow.basedir) / "Snakefile")
+        config:
+            substudy_config("paper_hybrid")
+        replace_prefix:
+            {"results/": "results/paper_hybrid/", "logs/": "logs/paper_hybrid/"}
+
+    use rule * from paper_hybrid as paper_hybrid_*
+
     rule paper:
         """Target: the paper's method (config/paper.yaml) as a study of its own under results/paper/."""
         input:
@@ -39,3 +51,10 @@ if MAIN_STUDY:
         primary suspension) as a study of its own under results/bogie/."""
         input:
             rules.bogie_all.input,
+
+    rule paper_hybrid:
+        """Target: the paper's method with the seed's hybrid (config/paper.yaml + config/paper_hybrid.yaml:
+        the residual terms in the stresses only, Hertz contact) under results/paper_hybrid/; the next
+        `snakemake -c2` compares it with the paper's method on the findings page."""
+        input:
+            rules.paper_hybrid_all.input,

@@ -242,6 +242,13 @@ class Solver:
         choices=("krylov_schur", "arpack", "reduced"),
     )
     residual: bool = key("bool", True, "", "add the static residual flexibility of the truncated modes (modal method)")
+    residual_interaction: bool = key(
+        "bool",
+        True,
+        "",
+        "with solver.residual: use the residual flexibility in the wheel-rail interaction too; false is the paper's "
+        "hybrid (interaction from the kept modes only, residual terms in the stresses only: x_a/x_stat below 1)",
+    )
     integrator: str = key(
         "choice",
         "exponential",
