@@ -8,6 +8,22 @@ from pathlib import Path
 from snakemake.utils import validate
 
 import railtrack
+
+# The sub-studies (paper, bogie) are this workflow again as Snakemake modules (substudies.smk): the
+# lock handling and the warnings below belong to the main workflow only.
+MAIN_STUDY = workflow.modifier.is_main_snakefile()
+CONFIG_SCHEMA = "workflow/schemas/config.schema.yaml"
+
+# The rules run the railtrack that is installed (pip install -e . in this checkout; the conda environment
+# of workflow/envs/ with --sdm conda); one from elsewhere would not see edits to this checkout's src/
+# (said before the study modules are imported: an older one may lack them).
+_CHECKOUT_PKG = Path(workflow.basedir) / "src" / "railtrack"
+if MAIN_STUDY and _CHECKOUT_PKG.is_dir() and Path(railtrack.__file__).parent.resolve() != _CHECKOUT_PKG.resolve():
+    logger.warning(
+        f"railtrack: the workflow runs railtrack {railtrack.__version__} from {Path(railtrack.__file__).parent}, "
+        f"not this checkout's {_CHECKOUT_PKG}: edits there are not used. Install it: python -m pip install -e {workflow.basedir}"
+    )
+
 from railtrack.doe.errors import DesignError
 from railtrack.errors import ModelError
 from railtrack.io import studyconfig
@@ -20,20 +36,6 @@ from railtrack.study import followup as followup_study
 from railtrack.study import models as study_models
 from railtrack.study import solver_check as solver_check_study
 from railtrack.study import speed_sweep as sweep_study
-
-# The sub-studies (paper, bogie) are this workflow again as Snakemake modules (substudies.smk): the
-# lock handling and the warnings below belong to the main workflow only.
-MAIN_STUDY = workflow.modifier.is_main_snakefile()
-CONFIG_SCHEMA = "workflow/schemas/config.schema.yaml"
-
-# The rules run the railtrack that is installed (pip install -e . in this checkout; the conda environment
-# of workflow/envs/ with --sdm conda); one from elsewhere would not see edits to this checkout's src/.
-_CHECKOUT_PKG = Path(workflow.basedir) / "src" / "railtrack"
-if MAIN_STUDY and _CHECKOUT_PKG.is_dir() and Path(railtrack.__file__).parent.resolve() != _CHECKOUT_PKG.resolve():
-    logger.warning(
-        f"railtrack: the workflow runs railtrack {railtrack.__version__} from {Path(railtrack.__file__).parent}, "
-        f"not this checkout's {_CHECKOUT_PKG}: edits there are not used. Install it: python -m pip install -e {workflow.basedir}"
-    )
 
 # A killed run (SIGKILL, power loss) leaves its lock behind: remove it when its process is gone, so that
 # a plain `snakemake -c2` resumes (rerun-incomplete in profiles/default reruns its unfinished jobs).
