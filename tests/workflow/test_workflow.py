@@ -109,6 +109,28 @@ def test_second_run_does_nothing(smoke_study):
 
 @pytest.mark.verifies(
     section="output",
+    claim="an edit to the solver's code reruns every run, and no job lists the package's files",
+    reference="Snakemake's plan",
+    tolerance="exact",
+)
+def test_an_edit_to_the_solver_code_reruns_the_runs(smoke_study, tmp_path):
+    # an edited copy of the package, imported first: the solver's fingerprint changes, the others do not
+    package = tmp_path / "edited" / "railtrack"
+    shutil.copytree(REPO / "src" / "railtrack", package, ignore=shutil.ignore_patterns("__pycache__"))
+    with open(package / "dynamics" / "solvers.py", "a") as fh:
+        fh.write("# an edit\n")
+    env = {**os.environ, "PYTHONPATH": str(package.parent)}
+    res = study(smoke_study, options=["-n", "-p"], env=env)
+    assert res.returncode == 0, res.stderr[-2000:]
+    runs = len(pd.read_csv(smoke_study / "results" / "design" / "design.csv"))
+    assert res.jobs.get("simulate") == runs, res.jobs
+    assert "design" not in res.jobs, res.jobs  # its code (doe, the study models) is unchanged
+    inputs = [line for line in res.stdout.splitlines() if line.strip().startswith("input:")]
+    assert inputs and not [line for line in inputs if "/railtrack/" in line]  # fingerprints, no package files
+
+
+@pytest.mark.verifies(
+    section="output",
     claim="one changed factor level reruns only its runs and the analysis",
     reference="job counts",
     tolerance="exact",

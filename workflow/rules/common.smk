@@ -28,7 +28,7 @@ from railtrack.doe.errors import DesignError
 from railtrack.errors import ModelError
 from railtrack.io import studyconfig
 from railtrack.io.tables import plain
-from railtrack.runtime import slurm, snakemake_locks
+from railtrack.runtime import code_fingerprint, slurm, snakemake_locks
 from railtrack.study import alias_check as alias_study
 from railtrack.study import confirmation as confirmation_study
 from railtrack.study import discretisation as discretisation_study
@@ -75,17 +75,11 @@ except (ModelError, DesignError) as _error:
 RUNS = list(MODELS)
 CENTRE_RUN = DESIGN.centre_runs[0] if DESIGN.centre_runs else None
 
-_PKG = Path(railtrack.__file__).parent
-
 
 def package_files(*parts):
-    """Files of the package's layers (subpackage names or module paths): Snakemake does not see edits
-    to an imported package, so each stage lists the code it depends on."""
-    out = []
-    for part in parts:
-        path = _PKG / part
-        out += sorted(str(p) for p in path.rglob("*") if p.suffix in {".py", ".yaml"}) if path.is_dir() else [str(path)]
-    return out
+    """The code a stage depends on (subpackage names or module paths) as one fingerprint file whose mtime
+    moves with the code (railtrack.runtime.code_fingerprint): Snakemake does not see edits to a package."""
+    return [code_fingerprint.stage_fingerprint(*parts)]
 
 
 # the solver: the model specification, the track, the dynamics, the NetCDF writer and the BLAS threads
