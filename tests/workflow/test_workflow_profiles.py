@@ -12,6 +12,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -139,6 +140,43 @@ def _slurm_answers() -> bool:
     return res.returncode == 0 and bool(res.stdout.split())
 
 
+def _local_rules():
+    """LOCAL_RULES of workflow/rules/common.smk: the short jobs that run in the snakemake process itself."""
+    text = (REPO / "workflow" / "rules" / "common.smk").read_text()
+    block = re.search(r"^LOCAL_RULES = \[(.*?)\]", text, re.S | re.M)
+    return set(re.findall(r'"(\w+)"', block.group(1)))
+
+
+def slurm_jobs(*configfiles):
+    """(SLURM jobs, local jobs) of a study from its dry run: every job of a rule not in LOCAL_RULES is a
+    SLURM job; the local ones include the target rule ``all``."""
+    args = [
+        "-s",
+        REPO / "Snakefile",
+        "-n",
+        "--directory",
+        tempfile.mkdtemp(prefix="railtrack-dry-"),
+        "--configfile",
+        *configfiles,
+    ]
+    res = run_snakemake(args)
+    assert res.returncode == 0, res.stderr[-2000:]
+    jobs = {rule: n for rule, n in res.jobs.items() if rule != "total"}
+    local = _local_rules() | {"all"}
+    remote = sum(n for rule, n in jobs.items() if rule not in local)
+    return remote, res.jobs["total"] - remote
+
+
+def test_cluster_docs_give_the_job_counts_of_a_dry_run():
+    """docs/cluster.md's figures are what Snakemake plans: the smoke and the default study's SLURM jobs."""
+    text = " ".join((REPO / "docs" / "cluster.md").read_text().split())
+    smoke = re.search(r"The smoke study is (\d+) SLURM jobs \(.*?\) and (\d+) local ones", text)
+    default = re.search(r"the default study (\d+) SLURM jobs", text)
+    assert smoke and default, "docs/cluster.md no longer states the job counts"
+    assert tuple(map(int, smoke.groups())) == slurm_jobs(SMOKE)
+    assert int(default.group(1)) == slurm_jobs(REPO / "config" / "config.yaml")[0]
+
+
 @pytest.mark.slow
 @pytest.mark.skipif(
     importlib.util.find_spec("snakemake_executor_plugin_slurm") is None,
@@ -163,10 +201,10 @@ def test_smoke_study_through_slurm(tmp_path):
         args += ["--slurm-status-command", "squeue"]
     res = plain(REPO, *args, timeout=1800)
     assert res.returncode == 0, res.stderr[-3000:]
-    # the 17 runs and the confirmation run are SLURM jobs; the short jobs are localrules (common.smk).
+    # the solver runs are SLURM jobs, the short jobs localrules (common.smk), as the dry run plans them.
     # Counted by Snakemake job id: a job retried (profile: retries: 1) is submitted twice, one job still.
     submitted = set(re.findall(r"Job (\d+) has been submitted with SLURM jobid", res.stderr + res.stdout))
-    assert len(submitted) == 18, sorted(submitted)
+    assert len(submitted) == slurm_jobs(SMOKE)[0], sorted(submitted)
     resp = pd.read_csv(tmp_path / "results" / "responses.csv", index_col="run")
     assert len(resp) == 17 and np.isfinite(resp["sigma_rail_seat"]).all()
     assert (resp["sigma_rail_seat"] > 0).all()
