@@ -9,12 +9,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-import yaml
 
+from railtrack.io.studyconfig import load_study_config
+from railtrack.study.config_keys import with_defaults
 from railtrack.study.models import build_design
 from railtrack.study.solver_check import compare_conclusions, compare_maxima, direct_model
 
-CONFIG = yaml.safe_load((Path(__file__).resolve().parents[2] / "config" / "config.yaml").read_text())
+CONFIG = with_defaults(load_study_config([Path(__file__).resolve().parents[2] / "config" / "config.yaml"]))
 NAMES = ["sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail"]
 STRESS_CONFIG = CONFIG | {"analysis": CONFIG["analysis"] | {"responses": NAMES}}  # the study analysing the stresses
 

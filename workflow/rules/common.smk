@@ -30,6 +30,7 @@ from railtrack.io import studyconfig
 from railtrack.io.tables import plain
 from railtrack.runtime import slurm, snakemake_locks
 from railtrack.study import alias_check as alias_study
+from railtrack.study import config_checks
 from railtrack.study import confirmation as confirmation_study
 from railtrack.study import discretisation as discretisation_study
 from railtrack.study import followup as followup_study
@@ -68,8 +69,10 @@ try:  # a bad config stops with railtrack's message (the key, the value, what is
     studyconfig.check_keys(config, studyconfig.read_config_file(Path(workflow.basedir) / CONFIG_SCHEMA))  # did you mean
     validate(config, f"../../{CONFIG_SCHEMA}")
     study_models.check_factors(config["factors"])
+    config_checks.check_profile(config)  # the profile every run reads, named by its study key
     DESIGN = study_models.build_design(config)
     MODELS = study_models.run_models(config, DESIGN)  # plain, repr-stable dicts: one per run
+    config_checks.check_late_options(config, MODELS)  # the opt-in targets' options, by the jobs' own guards
 except (ModelError, DesignError) as _error:
     sys.exit(f"railtrack: config error: {_error}")
 RUNS = list(MODELS)

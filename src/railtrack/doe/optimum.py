@@ -148,13 +148,13 @@ def best_levels(
 def _box_minimax(functions, norm, factors, x0, c0):
     """Minimise ``max_i f_i(x) / n_i`` over ``[-1, 1]^k`` with the box optimiser of the follow-up.
 
-    The grid has at least two points per factor (the vertices), as many as keep it under
-    about 5 million points (odd, so that the centre is on it, up to 21).
+    The grid has at least two points per factor (the vertices), as many as keep it within
+    :data:`~railtrack.doe.response_surface.MAX_GRID_POINTS` (odd, so that the centre is on it, up to 21).
     """
-    from .response_surface import optimise
+    from .response_surface import max_grid, optimise
 
     k = len(factors)
-    grid = max(2, min(21, int((5_000_000) ** (1.0 / k) + 1e-9)))
+    grid = max(2, min(21, max_grid(k)))
     if grid > 2 and grid % 2 == 0:
         grid -= 1
     row = optimise(functions, factors, criterion="max_normalised", normalise_by=norm, grid=grid).loc["max_normalised"]

@@ -367,6 +367,16 @@ def canonical_analysis(fn: EmpiricalFunction, factors: Sequence[str]) -> dict:
     return out
 
 
+#: most points of the grid search of :func:`optimise` (grid^k; each is one prediction of every function)
+MAX_GRID_POINTS = 5_000_000
+
+
+def max_grid(k: int) -> int:
+    """Most grid points per factor :func:`optimise` takes for ``k`` factors (``grid^k <= MAX_GRID_POINTS``)."""
+    grid = int(MAX_GRID_POINTS ** (1.0 / k) + 1e-9)
+    return grid + 1 if (grid + 1) ** k <= MAX_GRID_POINTS else grid
+
+
 def optimise(
     functions: Mapping[str, EmpiricalFunction],
     factors: Sequence[str],
@@ -406,8 +416,11 @@ def optimise(
         raise ValueError("no functions given")
     factors = _letters(factors)
     k = len(factors)
-    if grid < 2 or grid**k > 5_000_000:
-        raise ValueError(f"grid of {grid} points per factor is too small or too large for {k} factors")
+    if grid < 2 or grid**k > MAX_GRID_POINTS:
+        raise ValueError(
+            f"grid of {grid} points per factor is too small or too large for {k} factors "
+            f"(2 .. {max_grid(k)}: at most {MAX_GRID_POINTS:g} points in all)"
+        )
     names = list(functions)
     fns = [functions[n] for n in names]
     fixed = {f: float(v) for f, v in (fixed or {}).items()}

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import copy
 import difflib
+from pathlib import Path
 
 from railtrack.errors import ModelError
 from railtrack.io.modelfile import read_yaml
@@ -23,23 +24,38 @@ def deep_update(base: dict, extra: dict) -> dict:
     return base
 
 
+def _profile_relative_to(config: dict, folder) -> None:
+    """Make a relative ``base_model.irregularity.file`` absolute, relative to ``folder`` (as a model file's is
+    relative to the model file): the runs' models, their ``rNN.yaml`` and the check of their run files then
+    name the same file whatever directory reads them."""
+    base = config.get("base_model")
+    irr = base.get("irregularity") if isinstance(base, dict) else None
+    if isinstance(irr, dict) and isinstance(irr.get("file"), str) and irr["file"]:
+        irr["file"] = str((Path(folder) / Path(irr["file"]).expanduser()).absolute())  # an absolute one stays
+
+
 def read_config_file(path) -> dict:
-    """One study config file, strictly (repeated keys refused) and with the YAML 1.2 numbers."""
+    """One study config file, strictly (repeated keys refused) and with the YAML 1.2 numbers; a relative
+    profile path (``base_model.irregularity.file``) is taken relative to the file."""
     data = read_yaml(path, "config file")
     if data is None:
         return {}
     if not isinstance(data, dict):
         raise ModelError(f"config file {path}: a mapping of config keys is expected, not {type(data).__name__}")
+    _profile_relative_to(data, Path(path).parent)
     return data
 
 
 def load_study_config(configfiles, overrides=None) -> dict:
-    """The configfiles merged in order, then the ``--config`` overrides (their string leaves read as YAML 1.2)."""
+    """The configfiles merged in order, then the ``--config`` overrides (their string leaves read as YAML 1.2;
+    a relative profile path there relative to the working directory)."""
     config: dict = {}
     for path in configfiles:
         deep_update(config, read_config_file(path))
     if overrides:
-        deep_update(config, resolve_strings(dict(overrides)))
+        extra = resolve_strings(dict(overrides))
+        _profile_relative_to(extra, Path.cwd())
+        deep_update(config, extra)
     return config
 
 

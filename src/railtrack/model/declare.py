@@ -17,7 +17,10 @@ class Param:
     """One leaf of the model specification.
 
     ``kind`` is ``"number"``, ``"integer"``, ``"choice"``, ``"bool"``, ``"rail"``
-    (name or mapping) or ``"segments"`` (list of sleeper segments).
+    (name or mapping) or ``"segments"`` (list of sleeper segments); the study config
+    (:mod:`railtrack.study.config_keys`) also declares ``"string"`` (matching ``pattern``),
+    ``"list"`` (of ``items``, at least ``min_items``) and ``"schema"`` (a JSON-schema fragment
+    ``schema`` for a shape the other kinds cannot state, ``allowed_text`` saying it in words). ``required``: a key without default.
     """
 
     kind: str
@@ -29,6 +32,12 @@ class Param:
     maximum: float | None = None
     choices: tuple = ()
     nullable: bool = False
+    pattern: str | None = None
+    items: "Param | None" = None
+    min_items: int | None = None
+    schema: dict | None = None
+    allowed_text: str = ""
+    required: bool = False
 
 
 P = Param

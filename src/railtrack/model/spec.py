@@ -24,7 +24,14 @@ from railtrack.model.keys import MODEL_SPEC, Param
 SCHEMA_FILE = Path("workflow/schemas/model.schema.yaml")
 KEYS_DOC_FILE = Path("docs/model-keys.md")
 
-_JSON_TYPES = {"number": "number", "integer": "integer", "choice": "string", "bool": "boolean", "path": "string"}
+_JSON_TYPES = {
+    "number": "number",
+    "integer": "integer",
+    "choice": "string",
+    "bool": "boolean",
+    "path": "string",
+    "string": "string",
+}
 
 
 def leaves(spec=None, prefix=""):
@@ -52,7 +59,7 @@ def describe_rows() -> list[dict]:
     ]
 
 
-def _cell(text) -> str:
+def cell(text) -> str:
     return str(text).replace("|", "\\|")
 
 
@@ -71,14 +78,14 @@ def describe(fmt: str = "text") -> str:
 
 
 def _default(p: Param) -> str:
-    return "five Sh1 segments" if p.kind == "segments" else _literal(p.default)
+    return "five Sh1 segments" if p.kind == "segments" else literal(p.default)
 
 
 def key_table() -> list[str]:
     """The markdown table of every model key (``railtrack describe --format markdown``, docs/model-keys.md)."""
     lines = ["| key | unit | default | allowed | meaning |", "|---|---|---|---|---|"]
     lines += [
-        f"| `{key}` | {_cell(p.unit)} | `{_default(p)}` | {_cell(allowed(p))} | {_cell(p.doc)} |" for key, p in leaves()
+        f"| `{key}` | {cell(p.unit)} | `{_default(p)}` | {cell(allowed(p))} | {cell(p.doc)} |" for key, p in leaves()
     ]
     return lines
 
@@ -96,6 +103,13 @@ def allowed(p: Param) -> str:
         parts.append(f"{'>' if p.exclusive_minimum else '>='} {p.minimum:g}")
     if p.maximum is not None:
         parts.append(f"<= {p.maximum:g}")
+    if p.pattern is not None:
+        parts.append(f"matching {p.pattern}")
+    if p.kind == "list":
+        least = f"at least {p.min_items} " if p.min_items else ""
+        parts = [f"list of {least}({allowed(p.items) or 'any'})"]
+    if p.kind == "schema" and p.allowed_text:
+        parts.append(p.allowed_text)
     if p.kind == "path":
         parts.append("file path")
     if p.kind == "rail":
@@ -109,7 +123,8 @@ def allowed(p: Param) -> str:
     return "; ".join(parts)
 
 
-def _leaf_schema(p: Param) -> dict:
+def leaf_schema(p: Param) -> dict:
+    """The JSON schema of one key (type, bounds, enum, pattern, description with unit, default)."""
     description = f"{p.doc} [{p.unit}]" if p.unit else p.doc
     if p.kind in _JSON_TYPES:
         s: dict = {"type": _JSON_TYPES[p.kind]}
@@ -119,6 +134,15 @@ def _leaf_schema(p: Param) -> dict:
             s["exclusiveMinimum" if p.exclusive_minimum else "minimum"] = p.minimum
         if p.maximum is not None:
             s["maximum"] = p.maximum
+        if p.pattern is not None:
+            s["pattern"] = p.pattern
+    elif p.kind == "list":
+        s = {"type": "array"}
+        if p.min_items is not None:
+            s["minItems"] = p.min_items
+        s["items"] = {k: v for k, v in leaf_schema(p.items).items() if k not in ("description", "default")}
+    elif p.kind == "schema":
+        s = dict(p.schema)
     elif p.kind == "rail":
         s = {"type": ["string", "object"]}
     elif p.kind == "segments":
@@ -137,9 +161,7 @@ def _leaf_schema(p: Param) -> dict:
     elif p.kind == "wheels":
         wheel = MODEL_SPEC["wheel"]
         props = {"offset": {"type": "number", "minimum": 0}}
-        props.update(
-            {k: _leaf_schema(wheel[k]) for k in ("mass", "static_load", "radius", "flat_length", "flat_start")}
-        )
+        props.update({k: leaf_schema(wheel[k]) for k in ("mass", "static_load", "radius", "flat_length", "flat_start")})
         for v in props.values():
             v.pop("description", None)
         s = {
@@ -154,13 +176,14 @@ def _leaf_schema(p: Param) -> dict:
         if "enum" in s:
             s["enum"].append(None)
     s["description"] = description
-    s["default"] = p.default
+    if not p.required:
+        s["default"] = p.default
     return s
 
 
 def _section_schema(spec: dict, description: str) -> dict:
     props = {
-        name: _leaf_schema(sub) if isinstance(sub, Param) else _section_schema(sub, f"the {name} keys")
+        name: leaf_schema(sub) if isinstance(sub, Param) else _section_schema(sub, f"the {name} keys")
         for name, sub in spec.items()
     }
     return {
@@ -207,7 +230,7 @@ def keys_markdown() -> str:
     return "\n".join(lines) + "\n"
 
 
-def _literal(value) -> str:
+def literal(value) -> str:
     """A default as a YAML/JSON literal, floats to 12 significant digits (2.1e+11, 27.7777777778)."""
     return f"{value:.12g}" if isinstance(value, float) else json.dumps(value)
 
@@ -217,15 +240,15 @@ def generated_files() -> dict[Path, str]:
     return {SCHEMA_FILE: schema_yaml(), KEYS_DOC_FILE: keys_markdown()}
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m railtrack.model.spec", description=__doc__.splitlines()[0])
+def write_or_check(ap: argparse.ArgumentParser, files, command: str, argv=None) -> int:
+    """``--write`` the generated ``files()`` {path relative to --root: text}, or ``--check`` them (exit 1 when stale)."""
     ap.add_argument("--root", default=".", help="repository root (default: the current directory)")
     g = ap.add_mutually_exclusive_group(required=True)
     g.add_argument("--write", action="store_true", help="write the generated files")
     g.add_argument("--check", action="store_true", help="exit 1 when a generated file is stale")
     args = ap.parse_args(argv)
     stale = []
-    for rel, text in generated_files().items():
+    for rel, text in files().items():
         path = Path(args.root) / rel
         current = path.read_text(encoding="utf-8") if path.is_file() else None
         if current == text:
@@ -236,9 +259,14 @@ def main(argv=None) -> int:
         else:
             stale.append(str(path))
     if stale:
-        print(f"stale (run python -m railtrack.model.spec --write): {', '.join(stale)}", file=sys.stderr)
+        print(f"stale (run {command}): {', '.join(stale)}", file=sys.stderr)
         return 1
     return 0
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m railtrack.model.spec", description=__doc__.splitlines()[0])
+    return write_or_check(ap, generated_files, "python -m railtrack.model.spec --write", argv)
 
 
 if __name__ == "__main__":
