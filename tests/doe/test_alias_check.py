@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import pytest
+from study_designs import standard_design
 
 from railtrack.doe import (
     DesignError,
@@ -14,7 +15,6 @@ from railtrack.doe import (
     chain_members,
     fraction_responses,
     full_effects,
-    standard_design,
 )
 
 LETTERS = list("ABCDEFGH")

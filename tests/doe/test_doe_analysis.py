@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from scipy import stats
+from study_designs import standard_design
 
 from railtrack.doe import (
     DesignError,
@@ -16,7 +17,6 @@ from railtrack.doe import (
     analyse,
     best_levels,
     lenth,
-    standard_design,
     to_physical,
 )
 

@@ -9,13 +9,12 @@ from itertools import combinations, product
 import numpy as np
 import pandas as pd
 import pytest
+from study_designs import STUDY_FACTORS, standard_design
 
 from railtrack.doe import (
-    STUDY_FACTORS,
     DesignError,
     FactorialDesign,
     max_resolution,
-    standard_design,
     to_coded,
     to_physical,
 )
@@ -368,8 +367,6 @@ def test_bad_factors_and_names():
         FactorialDesign.full("ABI")
     with pytest.raises(DesignError, match="single upper-case"):
         FactorialDesign.full(["A", "b"])
-    with pytest.raises(DesignError, match="unknown standard design"):
-        standard_design("2^(8-4)")
     with pytest.raises(DesignError, match="non-negative"):
         FactorialDesign.full("AB", center_points=-1)
 

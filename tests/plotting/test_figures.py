@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from short_tracks import track_only
+from study_designs import standard_design
 
 from railtrack.doe import (
     FactorialDesign,
@@ -18,7 +19,6 @@ from railtrack.doe import (
     fit_quadratic,
     fraction_responses,
     full_effects,
-    standard_design,
 )
 from railtrack.dynamics.guards import RailtrackAccuracyWarning
 from railtrack.dynamics.run import simulate

@@ -1,9 +1,9 @@
-"""Design of experiments for the track study: two-level (fractional) factorial
+"""Design of experiments: two-level (fractional) factorial
 designs, their alias structure, and the analysis of simulated responses.
 
 Designs
 -------
-FactorialDesign, standard_design, STANDARD_DESIGNS, STUDY_FACTORS, DesignError,
+FactorialDesign, DesignError,
 to_physical, to_coded, max_resolution
 
 Analysis
@@ -19,8 +19,8 @@ against the full factorial)
 
 Example
 -------
->>> from railtrack.doe import standard_design
->>> d = standard_design("2^(8-3)_IV", center_points=1)
+>>> from railtrack.doe import FactorialDesign
+>>> d = FactorialDesign.from_generators("ABCDEFGH", ["F=ABC", "G=ABD", "H=BCDE"], center_points=1)
 >>> d.defining_relation()[:3]
 ['ABCF', 'ABDG', 'CDFG']
 """
@@ -28,7 +28,7 @@ Example
 from .alias_check import alias_comparison, chain_members, fraction_responses, full_effects
 from .analysis import Analysis, analyse
 from .coding import to_coded, to_physical
-from .design import STANDARD_DESIGNS, STUDY_FACTORS, FactorialDesign, standard_design
+from .design import FactorialDesign
 from .empirical import EmpiricalFunction
 from .errors import DesignError
 from .generators import max_resolution
@@ -47,9 +47,6 @@ from .response_surface import (
 
 __all__ = [
     "FactorialDesign",
-    "standard_design",
-    "STANDARD_DESIGNS",
-    "STUDY_FACTORS",
     "DesignError",
     "to_physical",
     "to_coded",

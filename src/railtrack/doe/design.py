@@ -4,10 +4,8 @@
 standard Yates order for designs built from generators), the centre points,
 the generators and the defining relation, and answers alias questions.
 
-The default design of the track study is the textbook 2^(8-3) resolution IV
-design with generators F = ABC, G = ABD, H = BCDE (Montgomery's table of
-recommended fractions), factors A..H = A_sleeper, S, A_rail, k_pad, c_pad,
-k_centre, k_end, c_ball (see :data:`STUDY_FACTORS`).
+The package is generic: the study's factors and its design are in the study config
+(``config/config.yaml``: ``factors``, ``design``).
 """
 
 from __future__ import annotations
@@ -32,33 +30,14 @@ from .generators import (
 )
 from .words import mask_of, signed_word_str, word_length, word_sort_key
 
-__all__ = ["FactorialDesign", "standard_design", "STANDARD_DESIGNS", "STUDY_FACTORS"]
-
-#: Factor letters of the track study and the parameters they stand for.
-STUDY_FACTORS: dict[str, str] = {
-    "A": "A_sleeper",
-    "B": "S",
-    "C": "A_rail",
-    "D": "k_pad",
-    "E": "c_pad",
-    "F": "k_centre",
-    "G": "k_end",
-    "H": "c_ball",
-}
-
-#: Named designs for :func:`standard_design`: name -> generators.
-STANDARD_DESIGNS: dict[str, dict[str, str]] = {
-    "2^(8-3)_IV": {"F": "ABC", "G": "ABD", "H": "BCDE"},
-    "2^(8-2)_V": {"G": "ABCD", "H": "ABEF"},
-    "2^8": {},
-}
+__all__ = ["FactorialDesign"]
 
 
 class FactorialDesign:
     """A regular two-level (fractional) factorial design with centre points.
 
-    Build it with :meth:`from_generators`, :meth:`full` or
-    :func:`standard_design`; derive follow-ups with :meth:`fold_over`.
+    Build it with :meth:`from_generators` or :meth:`full`; derive follow-ups
+    with :meth:`fold_over`.
 
     Attributes
     ----------
@@ -317,8 +296,8 @@ class FactorialDesign:
         levels : dict of str to (float, float)
             Factor letter -> (low, high) physical level.
         names : dict of str to str, optional
-            Factor letter -> column name for the physical value (e.g.
-            :data:`STUDY_FACTORS`); default ``"<letter>_physical"``.
+            Factor letter -> column name for the physical value (e.g. the
+            factors' ``name`` of a study config); default ``"<letter>_physical"``.
 
         Returns
         -------
@@ -571,33 +550,3 @@ class FactorialDesign:
 
     def __hash__(self) -> int:
         return hash((self.factors, self.center_points, self._matrix.tobytes()))
-
-
-def standard_design(
-    name: str = "2^(8-3)_IV", center_points: int = 0, factors: Sequence[str] | str = "ABCDEFGH"
-) -> FactorialDesign:
-    """One of the named designs of the study.
-
-    Parameters
-    ----------
-    name : str, optional
-        ``"2^(8-3)_IV"`` (default; F=ABC, G=ABD, H=BCDE), ``"2^(8-2)_V"``
-        (G=ABCD, H=ABEF) or ``"2^8"`` (full factorial).
-    center_points : int, optional
-        Number of centre runs.
-    factors : sequence of str, optional
-        Factor letters (default A..H).
-
-    Returns
-    -------
-    FactorialDesign
-
-    Raises
-    ------
-    DesignError
-        For an unknown name.
-    """
-    if name not in STANDARD_DESIGNS:
-        raise DesignError(f"unknown standard design {name!r}; known: {', '.join(STANDARD_DESIGNS)}")
-    required = {"2^(8-3)_IV": 4, "2^(8-2)_V": 5, "2^8": None}[name]
-    return FactorialDesign.from_generators(factors, STANDARD_DESIGNS[name], center_points, resolution=required)

@@ -54,7 +54,10 @@ def check_solver_check(config: dict, models: dict) -> None:
     where = f"solver_check.time_step = {step:g} s"
     total, _ = machine_memory()
     for run, m in models.items():
-        model = parse_model(direct_model(m, step))
+        try:
+            model = parse_model(direct_model(m, step))
+        except ModelError:
+            continue  # a model the direct solver refuses whatever the step (its job says why); not this key's fault
         limit = travel_limit(model, model.wheel.speed)
         if step > limit:
             raise ModelError(
