@@ -267,6 +267,37 @@ CASES = {
         ["simulate", "{d}/m.yaml", "-o", "/proc/railtrack-out.nc"],
         ("error", ["cannot be written", "/proc"]),
     ),
+    # ---- workflow options the jobs would refuse, stopped when the config is read (railtrack.study.config_checks)
+    "solver_check step 1e-12 s": (
+        "late workflow options",
+        {"c.yaml": study(solver_check={"time_step": 1.0e-12})},
+        "late_options",
+        ("error", ["solver_check.time_step = 1e-12 s", "memory", "allowed"]),
+    ),
+    "followup grid 100000": (
+        "late workflow options",
+        {"c.yaml": study(followup={"grid": 100000})},
+        "late_options",
+        ("error", ["followup.grid = 100000", "allowed for 3 factors: 3 .. 170"]),
+    ),
+    "speed sweep cap 1 s": (
+        "late workflow options",
+        {"c.yaml": study(speed_sweep__max_time_step=1.0)},
+        "late_options",
+        ("error", ["speed_sweep.max_time_step = 1 s", "contact", "allowed: at most"]),
+    ),
+    "study profile missing": (
+        "late workflow options",
+        {"c.yaml": study(base_model={"irregularity": {"kind": "profile", "file": "{d}/missing.csv"}})},
+        "late_options",
+        ("error", ["base_model.irregularity.file", "missing.csv", "does not exist", "allowed: a CSV file"]),
+    ),
+    "study profile a directory": (
+        "late workflow options",
+        {"c.yaml": study(base_model={"irregularity": {"kind": "profile", "file": "/"}})},
+        "late_options",
+        ("error", ["base_model.irregularity.file", "directory"]),
+    ),
     # ---- solver regimes the numerical guards refuse
     "linear contact 1e10 at 1e-3 s": (
         "numerical guards",
@@ -339,11 +370,23 @@ def run_models_check(path):
     models.run_models(yaml.safe_load(open(path)))
 
 
+def late_options_check(path):
+    """What the workflow does with the opt-in targets' options once the config is read (common.smk)."""
+    from railtrack.io.studyconfig import load_study_config
+    from railtrack.study import config_checks, models
+    from railtrack.study.config_keys import with_defaults
+
+    config = with_defaults(load_study_config([path]))
+    config_checks.check_profile(config)
+    config_checks.check_late_options(config, models.run_models(config))
+
+
 STUDY_CALLS = {
     "config_file": config_file_check,
     "factors": factors_check,
     "speeds": speeds_check,
     "run_models": run_models_check,
+    "late_options": late_options_check,
 }
 
 

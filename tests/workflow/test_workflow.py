@@ -161,6 +161,14 @@ def test_a_configfile_overriding_one_factor_reruns_only_its_runs(smoke_study, tm
         ({"base_model": {"track": {"n_baays": 25}}}, "n_baays"),
         ({"design": {"generators": ["F=ABC", "G=ABD", "H=BCDE"], "resolution": 5}}, "resolution V (5)"),
         ({"design": {"generators": ["F=ABC", "G=ABC"]}}, "inconsistent generators"),
+        # options of the opt-in targets, refused before any job runs (railtrack.study.config_checks)
+        ({"solver_check": {"time_step": 1.0e-12}}, "solver_check.time_step = 1e-12 s: the direct run r01"),
+        ({"followup": {"grid": 100000}}, "followup.grid = 100000: the optimum search over 3 factors"),
+        ({"speed_sweep": {"max_time_step": 1.0}}, "speed_sweep.max_time_step = 1 s: a sweep step that long"),
+        (
+            {"base_model": {"irregularity": {"kind": "profile", "file": "/nonexistent/p.csv"}}},
+            "base_model.irregularity.file '/nonexistent/p.csv' does not exist",
+        ),
     ],
 )
 def test_bad_config_stops_with_the_key(tmp_path, patch, message):
