@@ -58,12 +58,12 @@ properties:
           type:
           - number
           - string
-          description: low (-1) level in the key's SI unit, or a rail name [SI unit of the key]
+          description: low (-1) level, or a rail name [SI unit of the key]
         high:
           type:
           - number
           - string
-          description: high (+1) level in the key's SI unit, or a rail name [SI unit of the key]
+          description: high (+1) level, or a rail name [SI unit of the key]
         source:
           type: string
           description: one-line source of the levels

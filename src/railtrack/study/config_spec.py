@@ -120,7 +120,7 @@ def keys_markdown() -> str:
             table = key_table(meta["by_letter"], f"{f.name}.X.")
         else:
             doc, table = meta["param"].doc, []
-        lines += [doc[0].upper() + doc[1:] + ".", "", *table, ""]
+        lines += [doc[0].upper() + doc[1:] + ".", ""] + ([*table, ""] if table else [])
     return "\n".join(lines)
 
 
