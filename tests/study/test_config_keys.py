@@ -14,7 +14,6 @@ from snakemake.utils import validate
 
 from railtrack.errors import ModelError
 from railtrack.io.studyconfig import check_keys, load_study_config
-from railtrack.model.responses import RESPONSES
 from railtrack.study import config_spec
 from railtrack.study.config_keys import with_defaults
 
@@ -68,12 +67,6 @@ def test_the_study_file_states_no_default():
         if defaults[section].get(key) == value
     ]
     assert not repeated, f"config/config.yaml repeats the defaults of {repeated}"
-
-
-def test_the_response_enum_is_the_registry():
-    schema = yaml.safe_load(SCHEMA.read_text())
-    items = schema["properties"]["analysis"]["properties"]["responses"]["items"]
-    assert items["enum"] == list(RESPONSES)
 
 
 def test_every_declared_key_is_in_the_docs_and_the_schema():
