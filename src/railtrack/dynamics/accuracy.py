@@ -44,6 +44,10 @@ MAX_ATOL_PER_DEFLECTION = 1.0e-3
 #: springs): refuse below the first (the trapezoidal rule maps such a mode to a wrong frequency and the
 #: modal and direct solvers disagree), warn below the second
 MIN_STEPS_PER_GEAR_PERIOD = (2.0, 8.0)
+#: the mode-band check runs again on the modes below this fraction of the band's top frequency
+BAND_CHECK_FRACTION = 0.75
+#: relative change of a zone maximum when the top of the band is dropped: warn above
+MAX_BAND_CHANGE = 0.01
 
 
 def _warn(message):
@@ -113,15 +117,24 @@ def _second_solution(solver, stride: int):
     comp = _strided(solver, n_full, stride)
     comp.path = _strided(path, n_full, stride)
     comp.path.dt = path.dt * stride
+    # a vehicle path holds one wheel path per wheel, each flexibility belongs to its wheel's path
+    wheel_paths = getattr(path, "paths", None)
+    if wheel_paths is not None:
+        comp.path.paths = [_strided(p, n_full, stride) for p in wheel_paths]
+        for p in comp.path.paths:
+            p.dt = comp.path.dt
+    own = comp.path.paths if wheel_paths is not None else [comp.path] * len(solver.flexes)
     comp.flexes = [_strided(f, n_full, stride) for f in solver.flexes]
-    for f in comp.flexes:
-        f.path = comp.path
+    for f, p in zip(comp.flexes, own):
+        f.path = p
     comp.flex = comp.flexes[0]
     comp.info = {}
     s = solver.model.solver
     if s.method == "modal" and s.integrator == "lsoda":
         comp.model = dataclasses.replace(solver.model, solver=dataclasses.replace(s, integrator="exponential"))
-    return comp.run()
+    with warnings.catch_warnings():  # the regime warnings at twice the step are the check's to judge, not the run's
+        warnings.simplefilter("ignore", RailtrackAccuracyWarning)
+        return comp.run()
 
 
 def _zone_maxima(result, sections) -> dict:
@@ -129,7 +142,8 @@ def _zone_maxima(result, sections) -> dict:
 
     result.sections = sections
     _, _, in_zone = zone(result)
-    out = {"contact_force": float(np.max(result.contact_force[in_zone]))}
+    forces = result.contact_force if result.vehicle is None else result.vehicle["contact_force"]  # every wheel
+    out = {"contact_force": float(np.max(forces[in_zone]))}
     for name, (_, arr) in zone_histories(result).items():
         out[name] = float(np.max(arr[in_zone]))
     return out
@@ -141,7 +155,16 @@ def check_second_solution(solver, result) -> dict:
     sections = result.sections
     first = _zone_maxima(result, sections)
     lsoda = solver.model.solver.method == "modal" and solver.model.solver.integrator == "lsoda"
-    other = _zone_maxima(_second_solution(solver, 1 if lsoda else 2), sections)
+    h = solver.path.dt
+    try:
+        other = _zone_maxima(_second_solution(solver, 1 if lsoda else 2), sections)
+    except NumericalGuardError as exc:  # twice the step is outside a regime the run itself is barely inside
+        result.info["accuracy_time"] = time.perf_counter() - t0
+        _warn(
+            f"the second solution at twice the step was refused ({exc}): the step error of this run cannot be "
+            f"estimated; use solver.time_step <= {h / 2:.3g} s"
+        )
+        return {"accuracy_step_error": math.nan, "accuracy_step_error_response": "refused at twice the step"}
     diff = {k: abs(first[k] - other[k]) / max(abs(first[k]), 1e-300) for k in first}
     worst = max(diff, key=diff.get)
     result.info["accuracy_time"] = time.perf_counter() - t0
@@ -157,7 +180,6 @@ def check_second_solution(solver, result) -> dict:
         return info
     err = {k: v / 3.0 for k, v in diff.items()}  # second order: e(h) = |M_h - M_2h| / (2^2 - 1)
     info = {"accuracy_step_error": err[worst], "accuracy_step_error_response": worst}
-    h = solver.path.dt
     if not math.isfinite(err[worst]) or diff[worst] > MAX_ASYMPTOTIC_DIFFERENCE:
         _warn(
             f"the same run at twice the step differs by {100 * diff[worst]:.3g} % in the zone maximum of {worst} "
@@ -170,5 +192,65 @@ def check_second_solution(solver, result) -> dict:
             f"the step error of the zone maximum of {worst} is about {100 * err[worst]:.3g} % (the same run at "
             f"twice the step gives {other[worst]:.6g} against {first[worst]:.6g}; second order): solver.time_step = "
             f"{h:.3g} s is too coarse for this run; use solver.time_step <= {h / 2:.3g} s"
+        )
+    return info
+
+
+def _reduced_band(basis, fraction: float):
+    """The modes of ``basis`` below ``fraction`` of its top frequency (None if that leaves none or all)."""
+    f = basis.frequencies
+    keep = f <= fraction * f.max()
+    if not keep.any() or keep.all():
+        return None
+    return dataclasses.replace(
+        basis, lam=basis.lam[keep], phi=basis.phi[:, keep], a=basis.a[keep], weight=basis.weight[keep]
+    )
+
+
+def check_mode_band(solver, result) -> dict:
+    """The same run on the modes below :data:`BAND_CHECK_FRACTION` of the band's top (their residual terms
+    recomputed for the reduced band), compared with the run; warn above :data:`MAX_BAND_CHANGE` naming
+    ``solver.n_modes`` / ``solver.max_frequency``.
+
+    The modes of a track converge in clusters (the sleepers' bending modes), not monotonically, so the change is
+    an indicator of the band's error, not a Richardson estimate: measured against the direct solver (no
+    truncation) on a 12-bay soft-centre track, sigma_B is off by 1.3 % at 30 pairs and 1.0 % at 40, 0.3 % at
+    60 (docs/guards.md)."""
+    t0 = time.perf_counter()
+    s = solver.model.solver
+    reduced = _reduced_band(solver.basis, BAND_CHECK_FRACTION)
+    if reduced is None:
+        return {}
+    sections = result.sections
+    lsoda = s.integrator == "lsoda"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RailtrackAccuracyWarning)
+        # LSODA is compared on the exponential integrator at both bands (its own error is the other check's)
+        full = _zone_maxima(_second_solution(solver, 1), sections) if lsoda else _zone_maxima(result, sections)
+        comp = copy.copy(solver)
+        comp.info = {}
+        if lsoda:
+            comp.model = dataclasses.replace(solver.model, solver=dataclasses.replace(s, integrator="exponential"))
+        comp.use_basis(reduced)
+        other = _zone_maxima(comp.run(), sections)
+    diff = {k: abs(full[k] - other[k]) / max(abs(full[k]), 1e-300) for k in full}
+    worst = max(diff, key=diff.get)
+    f_top = float(solver.basis.frequencies.max())
+    info = {
+        "accuracy_band_change": diff[worst],
+        "accuracy_band_change_response": worst,
+        "accuracy_band_check_frequency": float(reduced.frequencies.max()),
+        "accuracy_band_time": time.perf_counter() - t0,
+    }
+    if diff[worst] > MAX_BAND_CHANGE or not math.isfinite(diff[worst]):
+        key = (
+            f"solver.max_frequency (now {s.max_frequency:g} Hz; use {1.5 * s.max_frequency:.4g})"
+            if s.max_frequency is not None
+            else f"solver.n_modes (now {solver.basis.n_pairs:g} pairs; use {math.ceil(1.5 * s.n_modes)})"
+        )
+        _warn(
+            f"the mode band may truncate the response: dropping its top ({info['accuracy_band_check_frequency']:.4g}"
+            f" to {f_top:.4g} Hz) changes the zone maximum of {worst} by {100 * diff[worst]:.3g} % ({other[worst]:.6g}"
+            f" against {full[worst]:.6g}), more than {100 * MAX_BAND_CHANGE:g} %; widen the band: {key}, and compare"
         )
     return info

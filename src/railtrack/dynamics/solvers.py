@@ -107,7 +107,10 @@ class SecondSolution:
     """A single-wheel solver checked after its run by a cheap second solution (:mod:`railtrack.dynamics.accuracy`)."""
 
     def check_accuracy(self, result) -> dict:
-        return accuracy.check_second_solution(self, result)
+        info = accuracy.check_second_solution(self, result)
+        if hasattr(self, "use_basis"):  # a modal solver that can run on a reduced band: check the band too
+            info.update(accuracy.check_mode_band(self, result))
+        return info
 
 
 @register_solver
@@ -128,10 +131,17 @@ class ModalSolver(SecondSolution, Solver):
 
     def __init__(self, track, path, model, contact, info, ops, flexes):
         super().__init__(track, path, model, contact, info, ops, flexes)
-        flex = self.flex
-        s = model.solver
-        self.basis = mb = track_modes(track, model, info)
+        mb = track_modes(track, model, info)
         t = _time.perf_counter()
+        self.use_basis(mb)
+        self.accel_form = contact.rigid and not self.residual_contact
+        info["precompute_time"] = _time.perf_counter() - t
+
+    def use_basis(self, mb):
+        """Everything the run takes from the modal basis ``mb``: its residual terms and stress operators (also
+        the reduced band of :func:`railtrack.dynamics.accuracy.check_mode_band`)."""
+        flex, path, ops, s = self.flex, self.path, self.ops, self.model.solver
+        self.basis = mb
         self.chunk = max(64, self.CHUNK_BYTES // (16 * len(mb.lam)))
         self.residual = s.residual
         # the paper's hybrid (solver.residual_interaction = false): residual terms in the stresses, not the contact
@@ -143,10 +153,8 @@ class ModalSolver(SecondSolution, Solver):
             self.g_res = flex.point(self.G_blocks) + path.g_elem
         else:
             self.g_res = path.g_elem.copy()
-        self.accel_form = contact.rigid and not self.residual_contact
         # modal stress operators: sigma = Re(z . SZ) + Re(g . SV) F (see _stresses)
         self.SZ, self.SV = modal_stress_operators(mb, ops)
-        info["precompute_time"] = _time.perf_counter() - t
 
     def guard(self):
         info = guards.check_modal_step(self)  # refuses an unstable step or coupled model

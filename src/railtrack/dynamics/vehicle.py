@@ -37,7 +37,7 @@ from railtrack.dynamics.contact import ContactLaw
 from railtrack.dynamics.methods import Solver, register_solver
 from railtrack.dynamics.path import WheelPath, chunks, contact_vectors
 from railtrack.dynamics.result import InteractionResult
-from railtrack.dynamics.solvers import modal_stress_operators, track_modes
+from railtrack.dynamics.solvers import SecondSolution, modal_stress_operators, track_modes
 from railtrack.dynamics.stresses import section_histories
 from railtrack.errors import ModelError
 from railtrack.model.typed import Model, model_from_validated
@@ -238,7 +238,7 @@ class VehicleSolver(Solver):
 
 
 @register_solver
-class VehicleModal(VehicleSolver):
+class VehicleModal(SecondSolution, VehicleSolver):
     """Exponential modal stepping with several contact points (see the module docstring)."""
 
     method = "modal"
@@ -369,7 +369,7 @@ class VehicleModal(VehicleSolver):
 
 
 @register_solver
-class VehicleDirect(VehicleSolver):
+class VehicleDirect(SecondSolution, VehicleSolver):
     """Newmark average acceleration on the full FE model with several contact points."""
 
     method = "direct"
