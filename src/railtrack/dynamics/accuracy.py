@@ -45,7 +45,7 @@ MAX_ATOL_PER_DEFLECTION = 1.0e-3
 #: modal and direct solvers disagree), warn below the second
 MIN_STEPS_PER_GEAR_PERIOD = (2.0, 8.0)
 #: the mode-band check runs again on the modes below this fraction of the band's top frequency
-BAND_CHECK_FRACTION = 0.75
+BAND_CHECK_FRACTION = 0.8
 #: relative change of a zone maximum when the top of the band is dropped: warn above
 MAX_BAND_CHANGE = 0.01
 
@@ -207,50 +207,168 @@ def _reduced_band(basis, fraction: float):
     )
 
 
-def check_mode_band(solver, result) -> dict:
-    """The same run on the modes below :data:`BAND_CHECK_FRACTION` of the band's top (their residual terms
-    recomputed for the reduced band), compared with the run; warn above :data:`MAX_BAND_CHANGE` naming
-    ``solver.n_modes`` / ``solver.max_frequency``.
+def _stress_zone_maxima(result, extra=None) -> dict:
+    """Zone maxima of the bending stresses (sigma_A, sigma_B, sigma_C; not the pad force, whose series through
+    the stiff pad converges too slowly to judge it: 1.2 % estimated, 0.1 % true on the centre-point track), of
+    ``result.histories`` (+ ``extra`` histories of the same shape)."""
+    from railtrack.dynamics.stresses import section_columns, zone, zone_histories
+    from railtrack.model.responses import RESPONSES, STRESSES
 
-    The modes of a track converge in clusters (the sleepers' bending modes), not monotonically, so the change is
-    an indicator of the band's error, not a Richardson estimate: measured against the direct solver (no
-    truncation) on a 12-bay soft-centre track, sigma_B is off by 1.3 % at 30 pairs and 1.0 % at 40, 0.3 % at
-    60 (docs/guards.md)."""
+    _, _, in_zone = zone(result)
+    out = {}
+    for name, (idx, arr) in zone_histories(result).items():
+        if name not in STRESSES:
+            continue
+        if extra is not None:
+            arr = arr + extra[name][:, section_columns(result, RESPONSES[name].dimension, idx)]
+        out[name] = float(np.max(arr[in_zone]))
+    return out
+
+
+def check_mode_band(solver, result) -> dict:
+    """Two a-posteriori checks of the mode band; warn above :data:`MAX_BAND_CHANGE` naming ``solver.n_modes`` /
+    ``solver.max_frequency`` and a value to use.
+
+    - **beyond the band**: the response of the modes beyond the band that the residual terms (quasi-static)
+      leave out, from the next two terms of their receptance (:func:`beyond_band_stresses`; no modes beyond the
+      band needed, a few solves with the factorised K): the change of each stress's zone maximum;
+    - **top of the band** (single-wheel modal solver): the same run on the modes below
+      :data:`BAND_CHECK_FRACTION` of the band's top, their residual terms recomputed: the change of each zone
+      maximum. A track's modes come in clusters (the sleepers' bending modes), so a cluster at the top of the
+      band that the quasi-static residual cannot stand for shows here and not in the series.
+
+    Measured against the direct solver (no truncation) on a 12-bay soft-centre track (docs/guards.md): sigma_B
+    off by 1.3 % at 30 pairs (beyond the band: 2.5 %) and 1.0 % at 40 (top of the band: 1.7 %); 0.45 % at 80
+    pairs (0.38 % and 0.67 %: quiet).
+    """
     t0 = time.perf_counter()
     s = solver.model.solver
-    reduced = _reduced_band(solver.basis, BAND_CHECK_FRACTION)
-    if reduced is None:
+    first = _stress_zone_maxima(result)
+    if not s.residual:  # the kept modes alone: the truncation warning of the run says more (run.py)
         return {}
-    sections = result.sections
+    beyond = _stress_zone_maxima(result, beyond_band_stresses(solver, result))
+    change = {k: abs(beyond[k] - first[k]) / max(abs(first[k]), 1e-300) for k in first}
+    worst = max(change, key=change.get)
+    info = {"accuracy_beyond_band_change": change[worst], "accuracy_beyond_band_change_response": worst}
+    f_top = float(solver.basis.frequencies.max())
+    key = (
+        f"solver.max_frequency (now {s.max_frequency:g} Hz; use {1.5 * s.max_frequency:.4g})"
+        if s.max_frequency is not None
+        else f"solver.n_modes (now {solver.basis.n_pairs:g} pairs; use {math.ceil(1.5 * s.n_modes)})"
+    )
+    if change[worst] > MAX_BAND_CHANGE or not math.isfinite(change[worst]):
+        _warn(
+            f"the mode band (to {f_top:.4g} Hz) may truncate the response: the modes beyond it respond dynamically, "
+            f"not only quasi-statically as the residual terms take them; their next terms change the zone maximum "
+            f"of {worst} by {100 * change[worst]:.3g} % ({beyond[worst]:.6g} against {first[worst]:.6g}), more than "
+            f"{100 * MAX_BAND_CHANGE:g} %; widen the band: {key}, and compare"
+        )
+    reduced = _reduced_band(solver.basis, BAND_CHECK_FRACTION) if hasattr(solver, "use_basis") else None
+    if reduced is not None:
+        info.update(_check_band_top(solver, result, reduced, first, key))
+    info["accuracy_band_time"] = time.perf_counter() - t0
+    return info
+
+
+def _check_band_top(solver, result, reduced, first, key) -> dict:
+    """The run again on the ``reduced`` band (:func:`check_mode_band`), compared with the run's maxima ``first``."""
+    s = solver.model.solver
     lsoda = s.integrator == "lsoda"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RailtrackAccuracyWarning)
-        # LSODA is compared on the exponential integrator at both bands (its own error is the other check's)
-        full = _zone_maxima(_second_solution(solver, 1), sections) if lsoda else _zone_maxima(result, sections)
+        if lsoda:  # LSODA's own error is the second solution's to judge: the exponential integrator at both bands
+            first = _stress_zone_maxima(_second_solution(solver, 1))
         comp = copy.copy(solver)
         comp.info = {}
         if lsoda:
             comp.model = dataclasses.replace(solver.model, solver=dataclasses.replace(s, integrator="exponential"))
         comp.use_basis(reduced)
-        other = _zone_maxima(comp.run(), sections)
-    diff = {k: abs(full[k] - other[k]) / max(abs(full[k]), 1e-300) for k in full}
+        other = comp.run()
+    other.sections = result.sections
+    other = _stress_zone_maxima(other)
+    diff = {k: abs(first[k] - other[k]) / max(abs(first[k]), 1e-300) for k in first}
     worst = max(diff, key=diff.get)
-    f_top = float(solver.basis.frequencies.max())
-    info = {
-        "accuracy_band_change": diff[worst],
-        "accuracy_band_change_response": worst,
-        "accuracy_band_check_frequency": float(reduced.frequencies.max()),
-        "accuracy_band_time": time.perf_counter() - t0,
-    }
+    f_check, f_top = float(reduced.frequencies.max()), float(solver.basis.frequencies.max())
     if diff[worst] > MAX_BAND_CHANGE or not math.isfinite(diff[worst]):
-        key = (
-            f"solver.max_frequency (now {s.max_frequency:g} Hz; use {1.5 * s.max_frequency:.4g})"
-            if s.max_frequency is not None
-            else f"solver.n_modes (now {solver.basis.n_pairs:g} pairs; use {math.ceil(1.5 * s.n_modes)})"
-        )
         _warn(
-            f"the mode band may truncate the response: dropping its top ({info['accuracy_band_check_frequency']:.4g}"
-            f" to {f_top:.4g} Hz) changes the zone maximum of {worst} by {100 * diff[worst]:.3g} % ({other[worst]:.6g}"
-            f" against {full[worst]:.6g}), more than {100 * MAX_BAND_CHANGE:g} %; widen the band: {key}, and compare"
+            f"the mode band may truncate the response: dropping its top ({f_check:.4g} to {f_top:.4g} Hz) changes "
+            f"the zone maximum of {worst} by {100 * diff[worst]:.3g} % ({other[worst]:.6g} against "
+            f"{first[worst]:.6g}), more than {100 * MAX_BAND_CHANGE:g} %; widen the band: {key}, and compare"
         )
-    return info
+    return {
+        "accuracy_band_top_change": diff[worst],
+        "accuracy_band_top_change_response": worst,
+        "accuracy_band_check_frequency": f_check,
+    }
+
+
+def _beyond_band(solver, op, KD):
+    """(A1, A2), each (n_dof, n_sec): the stresses of the modes beyond the band that the residual terms leave
+    out are A1^T p' + A2^T p'' for the wheel load p(t) on the DOFs; ``op`` the stress rows (D, V), ``KD`` = K^-1 D^T.
+
+    The receptance H(s) = sum_all weight phi phi^T / (a (s - lam)) expands about s = 0 as
+    -sum phi phi^T / (a lam) - s sum phi phi^T / (a lam^2) - s^2 sum phi phi^T / (a lam^3), and exactly as
+    K^-1 - s K^-1 C K^-1 + s^2 (K^-1 C K^-1 C K^-1 - K^-1 M K^-1): the sums over all modes are known without
+    the modes. With G_res (the residual flexibility), R1 = K^-1 C K^-1 - sum_kept phi phi^T / (a lam^2) and
+    R2 = K^-1 M K^-1 - K^-1 C K^-1 C K^-1 - sum_kept phi phi^T / (a lam^3), the modes beyond the band respond
+    u = G_res p - R1 p' - R2 p'' + ..., u' = G_res p' - R1 p'' + ...; the run keeps D G_res p, so
+    A1 = -R1 D^T + G_res V^T and A2 = -R2 D^T - R1 V^T.
+    """
+    track, mb = solver.track, solver.basis
+    solve = track.K_factor.solve
+
+    def kept(X, power):  # sum_kept weight Re(phi phi^T X / (a lam^power))
+        return ((mb.phi * (mb.weight / (mb.a * mb.lam**power))) @ (mb.phi.T @ X)).real
+
+    def flexibilities(X, KX):  # G_res X, R1 X, R2 X for X (n_dof, n_sec) with KX = K^-1 X
+        CKX = solve(track.C @ KX)
+        R1 = CKX - kept(X, 2)
+        R2 = solve(track.M @ KX) - solve(track.C @ CKX) - kept(X, 3)
+        return KX + kept(X, 1), R1, R2
+
+    _, R1D, R2D = flexibilities(op.D.T.toarray(), KD)
+    A1, A2 = -R1D, -R2D
+    if op.V.nnz:
+        VT = op.V.T.toarray()
+        G_V, R1V, _ = flexibilities(VT, solve(VT))
+        A1, A2 = A1 + G_V, A2 - R1V
+    return A1, A2
+
+
+def beyond_band_stresses(solver, result) -> dict:
+    """The bending stresses of the modes beyond the band that the residual terms leave out: -D (R1 p' + R2 p'')
+    (:func:`_beyond_band`) with the wheel loads p(t) = N(X(t)) F(t) of every wheel, histories like the run's."""
+    from railtrack.dynamics.stresses import section_histories
+
+    h = solver.path.dt
+    wheel_paths = getattr(solver.path, "paths", [solver.path])
+    forces = result.contact_force[:, None] if result.vehicle is None else result.vehicle["contact_force"]
+    out = {}
+    from railtrack.model.responses import STRESSES
+
+    for name, op in solver.ops.items():
+        if name.partition(":")[0] not in STRESSES:
+            continue
+        A1, A2 = _beyond_band(solver, op, solver.flex.Kinv_DT[name])
+        e = 0.0
+        for i, path in enumerate(wheel_paths):
+            F = forces[:, i]
+            dF = np.gradient(F, h)
+            d2F = np.gradient(dF, h)
+            v = np.gradient(path.x, h)  # the speed, 0 once the wheel stands at its exit
+
+            def along(X, shape):
+                return np.einsum("kjs,kj->ks", X[path.dofs], shape)
+
+            # p' = v N' F + N F', p'' = v^2 N'' F + 2 v N' F' + N F''
+            e = e + (v * F)[:, None] * along(A1, path.dN) + dF[:, None] * along(A1, path.N)
+            e = e + (v * v * F)[:, None] * along(A2, path.d2N)
+            e = e + (2 * v * dF)[:, None] * along(A2, path.dN) + d2F[:, None] * along(A2, path.N)
+        out[name] = e
+    if result.vehicle is None:
+        side = solver.flex.side
+    else:
+        from railtrack.dynamics.vehicle import _rail_side
+
+        side = _rail_side(solver.track, solver.path, solver.flex.bays)
+    return section_histories(out, side)

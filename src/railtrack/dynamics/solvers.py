@@ -108,7 +108,7 @@ class SecondSolution:
 
     def check_accuracy(self, result) -> dict:
         info = accuracy.check_second_solution(self, result)
-        if hasattr(self, "use_basis"):  # a modal solver that can run on a reduced band: check the band too
+        if hasattr(self, "basis"):  # a modal solver: check its mode band too
             info.update(accuracy.check_mode_band(self, result))
         return info
 
