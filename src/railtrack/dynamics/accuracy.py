@@ -277,7 +277,9 @@ def _check_band_top(solver, result, reduced, first, key) -> dict:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RailtrackAccuracyWarning)
         if lsoda:  # LSODA's own error is the second solution's to judge: the exponential integrator at both bands
-            first = _stress_zone_maxima(_second_solution(solver, 1))
+            exponential = _second_solution(solver, 1)
+            exponential.sections = result.sections
+            first = _stress_zone_maxima(exponential)
         comp = copy.copy(solver)
         comp.info = {}
         if lsoda:

@@ -9,6 +9,7 @@ strings).
 
 from __future__ import annotations
 
+import copy
 from pathlib import Path
 
 import yaml
@@ -17,6 +18,7 @@ from railtrack.errors import ModelError
 from railtrack.io.atomic import write_text
 from railtrack.io.yaml12 import Yaml12Loader
 from railtrack.model.files import read_text_file
+from railtrack.model.inert import warn_inert_file_keys
 from railtrack.model.parameters import set_value
 from railtrack.model.typed import Model, parse_model
 
@@ -89,37 +91,48 @@ def parse_yaml(text: str, what: str):
 
 def read_yaml(path, what: str = "file"):
     """Read a YAML file strictly: a regular, readable, text file of at most MAX_BYTES, no repeated keys."""
+    return _read_yaml_text(path, what)[1]
+
+
+def _read_yaml_text(path, what: str):
+    """(text, data) of a YAML file read as :func:`read_yaml` does."""
     label = f"{what} {Path(path)}"
     text = read_text_file(path, label, MAX_BYTES, "YAML file")
     if "\x00" in text:
         raise ModelError(f"{label} is not a text file (it holds NUL bytes)")
-    return parse_yaml(text, label)
+    return text, parse_yaml(text, label)
 
 
 def read_model(path, overrides=()) -> Model:
     """Read a YAML model file, apply ``overrides`` [(dotted key, value), ...], then parse and validate
-    it once into the typed :class:`~railtrack.model.typed.Model`.
+    it once into the typed :class:`~railtrack.model.typed.Model`. Keys the file sets that the model's own
+    options ignore are warned about by name (:func:`railtrack.model.inert.warn_inert_file_keys`; in a file
+    railtrack wrote, which holds every key, only those set away from their default).
 
     A relative ``irregularity.file`` is taken relative to the model file's directory (the profile is
     read when the model is parsed). An empty file (or one holding only comments) is refused: write ``{}`` to run the
     default model on purpose. Errors name the file, the key and, where the bad value came from
     ``overrides``, the override.
     """
-    data = read_yaml(path, "model file")
+    text, data = _read_yaml_text(path, "model file")
     if data is None:
         raise ModelError(f"model file {path} is empty; write {{}} in it to run the default model on purpose")
     irr = data.get("irregularity") if isinstance(data, dict) else None
     if isinstance(irr, dict) and isinstance(irr.get("file"), str):  # a profile file relative to the model file
         irr["file"] = str(Path(path).parent / Path(irr["file"]).expanduser())  # an absolute one stays as it is
+    written = copy.deepcopy(data)  # the file's own keys, before the overrides
     for key, value in overrides:
         data = set_value(data, key, value)
     try:
-        return parse_model(data)
+        model = parse_model(data)
     except ModelError as exc:
         # a bad value that came from an override is the override's fault, not the file's: say so
         blamed = [f"{key}={value!r}" for key, value in overrides if key in str(exc)]
         where = f"{path} with the override {', '.join(blamed)}" if blamed else f"{path}"
         raise ModelError(f"{where}: {exc}") from None
+    # keys the file sets that the model's options ignore: a warning (an override on one is refused, cli.py)
+    warn_inert_file_keys(model, written, f"model file {path}", only_changed=text.startswith(MODEL_HEADER))
+    return model
 
 
 def load_model(path, overrides=()) -> dict:

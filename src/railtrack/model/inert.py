@@ -4,14 +4,22 @@ and excitations outside the wheel's path.
 A value set on a key that the chosen options never read (a bogie key without a bogie, the pad width of point
 pads, the contact stiffness of a Hertz contact) changes nothing: a study factor on it has an effect of exactly
 0 and an override on it silently does nothing. :func:`inert_reason` says why a key is ignored by a parsed
-model; :func:`check_overrides` refuses ``--set`` overrides on such keys and :func:`check_factor_keys` study
-factors on them and on numerical settings (the time step, tolerances). An irregularity that never reaches the
+model; :func:`check_overrides` refuses ``--set`` overrides on such keys, :func:`check_factor_keys` study
+factors on them and on numerical settings (the time step, tolerances), and :func:`warn_inert_file_keys` warns
+about such keys written in a model file (a warning: a model file may carry a spare key). An irregularity that never reaches the
 wheel's path is refused by :func:`railtrack.dynamics.guards.check_excitation_reaches` (it needs the path).
 """
 
 from __future__ import annotations
 
+import warnings
+
 from railtrack.errors import ModelError
+
+
+class RailtrackInertKeyWarning(UserWarning):
+    """A model file sets a key that the model's own options ignore."""
+
 
 #: numerical settings: a study factor on one measures the discretisation error, not the track
 NUMERICAL_KEYS = {
@@ -54,6 +62,10 @@ def inert_reason(model, key: str) -> str | None:
         return f"solver.method = {s.method} (only the modal method reads it)"
     if key == "solver.n_modes" and s.max_frequency is not None:
         return "solver.max_frequency is set and overrides it"
+    if key in ("solver.periodic_samples", "solver.periodic_bays") and s.method != "periodic":
+        return f"solver.method = {s.method} (only the periodic method reads it)"
+    if key in ("solver.time_step", "solver.start", "solver.ramp_length") and s.method == "periodic":
+        return "solver.method = periodic (the steady state has no time stepping, start or load ramp)"
     if key == "solver.ramp_length" and s.start != "ramp":
         return f"solver.start = {s.start} (only the load ramp reads it)"
     if key == "track.sleeper.elements_per_segment" and t.sleeper.model != "beam":
@@ -92,3 +104,39 @@ def check_factor_keys(model, factors: dict) -> None:
                 f"factors.{letter}.key = {key!r} has no effect in this study's models: {reason}; its effect would "
                 "come out exactly 0; change that option in base_model or choose another key"
             )
+
+
+def dotted_keys(data, prefix: str = "") -> dict:
+    """``{dotted key: value}`` of the leaves of a nested mapping (lists are leaves)."""
+    out = {}
+    for k, v in data.items() if isinstance(data, dict) else ():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict) and v:
+            out.update(dotted_keys(v, key + "."))
+        else:
+            out[key] = v
+    return out
+
+
+def warn_inert_file_keys(model, data: dict, where: str, only_changed: bool = False) -> list[str]:
+    """Warn, naming each key and why, about keys set in a model file (``data``, as read) that ``model`` ignores.
+
+    ``only_changed``: a file railtrack wrote holds every key with its value; warn only about those set away from
+    their default there. Returns the keys warned about.
+    """
+    from railtrack.model.typed import parse_model
+
+    keys = dotted_keys(data)
+    if only_changed:
+        defaults = dotted_keys(parse_model({}).to_dict())
+        keys = {k: v for k, v in keys.items() if k not in defaults or defaults[k] != v}
+    bad = [(k, r) for k in keys if (r := inert_reason(model, k))]
+    if bad:
+        warnings.warn(
+            f"{where} sets keys that have no effect in this model: "
+            + "; ".join(f"{k} ({r})" for k, r in bad)
+            + ": change that option too, or delete the key",
+            RailtrackInertKeyWarning,
+            stacklevel=3,
+        )
+    return [k for k, _ in bad]
