@@ -57,8 +57,8 @@ def run_case(case: str) -> str:
             return "lost"
         if "Traceback" in text or p.returncode not in (0, 2):
             return "traceback"
-        if outcome == "ok":
-            return "clear" if p.returncode == 0 else "wrong"
+        if outcome in ("ok", "warn"):  # a warning case: runs, and names the key on stderr
+            return "clear" if p.returncode == 0 and words_ok(text, words) else "wrong"
         if p.returncode == 0:
             return "wrong"
         return "clear" if words_ok(text, words) else "wrong"

@@ -3,7 +3,8 @@
 
 A case is ``(category, files, argv, expect)``: ``files`` {name: text or bytes} written to a
 scratch folder, ``argv`` the ``railtrack`` arguments (``{d}`` = that folder), ``expect`` either
-``("error", [words in the message])`` (exit code 2, no traceback) or ``("ok", [])``. Study-level
+``("error", [words in the message])`` (exit code 2, no traceback), ``("warn", [words in the warning])``
+(exit code 0, the words on stderr; :mod:`bad_warnings`) or ``("ok", [])``. Study-level
 cases (``argv`` a callable name) call :mod:`railtrack.study.models` (or :mod:`railtrack.study.speed_sweep`) with the config file instead.
 """
 
@@ -307,8 +308,10 @@ CASES = {
 
 
 from bad_run_files import RUN_FILE_CASES, every_key_cases  # noqa: E402
+from bad_warnings import WARNING_CASES  # noqa: E402
 
 CASES.update(RUN_FILE_CASES)
+CASES.update(WARNING_CASES)
 CASES.update(every_key_cases())
 
 

@@ -27,8 +27,9 @@ def test_bad_input_gets_a_message(case, tmp_path, capsys):
     err = capsys.readouterr().err
     assert "Traceback" not in err
     assert {k: v for k, v in snapshot(tmp_path).items() if k in before} == before  # nothing lost
-    if outcome == "ok":
+    if outcome in ("ok", "warn"):
         assert code == 0, err
+        assert words_ok(err, words), err  # a warning names the key and why
         return
     assert code == 2, err
     assert err.startswith("railtrack: error:") or "\nrailtrack: error:" in err, err
