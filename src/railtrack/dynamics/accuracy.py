@@ -2,7 +2,8 @@
 
 The guards of :mod:`railtrack.dynamics.guards` check the regimes they know (step against the contact
 resonance, the irregularity, the rail mesh; the mode band; stability). A solver can leave its accuracy
-regime in ways no list foresees, so after every modal run a second solution is computed and compared:
+regime in ways no list foresees, so after every run of a finite track (one wheel or the wheels of a vehicle,
+modal or direct) a second solution is computed and compared:
 
 - **exponential integrator and direct (Newmark) solver**: the same run at twice the step (every other step of the same path, so
   no new flexibilities: about half the solve's cost). Both integrators are second order, so the error of
@@ -12,6 +13,11 @@ regime in ways no list foresees, so after every modal run a second solution is c
 - **LSODA**: the exponential integrator on the same time grid (an independent second solver). If a
   zone maximum differs by more than :data:`MAX_SOLVER_DIFFERENCE`: a warning naming ``solver.rtol`` and
   ``solver.atol``.
+
+After a modal run with the residual terms, :func:`check_mode_band` checks the mode band twice: the response of the
+modes beyond the band that the residual terms leave out (the next terms of their receptance, no new modes), and
+(one wheel) the same run on the lower 0.8 of the band. Above :data:`MAX_BAND_CHANGE`: a warning naming
+``solver.n_modes`` / ``solver.max_frequency``. The checks run on copies of the solver: the run's numbers are untouched.
 
 Before the run, :func:`check_lsoda_tolerances` bounds ``solver.atol`` by the static wheel displacement
 and :func:`check_running_gear` refuses a primary suspension the step cannot follow. The figures land in
@@ -238,8 +244,8 @@ def check_mode_band(solver, result) -> dict:
       band that the quasi-static residual cannot stand for shows here and not in the series.
 
     Measured against the direct solver (no truncation) on a 12-bay soft-centre track (docs/guards.md): sigma_B
-    off by 1.3 % at 30 pairs (beyond the band: 2.5 %) and 1.0 % at 40 (top of the band: 1.7 %); 0.45 % at 80
-    pairs (0.38 % and 0.67 %: quiet).
+    off by 1.3 % at 30 pairs (beyond the band: 2.5 %) and 1.0 % at 40 (top of the band: 3.3 %); 0.45 % at 80
+    pairs (0.38 % and 0.66 %: quiet).
     """
     t0 = time.perf_counter()
     s = solver.model.solver

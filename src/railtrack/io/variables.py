@@ -110,6 +110,12 @@ def variables_markdown() -> str:
         "error of the kept modes (1e-16..2e-13 from either Arnoldi method, at most 1e-5 from `reduced`), and,",
         "for `reduced`, `info_modal_undamped_modes`, the size of its undamped basis",
         "([model.md](model.md), modes and modal superposition).",
+        "The a-posteriori checks after a full run ([guards.md](guards.md)) leave their estimates as",
+        "`info_accuracy_step_error` (the second solution at twice the step; every finite-track run, one wheel",
+        "or a vehicle) or `info_accuracy_lsoda_vs_exponential`, and, after a modal run with the residual terms,",
+        "`info_accuracy_beyond_band_change` (the modes beyond the band) and `info_accuracy_band_top_change`",
+        "(the run on the modes below `info_accuracy_band_check_frequency`), each relative to the zone maximum",
+        "it names in the `..._response` attribute.",
         "",
     ]
     return "\n".join(lines)
