@@ -48,3 +48,18 @@ def small(**changes) -> str:
 def study(**changes) -> str:
     """The small study config as YAML text with changes."""
     return _changed(STUDY, changes)
+
+
+def accuracy_run(base: dict, **solver):
+    """``simulate`` of a copy of ``base`` with ``solver`` keys changed: (result, the accuracy warnings' texts)."""
+    import warnings
+
+    from railtrack.dynamics.guards import RailtrackAccuracyWarning
+    from railtrack.dynamics.run import simulate
+
+    m = copy.deepcopy(base)
+    m["solver"] = {**m.get("solver", {}), **solver}
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = simulate(m)
+    return result, [str(w.message) for w in caught if issubclass(w.category, RailtrackAccuracyWarning)]

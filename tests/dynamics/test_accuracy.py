@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import copy
-import warnings
 
 import pytest
+from small_models import accuracy_run
 
 from railtrack.dynamics.accuracy import MAX_STEP_ERROR
 from railtrack.dynamics.guards import NumericalGuardError, RailtrackAccuracyWarning
@@ -23,12 +23,7 @@ SMALL = {
 
 
 def _run(**solver):
-    m = copy.deepcopy(SMALL)
-    m["solver"].update(solver)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        result = simulate(m)
-    return result, [str(w.message) for w in caught if issubclass(w.category, RailtrackAccuracyWarning)]
+    return accuracy_run(SMALL, **solver)
 
 
 @pytest.fixture(scope="module")

@@ -2,15 +2,11 @@
 
 from __future__ import annotations
 
-import copy
-import warnings
-
 import numpy as np
 import pytest
+from small_models import accuracy_run
 
 from railtrack.dynamics.accuracy import MAX_BAND_CHANGE
-from railtrack.dynamics.guards import RailtrackAccuracyWarning
-from railtrack.dynamics.run import simulate
 from railtrack.dynamics.stresses import maxima
 
 # 12 bays on a soft centre (the study's r06-like corner: ballast 1e7 N/m^2 at the centre, 8e7 at the ends)
@@ -23,12 +19,7 @@ SOFT_CENTRE = {
 
 
 def _run(**solver):
-    m = copy.deepcopy(SOFT_CENTRE)
-    m["solver"].update(solver)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        result = simulate(m)
-    return result, [str(w.message) for w in caught if issubclass(w.category, RailtrackAccuracyWarning)]
+    return accuracy_run(SOFT_CENTRE, **solver)
 
 
 @pytest.fixture(scope="module")

@@ -2,14 +2,10 @@
 
 from __future__ import annotations
 
-import copy
-import warnings
-
 import pytest
+from small_models import accuracy_run
 
 from railtrack.dynamics.accuracy import MAX_STEP_ERROR
-from railtrack.dynamics.guards import RailtrackAccuracyWarning
-from railtrack.dynamics.run import simulate
 from railtrack.dynamics.stresses import maxima
 
 # two wheels 1 m apart on a bogie frame, 16 bays, 40 mode pairs, a short dip (0.15 m) in the zone
@@ -25,13 +21,8 @@ RESPONSES = ("contact_force", "sigma_rail_seat", "sigma_sleeper_centre", "sigma_
 
 
 def _run(time_step, method="modal"):
-    m = copy.deepcopy(BOGIE)
-    m["solver"].update(time_step=time_step, method=method)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        result = simulate(m)
-    steps = [str(w.message) for w in caught if issubclass(w.category, RailtrackAccuracyWarning)]
-    return result, [s for s in steps if "step error" in s or "twice the step" in s]
+    result, caught = accuracy_run(BOGIE, time_step=time_step, method=method)
+    return result, [s for s in caught if "step error" in s or "twice the step" in s]
 
 
 def _true_errors(result, reference):
