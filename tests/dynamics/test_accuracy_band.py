@@ -32,7 +32,7 @@ def direct():
     section="guards",
     claim="the mode-band checks warn naming `solver.n_modes` where sigma_B is off by more than 1 % against the "
     "direct solver on a soft centre (30 pairs: 1.3 % off, the modes beyond the band 2.5 %; 40 pairs: 1.05 % off, "
-    "the top of the band 3.3 %) and stay quiet at 80 pairs (0.45 % off; 0.38 % and 0.66 %)",
+    "the top of the band 3.3 %) and stay quiet at 80 pairs (0.45 % off; 0.38 % and 0.44 %)",
     reference="second solver (direct, no truncation)",
     tolerance="1 % (MAX_BAND_CHANGE)",
 )

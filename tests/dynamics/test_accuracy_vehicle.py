@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from small_models import accuracy_run
 
-from railtrack.dynamics.accuracy import MAX_STEP_ERROR
+from railtrack.dynamics.accuracy import MAX_BAND_CHANGE, MAX_STEP_ERROR
 from railtrack.dynamics.stresses import maxima
 
 # two wheels 1 m apart on a bogie frame, 16 bays, 40 mode pairs, a short dip (0.15 m) in the zone
@@ -62,3 +62,22 @@ def test_the_direct_vehicle_solver_is_checked_too():
     result, caught = _run(3e-4, method="direct")
     assert caught and "solver.time_step" in caught[0], caught
     assert result.info["accuracy_step_error_response"] in RESPONSES
+
+
+@pytest.mark.verifies(
+    section="guards",
+    claim="a bogie run on a narrow mode band (40 pairs, 485 Hz: sigma_B 2.6 % low against the direct solver) is "
+    "warned naming `solver.n_modes`; on 80 pairs (0.14 % off) it is quiet",
+    reference="second solver (direct, no truncation)",
+    tolerance="1 % (MAX_BAND_CHANGE)",
+)
+def test_a_bogie_on_a_narrow_band_is_warned_and_a_wide_one_is_quiet():
+    direct = maxima(accuracy_run(BOGIE, time_step=5e-5, method="direct")[0])["sigma_sleeper_centre"]["value"]
+    for n_modes, warned in ((40, True), (80, False)):
+        result, caught = accuracy_run(BOGIE, time_step=5e-5, n_modes=n_modes)
+        band = [m for m in caught if "mode band" in m]
+        assert bool(band) == warned, (n_modes, caught)
+        off = abs(maxima(result)["sigma_sleeper_centre"]["value"] / direct - 1)
+        assert (off > MAX_BAND_CHANGE) == warned, (n_modes, off)
+        if warned:
+            assert "solver.n_modes (now 40 pairs; use 60)" in band[0]

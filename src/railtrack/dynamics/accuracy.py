@@ -16,7 +16,7 @@ modal or direct) a second solution is computed and compared:
 
 After a modal run with the residual terms, :func:`check_mode_band` checks the mode band twice: the response of the
 modes beyond the band that the residual terms leave out (the next terms of their receptance, no new modes), and
-(one wheel) the same run on the lower 0.8 of the band. Above :data:`MAX_BAND_CHANGE`: a warning naming
+the same run on the lower 0.8 of the band. Above :data:`MAX_BAND_CHANGE`: a warning naming
 ``solver.n_modes`` / ``solver.max_frequency``. The checks run on copies of the solver: the run's numbers are untouched.
 
 Before the run, :func:`check_lsoda_tolerances` bounds ``solver.atol`` by the static wheel displacement
@@ -35,6 +35,7 @@ import warnings
 import numpy as np
 
 from railtrack.dynamics.guards import NumericalGuardError, RailtrackAccuracyWarning
+from railtrack.model.responses import STRESSES
 
 #: estimated relative step error of a zone maximum above which the run is warned about
 MAX_STEP_ERROR = 0.005
@@ -115,9 +116,10 @@ def _strided(obj, n_full: int, stride: int):
     return new
 
 
-def _second_solution(solver, stride: int):
+def _second_solution(solver, stride: int, basis=None):
     """The same solver over every ``stride``-th step of its path; LSODA's second solution is the exponential
-    integrator on the same grid. The flexibilities and modes are the run's own (no new set-up)."""
+    integrator on the same grid. The flexibilities and modes are the run's own (no new set-up), or ``basis``
+    (a reduced band of the run's modes: :func:`check_mode_band`)."""
     path = solver.path
     n_full = len(path.time)
     comp = _strided(solver, n_full, stride)
@@ -138,6 +140,8 @@ def _second_solution(solver, stride: int):
     s = solver.model.solver
     if s.method == "modal" and s.integrator == "lsoda":
         comp.model = dataclasses.replace(solver.model, solver=dataclasses.replace(s, integrator="exponential"))
+    if basis is not None:
+        comp.use_basis(basis)
     with warnings.catch_warnings():  # the regime warnings at twice the step are the check's to judge, not the run's
         warnings.simplefilter("ignore", RailtrackAccuracyWarning)
         return comp.run()
@@ -171,6 +175,8 @@ def check_second_solution(solver, result) -> dict:
             f"estimated; use solver.time_step <= {h / 2:.3g} s"
         )
         return {"accuracy_step_error": math.nan, "accuracy_step_error_response": "refused at twice the step"}
+    # the band check compares a reduced band with these on the same grid (_check_band_top)
+    solver.second_stress_maxima = (1 if lsoda else 2, {k: v for k, v in other.items() if k in STRESSES})
     diff = {k: abs(first[k] - other[k]) / max(abs(first[k]), 1e-300) for k in first}
     worst = max(diff, key=diff.get)
     result.info["accuracy_time"] = time.perf_counter() - t0
@@ -218,7 +224,7 @@ def _stress_zone_maxima(result, extra=None) -> dict:
     the stiff pad converges too slowly to judge it: 1.2 % estimated, 0.1 % true on the centre-point track), of
     ``result.histories`` (+ ``extra`` histories of the same shape)."""
     from railtrack.dynamics.stresses import section_columns, zone, zone_histories
-    from railtrack.model.responses import RESPONSES, STRESSES
+    from railtrack.model.responses import RESPONSES
 
     _, _, in_zone = zone(result)
     out = {}
@@ -238,14 +244,14 @@ def check_mode_band(solver, result) -> dict:
     - **beyond the band**: the response of the modes beyond the band that the residual terms (quasi-static)
       leave out, from the next two terms of their receptance (:func:`beyond_band_stresses`; no modes beyond the
       band needed, a few solves with the factorised K): the change of each stress's zone maximum;
-    - **top of the band** (single-wheel modal solver): the same run on the modes below
+    - **top of the band**: the same run on the modes below
       :data:`BAND_CHECK_FRACTION` of the band's top, their residual terms recomputed: the change of each zone
       maximum. A track's modes come in clusters (the sleepers' bending modes), so a cluster at the top of the
       band that the quasi-static residual cannot stand for shows here and not in the series.
 
     Measured against the direct solver (no truncation) on a 12-bay soft-centre track (docs/guards.md): sigma_B
     off by 1.3 % at 30 pairs (beyond the band: 2.5 %) and 1.0 % at 40 (top of the band: 3.3 %); 0.45 % at 80
-    pairs (0.38 % and 0.66 %: quiet).
+    pairs (0.38 % and 0.44 %: quiet); a bogie on 40 pairs (sigma_B 2.6 % low): 9.2 % and 2.0 %.
     """
     t0 = time.perf_counter()
     s = solver.model.solver
@@ -277,21 +283,15 @@ def check_mode_band(solver, result) -> dict:
 
 
 def _check_band_top(solver, result, reduced, first, key) -> dict:
-    """The run again on the ``reduced`` band (:func:`check_mode_band`), compared with the run's maxima ``first``."""
-    s = solver.model.solver
-    lsoda = s.integrator == "lsoda"
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RailtrackAccuracyWarning)
-        if lsoda:  # LSODA's own error is the second solution's to judge: the exponential integrator at both bands
-            exponential = _second_solution(solver, 1)
-            exponential.sections = result.sections
-            first = _stress_zone_maxima(exponential)
-        comp = copy.copy(solver)
-        comp.info = {}
-        if lsoda:
-            comp.model = dataclasses.replace(solver.model, solver=dataclasses.replace(s, integrator="exponential"))
-        comp.use_basis(reduced)
-        other = comp.run()
+    """The run again on the ``reduced`` band (:func:`check_mode_band`), compared with the run's maxima ``first``.
+
+    It runs on the grid of the second solution (twice the step; LSODA: the exponential integrator on the run's
+    grid) and is compared with it, so that the step error cancels and it costs half a run; without a second
+    solution (refused at twice the step) on the run's own grid."""
+    stride, second = getattr(solver, "second_stress_maxima", (1, None))
+    if second is not None:
+        first = second
+    other = _second_solution(solver, stride, basis=reduced)
     other.sections = result.sections
     other = _stress_zone_maxima(other)
     diff = {k: abs(first[k] - other[k]) / max(abs(first[k]), 1e-300) for k in first}
@@ -352,8 +352,6 @@ def beyond_band_stresses(solver, result) -> dict:
     wheel_paths = getattr(solver.path, "paths", [solver.path])
     forces = result.contact_force[:, None] if result.vehicle is None else result.vehicle["contact_force"]
     out = {}
-    from railtrack.model.responses import STRESSES
-
     for name, op in solver.ops.items():
         if name.partition(":")[0] not in STRESSES:
             continue

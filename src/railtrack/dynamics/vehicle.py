@@ -246,9 +246,16 @@ class VehicleModal(SecondSolution, VehicleSolver):
 
     def __init__(self, track, vpath, model, contact, info, ops, flexes):
         super().__init__(track, vpath, model, contact, info, ops, flexes)
-        s = model.solver
-        self.basis = mb = track_modes(track, model, info)
+        mb = track_modes(track, model, info)
         t = _time.perf_counter()
+        self.use_basis(mb)
+        info["precompute_time"] = _time.perf_counter() - t
+
+    def use_basis(self, mb):
+        """Everything the run takes from the modal basis ``mb`` (also the reduced band of
+        :func:`railtrack.dynamics.accuracy.check_mode_band`)."""
+        track, vpath, ops, flexes, s = self.track, self.path, self.ops, self.flexes, self.model.solver
+        self.basis = mb
         nw, n = len(vpath.paths), len(vpath)
         self.chunk = max(64, self.CHUNK_BYTES // (16 * len(mb.lam) * nw))
         self.residual = s.residual
@@ -257,6 +264,7 @@ class VehicleModal(SecondSolution, VehicleSolver):
         self.stress_residual = {name: 0.0 for name in ops}
         if self.residual:
             d = mb.weight / (mb.lam * mb.a)
+            cross = self.__dict__.setdefault("static_cross_flexibility", {})  # shared by copies of the solver
             for i, (flex, path) in enumerate(zip(flexes, vpath.paths)):
                 blocks, GDT = flex.residual(mb)
                 G[:, i, i] = flex.point(blocks)
@@ -267,7 +275,9 @@ class VehicleModal(SecondSolution, VehicleSolver):
                     self.stress_residual[name][:, :, i] = inf
             for i in range(nw):
                 for j in range(i + 1, nw):
-                    Kij = cross_point(track.K_factor.solve, track.n_dof, vpath.paths[i], vpath.paths[j])
+                    if (i, j) not in cross:  # N_i^T K^-1 N_j does not depend on the band: once per solver
+                        cross[i, j] = cross_point(track.K_factor.solve, track.n_dof, vpath.paths[i], vpath.paths[j])
+                    Kij = cross[i, j].copy()
                     for c0, c1 in chunks(n, self.chunk):
                         gi, _ = contact_vectors(mb, vpath.paths[i], c0, c1)
                         gj, _ = contact_vectors(mb, vpath.paths[j], c0, c1)
@@ -278,7 +288,6 @@ class VehicleModal(SecondSolution, VehicleSolver):
         G[:, idx, idx] += vpath.g_elem
         self.G = G
         self.SZ, self.SV = modal_stress_operators(mb, ops)
-        info["precompute_time"] = _time.perf_counter() - t
 
     def guard(self):
         return check_wheel_steps(self)  # every wheel's step stability and mode band, as a single wheel
