@@ -213,11 +213,11 @@ def _solve_contact(model: Model, H, P):
 
 def _section_response(ker, Fhat, c, sup0_stiffness, H0, F, N, nodes):
     """(w, psi) at ``nodes`` of bay 0 and the pad force at x = 0, at every frequency r (r = 0 last)."""
-    load = np.broadcast_to(Fhat / N, ker.Gw.shape)
-    free = ker.free_all(load)
-    green = ker.green()
+    at = (0, *nodes)
+    free = ker.free_nodes(at, Fhat / N)
+    green = ker.free_nodes(at, np.ones(ker.n))
     pad = c * free[:, 0, 0]
-    out = {k: free[:, k] - green[:, k] * pad[:, None] for k in nodes}
+    out = {k: free[:, i] - green[:, i] * pad[:, None] for i, k in enumerate(at) if k in nodes}
     u0 = np.einsum("kil,l->ki", H0, F) / N  # r = 0 (every bay alike, static)
     return out, pad, u0, sup0_stiffness * u0[0, 0]
 

@@ -288,6 +288,17 @@ class BlochKernel:
         twist = np.exp(1j * self.phi[:, None] * np.arange(self.n)[None, :] / self.n)
         return np.fft.ifft(X, axis=1) * twist[..., None]
 
+    def free_nodes(self, nodes, load_hat):
+        """:meth:`free_all` at the listed ``nodes`` only: shape (n_freq, len(nodes), 2).
+
+        The same sum over p, as one small matrix product per component instead of an FFT over
+        every node (the passage histories need three nodes of the bay).
+        """
+        k = np.asarray(nodes)
+        E = np.exp(2j * np.pi * np.arange(self.n)[:, None] * k[None, :] / self.n) / self.n  # (n, K)
+        twist = np.exp(1j * self.phi[:, None] * k[None, :] / self.n)
+        return np.stack([((self.Gw * load_hat) @ E) * twist, ((self.Gpsi * load_hat) @ E) * twist], axis=-1)
+
     def green(self):
         """Free-rail (w, psi) at node k per unit force at node 0 of the same bay, every k: (n_freq, n_samples, 2)."""
         return self.free_all(np.ones_like(self.Gw))
