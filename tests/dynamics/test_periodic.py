@@ -215,18 +215,24 @@ def test_refuses_what_is_not_periodic(values, key):
     reference="second evaluation (exact)",
     tolerance="2e-5 of the largest magnitude (checked at 1e-5)",
 )
-@pytest.mark.parametrize("d_hz", [0.1, 0.5, 1.5])
-def test_interpolated_sleeper_is_the_exact_sleeper(d_hz):
-    """The sleeper on a fine frequency grid (a slow wheel) is interpolated from a coarse one; within its stated
-    tolerance of the exact response at every frequency, or evaluated exactly (error 0) when the check fails."""
-    from railtrack.dynamics.periodic_track import SLEEPER_INTERPOLATION_TOLERANCE, support_on_grid
+@pytest.mark.parametrize("d_hz,tolerance", [(0.1, None), (0.5, None), (1.45, None), (4.0, None), (1.45, 1e-9)])
+def test_interpolated_sleeper_is_the_exact_sleeper(d_hz, tolerance, monkeypatch):
+    """The sleeper on a fine frequency grid (a slow wheel; 1.45 Hz is the study's 100 km/h) is interpolated from
+    a coarse one; within its stated tolerance of the exact response at every frequency, or on a finer grid down
+    to the exact sleeper (error 0) when the check fails (forced by a tolerance of 1e-9)."""
+    import railtrack.dynamics.periodic_track as pt
 
+    if tolerance is not None:
+        monkeypatch.setattr(pt, "SLEEPER_INTERPOLATION_TOLERANCE", tolerance)
+    SLEEPER_INTERPOLATION_TOLERANCE = pt.SLEEPER_INTERPOLATION_TOLERANCE
     t = parse_model({}).track
     n = 1025
     d_omega = 2 * np.pi * d_hz
-    grid = support_on_grid(t, d_omega, n)
+    grid = pt.support_on_grid(t, d_omega, n)
     exact = support(t, np.arange(n) * d_omega)
-    assert (grid.interpolation_error > 0) == (d_hz < 1.0)  # 1.5 Hz: no room for a 2 Hz grid, exact
+    assert grid.interpolation_error <= SLEEPER_INTERPOLATION_TOLERANCE
+    if tolerance is None:  # 4 Hz: no room for a coarser grid within SLEEPER_GRID_HZ, exact
+        assert (grid.interpolation_error > 0) == (2 * d_hz <= pt.SLEEPER_GRID_HZ)
     for a, b in (
         (grid.sigma_rail_seat, exact.sigma_rail_seat),
         (grid.sigma_sleeper_centre, exact.sigma_sleeper_centre),

@@ -164,23 +164,49 @@ def support(track: Track, omega, recovery: str = "exact") -> Support:
     return Support(1.0 / (1.0 / pad + alpha), sA, sB)
 
 
-#: spacing of the frequencies [Hz] at which the sleeper is evaluated exactly when it is interpolated
-SLEEPER_GRID_HZ = 2.0
-#: largest relative error of the interpolated sleeper response (at its check frequencies) kept; above: exact
+#: largest spacing of the frequencies [Hz] at which the sleeper is evaluated exactly when it is interpolated
+SLEEPER_GRID_HZ = 6.0
+#: largest relative error of the interpolated sleeper response (at its check frequencies) kept; above: a finer grid
 SLEEPER_INTERPOLATION_TOLERANCE = 1e-5
+#: nodes of the local Lagrange interpolant of the sleeper response (even: as many on each side of the interval)
+SLEEPER_STENCIL = 8
 
 
-def _cubic_weights(step):
-    """Lagrange weights of the nodes j-1, j, j+1, j+2 for the points j + q/step, q = 0..step-1: (step, 4)."""
+def _lagrange_weights(step, points=SLEEPER_STENCIL):
+    """Lagrange weights of the nodes j - points/2 + 1 .. j + points/2 for the points j + q/step, q = 0..step-1:
+    shape (step, points)."""
     u = np.arange(step)[:, None] / step
-    return np.hstack(
-        [
-            -u * (u - 1) * (u - 2) / 6,
-            (u + 1) * (u - 1) * (u - 2) / 2,
-            -(u + 1) * u * (u - 2) / 2,
-            (u + 1) * u * (u - 1) / 6,
-        ]
-    )
+    x = np.arange(points) - (points // 2 - 1)  # node offsets
+    W = np.ones((step, points))
+    for a in range(points):
+        for b in range(points):
+            if a != b:
+                W[:, a] *= (u[:, 0] - x[b]) / (x[a] - x[b])
+    return W
+
+
+def _interpolated_sleeper(sleeper, d_omega, n, step, recovery):
+    """The sleeper's (receptance, sigma_A, sigma_B) at r d_omega, r < n, from every ``step``-th frequency; and the
+    largest relative error at the check frequencies (midpoints of every fourth coarse interval)."""
+    P = SLEEPER_STENCIL
+    left = P // 2 - 1  # nodes left of an interval's start; the response at -omega is the conjugate of +omega
+    J = -(-n // step)  # intervals 0..J-1 cover r = 0..n-1; nodes 0..J + P/2 - 1
+    nodes = np.arange(J + P // 2) * step
+    checks = np.arange(0, J, 4) * step + step // 2
+    exact = sleeper.response(np.r_[nodes, checks] * d_omega, recovery)
+    W = _lagrange_weights(step, P)
+    out, error = [], 0.0
+    for q in exact:
+        if q is None:
+            out.append(None)
+            continue
+        v = np.r_[np.conj(q[left:0:-1]), q[: len(nodes)]]  # nodes -left .. J + P/2 - 1
+        stencil = np.stack([v[i : i + J] for i in range(P)], axis=1)  # (J, P): the nodes of interval j
+        full = (stencil @ W.T).ravel()  # r = j step + q', r = 0..J step - 1
+        err = np.abs(full[checks] - q[len(nodes) :]).max() / np.abs(q[: len(nodes)]).max()
+        error = max(error, float(err))
+        out.append(full[:n])
+    return out, error
 
 
 def support_on_grid(track: Track, d_omega: float, n: int, recovery: str = "exact") -> Support:
@@ -189,43 +215,26 @@ def support_on_grid(track: Track, d_omega: float, n: int, recovery: str = "exact
     The half sleeper's response (rail-seat receptance and stresses per unit force) is smooth in frequency
     (its modes are damped by the ballast). When the grid is finer than ``SLEEPER_GRID_HZ``, the sleeper
     is evaluated exactly on every ``step``-th frequency (step a power of two, the coarse spacing at most
-    ``SLEEPER_GRID_HZ``) and interpolated by local cubics (four nodes; the response at -omega is the
-    conjugate). The interpolation is checked against the exact response at the midpoints of every fourth
-    coarse interval; if any quantity is off there by more than ``SLEEPER_INTERPOLATION_TOLERANCE`` of its
-    largest magnitude, the sleeper is evaluated exactly at every frequency. The pad enters exactly.
+    ``SLEEPER_GRID_HZ``) and interpolated by local Lagrange polynomials (``SLEEPER_STENCIL`` nodes; the
+    response at -omega is the conjugate). The interpolation is checked against the exact response at the
+    midpoints of every fourth coarse interval; if any quantity is off there by more than
+    ``SLEEPER_INTERPOLATION_TOLERANCE`` of its largest magnitude, the step is halved (down to the exact
+    sleeper at every frequency). The pad enters exactly.
     """
     step = 1
-    while 2 * step * d_omega <= 2 * np.pi * SLEEPER_GRID_HZ and 2 * step < n:
+    while 2 * step * d_omega <= 2 * np.pi * SLEEPER_GRID_HZ and 2 * step < n // SLEEPER_STENCIL:
         step *= 2
     omega = np.arange(n) * d_omega
     sleeper = SleeperModel(track) if track.pad.model == "point" else None
-    if step < 2 or sleeper is None or not sleeper.beam:  # a rigid sleeper costs nothing to evaluate exactly
+    if sleeper is None or not sleeper.beam:  # a rigid sleeper costs nothing to evaluate exactly
         return support(track, omega, recovery)
-    J = -(-n // step)  # intervals 0..J-1 cover r = 0..n-1; nodes 0..J+1 (the stencil reaches j + 2)
-    nodes = np.arange(J + 2) * step
-    checks = np.arange(0, J, 4) * step + step // 2
-    exact = sleeper.response(np.r_[nodes, checks] * d_omega, recovery)
-    W = _cubic_weights(step)
-
-    def interpolate(values):
-        v = np.r_[np.conj(values[1]), values]  # node -1: the response at -omega is the conjugate
-        stencil = np.stack([v[i : i + J] for i in range(4)], axis=1)  # (J, 4): nodes j-1..j+2 of interval j
-        return (stencil @ W.T).ravel()  # r = j step + q, r = 0..J step - 1
-
-    out, error = [], 0.0
-    for q in exact:
-        if q is None:
-            out.append(None)
-            continue
-        full = interpolate(q[: J + 2])
-        err = np.abs(full[checks] - q[J + 2 :]).max() / np.abs(q[: J + 2]).max()
-        error = max(error, float(err))
-        out.append(full[:n])
-    if error > SLEEPER_INTERPOLATION_TOLERANCE:
-        return support(track, omega, recovery)
-    alpha, sA, sB = out
-    pad = track.pad.stiffness + 1j * omega * track.pad.damping
-    return Support(1.0 / (1.0 / pad + alpha), sA, sB, interpolation_error=error)
+    while step >= 2:
+        (alpha, sA, sB), error = _interpolated_sleeper(sleeper, d_omega, n, step, recovery)
+        if error <= SLEEPER_INTERPOLATION_TOLERANCE:
+            pad = track.pad.stiffness + 1j * omega * track.pad.damping
+            return Support(1.0 / (1.0 / pad + alpha), sA, sB, interpolation_error=error)
+        step //= 2
+    return support(track, omega, recovery)
 
 
 class BlochKernel:
