@@ -141,3 +141,23 @@ def test_railtrack_check_runs_the_periodic_solver_and_refuses_through_the_regist
     flat.write_text(yaml.safe_dump(centre_point(solver__method="periodic", wheel__flat_length=0.05)))
     assert main(["check", str(flat)]) == 2
     assert "wheel.flat_length" in capsys.readouterr().err
+
+
+def test_periodic_run_process_imports_no_scipy(tmp_path):
+    """A periodic ``railtrack simulate`` needs neither scipy nor xarray/pandas (half a second of process start
+    each): the time-domain modules bind scipy lazily (railtrack.runtime.lazy) and the run file is written
+    through netCDF4. A module that imports scipy at its top on this path fails this test."""
+    import subprocess
+    import sys
+
+    model = tmp_path / "m.yaml"
+    model.write_text("solver:\n  method: periodic\n")
+    code = (
+        "import sys\n"
+        "from railtrack.cli import main\n"
+        f"rc = main(['simulate', {str(model)!r}, '-o', {str(tmp_path / 'run.nc')!r}, '-q'])\n"
+        "heavy = sorted(m for m in ('scipy', 'xarray', 'pandas', 'matplotlib') if m in sys.modules)\n"
+        "print(rc, heavy)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], input="{}", capture_output=True, text=True)
+    assert out.stdout.split("\n")[0] == "0 []", out.stdout + out.stderr

@@ -16,8 +16,11 @@ its eigenvectors are formed only for one of each conjugate pair.
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg as la
-from scipy.linalg.lapack import dtrsen
+
+from railtrack.runtime.lazy import lazy_module
+
+la = lazy_module("scipy.linalg")
+lapack = lazy_module("scipy.linalg.lapack")
 
 TOLERANCE = 1e-14
 """Relative residual of a converged Ritz pair. On the balanced operator of the modal analysis the kept
@@ -54,7 +57,7 @@ def quasi_triangular_eigenvalues(S):
 
 def _reorder(S, Z, select):
     """Move the selected eigenvalues of the real Schur form (S, Z) to its leading block."""
-    S, Z, _, _, n_sel, _, _, info = dtrsen(select.astype(np.int32), S, Z, job="N")
+    S, Z, _, _, n_sel, _, _, info = lapack.dtrsen(select.astype(np.int32), S, Z, job="N")
     if info != 0:
         raise ConvergenceError(f"dtrsen could not reorder the Schur form (info {info})")
     return S, Z, int(n_sel)

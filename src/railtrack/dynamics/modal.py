@@ -23,14 +23,16 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as la
-import scipy.sparse as sp
-import scipy.sparse.linalg as sla
 
 from railtrack.dynamics.krylov_schur import ConvergenceError, largest_eigenpairs
 from railtrack.errors import ModelError
+from railtrack.runtime.lazy import lazy_module
 from railtrack.runtime.threads import with_limited_blas
 from railtrack.track.assembly import unit_columns
+
+la = lazy_module("scipy.linalg")
+sp = lazy_module("scipy.sparse")
+sla = lazy_module("scipy.sparse.linalg")
 
 DENSE_MAX_DOF = 1500
 """Largest track (DOFs) whose modes may come from a dense eigen-solution of B^-1 A: that forms

@@ -18,11 +18,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import scipy.sparse as sp
 
 from railtrack.dynamics.irregularity import contact_irregularity
 from railtrack.model.typed import Model
+from railtrack.runtime.lazy import lazy_module
 from railtrack.track.assembly import TrackModel, unit_columns
+
+sp = lazy_module("scipy.sparse")
 
 
 class WheelPath:

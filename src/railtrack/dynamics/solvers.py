@@ -39,7 +39,6 @@ import operator
 import time as _time
 
 import numpy as np
-import scipy.sparse.linalg as sla
 
 from railtrack.dynamics import accuracy, guards
 from railtrack.dynamics.methods import Solver, register_solver
@@ -47,8 +46,11 @@ from railtrack.dynamics.modal import modal_analysis
 from railtrack.dynamics.path import chunks, contact_vectors, element_flexibility, load_ramp, on_path, path_interpolation
 from railtrack.dynamics.result import wheel_result
 from railtrack.dynamics.stresses import section_histories
+from railtrack.runtime.lazy import lazy_module
 from railtrack.runtime.progress import Progress
 from railtrack.track.assembly import unit_columns
+
+sla = lazy_module("scipy.sparse.linalg")
 
 
 class TrapezoidalWheel:

@@ -29,7 +29,6 @@ from __future__ import annotations
 import time as _time
 
 import numpy as np
-import scipy.sparse.linalg as sla
 
 from railtrack.dynamics import guards
 from railtrack.dynamics.accuracy import check_running_gear
@@ -41,8 +40,11 @@ from railtrack.dynamics.solvers import modal_stress_operators, track_modes
 from railtrack.dynamics.stresses import section_histories
 from railtrack.errors import ModelError
 from railtrack.model.typed import Model, model_from_validated
+from railtrack.runtime.lazy import lazy_module
 from railtrack.runtime.progress import Progress
 from railtrack.track.assembly import unit_columns
+
+sla = lazy_module("scipy.sparse.linalg")
 
 
 def wheel_models(model: Model) -> list[Model]:

@@ -16,13 +16,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as sla
 
 from railtrack.errors import ModelError
 from railtrack.model.sections import RailSection, SleeperSegment, sleeper_segments
 from railtrack.model.typed import Model, Track
+from railtrack.runtime.lazy import lazy_module
 from railtrack.track.beam import element_matrices, shape_functions, shear_parameter
+
+sp = lazy_module("scipy.sparse")
+sla = lazy_module("scipy.sparse.linalg")
 
 
 @dataclass

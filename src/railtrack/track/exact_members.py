@@ -46,10 +46,12 @@ pole is near 4 kHz (the 0.25 m half-bay R65 rail member), above the range of int
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as sla
 
 from railtrack.errors import ModelError
+from railtrack.runtime.lazy import lazy_module
+
+sp = lazy_module("scipy.sparse")
+sla = lazy_module("scipy.sparse.linalg")
 
 __all__ = ["wavenumbers", "member_stiffness", "pinned_pinned_frequency", "ExactStructure"]
 
