@@ -25,6 +25,8 @@ include: "workflow/rules/dataset.smk"
 # solver_check, corner_search
 include: "workflow/rules/speed_sweep.smk"
 include: "workflow/rules/alias_check.smk"
+# solver.method: periodic: the runs of the study, the sweep and the alias check in a few jobs each
+include: "workflow/rules/periodic_batch.smk"
 include: "workflow/rules/followup.smk"
 include: "workflow/rules/solver_check.smk"
 include: "workflow/rules/corners.smk"

@@ -2,7 +2,7 @@
 
 - the study, the speed sweep and the alias check planned with it (dry run: the job counts);
 - every run's model has solver.method periodic, the design and factors are the default study's;
-- the speed sweep end to end on two speeds (two periodic runs, the table, the figure).
+- the speed sweep end to end on two speeds (two periodic runs in two batch jobs, the table, the figure).
 """
 
 from __future__ import annotations
@@ -41,9 +41,11 @@ def test_study_speed_sweep_and_alias_check_are_planned(tmp_path):
     res = study(tmp_path, PERIODIC, options=["-n"], targets=["all", "speed_sweep", "alias_check"])
     assert res.returncode == 0, res.stderr[-3000:]
     jobs = res.jobs
-    assert jobs["simulate"] == 33  # the design's runs
-    assert jobs["simulate_speed"] == len(merged_config()["speed_sweep"]["speeds_kmh"])
-    assert jobs["total"] > 33 + jobs["simulate_speed"]
+    # the periodic runs in two batch jobs per set (workflow/rules/periodic_batch.smk), none one by one
+    for name in ("simulate_periodic", "simulate_speed_periodic", "simulate_full_periodic"):
+        assert jobs[f"{name}_1"] == jobs[f"{name}_2"] == 1
+    assert not {"simulate", "simulate_speed", "simulate_full"} & set(jobs)
+    assert jobs["total"] > 6
 
 
 def test_speed_sweep_runs_with_the_periodic_solver(tmp_path):
@@ -59,3 +61,4 @@ def test_speed_sweep_runs_with_the_periodic_solver(tmp_path):
         with xr.open_dataset(work / "results" / "speed" / "runs" / f"centre_{kmh}.nc") as ds:
             assert ds.attrs["info_periodic_steady_state"] in (1, True, "true", "True")
     assert (work / "results" / "speed" / "sweep.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert res.jobs["simulate_speed_periodic_1"] == res.jobs["simulate_speed_periodic_2"] == 1  # one speed each
