@@ -129,21 +129,33 @@ def speed_point_model(config: dict, coded: dict, kmh: float) -> dict:
 
 
 def read_sweep_maxima(path) -> dict:
-    """Maxima, their normalised values (max / static) and the minimum contact force of one run."""
-    import xarray as xr
+    """Maxima, their normalised values (max / static) and the minimum contact force of one run.
+
+    Read through netCDF4 (the scalar variables and two attributes only; xarray's open costs more than the
+    whole periodic run).
+    """
+    import netCDF4
 
     from railtrack.io.verify import verify_run
 
     verify_run(path)  # checksums, possible values, and the model of the run's .yaml beside it
     row = {}
-    with xr.open_dataset(path) as ds:
+    with netCDF4.Dataset(path) as ds:
+        ds.set_auto_mask(False)
+        variables = ds.variables
         for name, r in RESPONSES.items():
-            if r.maximum in ds:
-                row[name] = float(ds[r.maximum])
-                row[f"{name}_normalised"] = float(ds[r.maximum].attrs.get("normalised", np.nan))
-        row["min_contact_force"] = float(ds["min_contact_force"]) if "min_contact_force" in ds else np.nan
-        row["time_step"] = float(ds.attrs.get("info_time_step", np.nan))
-        row["solve_time"] = float(ds.attrs.get("info_solve_time", np.nan))
+            if r.maximum in variables:
+                var = variables[r.maximum]
+                row[name] = float(var[...])
+                row[f"{name}_normalised"] = (
+                    float(var.getncattr("normalised")) if "normalised" in var.ncattrs() else np.nan
+                )
+        row["min_contact_force"] = (
+            float(variables["min_contact_force"][...]) if "min_contact_force" in variables else np.nan
+        )
+        attrs = ds.ncattrs()
+        row["time_step"] = float(ds.getncattr("info_time_step")) if "info_time_step" in attrs else np.nan
+        row["solve_time"] = float(ds.getncattr("info_solve_time")) if "info_solve_time" in attrs else np.nan
     return row
 
 
