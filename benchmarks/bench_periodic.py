@@ -1,12 +1,14 @@
 """Speed and accuracy of the periodic steady state (solver.method: periodic); prints its figures.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py            # everything
-    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py --only solver,sweep,peer,study,compare,convergence,design [--runs r06,r22,r28]
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py --only solver,sweep,sweep_workflow,peer,study,compare,convergence,design [--runs r06,r22,r28]
 
 - solver: time inside the solver per run (best of 5) on the model default track and the centre
   point, with the share of each stage (kernel = Bloch kernel and supports at every frequency,
   contact = harmonic balance, sections = passage histories, static = static influence lines);
-- sweep: 200 speeds 10..400 km/h on the centre point, on 2 worker processes (wall time);
+- sweep: 200 speeds 10..400 km/h on the centre point, on 2 worker processes (wall time): the steady state
+  alone, and as the workflow's batch jobs run them (simulate, checks, NetCDF and model file per speed);
+- sweep_workflow: `snakemake -c2 speed_sweep` with config/periodic.yaml and 200 speeds, from clean;
 - peer: benchmarks/models/peer_uic60.yaml as a whole process (`railtrack simulate`, wall time,
   best of 3), periodic against the time domain;
 - study: the default study with config/periodic.yaml from clean at -c2 (wall and CPU);
@@ -28,6 +30,7 @@ import tempfile
 import time
 import warnings
 from concurrent.futures import ProcessPoolExecutor
+from contextlib import redirect_stdout
 from pathlib import Path
 
 import numpy as np
@@ -58,7 +61,7 @@ def maxima(p):
 
 
 def bench_solver():
-    print("== time inside the solver per run (best of 5; wall and process time)")
+    print("== time inside the solver per run (least CPU of 5; wall and process time of that run)")
     for name, model in (("model default track", parse_model({})), ("centre point", centre())):
         steady_state(model)
         best = None
@@ -66,7 +69,7 @@ def bench_solver():
             w, c = time.perf_counter(), time.process_time()
             p = steady_state(model)
             w, c = time.perf_counter() - w, time.process_time() - c
-            if best is None or w < best[0]:
+            if best is None or c < best[1]:
                 best = (w, c, p.info)
         w, c, info = best
         stages = ", ".join(
@@ -86,6 +89,21 @@ def _one_speed(v):
     return v, maxima(p), p.info["periodic_ring_residue"], time.process_time() - c
 
 
+def _speed_batch(item):
+    """One worker's share of the sweep as the workflow's batch job runs it: simulate, NetCDF and model file."""
+    from railtrack.study.run_jobs import simulate_to_files
+
+    warnings.simplefilter("ignore")
+    speeds, out = item
+    c = time.process_time()
+    for v in speeds:
+        m = yaml.safe_load(CENTRE.read_text())
+        m = set_value(set_value(m, "wheel.speed", float(v)), "solver.method", "periodic")
+        with open(os.devnull, "w") as quiet, redirect_stdout(quiet):
+            simulate_to_files(f"v{v:.3f}", m, Path(out) / f"v{v:.3f}.nc", Path(out) / f"v{v:.3f}.yaml")
+    return time.process_time() - c
+
+
 def bench_sweep(n=200, workers=2):
     speeds = np.linspace(10, 400, n) / 3.6
     print(f"== speed sweep: {n} speeds 10..400 km/h, centre point, {workers} worker processes")
@@ -96,15 +114,50 @@ def bench_sweep(n=200, workers=2):
     F = np.array([r[1]["contact_force"] for r in rows])
     k = int(np.argmax(F))
     print(
-        f"wall {w:.2f} s ({1e3 * w / n:.1f} ms per speed; {1e3 * sum(r[3] for r in rows) / n:.0f} ms CPU per speed, "
-        f"model parsing included); largest contact force {F[k] / 1e3:.2f} kN at "
-        f"{3.6 * speeds[k]:.0f} km/h; largest ring residue {max(r[2] for r in rows):.2g}"
+        f"steady_state only: wall {w:.2f} s ({1e3 * w / n:.1f} ms per speed; "
+        f"{1e3 * sum(r[3] for r in rows) / n:.0f} ms CPU per speed, model parsing included); largest contact force "
+        f"{F[k] / 1e3:.2f} kN at {3.6 * speeds[k]:.0f} km/h; largest ring residue {max(r[2] for r in rows):.2g}"
     )
     # the local maxima of each response over speed: the resonances the sleeper passing meets
     for name in rows[0][1]:
         y = np.array([r[1][name] for r in rows])
         peaks = [i for i in range(1, n - 1) if y[i] >= y[i - 1] and y[i] > y[i + 1]]
         print(f"  {name:22s} local maxima at " + ", ".join(f"{3.6 * speeds[i]:.0f} km/h ({y[i]:.4g})" for i in peaks))
+    with tempfile.TemporaryDirectory() as tmp:
+        # as the workflow's batch jobs (workflow/rules/periodic_batch.smk): simulate, checks, NetCDF and model files
+        shares = [(speeds[i::workers], tmp) for i in range(workers)]
+        w = time.perf_counter()
+        with ProcessPoolExecutor(workers) as ex:
+            cpu = sum(ex.map(_speed_batch, shares))
+        w = time.perf_counter() - w
+    print(
+        f"as the workflow's batch jobs (simulate, NetCDF and model file per speed, {workers} processes, their start "
+        f"and imports included): wall {w:.2f} s, {1e3 * cpu / n:.0f} ms CPU per speed"
+    )
+
+
+def bench_sweep_workflow(n=200):
+    """`snakemake -c2 speed_sweep --configfile config/periodic.yaml` with n speeds, from clean (wall, CPU)."""
+    print(f"== the speed sweep workflow with the periodic solver, {n} speeds 10..400 km/h, from clean, -c2")
+    with tempfile.TemporaryDirectory() as tmp:
+        extra = Path(tmp) / "speeds.yaml"
+        speeds = [round(float(v), 3) for v in np.linspace(10, 400, n)]
+        extra.write_text(yaml.safe_dump({"speed_sweep": {"speeds_kmh": speeds, "points": ["centre"]}}))
+        work = Path(tmp) / "work"
+        work.mkdir()
+        cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-c2", "speed_sweep"]
+        cmd += ["--directory", str(work), "--configfile", str(ROOT / "config" / "periodic.yaml"), str(extra)]
+        before = os.times()
+        w = time.perf_counter()
+        subprocess.run(cmd, check=True, env={**os.environ, "OPENBLAS_NUM_THREADS": "1"}, capture_output=True)
+        w = time.perf_counter() - w
+        after = os.times()
+        cpu = (after.children_user - before.children_user) + (after.children_system - before.children_system)
+        runs = len(list((work / "results" / "speed" / "runs").glob("*.nc")))
+        dry = time.perf_counter()
+        subprocess.run(cmd + ["-n"], check=True, capture_output=True)
+        dry = time.perf_counter() - dry
+    print(f"wall {w:.1f} s, CPU {cpu:.1f} s ({runs} runs); Snakemake's start-up and DAG alone (a dry run): {dry:.1f} s")
 
 
 def _run(model_file, sets, out):
@@ -228,6 +281,7 @@ def main(argv=None):
     jobs = {
         "solver": bench_solver,
         "sweep": bench_sweep,
+        "sweep_workflow": bench_sweep_workflow,
         "peer": bench_peer,
         "study": bench_study,
         "compare": bench_compare,
