@@ -36,6 +36,8 @@ include: "workflow/rules/extras.smk"
 include: "workflow/rules/report.smk"
 # opt-in sub-studies, this workflow as a module: paper, bogie (results/paper/, results/bogie/)
 include: "workflow/rules/substudies.smk"
+# opt-in: the periodic sub-study's conclusions against the default solver's (solver_comparison)
+include: "workflow/rules/solver_comparison.smk"
 
 
 rule all:

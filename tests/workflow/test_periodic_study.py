@@ -62,3 +62,16 @@ def test_speed_sweep_runs_with_the_periodic_solver(tmp_path):
             assert ds.attrs["info_periodic_steady_state"] in (1, True, "true", "True")
     assert (work / "results" / "speed" / "sweep.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert res.jobs["simulate_speed_periodic_1"] == res.jobs["simulate_speed_periodic_2"] == 1  # one speed each
+
+
+def test_solver_comparison_plans_both_studies(tmp_path):
+    """`solver_comparison`: the default study (one job per run) and the periodic sub-study under results/periodic/
+    (its runs in two batch jobs), then the comparison of their conclusions (a dry run)."""
+    res = study(tmp_path, options=["-n"], targets=["solver_comparison"])
+    assert res.returncode == 0, res.stderr[-3000:]
+    jobs = res.jobs
+    assert jobs["solver_comparison"] == 1
+    assert jobs["simulate"] >= 17  # the default study's runs, one job each
+    assert jobs["periodic_simulate_periodic_1"] == jobs["periodic_simulate_periodic_2"] == 1
+    assert "periodic_simulate" not in jobs
+    assert "results/periodic/runs/r01.nc" in res.stdout + res.stderr

@@ -177,6 +177,7 @@ SUBSTUDIES = {
     "paper": ["config/paper.yaml"],
     "bogie": ["config/bogie.yaml"],
     "paper_hybrid": ["config/paper.yaml", "config/paper_hybrid.yaml"],
+    "periodic": ["config/periodic.yaml"],
 }
 
 

@@ -3,6 +3,7 @@
 # them; on SLURM each is its own job); the report shows their figures and tables.
 #   snakemake -c2 paper     the paper's method (config/paper.yaml)   -> results/paper/, logs/paper/
 #   snakemake -c2 bogie     one M62 bogie (config/bogie.yaml)        -> results/bogie/, logs/bogie/
+#   snakemake -c2 periodic  the periodic steady state (config/periodic.yaml) -> results/periodic/, logs/periodic/
 #   snakemake -c2 paper_hybrid   the paper's method with the seed's hybrid (config/paper.yaml, then
 #                                config/paper_hybrid.yaml) -> results/paper_hybrid/, logs/paper_hybrid/
 # Once a sub-study has run, the next `snakemake -c2` puts its responses beside the default's on the
@@ -41,6 +42,16 @@ if MAIN_STUDY:
 
     use rule * from paper_hybrid as paper_hybrid_*
 
+    module periodic:
+        snakefile:
+            str(Path(workflow.basedir) / "Snakefile")
+        config:
+            substudy_config("periodic")
+        replace_prefix:
+            {"results/": "results/periodic/", "logs/": "logs/periodic/"}
+
+    use rule * from periodic as periodic_*
+
     rule paper:
         """Target: the paper's method (config/paper.yaml) as a study of its own under results/paper/."""
         input:
@@ -51,6 +62,12 @@ if MAIN_STUDY:
         primary suspension) as a study of its own under results/bogie/."""
         input:
             rules.bogie_all.input,
+
+    rule periodic:
+        """Target: the design with the periodic steady state (config/periodic.yaml) under results/periodic/;
+        `snakemake -c2 solver_comparison` sets its conclusions beside the default's."""
+        input:
+            rules.periodic_all.input,
 
     rule paper_hybrid:
         """Target: the paper's method with the seed's hybrid (config/paper.yaml + config/paper_hybrid.yaml:
