@@ -136,6 +136,16 @@ def bench_sweep(n=200, workers=2):
     )
 
 
+def _timed_snakemake(cmd):
+    """Run ``cmd`` (a snakemake command line); its wall time and its children's CPU time [s]."""
+    before = os.times()
+    w = time.perf_counter()
+    subprocess.run(cmd, check=True, env={**os.environ, "OPENBLAS_NUM_THREADS": "1"}, capture_output=True)
+    w = time.perf_counter() - w
+    after = os.times()
+    return w, (after.children_user - before.children_user) + (after.children_system - before.children_system)
+
+
 def bench_sweep_workflow(n=200):
     """`snakemake -c2 speed_sweep --configfile config/periodic.yaml` with n speeds, from clean (wall, CPU)."""
     print(f"== the speed sweep workflow with the periodic solver, {n} speeds 10..400 km/h, from clean, -c2")
@@ -147,12 +157,7 @@ def bench_sweep_workflow(n=200):
         work.mkdir()
         cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-c2", "speed_sweep"]
         cmd += ["--directory", str(work), "--configfile", str(ROOT / "config" / "periodic.yaml"), str(extra)]
-        before = os.times()
-        w = time.perf_counter()
-        subprocess.run(cmd, check=True, env={**os.environ, "OPENBLAS_NUM_THREADS": "1"}, capture_output=True)
-        w = time.perf_counter() - w
-        after = os.times()
-        cpu = (after.children_user - before.children_user) + (after.children_system - before.children_system)
+        w, cpu = _timed_snakemake(cmd)
         runs = len(list((work / "results" / "speed" / "runs").glob("*.nc")))
         dry = time.perf_counter()
         subprocess.run(cmd + ["-n"], check=True, capture_output=True)
@@ -193,12 +198,7 @@ def bench_study():
     with tempfile.TemporaryDirectory() as tmp:
         cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-c2", "--directory", tmp]
         cmd += ["--configfile", str(ROOT / "config" / "periodic.yaml")]
-        before = os.times()
-        w = time.perf_counter()
-        subprocess.run(cmd, check=True, env={**os.environ, "OPENBLAS_NUM_THREADS": "1"}, capture_output=True)
-        w = time.perf_counter() - w
-        after = os.times()
-        cpu = (after.children_user - before.children_user) + (after.children_system - before.children_system)
+        w, cpu = _timed_snakemake(cmd)
         jobs = len(list(Path(tmp, "results", "runs").glob("*.nc")))
     print(f"wall {w:.1f} s, CPU {cpu:.1f} s ({jobs} runs)")
 
