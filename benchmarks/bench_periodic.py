@@ -1,7 +1,7 @@
 """Speed and accuracy of the periodic steady state (solver.method: periodic); prints its figures.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py            # everything
-    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py --only solver,sweep,sweep_workflow,peer,study,compare,convergence,design [--runs r06,r22,r28]
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py --only solver,sweep,sweep_workflow,peer,study,compare,contact_scan,convergence,design [--runs r06,r22,r28]
 
 - solver: time inside the solver per run (best of 5) on the model default track and the centre
   point, with the share of each stage (kernel = Bloch kernel and supports at every frequency,
@@ -14,6 +14,7 @@
 - study: the default study with config/periodic.yaml from clean at -c2 (wall and CPU);
 - compare: the centre point against the modal time domain (maxima and differences);
 - convergence: the maxima against the samples per period and the Bloch phases;
+- contact_scan: the largest contact-force swing on stiff, lightly damped smooth tracks up to 720 km/h;
 - design: every run of the default design (config/config.yaml), modal time domain against periodic.
 
 The machine may be shared: the timings are inflated by its load; the figures say how much CPU the
@@ -233,6 +234,34 @@ def bench_convergence():
         print(f"{ns:4d} x {nb:3d}: {diffs}  (ring residue {p.info['periodic_ring_residue']:.1g})")
 
 
+def bench_contact_scan():
+    """The largest contact-force swing on smooth tracks up to 720 km/h (stiff pads, light damping, long bays)."""
+    import itertools
+
+    print("== contact-force swing (max F - F0, min F - F0) / F0 over stiff, lightly damped tracks, 200-720 km/h")
+    rows = []
+    grid = itertools.product(
+        [0.6, 0.8, 1.0], [5e8, 2e9], [2e3, 1e4], [1e4], [300.0, 1000.0], [2e4, 1e5], [200, 300, 400, 500, 600, 720]
+    )
+    for S, kp, cp, cb, M, F0, kmh in grid:
+        values = {
+            "track.sleeper_spacing": S,
+            "track.pad.stiffness": kp,
+            "track.pad.damping": cp,
+            "track.ballast.damping": cb,
+            "wheel.mass": M,
+            "wheel.static_load": F0,
+            "wheel.speed": kmh / 3.6,
+        }
+        p = steady_state(centre(**values), 64, 32)
+        F = p.contact_force
+        rows.append(((F.min() - F0) / F0, (F.max() - F0) / F0, values, p.info["periodic_ring_residue"]))
+    rows.sort(key=lambda r: r[0])
+    print(f"{len(rows)} cases; the five largest downward swings (-1 would be a separation):")
+    for lo, hi, values, ring in rows[:5]:
+        print(f"  {hi:+.3f} / {lo:+.3f}  ring residue {ring:.2g}  {values}")
+
+
 def _design_run(item):
     warnings.simplefilter("ignore")
     from railtrack.dynamics.run import simulate
@@ -285,6 +314,7 @@ def main(argv=None):
         "peer": bench_peer,
         "study": bench_study,
         "compare": bench_compare,
+        "contact_scan": bench_contact_scan,
         "convergence": bench_convergence,
         "design": lambda: bench_design(args.runs.split(",") if args.runs else None),
     }
