@@ -261,3 +261,56 @@ def test_pad_force_carries_the_wheel_load(sleeper):
     # F0 standing anywhere: the pad forces of all sleepers add up to F0
     assert np.allclose(st.static["pad_force"].reshape(-1, n).sum(axis=0), F0, rtol=1e-9, atol=0)
     assert st.pad_force.max() > F0 / 4  # the sleeper under the wheel takes a share, not nothing
+
+
+@pytest.mark.verifies(
+    section="periodic",
+    claim="the harmonic balance's loss-of-contact branch (Hertz, f = 0 where the wheel leaves the rail) against a "
+    "time integration of the same wheel on a parametric track that makes it leave the rail for half of every period",
+    reference="independent time integration (scipy DOP853, rtol 1e-10, 20 periods to its periodic state)",
+    tolerance="largest force 5e-4, every force sample 5e-3 F0 (9e-5, 2.2e-3 measured at 256 samples; 7e-5 F0 at 1024)",
+)
+def test_loss_of_contact_branch_against_time_integration():
+    """No smooth track in the model's ranges makes the wheel leave the rail (docs/periodic.md: largest swing -39 %
+    of F0), so the separation branch of _solve_contact is checked on a track that does: a massless Kelvin support
+    c w' + k0 (1 + 0.6 cos(Omega t)) w = F under the wheel (M x'' = F0 - F, F = C_H max(x - w, 0)^1.5) at 65 Hz,
+    near its wheel-on-support resonance. Its moving-frame receptance is (c D + diag k)^-1 on the samples (D the
+    spectral derivative), which _solve_contact takes in place of the track's."""
+    from scipy.integrate import solve_ivp
+
+    from railtrack.dynamics.periodic import _circulant, _solve_contact
+
+    n, eps, M, F0, k0, c = 256, 0.6, 500.0, 5e4, 1e8, 5e4
+    model = parse_model({"wheel": {"mass": M, "static_load": F0, "contact": "hertz"}})
+    CH = model.wheel.hertz_constant
+    T = 1 / 65.0
+    Om = 2 * np.pi / T
+    t = np.arange(n) * T / n
+    m = np.fft.fftfreq(n, 1.0 / n)
+    eig = 1j * m * Om
+    eig[n // 2] = 0.0  # the Nyquist harmonic has no derivative that is real on the samples
+    D = np.real(np.fft.ifft(eig[:, None] * np.fft.fft(np.eye(n), axis=0), axis=0))
+    H = np.linalg.inv(c * D + np.diag(k0 * (1 + eps * np.cos(Om * t))))
+    with np.errstate(divide="ignore"):
+        P = _circulant(np.where(m != 0, 1.0 / (M * (m * Om) ** 2), 0.0))
+    F, W0, _ = _solve_contact(model, H, P)
+
+    def rhs(tt, y):
+        x, v, w = y
+        f = CH * max(x - w, 0.0) ** 1.5
+        return [v, (F0 - f) / M, (f - k0 * (1 + eps * np.cos(Om * tt)) * w) / c]
+
+    # started from the harmonic balance's state at t = 0 (the time domain's own periodic state attracts it: a start
+    # from rest needs 150 periods to settle to 1e-8, this one 20 to 2e-7 of F0)
+    x_hb = W0 + P @ F
+    periods = 20
+    y0 = [x_hb[0], (D @ x_hb)[0], (H @ F)[0]]
+    sol = solve_ivp(rhs, [0, periods * T], y0, method="DOP853", rtol=1e-10, atol=1e-14, dense_output=True)
+    x, _, w = sol.sol((periods - 1) * T + t)
+    F_td = CH * np.maximum(x - w, 0.0) ** 1.5
+    x1, _, w1 = sol.sol((periods - 2) * T + t)
+    assert np.abs(CH * np.maximum(x1 - w1, 0.0) ** 1.5 - F_td).max() < 1e-4 * F0  # the time domain is periodic
+    assert n // 4 < np.count_nonzero(F_td == 0) < 3 * n // 4  # the wheel is off the rail for a good part of T
+    assert abs(np.count_nonzero(F <= 0) - np.count_nonzero(F_td == 0)) <= 1
+    assert abs(F.max() / F_td.max() - 1) < 5e-4
+    assert np.abs(F - F_td).max() < 5e-3 * F0
