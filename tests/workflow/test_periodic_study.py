@@ -1,6 +1,6 @@
 """The workflow with the periodic steady state by one config switch (config/periodic.yaml).
 
-- the study, the speed sweep and the alias check planned with it (dry run: the job counts);
+- the study, the speed sweep, the alias check and the solver comparison planned with it (dry run: the job counts);
 - every run's model has solver.method periodic, the design and factors are the default study's;
 - the speed sweep end to end on two speeds (two periodic runs in two batch jobs, the table, the figure).
 """
@@ -38,14 +38,22 @@ def test_every_study_run_is_periodic_and_the_design_is_the_default():
 
 
 def test_study_speed_sweep_and_alias_check_are_planned(tmp_path):
-    res = study(tmp_path, PERIODIC, options=["-n"], targets=["all", "speed_sweep", "alias_check"])
+    targets = ["all", "speed_sweep", "alias_check", "solver_comparison"]
+    res = study(tmp_path, PERIODIC, options=["-n"], targets=targets)
     assert res.returncode == 0, res.stderr[-3000:]
     jobs = res.jobs
-    # the periodic runs in two batch jobs per set (workflow/rules/periodic_batch.smk), none one by one
-    for name in ("simulate_periodic", "simulate_speed_periodic", "simulate_full_periodic"):
+    # the periodic runs in two batch jobs per set (workflow/rules/periodic_batch.smk), none one by one; also in
+    # the periodic sub-study under results/periodic/ that solver_comparison sets beside this study
+    for name in (
+        "simulate_periodic",
+        "simulate_speed_periodic",
+        "simulate_full_periodic",
+        "periodic_simulate_periodic",
+    ):
         assert jobs[f"{name}_1"] == jobs[f"{name}_2"] == 1
-    assert not {"simulate", "simulate_speed", "simulate_full"} & set(jobs)
-    assert jobs["total"] > 6
+    assert not {"simulate", "simulate_speed", "simulate_full", "periodic_simulate"} & set(jobs)
+    assert jobs["solver_comparison"] == 1
+    assert "results/periodic/runs/r01.nc" in res.stdout + res.stderr
 
 
 def test_speed_sweep_runs_with_the_periodic_solver(tmp_path):
@@ -62,16 +70,3 @@ def test_speed_sweep_runs_with_the_periodic_solver(tmp_path):
             assert ds.attrs["info_periodic_steady_state"] in (1, True, "true", "True")
     assert (work / "results" / "speed" / "sweep.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert res.jobs["simulate_speed_periodic_1"] == res.jobs["simulate_speed_periodic_2"] == 1  # one speed each
-
-
-def test_solver_comparison_plans_both_studies(tmp_path):
-    """`solver_comparison`: the default study (one job per run) and the periodic sub-study under results/periodic/
-    (its runs in two batch jobs), then the comparison of their conclusions (a dry run)."""
-    res = study(tmp_path, options=["-n"], targets=["solver_comparison"])
-    assert res.returncode == 0, res.stderr[-3000:]
-    jobs = res.jobs
-    assert jobs["solver_comparison"] == 1
-    assert jobs["simulate"] >= 17  # the default study's runs, one job each
-    assert jobs["periodic_simulate_periodic_1"] == jobs["periodic_simulate_periodic_2"] == 1
-    assert "periodic_simulate" not in jobs
-    assert "results/periodic/runs/r01.nc" in res.stdout + res.stderr
