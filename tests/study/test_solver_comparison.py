@@ -26,7 +26,19 @@ def _study(path, effects, decisions):
     )
     rows = [{"response": r, "term": "mean", "kind": "mean", "effect": None, "decision": None} for r in RESPONSES]
     for (r, term), e in effects.items():
-        rows.append({"response": r, "term": term, "kind": "main", "effect": e, "decision": decisions[(r, term)]})
+        rows.append(
+            {
+                "response": r,
+                "term": term,
+                "kind": "main",
+                "aliases": term,
+                "effect": e,
+                "lenth_pse": 1e3,
+                "lenth_me": 3e3,
+                "significant_me": decisions[(r, term)] == "significant",
+                "decision": decisions[(r, term)],
+            }
+        )
     pd.DataFrame(rows).to_csv(path / "effects.csv", index=False)
     pd.DataFrame({"response": RESPONSES, "curvature_significant": False}).to_csv(path / "curvature.csv", index=False)
     return path
@@ -71,3 +83,15 @@ def test_identical_studies_agree_everywhere(tmp_path):
     text, t = solver_comparison(a, b)
     assert t["same_sign"].all() and t["same_decision"].all() and (t["difference"] == 0).all()
     assert "Where the conclusions differ" not in text
+
+
+def test_the_findings_page_carries_the_section_once_written(tmp_path):
+    from railtrack.study.findings import study_findings
+
+    effects = {(r, t): 1e5 for r in RESPONSES for t in "AB"}
+    decisions = dict.fromkeys(effects, "significant")
+    default = _study(tmp_path / "default", effects, decisions)
+    periodic = _study(tmp_path / "periodic", effects, decisions)
+    assert "against the default solver" not in study_findings(default)
+    write_solver_comparison(default, periodic, default / "solver_comparison.md")
+    assert "## The periodic steady state against the default solver" in study_findings(default)

@@ -105,7 +105,7 @@ rule optimum:
 
 
 # the corner search and the follow-up's box optimum join the default's page once run (opt-in targets)
-BEYOND_TABLES = ["results/corners/corner_search.csv", "results/followup/optimum.csv"]
+BEYOND_TABLES = ["results/corners/corner_search.csv", "results/followup/optimum.csv", "results/solver_comparison.md"]
 
 
 rule findings:

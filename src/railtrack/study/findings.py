@@ -177,6 +177,9 @@ def study_findings(
         lines += corner_search_section(st["corners"], st, letters)
     if "followup" in st:
         lines += box_optimum_section(st["followup"], letters)
+    comparison = Path(directory) / "solver_comparison.md"  # `snakemake -c2 solver_comparison` (solver_comparison.py)
+    if comparison.exists():
+        lines += [comparison.read_text().rstrip(), ""]
 
     lines += ["## Steadiness of the zone maxima (start-up transient, end effects)", ""]
     if "steady" in resp:
