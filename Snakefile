@@ -25,6 +25,8 @@ include: "workflow/rules/dataset.smk"
 # solver_check, corner_search
 include: "workflow/rules/speed_sweep.smk"
 include: "workflow/rules/alias_check.smk"
+# solver.method: periodic: the runs of the study, the sweep and the alias check in a few jobs each
+include: "workflow/rules/periodic_batch.smk"
 include: "workflow/rules/followup.smk"
 include: "workflow/rules/solver_check.smk"
 include: "workflow/rules/corners.smk"
@@ -34,6 +36,8 @@ include: "workflow/rules/extras.smk"
 include: "workflow/rules/report.smk"
 # opt-in sub-studies, this workflow as a module: paper, bogie (results/paper/, results/bogie/)
 include: "workflow/rules/substudies.smk"
+# opt-in: the periodic sub-study's conclusions against the default solver's (solver_comparison)
+include: "workflow/rules/solver_comparison.smk"
 
 
 rule all:
