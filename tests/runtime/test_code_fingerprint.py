@@ -47,3 +47,37 @@ def test_unchanged_code_leaves_the_fingerprint_untouched_and_an_edit_rewrites_it
 def test_a_missing_part_is_named(package):
     with pytest.raises(FileNotFoundError, match="'dynamics/gone.py'"):
         code_fingerprint.package_files("dynamics/gone.py", package=package)
+
+
+def test_a_stage_depends_on_the_modules_its_code_imports(tmp_path):
+    """Edits to a module a stage only imports (here through a relative, a function-level and a
+    from-package import) rerun the stage too; modules it does not import do not."""
+    pkg = tmp_path / "pkg"
+    for name, text in {
+        "__init__.py": "",
+        "study/__init__.py": "",
+        "study/run.py": "from ..io import writer\n\ndef go():\n    import pkg.dynamics.solver\n",
+        "io/__init__.py": "",
+        "io/writer.py": "from pkg.io.atomic import replace\n",
+        "io/atomic.py": "",
+        "io/unused.py": "",
+        "dynamics/__init__.py": "",
+        "dynamics/solver.py": "from pkg import errors\n",
+        "dynamics/data/table.yaml": "a: 1\n",
+        "errors.py": "",
+    }.items():
+        (pkg / name).parent.mkdir(parents=True, exist_ok=True)
+        (pkg / name).write_text(text)
+    files = code_fingerprint.package_files("study/run.py", package=pkg)
+    assert sorted(f.relative_to(pkg).as_posix() for f in files) == [
+        "__init__.py",
+        "dynamics/__init__.py",
+        "dynamics/data/table.yaml",
+        "dynamics/solver.py",
+        "errors.py",
+        "io/__init__.py",
+        "io/atomic.py",
+        "io/writer.py",
+        "study/__init__.py",
+        "study/run.py",
+    ]

@@ -86,7 +86,7 @@ def package_files(*parts):
 
 
 # the solver: the model specification, the track, the dynamics, the NetCDF writer and the BLAS threads
-SOLVER_CODE = package_files("model", "track", "dynamics", "io/netcdf.py", "runtime/threads.py")
+SOLVER_CODE = package_files("study/run_jobs.py", "model", "track", "dynamics")
 # the design study: the design, the analysis and the tables (study/models.py makes the runs' models)
 ANALYSIS_CODE = package_files("doe", "study/models.py", "study/design_study.py", "io/tables.py")
 PLOT_CODE = package_files("plotting/style.py", "plotting/histories.py", "plotting/effects.py")

@@ -8,6 +8,7 @@ the package files themselves as inputs works too, but then every job's log lists
 
 from __future__ import annotations
 
+import ast
 import hashlib
 import os
 from pathlib import Path
@@ -17,17 +18,60 @@ CODE_SUFFIXES = {".py", ".yaml"}
 
 
 def package_files(*parts, package: Path = PACKAGE) -> list[Path]:
-    """The files of ``parts`` (subpackage names or module paths, relative to the package), sorted."""
-    files: list[Path] = []
+    """The files of ``parts`` (subpackage names or module paths, relative to the package) and of every
+    railtrack module they import, directly or not (read from their import statements, function-level ones
+    included), with the package ``__init__`` files on the way and the data files beside each module; sorted."""
+    files: set[Path] = set()
     for part in parts:
         path = package / part
         if path.is_dir():
-            files += sorted(p for p in path.rglob("*") if p.suffix in CODE_SUFFIXES)
+            files.update(p for p in path.rglob("*") if p.suffix in CODE_SUFFIXES)
         elif path.is_file():
-            files.append(path)
+            files.add(path)
         else:
             raise FileNotFoundError(f"railtrack: the workflow names package code {part!r}, which {package} lacks")
-    return files
+    todo = [f for f in files if f.suffix == ".py"]
+    while todo:
+        path = todo.pop()
+        own = ".".join(path.relative_to(package.parent).with_suffix("").parts).removesuffix(".__init__")
+        for module in _imported_modules(path, package) | {own}:
+            for f in _module_files(module, package):
+                if f not in files:
+                    files.add(f)
+                    if f.suffix == ".py":
+                        todo.append(f)
+    return sorted(files)
+
+
+def _imported_modules(path: Path, package: Path) -> set[str]:
+    """Dotted names of the railtrack modules ``path`` imports (``from railtrack.x import y``: also ``x.y``)."""
+    here = path.relative_to(package.parent).with_suffix("").parts
+    here = here[:-1] if here[-1] == "__init__" else here
+    names: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:  # relative: from the module's own package upwards
+                anchor = here[: len(here) - node.level + (path.name == "__init__.py")]
+                base = ".".join([*anchor, *filter(None, [base])])
+            names.add(base)
+            names.update(f"{base}.{alias.name}" for alias in node.names)
+    return {n for n in names if n == package.name or n.startswith(package.name + ".")}
+
+
+def _module_files(module: str, package: Path) -> list[Path]:
+    """The file of a dotted railtrack module (none for a name that is not a module), the ``__init__`` of
+    each package on its way, and the data files (``*.yaml``) beside it and in its ``data/`` folder."""
+    parts = module.split(".")[1:]
+    out = [package / "/".join(parts[:i]) / "__init__.py" for i in range(len(parts) + 1)]
+    target = package.joinpath(*parts)
+    folder = target if target.is_dir() else target.parent
+    if target.with_suffix(".py").is_file():
+        out.append(target.with_suffix(".py"))
+    out += [*folder.glob("*.yaml"), *(folder / "data").glob("*.yaml")]
+    return [f for f in out if f.is_file()]
 
 
 def fingerprint_text(files, package: Path = PACKAGE) -> str:
