@@ -40,6 +40,7 @@ analysis:
   significance: me          # Lenth margin of error (me) or simultaneous margin (sme)
   empirical_terms: significant
   confirm: true             # run each criterion's best combination through the solver
+  box_optimum: true         # and the best point inside the box [-1, 1]^8 (one run more: results/box_optimum.csv)
 
 discretisation:             # refined runs: each response's discretisation uncertainty (effects.csv: decision)
   runs: [r06, r28]          # design runs where it is largest (soft centre, stiff end; docs/findings.md); [] = none

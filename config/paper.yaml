@@ -11,3 +11,7 @@ base_model:
   wheel: {contact: rigid, entry_bay: 2.0, exit_bay: 22.0}
   solver: {method: modal, n_modes: 25, residual: true, integrator: lsoda, start: rest, rtol: 1.0e-6, atol: 1.0e-12}
   evaluation: {first_sleeper: 8, last_sleeper: 18}
+# The paper's method is fixed by the paper (25 pairs, its mesh): this sub-study runs no refined runs (the
+# default study measures the model's discretisation uncertainty; a refined paper run is another method). Its
+# best levels are printed on the findings page, so they keep their confirmation runs (analysis.confirm).
+discretisation: {runs: []}

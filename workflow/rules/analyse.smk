@@ -13,6 +13,7 @@ rule analyse:
         functions="results/empirical.json",
         predicted="results/predicted_vs_simulated.csv",
         optimum="results/analysis/optimum_predicted.csv",
+        box_optimum="results/analysis/box_optimum_predicted.csv",
     log:
         "logs/analyse.log",
     conda:
@@ -104,8 +105,46 @@ rule optimum:
         "../scripts/optimum.py"
 
 
+use rule confirm as confirm_box with:
+    input:
+        optimum="results/analysis/box_optimum_predicted.csv",
+        code=SOLVER_CODE,
+    output:
+        nc="results/confirmation/box/{criterion}.nc",
+        model="results/confirmation/box/{criterion}.yaml",
+    log:
+        "logs/confirm/box_{criterion}.log",
+
+
+rule box_optimum:
+    """The best point inside the box [-1, 1]^k of the empirical functions beside a run at it: the combined
+    criterion's own run (its point may be interior), each stress's best corner (a multilinear function's
+    minimum over the box is at a vertex) from that corner's confirmation run."""
+    input:
+        optimum="results/analysis/box_optimum_predicted.csv",
+        confirmation=BOX_CONFIRMATIONS,
+        corners="results/optimum.csv",
+        effects="results/effects.csv",
+        responses="results/responses.csv",
+        design="results/design/design.csv",
+        curvature="results/curvature.csv",
+        code=package_files("study/confirmation.py"),
+    output:
+        report("results/box_optimum.csv", category="Analysis", caption="../report/box_optimum.rst"),
+    log:
+        "logs/box_optimum.log",
+    conda:
+        RAILTRACK_ENV
+    script:
+        "../scripts/optimum.py"
+
+
 # the corner search and the follow-up's box optimum join the default's page once run (opt-in targets)
-BEYOND_TABLES = ["results/corners/corner_search.csv", "results/followup/optimum.csv"]
+BEYOND_TABLES = [
+    "results/corners/corner_search.csv",
+    "results/followup/optimum.csv",
+    "results/alias_check/alias_check.csv",  # the full 2^k (alias_check): its best corners and the aliases
+]
 
 
 rule findings:
@@ -118,6 +157,7 @@ rule findings:
         "results/curvature.csv",
         "results/optimum.csv",
         "results/discretisation/uncertainty.csv" if DISC["runs"] else [],
+        BOX_TABLES,
         code=package_files("study/findings.py"),
         # once `snakemake -c2 paper` has run, its responses join the page (and a newer paper run refreshes it)
         paper=lambda w: substudy_responses("paper"),

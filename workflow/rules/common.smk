@@ -128,6 +128,7 @@ LOCAL_RULES = [
     "analyse",
     "figures",
     "optimum",
+    "box_optimum",
     "findings",
     "verification",
     "findings_page",
@@ -150,6 +151,10 @@ DISC_FILES = expand("results/discretisation/runs/{run}_{kind}.nc", run=DISC["run
 CRITERIA = confirmation_study.criteria(config["analysis"]["responses"])
 CONFIRM = config["analysis"]["confirm"]
 CONFIRMATIONS = expand("results/confirmation/{criterion}.nc", criterion=CRITERIA) if CONFIRM else []
+# the best point inside the box (analyse.smk: box_optimum): one run for the combined criterion, whose point may
+# be interior; each stress's is its best corner, simulated by CONFIRMATIONS
+BOX_CONFIRMATIONS = [f"results/confirmation/box/{confirmation_study.COMBINED}.nc"] if CONFIRM else []
+BOX_TABLES = ["results/box_optimum.csv"] if CONFIRM and config["analysis"]["box_optimum"] else []
 
 
 def study_targets():
@@ -166,6 +171,7 @@ def study_targets():
         "results/verification.csv",
         "results/report/findings.html",
         *CONFIRMATIONS,  # every printed optimum simulated
+        *BOX_TABLES,  # and the best point inside the box, with its run
         *DISC_FILES,  # the refined runs of the discretisation uncertainty
     ]
 

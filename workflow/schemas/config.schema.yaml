@@ -62,6 +62,7 @@ properties:
       significance: {enum: [me, sme], description: "Lenth margin of error (me) or simultaneous margin (sme)", default: me}
       empirical_terms: {enum: [significant, all, main], description: terms kept in the empirical functions, default: significant}
       confirm: {type: boolean, description: run the best combination of levels through the solver, default: true}
+      box_optimum: {type: boolean, description: "with confirm: the best point inside the box [-1, 1]^k of the empirical functions beside a run at it (results/box_optimum.csv; one run, for the combined criterion)", default: true}
   discretisation:
     type: object
     description: "the discretisation uncertainty of each response: design runs again with a wider mode band and a finer mesh"

@@ -1,10 +1,11 @@
-"""Each criterion's best combination of levels: predicted beside its confirmation run (optimum.csv)."""
+"""Each criterion's best combination of levels: predicted beside its confirmation run (optimum.csv); the
+best point inside the box beside a run at it (box_optimum.csv, rule box_optimum)."""
 
 import pandas as pd
 
 from railtrack.io.atomic import log_to
 from railtrack.io.tables import write_csv
-from railtrack.study.confirmation import COMBINED, centre_values, confirmed_optimum
+from railtrack.study.confirmation import COMBINED, box_optimum, centre_values, confirmed_optimum
 from railtrack.study.design_study import read_responses
 
 log_to(snakemake.log[0])
@@ -24,6 +25,10 @@ else:  # the follow-up (its own quadratic fit): no Lenth margins; the normaliser
     design, effects = pd.DataFrame(columns=letters), None
     row = predicted.set_index("criterion").loc[COMBINED]
     norm = {r: float(row[f"predicted_{r}"] / row[f"normalised_{r}"]) for r in names}
-table = confirmed_optimum(predicted, simulated, effects, design, letters, norm)
+if hasattr(snakemake.input, "corners"):  # the box: the stresses' corners simulated by their confirmation runs
+    corners, curvature = pd.read_csv(snakemake.input.corners), pd.read_csv(snakemake.input.curvature)
+    table = box_optimum(predicted, corners, simulated, effects, design, letters, norm, curvature)
+else:
+    table = confirmed_optimum(predicted, simulated, effects, design, letters, norm)
 write_csv(table, snakemake.output[0], index=False)
 print(table.to_string())

@@ -367,6 +367,24 @@ def canonical_analysis(fn: EmpiricalFunction, factors: Sequence[str]) -> dict:
     return out
 
 
+def _compiled(fn: EmpiricalFunction, factors: Sequence[str]):
+    """``fn`` as a function of an ``(n, k)`` array in ``factors`` order: the local polish evaluates it
+    one point at a time, where building a DataFrame per call cost 4 ms (a minute for the 8-factor box)."""
+    col = {f: i for i, f in enumerate(factors)}
+    missing = [f for f in fn.used_factors if f not in col]
+    if missing:
+        raise ValueError(f"the function of {fn.response!r} uses {''.join(missing)}, not among the factors searched")
+    terms = [(float(c), [col[ch] for ch in fn.representatives[t]]) for t, c in fn.coefficients.items() if c != 0]
+
+    def evaluate(x):
+        y = np.full(len(x), float(fn.intercept))
+        for c, idx in terms:
+            y = y + c * np.prod(x[:, idx], axis=1)
+        return y
+
+    return evaluate
+
+
 def optimise(
     functions: Mapping[str, EmpiricalFunction],
     factors: Sequence[str],
@@ -412,9 +430,11 @@ def optimise(
     fns = [functions[n] for n in names]
     fixed = {f: float(v) for f, v in (fixed or {}).items()}
 
+    compiled = [_compiled(f, factors) for f in fns]
+
     def predict(x):
-        df = pd.DataFrame(np.atleast_2d(x), columns=factors)
-        return np.column_stack([f._eval_frame(df) for f in fns])
+        x = np.atleast_2d(np.asarray(x, dtype=float))
+        return np.column_stack([f(x) for f in compiled])
 
     axes = np.linspace(-1.0, 1.0, grid)
     G = np.array(list(product(axes, repeat=k)))

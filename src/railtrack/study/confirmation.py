@@ -191,3 +191,69 @@ def confirmed_optimum(
         row["note"] = "; ".join(notes)
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def curved_responses(curvature: pd.DataFrame | None) -> list[str]:
+    """The stresses whose centre run shows curvature (``curvature.csv``: ``curvature_significant``)."""
+    if curvature is None or "curvature_significant" not in curvature:
+        return []
+    flagged = set(curvature.loc[curvature["curvature_significant"].astype(bool), "response"])
+    return [r for r in STRESSES if r in flagged]
+
+
+def box_optimum(
+    predicted: pd.DataFrame,
+    corner_table: pd.DataFrame,
+    simulated: Mapping[str, Mapping[str, float]],
+    effects: pd.DataFrame | None,
+    design_coded: pd.DataFrame,
+    letters,
+    normalise_by: Mapping[str, float],
+    curvature: pd.DataFrame | None = None,
+) -> pd.DataFrame:
+    """The best point inside the box ``[-1, 1]^k`` of the empirical functions, beside a run at it.
+
+    ``predicted`` is :func:`railtrack.doe.best_levels` with ``region="box"``. A single stress's function
+    is multilinear (main effects and products of distinct factors), so its minimum over the box is at a
+    vertex: the same levels as that criterion's row of ``corner_table`` (``optimum.csv``), whose
+    confirmation run is then the run at the point. The combined criterion (the largest normalised stress)
+    may have its minimum inside the box: ``simulated`` holds the runs made at such points. A criterion with
+    neither is ``not simulated``.
+
+    Returns :func:`confirmed_optimum`'s table with ``point`` (``corner`` or ``interior``),
+    ``interior_factors`` (the letters strictly inside (-1, 1)), ``simulated_by`` and, in ``note``, the
+    curvature the two-level surface cannot place (``curvature``: ``curvature.csv``).
+    """
+    corners = corner_table.set_index("criterion") if len(corner_table) else pd.DataFrame()
+    names = [r for r in STRESSES if f"predicted_{r}" in predicted]
+    sims, source = {}, {}
+    for _, p in predicted.iterrows():
+        crit = p["criterion"]
+        x = np.array([float(p[k]) for k in letters])
+        if crit in simulated:
+            sims[crit], source[crit] = simulated[crit], "its own run"
+        elif crit in corners.index:
+            c = corners.loc[crit]
+            same = np.allclose(x, [float(c[k]) for k in letters])
+            vals = {r: float(c.get(f"simulated_{r}", np.nan)) for r in names}
+            if same and all(np.isfinite(v) for v in vals.values()):
+                sims[crit], source[crit] = vals, "the confirmation run of its best corner (the same levels)"
+    table = confirmed_optimum(predicted, sims, effects, design_coded, letters, normalise_by)
+    inside = [[k for k in letters if abs(float(row[k])) < 1 - 1e-9] for _, row in table.iterrows()]
+    table["point"] = ["interior" if i else "corner" for i in inside]
+    table["interior_factors"] = ["".join(i) for i in inside]
+    table["simulated_by"] = [source.get(c, "") for c in table["criterion"]]
+    curved = curved_responses(curvature)
+    notes = []
+    for _, row in table.iterrows():
+        hit = [r for r in curved if row["criterion"] in (r, COMBINED)]
+        extra = (
+            f"the centre run shows curvature in {', '.join(RESPONSES[r].symbol for r in hit)}, which the two-level "
+            "surface cannot place (one curvature contrast for all factors together): between the levels it "
+            "interpolates linearly, and the run is the answer"
+            if hit
+            else ""
+        )
+        notes.append("; ".join(n for n in (row["note"], extra) if n))
+    table["note"] = notes
+    return table

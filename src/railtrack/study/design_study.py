@@ -99,7 +99,7 @@ def analyse_study(
     effects' ``discretisation_uncertainty`` and ``decision`` columns.
 
     Returns a dict of DataFrames (``effects``, ``curvature``, ``empirical``,
-    ``predicted_vs_simulated``, ``optimum``) and ``functions`` (JSON-ready dicts).
+    ``predicted_vs_simulated``, ``optimum``, ``box_optimum``: the best levels over the vertices and inside the box) and ``functions`` (JSON-ready dicts).
     """
     a_cfg = config["analysis"]
     names = [r for r in a_cfg["responses"] if r in responses]
@@ -113,6 +113,13 @@ def analyse_study(
         {r: functions[r] for r in stresses},
         criterion="max_normalised",
         normalise_by={r: float(centre[r]) for r in stresses},
+    )
+    # the best point inside [-1, 1]^k: the vertices' for each stress, maybe interior for the combined criterion
+    box = best_levels(
+        {r: functions[r] for r in stresses},
+        criterion="max_normalised",
+        normalise_by={r: float(centre[r]) for r in stresses},
+        region="box",
     )
     pvs = analysis.predicted_vs_simulated_for(a_cfg["empirical_terms"])
     effects = analysis.effects
@@ -129,4 +136,5 @@ def analyse_study(
         "functions": {r: f.to_dict() for r, f in functions.items()},
         "predicted_vs_simulated": pvs,
         "optimum": optimum.reset_index(),
+        "box_optimum": box.reset_index(),
     }

@@ -30,9 +30,17 @@ def read_study(directory) -> dict:
     }
     if (d / "optimum.csv").exists():
         out["optimum"] = pd.read_csv(d / "optimum.csv")
-    for key, path in (("corners", d / "corners" / "corner_search.csv"), ("followup", d / "followup" / "optimum.csv")):
+    tables = {
+        "box": d / "box_optimum.csv",
+        "corners": d / "corners" / "corner_search.csv",
+        "followup": d / "followup" / "optimum.csv",
+        "alias_check": d / "alias_check" / "alias_check.csv",
+    }
+    for key, path in tables.items():
         if path.exists():
             out[key] = pd.read_csv(path)
+    if "alias_check" in out and (d / "full" / "responses.csv").exists():
+        out["full"] = pd.read_csv(d / "full" / "responses.csv", index_col="run")
     if (d / "discretisation" / "uncertainty.csv").exists():
         out["uncertainty"] = pd.read_csv(d / "discretisation" / "uncertainty.csv")
     return out
@@ -173,10 +181,12 @@ def study_findings(
     if "optimum" in st:
         lines += best_levels_section(st["optimum"], letters, dict(rel))
 
+    if "box" in st or "followup" in st:
+        lines += box_optimum_section(st, letters, dict(rel))
+    if "full" in st:
+        lines += full_factorial_section(st, letters)
     if "corners" in st:
         lines += corner_search_section(st["corners"], st, letters)
-    if "followup" in st:
-        lines += box_optimum_section(st["followup"], letters)
 
     lines += ["## Steadiness of the zone maxima (start-up transient, end effects)", ""]
     if "steady" in resp:
@@ -319,23 +329,198 @@ def corner_search_section(cs: pd.DataFrame, st: dict, letters) -> list[str]:
     return lines
 
 
-def box_optimum_section(fu: pd.DataFrame, letters) -> list[str]:
-    """Markdown lines: the follow-up's best point inside the box (quadratic response surface), confirmed."""
+def box_optimum_section(st: dict, letters, relative_uncertainty=None) -> list[str]:
+    """Markdown lines: the best point inside the box [-1, 1]^k per criterion, corner or interior, beside
+    the run at it: the study's two-level surface (``box_optimum.csv``) and, once `followup` has run, its
+    quadratic surface (``followup/optimum.csv``)."""
     from railtrack.study.confirmation import levels_text
 
-    row = fu.set_index("criterion").loc["max_normalised"]
-    cells = [
-        f"{_fmt(row.get(f'predicted_{r}', np.nan), r)} / {_fmt(row.get(f'simulated_{r}', np.nan), r)}" for r in STRESSES
-    ]
-    return [
-        "## Best point inside the box (`snakemake -c2 followup`: quadratic response surface)",
-        "",
+    lines = ["## Best point inside the box [−1, 1]^8: predicted and simulated", ""]
+    rows, unphysical = [], []
+    surfaces = [("box", "two-level (the study's empirical functions)"), ("followup", "quadratic (`followup`)")]
+    for key, surface in surfaces:
+        if key not in st:
+            continue
+        table = st[key]
+        if key == "followup":  # one run, the combined criterion's: the other rows are predictions only
+            table = table[table["verdict"] != "not simulated"]
+        for _, row in table.iterrows():
+            inside = [k for k in letters if k in row and abs(float(row[k])) < 1 - 1e-9]
+            point = f"interior in {''.join(inside)}" if inside else "corner"
+            rows.append(
+                [_criterion_label(row["criterion"]), surface, point, levels_text(row, [k for k in letters if k in row])]
+                + _prediction_cells(row, relative_uncertainty or {}, unphysical)
+            )
+    first = RESPONSES[STRESSES[0]]
+    header = [f"{first.symbol} pred. / run [{first.display_unit}]"] + [RESPONSES[r].symbol for r in STRESSES[1:]]
+    lines += [
         _md_table(
-            ["criterion", "levels", "σA pred. / run [MPa]", "σB", "σC", "verdict"],
-            [[_criterion_label("max_normalised"), levels_text(row, letters), *cells, row.get("verdict", "")]],
+            ["criterion", "surface", "point", "levels"] + header + ["run − pred.", "in Lenth ME", "verdict"], rows
         ),
         "",
+        "Each row is a run at its point. A single stress's two-level function is multilinear (main effects and "
+        "products of distinct factors), so its minimum over the box is at a corner: the best corner of the table "
+        "above, simulated by its confirmation run. The largest normalised stress is the largest of several such "
+        "functions and can have its minimum inside the box, where two of them cross: *interior in …* names the "
+        "factors set between their levels (coded value in *levels*; a rail section between R65 and R75 "
+        "interpolates its section properties). An interior point is an interpolation of the fitted surface, not "
+        "a run of the design.",
+        "",
     ]
+    if "box" in st and "optimum" in st:  # the interior point's run against the best corner's
+        from railtrack.study.confirmation import COMBINED
+
+        box, corner = st["box"].set_index("criterion"), st["optimum"].set_index("criterion")
+        if COMBINED in box.index and COMBINED in corner.index and box.loc[COMBINED, "point"] == "interior":
+            b, c = float(box.loc[COMBINED, "simulated_objective"]), float(corner.loc[COMBINED, "simulated_objective"])
+            lines += [
+                f"Largest σ / centre σ simulated at the interior point {b:.4g}, at the best corner {c:.4g} "
+                f"(confirmation run): the interior point is {abs(100 * (b / c - 1)):.2g} % "
+                f"{'lower' if b < c else 'higher'}.",
+                "",
+            ]
+    curved = [
+        RESPONSES[r].symbol
+        for r in STRESSES
+        if r in set(st["curvature"].loc[st["curvature"]["curvature_significant"].astype(bool), "response"])
+    ]
+    if curved:
+        lines += [
+            f"The centre run shows curvature in {', '.join(curved)} (curvature check above): a two-level design "
+            "estimates one curvature contrast for all factors together and cannot place it on a factor, so the "
+            "two-level surface interpolates linearly between the levels; the run at the point is the answer"
+            + (
+                " (the follow-up's quadratic surface places it on its factors)."
+                if "followup" in st
+                else ", and `snakemake -c2 followup` fits a quadratic surface on the leading factors."
+            ),
+            "",
+        ]
+    if unphysical:
+        lines += [f"¹ {'; '.join(unphysical)}: the fit falls below zero there: no prediction printed.", ""]
+    return lines
+
+
+def _prediction_cells(row, rel, unphysical) -> list[str]:
+    """The cells *pred. / run* per stress, the criterion's difference in % and in Lenth ME and the verdict;
+    an unphysical prediction (below 0) is not printed, its row goes to ``unphysical``."""
+
+    def run_value(v, r):
+        u = rel.get(r, 0.0)
+        return f"{_fmt(v, r)} ± {_fmt(u * v, r)}" if u > 0.01 and np.isfinite(v) else _fmt(v, r)
+
+    vals = []
+    for r in STRESSES:
+        p, s_ = row.get(f"predicted_{r}", np.nan), row.get(f"simulated_{r}", np.nan)
+        if not np.isfinite(p) and f"predicted_{r}" in row:
+            unphysical.append(f"{_criterion_label(row['criterion'])} row, {RESPONSES[r].symbol}")
+            vals.append(f"no prediction¹ / {run_value(s_, r)}")
+        else:
+            vals.append(f"{_fmt(p, r)} / {run_value(s_, r)}")
+    diff = row.get("objective_difference_percent", np.nan)
+    me = row.get("objective_difference_me", np.nan)
+    return vals + [
+        f"{diff:+.1f} %" if np.isfinite(diff) else "–",
+        f"{me:+.1f}" if np.isfinite(me) else "–",
+        row.get("verdict", ""),
+    ]
+
+
+def full_factorial_section(st: dict, letters) -> list[str]:
+    """Markdown lines: the full 2^k (``alias_check``): the best of all simulated corners per criterion beside
+    the fraction's predicted best corner, and the fraction's significant estimates against the full effects."""
+    from railtrack.doe import FactorialDesign
+    from railtrack.study.confirmation import COMBINED, centre_values, corner_id, corner_levels, levels_text
+    from railtrack.study.corner_search import objective
+
+    full = st["full"]
+    coded = FactorialDesign.full(letters).coded
+    corner_of = {run: corner_id(coded.loc[run].to_dict(), letters) for run in full.index}
+    names = [r for r in STRESSES if r in full]
+    norm = centre_values(st["responses"], st["design"], names)
+    n = len(full)
+    lines = [f"## The full 2^{len(letters)} factorial (`snakemake -c2 alias_check`: all {n} corners simulated)", ""]
+    rows = []
+    op = st["optimum"].set_index("criterion") if "optimum" in st else pd.DataFrame()
+    for crit in [*names, COMBINED]:
+        values = full.apply(lambda v: objective(crit, v, norm), axis=1)
+        best = values.idxmin()
+        scale = RESPONSES[crit].scale if crit in RESPONSES else 1.0
+        unit = RESPONSES[crit].display_unit if crit in RESPONSES else ""
+        cells = [
+            _criterion_label(crit),
+            levels_text(corner_levels(corner_of[best], letters), letters),
+            f"{values[best] * scale:.4g} {unit}".strip(),
+        ]
+        if crit in op.index and all(abs(float(op.loc[crit, k])) == 1 for k in letters):
+            predicted = corner_id({k: op.loc[crit, k] for k in letters}, letters)
+            run = next(r for r, c in corner_of.items() if c == predicted)
+            cells += [
+                levels_text(corner_levels(predicted, letters), letters),
+                f"{values[run] * scale:.4g} {unit}".strip(),
+                str(int((values < values[run]).sum()) + 1),
+            ]
+        else:
+            cells += ["–", "–", "–"]
+        rows.append(cells)
+    lines += [
+        _md_table(
+            [
+                "criterion",
+                f"best of all {n} corners",
+                "simulated",
+                "fraction's predicted best",
+                "simulated",
+                "its rank",
+            ],
+            rows,
+        ),
+        "",
+        f"With the full factorial present, the best corners are simulated, not predicted: *best of all {n} corners* "
+        "is the answer among the corners; *its rank* places the fraction's predicted best corner (the best-levels "
+        f"table) among all {n} (1 = the true best).",
+        "",
+    ]
+    if "alias_check" in st:
+        ac = st["alias_check"]
+        sig = ac[ac["significant_in_fraction"].astype(bool) & (ac["term"] != "mean")]
+        rows = []
+        for t in sig.itertuples(index=False):
+            if t.response not in STRESSES:
+                continue
+            r = RESPONSES[t.response]
+            rows.append(
+                [
+                    r.symbol,
+                    t.term,
+                    f"{t.estimate * r.scale:+.4g}",
+                    f"{t.leader_effect * r.scale:+.4g}",
+                    f"{(t.aliased_sum - t.leader_effect) * r.scale:+.3g}",
+                    f"{t.largest_member} ({t.largest_effect * r.scale:+.3g})",
+                    r.display_unit,
+                ]
+            )
+        lines += [
+            "The fraction's significant estimates against the full factorial's effects (`alias_check.csv`):",
+            "",
+            _md_table(
+                [
+                    "response",
+                    "term",
+                    "fraction's estimate",
+                    "full effect of the term",
+                    "its aliases' sum",
+                    "largest member",
+                    "unit",
+                ],
+                rows,
+            ),
+            "",
+            "*its aliases' sum*: what the words aliased with the term add to the fraction's estimate (the full "
+            "factorial's effects of those words).",
+            "",
+        ]
+    return lines
 
 
 def _criterion_label(criterion):
@@ -346,34 +531,16 @@ def best_levels_section(op: pd.DataFrame, letters, relative_uncertainty=None) ->
     """Markdown lines: each criterion's best levels, prediction beside its confirmation run (± its
     discretisation uncertainty where it exceeds 1 %), the verdict and which rows rest on extrapolation to
     corners outside the fraction."""
-    rel = relative_uncertainty or {}
-
-    def run_value(v, r):
-        u = rel.get(r, 0.0)
-        return f"{_fmt(v, r)} ± {_fmt(u * v, r)}" if u > 0.01 and np.isfinite(v) else _fmt(v, r)
-
     from railtrack.study.confirmation import levels_text
 
     lines = ["## Best levels: predicted and simulated", ""]
     rows, unphysical = [], []
     for _, row in op.iterrows():
-        vals = []
-        for r in STRESSES:
-            p, s_ = row.get(f"predicted_{r}", np.nan), row.get(f"simulated_{r}", np.nan)
-            if not np.isfinite(p) and f"predicted_{r}" in row:
-                unphysical.append(f"{_criterion_label(row['criterion'])} row, {RESPONSES[r].symbol}")
-                vals.append(f"no prediction¹ / {run_value(s_, r)}")
-            else:
-                vals.append(f"{_fmt(p, r)} / {run_value(s_, r)}")
         where = row.get("design_run", "")
         where = f"run {where}" if isinstance(where, str) and where else "outside the fraction"
-        diff = row.get("objective_difference_percent", np.nan)
-        me = row.get("objective_difference_me", np.nan)
         rows.append(
             [_criterion_label(row["criterion"]), levels_text(row, [k for k in letters if k in row]), where]
-            + vals
-            + [f"{diff:+.1f} %" if np.isfinite(diff) else "–", f"{me:+.1f}" if np.isfinite(me) else "–"]
-            + [row.get("verdict", "")]
+            + _prediction_cells(row, relative_uncertainty or {}, unphysical)
         )
     first = RESPONSES[STRESSES[0]]
     header = [f"{first.symbol} pred. / run [{first.display_unit}]"] + [RESPONSES[r].symbol for r in STRESSES[1:]]
