@@ -1,5 +1,5 @@
 """The study's optimum stage on the small (smoke) design: every printed criterion is simulated, no
-negative maximum is printed as a prediction."""
+negative maximum is printed as a prediction; the best point inside the box too."""
 
 from __future__ import annotations
 
@@ -20,7 +20,7 @@ pytestmark = pytest.mark.skipif(importlib.util.find_spec("snakemake") is None, r
 @pytest.fixture(scope="module")
 def optimum_stage(tmp_path_factory):
     work = tmp_path_factory.mktemp("optimum")
-    res = study(work, SMOKE, targets=["results/optimum.csv", "results/findings.md"])
+    res = study(work, SMOKE, targets=["results/optimum.csv", "results/box_optimum.csv", "results/findings.md"])
     assert res.returncode == 0, res.stderr[-3000:]
     return work, res.jobs
 
@@ -62,3 +62,40 @@ def test_no_negative_maximum_is_printed_as_a_prediction(optimum_stage):
     outside = optimum["design_run"].isna().sum()
     if outside:
         assert re.search(r"Rows resting on extrapolation to corners outside the fraction: .+\.", page)
+
+
+def test_the_best_point_inside_the_box_is_simulated_and_inside_the_box(optimum_stage):
+    work, jobs = optimum_stage
+    box = pd.read_csv(work / "results" / "box_optimum.csv").set_index("criterion")
+    corners = pd.read_csv(work / "results" / "optimum.csv").set_index("criterion")
+    letters = [c for c in box.columns if len(c) == 1 and c.isupper()]
+    assert list(box.index) == list(STRESSES) + [COMBINED] and len(letters) == 8
+    x = box[letters].to_numpy(dtype=float)
+    assert np.all(np.abs(x) <= 1)  # in [-1, 1]^8
+    assert jobs.get("confirm_box") == 1  # one run more: the combined criterion's point
+    sim = box[[f"simulated_{r}" for r in STRESSES]].to_numpy()
+    assert np.isfinite(sim).all() and (sim > 0).all()
+    assert not (box["verdict"] == "not simulated").any()
+    # each stress's box optimum is its best corner (multilinear fit), simulated by that corner's run
+    for crit in STRESSES:
+        assert box.loc[crit, "point"] == "corner"
+        assert box.loc[crit, letters].tolist() == corners.loc[crit, letters].tolist()
+        assert box.loc[crit, f"simulated_{crit}"] == corners.loc[crit, f"simulated_{crit}"]
+    interior = np.abs(x[-1]) < 1
+    assert box.loc[COMBINED, "point"] == ("interior" if interior.any() else "corner")
+    assert box.loc[COMBINED, "simulated_by"] == "its own run"
+    assert box.loc[COMBINED, "interior_factors"] == "".join(k for k, i in zip(letters, interior) if i) or pd.isna(
+        box.loc[COMBINED, "interior_factors"]
+    )
+    # never a negative maximum as a prediction, in the table or on the page
+    assert not (box[[f"predicted_{r}" for r in STRESSES]] < 0).any().any()
+    page = (work / "results" / "findings.md").read_text()
+    table = page.split("## Best point inside the box [−1, 1]^8: predicted and simulated")[1].split("\n\n")[1]
+    rows = table.splitlines()[2:]
+    assert len(rows) == len(box)
+    for line, point in zip(rows, box["point"]):
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        assert cells[2] == "corner" if point == "corner" else cells[2].startswith("interior in ")
+        for cell in cells[4:7]:
+            pred = cell.split(" / ")[0]
+            assert pred == "no prediction¹" or float(pred) >= 0, line

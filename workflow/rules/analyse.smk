@@ -163,6 +163,12 @@ rule findings:
         paper=lambda w: substudy_responses("paper"),
         bogie=lambda w: substudy_responses("bogie"),
         paper_hybrid=lambda w: substudy_responses("paper_hybrid"),
+        # both, with a centre run: the figure of x_a/x_stat (substudies.smk: paper_hybrid_figure)
+        hybrid_figure=lambda w: (
+            ["results/figures/paper_hybrid_wheel.png"]
+            if CENTRE_RUN and substudy_responses("paper") and substudy_responses("paper_hybrid")
+            else []
+        ),
         beyond=lambda w: [p for p in BEYOND_TABLES if MAIN_STUDY and Path(p).exists()],
     output:
         report("results/findings.md", category="Analysis", caption="../report/findings.rst"),

@@ -58,3 +58,21 @@ if MAIN_STUDY:
         `snakemake -c2` compares it with the paper's method on the findings page."""
         input:
             rules.paper_hybrid_all.input,
+
+    rule paper_hybrid_figure:
+        """x_a/x_stat and F/F0 of the centre run, the paper's method against the seed's hybrid (the seed's
+        section 6); on the findings page once both sub-studies have run."""
+        input:
+            paper=f"results/paper/runs/{CENTRE_RUN}.nc",
+            hybrid=f"results/paper_hybrid/runs/{CENTRE_RUN}.nc",
+            code=package_files("plotting/hybrid.py", "plotting/style.py"),
+        output:
+            report(
+                "results/figures/paper_hybrid_wheel.png", category="Sub-studies", caption="../report/paper_hybrid.rst"
+            ),
+        log:
+            "logs/paper_hybrid_figure.log",
+        conda:
+            RAILTRACK_ENV
+        script:
+            "../scripts/hybrid_figure.py"

@@ -154,7 +154,7 @@ def confirmed_optimum(
             d = s - fit if ok else np.nan
             row[f"difference_{r}"] = d
             row[f"difference_percent_{r}"] = 100 * d / fit if ok and fit != 0 else np.nan
-            row[f"difference_me_{r}"] = d / me[r] if r in me else np.nan
+            row[f"difference_me_{r}"] = d / me[r] if me.get(r, 0) > 0 else np.nan  # no margin: no verdict by it
         # the criterion itself: one stress, or the largest normalised stress
         if crit == COMBINED:
             norm = {r: float(normalise_by[r]) for r in names}
@@ -164,7 +164,7 @@ def confirmed_optimum(
             fit_ok = row["objective"] > 0  # the largest normalised stress: a positive stress at least
         else:
             s_obj = row[f"simulated_{crit}"]
-            margin = me.get(crit, np.nan)
+            margin = me.get(crit, np.nan) if me.get(crit, 0) > 0 else np.nan
             fit_ok = np.isfinite(row[f"predicted_{crit}"])
         if not fit_ok:
             row["objective"] = np.nan

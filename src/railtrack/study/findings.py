@@ -215,6 +215,7 @@ def study_findings(
             title="## The seed's hybrid (residual terms in the stresses only, Hertz contact) against the paper's method",
             base_label="paper's method",
         )
+        lines += hybrid_section(paper_directory, paper_hybrid_directory, directory)
     if bogie_directory is not None and (Path(bogie_directory) / "responses.csv").exists():
         lines += paper_comparison(
             st,
@@ -610,10 +611,107 @@ def paper_comparison(
         _md_table(["response", "factor", base_label, label, "unit"], rows),
         "",
     ]
+    rows = []
+    for r in MAIN_RESPONSES:
+        if r in ed and r in ep:
+            rows.append([RESPONSES[r].symbol, significant_terms(default, r), significant_terms(paper, r)])
+    lines += [
+        "Significant terms (alias chains; *undecided*: the significance flips within the discretisation uncertainty):",
+        "",
+        _md_table(["response", base_label, label], rows),
+        "",
+    ]
     if "optimum" in default and "optimum" in paper:
+        rows = []
+        for name, st in ((base_label, default), (label, paper)):
+            row = st["optimum"].set_index("criterion").loc["max_normalised"]
+            rows.append(
+                [name, _best_levels(st["optimum"], letters)]
+                + [_fmt(row.get(f"simulated_{r}", np.nan), r) for r in STRESSES]
+                + [row.get("verdict", "")]
+            )
+        first = RESPONSES[STRESSES[0]]
         lines += [
-            f"Best levels (largest stress / centre value): {base_label} {_best_levels(default['optimum'], letters)}; "
-            f"{label} {_best_levels(paper['optimum'], letters)}.",
+            "Best levels (largest stress / centre value) and their confirmation run:",
+            "",
+            _md_table(
+                ["study", "levels", f"{first.symbol} run [{first.display_unit}]"]
+                + [RESPONSES[r].symbol for r in STRESSES[1:]]
+                + ["verdict"],
+                rows,
+            ),
+            "",
+        ]
+    return lines
+
+
+def significant_terms(study: dict, response: str) -> str:
+    """The significant terms (alias chains) of ``response``, largest |effect| first; undecided ones marked."""
+    e = study["effects"]
+    e = e[(e["response"] == response) & (e["kind"] != "mean")].copy()
+    if "decision" in e:
+        keep = e["decision"].isin(["significant", "undecided"])
+    else:
+        keep = e["significant_me"].astype(bool)
+    e = e[keep].assign(size=lambda d: d["effect"].abs()).sort_values("size", ascending=False)
+    undecided = e["decision"].eq("undecided") if "decision" in e else pd.Series(False, index=e.index)
+    return ", ".join(f"{a} (undecided)" if u else str(a) for a, u in zip(e["aliases"], undecided)) or "none"
+
+
+def wheel_ratio_in_zone(run_file) -> dict:
+    """x_a/x_stat of one run over its evaluated zone: ``min``, ``mean``, ``max``."""
+    import xarray as xr
+
+    from railtrack.plotting.hybrid import zone_limits
+
+    with xr.open_dataset(run_file) as ds:
+        lo, hi = zone_limits(ds)
+        x = ds.wheel_position.values
+        v = ds.wheel_displacement_normalised.values[(x >= lo) & (x <= hi)]
+    return {"min": float(v.min()), "mean": float(v.mean()), "max": float(v.max())}
+
+
+def rigid_hybrid_refusal(model_file) -> str:
+    """The model check's refusal of the hybrid with rigid contact, for the model in ``model_file``."""
+    from railtrack.errors import ModelError
+    from railtrack.io.modelfile import read_model
+
+    try:
+        read_model(model_file, [("wheel.contact", "rigid")])
+    except ModelError as error:
+        return str(error).split(": ", 1)[1] if str(error).startswith(str(model_file)) else str(error)
+    return ""
+
+
+def hybrid_section(paper_directory, hybrid_directory, directory) -> list[str]:
+    """Markdown lines: x_a/x_stat of the two centre runs (the seed's section 6) and why the hybrid has Hertz
+    contact (the model check's own refusal of the rigid one)."""
+    paper, hybrid = Path(paper_directory), Path(hybrid_directory)
+    centre = centre_runs(pd.read_csv(hybrid / "design" / "design.csv", index_col="run"))
+    if not centre or not (paper / "runs" / f"{centre[0]}.nc").exists():
+        return []
+    run = centre[0]
+    rows = []
+    for label, d in (("paper's method (residual terms in the interaction)", paper), ("seed's hybrid", hybrid)):
+        q = wheel_ratio_in_zone(d / "runs" / f"{run}.nc")
+        rows.append([label, f"{q['min']:.3f}", f"{q['mean']:.3f}", f"{q['max']:.3f}"])
+    figure = Path(directory) / "figures" / "paper_hybrid_wheel.png"
+    lines = [
+        f"x_a/x_stat of the centre run ({run}) over the evaluated zone:",
+        "",
+        _md_table(["study", "min", "mean", "max"], rows),
+        "",
+        "With the kept modes only in the interaction the wheel displacement oscillates about a level below the "
+        "static one, as the seed's section 6 describes (the quasi-static part of the truncated modes is left out "
+        "of the interaction); with the residual terms it oscillates about 1"
+        + (f" (figure `{figure.as_posix()}`)." if figure.exists() else "."),
+        "",
+    ]
+    refusal = rigid_hybrid_refusal(hybrid / "runs" / f"{run}.yaml")
+    if refusal:
+        lines += [
+            "The hybrid runs with Hertz contact because the hybrid with the paper's rigid contact is refused by the "
+            f"model check: “{refusal}”. The comparison therefore changes the contact too (rigid → Hertz).",
             "",
         ]
     return lines
