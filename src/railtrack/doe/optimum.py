@@ -161,4 +161,6 @@ def _box_minimax(functions, norm, factors, x0, c0):
     if row["objective"] > c0:  # cannot happen (the grid holds every vertex): keep the vertex then
         return x0, c0, "vertex enumeration (the box search did not improve)"
     x = np.array([float(row[f]) for f in factors])
+    # the polish stops a hair inside a bound it sits on: such a factor is at its level (a corner in it)
+    x = np.where(np.abs(np.abs(x) - 1) < 1e-6, np.sign(x), x)
     return x, float(row["objective"]), f"{row['method']} (railtrack.doe.optimise)"
