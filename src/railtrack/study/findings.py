@@ -369,17 +369,25 @@ def box_optimum_section(st: dict, letters, relative_uncertainty=None) -> list[st
         "",
     ]
     if "box" in st and "optimum" in st:  # the interior point's run against the best corner's
-        from railtrack.study.confirmation import COMBINED
+        from railtrack.study.confirmation import COMBINED, centre_values
 
         box, corner = st["box"].set_index("criterion"), st["optimum"].set_index("criterion")
         if COMBINED in box.index and COMBINED in corner.index and box.loc[COMBINED, "point"] == "interior":
             b, c = float(box.loc[COMBINED, "simulated_objective"]), float(corner.loc[COMBINED, "simulated_objective"])
-            lines += [
+            text = (
                 f"Largest σ / centre σ simulated at the interior point {b:.4g}, at the best corner {c:.4g} "
                 f"(confirmation run): the interior point is {abs(100 * (b / c - 1)):.2g} % "
-                f"{'lower' if b < c else 'higher'}.",
-                "",
-            ]
+                f"{'lower' if b < c else 'higher'}"
+            )
+            rel = relative_uncertainty or {}
+            norm = centre_values(st["responses"], st["design"], [r for r in STRESSES if f"simulated_{r}" in box])
+            binding = max(norm, key=lambda r: float(box.loc[COMBINED, f"simulated_{r}"]) / norm[r])
+            if binding in rel:
+                text += (
+                    f"; its binding stress there, {RESPONSES[binding].symbol}, carries a discretisation uncertainty "
+                    f"of ± {100 * rel[binding]:.2g} %"
+                )
+            lines += [text + ".", ""]
     curved = [
         RESPONSES[r].symbol
         for r in STRESSES
