@@ -42,7 +42,9 @@ analysis:
   confirm: true             # run each criterion's best combination through the solver
   box_optimum: true         # and the best point inside the box [-1, 1]^8 (one run more: results/box_optimum.csv)
 
-discretisation:             # refined runs: each response's discretisation uncertainty (effects.csv: decision)
+discretisation:             # refined runs: each response's discretisation uncertainty (effects.csv: decision); the
+                            # paper sub-studies run none (config/paper.yaml: the paper's method is fixed by the
+                            # paper), the bogie keeps them (its own design study, the same model's discretisation)
   runs: [r06, r28]          # design runs where it is largest (soft centre, stiff end; docs/findings.md); [] = none
   mode_factor: 1.5          # wider mode band: solver.n_modes (or max_frequency) x this
   mesh_factor: 2            # finer mesh: rail elements per bay and sleeper elements per segment x this
