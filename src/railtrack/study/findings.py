@@ -388,11 +388,9 @@ def box_optimum_section(st: dict, letters, relative_uncertainty=None) -> list[st
                     f"of ± {100 * rel[binding]:.2g} %"
                 )
             lines += [text + ".", ""]
-    curved = [
-        RESPONSES[r].symbol
-        for r in STRESSES
-        if r in set(st["curvature"].loc[st["curvature"]["curvature_significant"].astype(bool), "response"])
-    ]
+    from railtrack.study.confirmation import curved_responses
+
+    curved = [RESPONSES[r].symbol for r in curved_responses(st["curvature"])]
     if curved:
         lines += [
             f"The centre run shows curvature in {', '.join(curved)} (curvature check above): a two-level design "
