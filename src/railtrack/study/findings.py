@@ -381,6 +381,14 @@ def box_optimum_section(st: dict, letters, relative_uncertainty=None) -> list[st
             )
             rel = relative_uncertainty or {}
             norm = centre_values(st["responses"], st["design"], [r for r in STRESSES if f"simulated_{r}" in box])
+            if "full" in st:  # every corner simulated: the interior point against the true best corner
+                from railtrack.study.corner_search import objective
+
+                f = float(st["full"].apply(lambda v: objective(COMBINED, v, norm), axis=1).min())
+                text += (
+                    f", and {abs(100 * (b / f - 1)):.2g} % {'lower' if b < f else 'higher'} than the best of all "
+                    f"{len(st['full'])} corners ({f:.4g}, full factorial)"
+                )
             binding = max(norm, key=lambda r: float(box.loc[COMBINED, f"simulated_{r}"]) / norm[r])
             if binding in rel:
                 text += (
