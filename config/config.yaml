@@ -36,5 +36,7 @@ base_model:                 # the model of every run before the factors are set,
                             # (config/bogie.yaml, docs/vehicle.md).
   solver: {n_modes: 116}    # the 36-bay track's modes up to about 590 Hz
 
-discretisation:             # refined runs: each response's discretisation uncertainty (effects.csv: decision)
+discretisation:             # refined runs: each response's discretisation uncertainty (effects.csv: decision); the
+                            # paper sub-studies run none (config/paper.yaml: the paper's method is fixed by the
+                            # paper), the bogie keeps them (its own design study, the same model's discretisation)
   runs: [r06, r28]          # design runs where it is largest (soft centre, stiff end; docs/findings.md); [] = none

@@ -121,6 +121,11 @@ properties:
         type: boolean
         description: run each criterion's best combination of levels through the solver
         default: true
+      box_optimum:
+        type: boolean
+        description: 'with confirm: the best point inside the box [-1, 1]^k of the empirical functions beside a run at it
+          (results/box_optimum.csv; one run, for the combined criterion)'
+        default: true
   discretisation:
     type: object
     description: 'the discretisation uncertainty of each response: design runs again with a wider mode band and a finer mesh'

@@ -115,6 +115,13 @@ class Analysis:
         choices=("significant", "all", "main"),
     )
     confirm: bool = key("bool", True, "", "run each criterion's best combination of levels through the solver")
+    box_optimum: bool = key(
+        "bool",
+        True,
+        "",
+        "with confirm: the best point inside the box [-1, 1]^k of the empirical functions beside a run at it "
+        "(results/box_optimum.csv; one run, for the combined criterion)",
+    )
 
 
 @dataclass(frozen=True)
