@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-from railtrack.study.findings import read_study
+from railtrack.study.findings_tables import read_study
 from railtrack.study.solver_comparison import conclusions_table, solver_comparison, write_solver_comparison
 
 RESPONSES = ["sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "contact_force"]

@@ -62,6 +62,12 @@ def model_of(ds) -> dict:
     return model
 
 
+def zone_limits(ds) -> tuple[float, float]:
+    """Wheel positions [m] of the evaluated zone's first and last sleeper."""
+    spacing = model_of(ds)["track"]["sleeper_spacing"]
+    return float(ds.sleeper.values.min() * spacing), float(ds.sleeper.values.max() * spacing)
+
+
 def info_of(ds) -> dict:
     """The solver statistics (``InteractionResult.info``) stored in a run's dataset."""
     return json.loads(ds.attrs[INFO_ATTR])

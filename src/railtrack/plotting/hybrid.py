@@ -5,14 +5,8 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 
-from railtrack.io.netcdf import model_of
+from railtrack.io.netcdf import zone_limits
 from railtrack.plotting.style import save
-
-
-def zone_limits(ds) -> tuple[float, float]:
-    """Wheel positions [m] of the evaluated zone's first and last sleeper."""
-    spacing = model_of(ds)["track"]["sleeper_spacing"]
-    return float(ds.sleeper.values.min() * spacing), float(ds.sleeper.values.max() * spacing)
 
 
 def hybrid_wheel_histories(datasets: dict, path) -> None:

@@ -19,7 +19,8 @@ import numpy as np
 import pandas as pd
 
 from railtrack.model.responses import MAIN_RESPONSES, RESPONSES
-from railtrack.study.findings import _letters, _md_table, paper_comparison, read_study
+from railtrack.study.findings_papers import paper_comparison
+from railtrack.study.findings_tables import factor_letters, md_table, read_study
 
 __all__ = ["conclusions_table", "solver_comparison", "write_solver_comparison"]
 
@@ -81,9 +82,9 @@ def solver_comparison(default_dir, periodic_dir) -> tuple[str, pd.DataFrame]:
                 ]
             )
         header = ["response", "factor", "default", "periodic", "unit", "decision default", "decision periodic"]
-        lines += ["Where the conclusions differ:", "", _md_table(header, rows), ""]
+        lines += ["Where the conclusions differ:", "", md_table(header, rows), ""]
     lines += paper_comparison(
-        default, periodic, _letters(default["design"]), label="periodic", title="### Maxima, effects, best levels"
+        default, periodic, factor_letters(default["design"]), label="periodic", title="### Maxima, effects, best levels"
     )
     return "\n".join(lines), t
 
