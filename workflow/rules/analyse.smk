@@ -74,6 +74,8 @@ rule confirm:
         model="results/confirmation/{criterion}.yaml",
     log:
         "logs/confirm/{criterion}.log",
+    benchmark:
+        "logs/benchmarks/confirm/{criterion}.tsv"
     wildcard_constraints:
         criterion="|".join(CRITERIA),
     conda:
@@ -114,6 +116,8 @@ use rule confirm as confirm_box with:
         model="results/confirmation/box/{criterion}.yaml",
     log:
         "logs/confirm/box_{criterion}.log",
+    benchmark:
+        "logs/benchmarks/confirm/box_{criterion}.tsv"
 
 
 rule box_optimum:

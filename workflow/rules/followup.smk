@@ -78,6 +78,8 @@ use rule confirm as followup_confirm with:
         model="results/followup/confirmation/optimum.yaml",
     log:
         "logs/followup/confirm.log",
+    benchmark:
+        "logs/benchmarks/followup/confirm.tsv"
 
 
 use rule optimum as followup_optimum with:
