@@ -9,6 +9,7 @@ the package files themselves as inputs works too, but then every job's log lists
 from __future__ import annotations
 
 import ast
+import functools
 import hashlib
 import os
 from pathlib import Path
@@ -17,7 +18,8 @@ PACKAGE = Path(__file__).resolve().parents[1]  # the railtrack package this modu
 CODE_SUFFIXES = {".py", ".yaml"}
 
 
-def package_files(*parts, package: Path = PACKAGE) -> list[Path]:
+@functools.cache
+def package_files(*parts, package: Path = PACKAGE) -> tuple[Path, ...]:
     """The files of ``parts`` (subpackage names or module paths, relative to the package) and of every
     railtrack module they import, directly or not (read from their import statements, function-level ones
     included), with the package ``__init__`` files on the way and the data files beside each module; sorted."""
@@ -40,10 +42,11 @@ def package_files(*parts, package: Path = PACKAGE) -> list[Path]:
                     files.add(f)
                     if f.suffix == ".py":
                         todo.append(f)
-    return sorted(files)
+    return tuple(sorted(files))
 
 
-def _imported_modules(path: Path, package: Path) -> set[str]:
+@functools.cache  # a process reads each file once: the workflow asks for ~90 fingerprints, most overlapping
+def _imported_modules(path: Path, package: Path) -> frozenset[str]:
     """Dotted names of the railtrack modules ``path`` imports (``from railtrack.x import y``: also ``x.y``)."""
     here = path.relative_to(package.parent).with_suffix("").parts
     here = here[:-1] if here[-1] == "__init__" else here
@@ -58,10 +61,11 @@ def _imported_modules(path: Path, package: Path) -> set[str]:
                 base = ".".join([*anchor, *filter(None, [base])])
             names.add(base)
             names.update(f"{base}.{alias.name}" for alias in node.names)
-    return {n for n in names if n == package.name or n.startswith(package.name + ".")}
+    return frozenset(n for n in names if n == package.name or n.startswith(package.name + "."))
 
 
-def _module_files(module: str, package: Path) -> list[Path]:
+@functools.cache
+def _module_files(module: str, package: Path) -> tuple[Path, ...]:
     """The file of a dotted railtrack module (none for a name that is not a module), the ``__init__`` of
     each package on its way, and the data files (``*.yaml``) beside it and in its ``data/`` folder."""
     parts = module.split(".")[1:]
@@ -71,7 +75,7 @@ def _module_files(module: str, package: Path) -> list[Path]:
     if target.with_suffix(".py").is_file():
         out.append(target.with_suffix(".py"))
     out += [*folder.glob("*.yaml"), *(folder / "data").glob("*.yaml")]
-    return [f for f in out if f.is_file()]
+    return tuple(f for f in out if f.is_file())
 
 
 def fingerprint_text(files, package: Path = PACKAGE) -> str:
