@@ -34,7 +34,7 @@ import warnings
 
 import numpy as np
 
-from railtrack.dynamics.guards import NumericalGuardError, RailtrackAccuracyWarning
+from railtrack.dynamics.guards import NumericalGuardError, RailtrackAccuracyWarning, warn_accuracy
 from railtrack.model.responses import STRESSES
 
 #: estimated relative step error of a zone maximum above which the run is warned about
@@ -58,7 +58,7 @@ MAX_BAND_CHANGE = 0.01
 
 
 def _warn(message):
-    warnings.warn(message, RailtrackAccuracyWarning, stacklevel=4)
+    warn_accuracy(message, stacklevel=5)  # the frame of the run that asked for the check
 
 
 def check_lsoda_tolerances(model, x_static: float) -> dict:

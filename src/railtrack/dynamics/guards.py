@@ -86,8 +86,9 @@ MAX_UNSTABLE_FRACTION = (0.5, 0.2)
 MAX_RESONANCE_DAMPING = 0.7
 
 
-def _warn(message: str):
-    warnings.warn(message, RailtrackAccuracyWarning, stacklevel=3)
+def warn_accuracy(message: str, stacklevel: int = 3):
+    """A RailtrackAccuracyWarning pointing at the caller of the check (``stacklevel`` frames up)."""
+    warnings.warn(message, RailtrackAccuracyWarning, stacklevel=stacklevel)
 
 
 def _probe_steps(path, spacing, n_probe=3):
@@ -162,7 +163,7 @@ def check_modal_step(solver) -> dict:
     elif fraction > MAX_UNSTABLE_FRACTION[0]:
         raise NumericalGuardError(f"{reason}; {advice}")
     elif fraction > MAX_UNSTABLE_FRACTION[1]:
-        _warn(
+        warn_accuracy(
             f"{reason}; the growth is local, the results may still hold: compare with solver.method = direct or {advice}"
         )
     if s.integrator == "exponential":
@@ -233,7 +234,7 @@ def check_rigid_contact(model, mb, growth, f_grow, f_top, fraction) -> dict:
     )
     if fraction >= MAX_RIGID_UNSTABLE_FRACTION:
         raise NumericalGuardError(f"{what}, so the run would ring or diverge; {advice}")
-    _warn(f"{what}; the growth is local here and the maxima may hold, but {advice}")
+    warn_accuracy(f"{what}; the growth is local here and the maxima may hold, but {advice}")
     return {"guard_rigid_growth_frequency": f_grow[worst]}
 
 
@@ -299,6 +300,17 @@ def wheel_contact_resonance(model, k) -> float:
     return 0.0 if math.isinf(k) else math.sqrt(k / model.wheel.mass) / (2 * math.pi)
 
 
+def contact_step_limit(f_wc: float) -> float:
+    """Largest step [s] with ``MIN_STEPS_PER_PERIOD`` steps per period of the wheel-on-contact resonance
+    ``f_wc`` [Hz] (inf for a rigid contact, ``f_wc`` = 0)."""
+    return 1.0 / (MIN_STEPS_PER_PERIOD * f_wc) if f_wc > 0 else math.inf
+
+
+def travel_step_limit(model, speed: float, travel: float = MAX_TRAVEL_PER_ELEMENT[0]) -> float:
+    """Largest step [s] that moves the wheel at ``speed`` [m/s] at most ``travel`` rail elements per step."""
+    return travel * (model.track.sleeper_spacing / model.track.rail.elements_per_bay) / speed
+
+
 def check_step_accuracy(model, path, k, info):
     """Steps per period of the wheel-on-contact resonance and per irregularity wavelength; travel per step."""
     h, v = path.dt, path.speed
@@ -309,9 +321,9 @@ def check_step_accuracy(model, path, k, info):
     if f_wc > 0:
         n_per = 1.0 / (f_wc * h)
         info["guard_steps_per_contact_period"] = n_per
-        advice = f"use solver.time_step <= {1.0 / (MIN_STEPS_PER_PERIOD * f_wc):.3g} s"
+        advice = f"use solver.time_step <= {contact_step_limit(f_wc):.3g} s"
         if not lsoda and n_per < MIN_STEPS_PER_PERIOD:
-            _warn(
+            warn_accuracy(
                 f"solver.time_step = {s.time_step:g} s gives {n_per:.3g} steps per period of the wheel-on-contact "
                 f"resonance ({f_wc:.4g} Hz); below {MIN_STEPS_PER_PERIOD:g} its period is off by more than 5 % and "
                 f"the contact force by up to several per cent: {advice}"
@@ -321,7 +333,7 @@ def check_step_accuracy(model, path, k, info):
         n_wl = wl / (v * h)
         info["guard_steps_per_irregularity_wavelength"] = n_wl
         if n_wl < MIN_STEPS_PER_WAVELENGTH:
-            _warn(
+            warn_accuracy(
                 f"solver.time_step = {s.time_step:g} s: the shortest irregularity wavelength {wl:g} m passes in "
                 f"{n_wl:.3g} steps at wheel.speed = {v:g} m/s (at least {MIN_STEPS_PER_WAVELENGTH:g} needed)"
             )
@@ -329,7 +341,7 @@ def check_step_accuracy(model, path, k, info):
     le = S / model.track.rail.elements_per_bay
     travel = v * h / le
     info["guard_travel_per_rail_element"] = travel
-    advice = f"use solver.time_step <= {MAX_TRAVEL_PER_ELEMENT[1] * le / v:.3g} s"
+    advice = f"use solver.time_step <= {travel_step_limit(model, v, MAX_TRAVEL_PER_ELEMENT[1]):.3g} s"
     if travel > MAX_TRAVEL_PER_ELEMENT[0]:
         raise NumericalGuardError(
             f"solver.time_step = {s.time_step:g} s at wheel.speed = {v:g} m/s moves the wheel {v * h:.3g} m per "
@@ -337,7 +349,7 @@ def check_step_accuracy(model, path, k, info):
             f"{MAX_TRAVEL_PER_ELEMENT[0]:g} resolves the pad passages: {advice}"
         )
     if travel > MAX_TRAVEL_PER_ELEMENT[1]:
-        _warn(
+        warn_accuracy(
             f"solver.time_step = {s.time_step:g} s at wheel.speed = {v:g} m/s moves the wheel {travel:.2g} rail "
             f"elements per step (at most {MAX_TRAVEL_PER_ELEMENT[1]:g} keeps sigma_C within 1 %): {advice}"
         )
@@ -376,14 +388,14 @@ def check_mode_band(model, path, info, f_top, x_static, k):
             else f"raise solver.max_frequency (now {f_max:g} Hz, with no mode between {f_top:.4g} Hz and it) until "
             f"the kept modes reach {needed:.4g} Hz"
         )
-        _warn(
+        warn_accuracy(
             f"the kept modes reach {f_top:.4g} Hz, only {ratio:.2g} times the larger of the wheel-on-track resonance "
             f"({f_wheel_track:.4g} Hz) and the sleeper-passing frequency v/S ({f_pass:.4g} Hz); at least "
             f"{MIN_MODE_BAND_RATIO:g} times is needed for the maxima to be within a few per cent: {advice}"
         )
     f_wc = wheel_contact_resonance(model, k)
     if f_wc > f_top:
-        _warn(
+        warn_accuracy(
             f"the resonance of wheel.mass = {w.mass:g} kg on the contact ({f_wc:.4g} Hz) lies above the kept modes "
             f"(up to {f_top:.4g} Hz), where the track is only its static residual flexibility: raise solver.n_modes "
             f"or solver.max_frequency above {f_wc:.4g} Hz"
@@ -440,7 +452,7 @@ def check_static_flexibility(solver, steps, g, c, info):
     err = max(abs(float((c[j] @ (-g[j] / mb.lam)).real + solver.g_res[j]) - exact(j)) / abs(exact(j)) for j in steps)
     info["guard_static_error"] = err
     if err > MAX_STATIC_ERROR:
-        _warn(
+        warn_accuracy(
             f"the static wheel displacement with the kept modes is {100 * err:.2g} % off the one from the full "
             f"stiffness matrix (more than {100 * MAX_STATIC_ERROR:g} %): keep solver.residual = true or raise "
             f"solver.n_modes"

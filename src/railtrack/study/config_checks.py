@@ -23,7 +23,13 @@ import math
 
 from railtrack.doe.response_surface import MAX_GRID_POINTS, max_grid
 from railtrack.dynamics.contact import contact_stiffness
-from railtrack.dynamics.guards import MAX_TRAVEL_PER_ELEMENT, MIN_STEPS_PER_PERIOD, wheel_contact_resonance
+from railtrack.dynamics.guards import (
+    MAX_TRAVEL_PER_ELEMENT,
+    MIN_STEPS_PER_PERIOD,
+    contact_step_limit,
+    travel_step_limit,
+    wheel_contact_resonance,
+)
 from railtrack.errors import ModelError
 from railtrack.model.budget import estimate, machine_memory
 from railtrack.model.files import load_profile
@@ -32,20 +38,11 @@ from railtrack.model.typed import Model, parse_model
 from railtrack.study.solver_check import direct_model
 
 
-def travel_limit(model: Model, speed: float) -> float:
-    """Largest step [s] the step guard accepts at ``speed`` [m/s]: the wheel moves at most
-    ``MAX_TRAVEL_PER_ELEMENT[0]`` rail elements per step."""
-    element = model.track.sleeper_spacing / model.track.rail.elements_per_bay
-    return MAX_TRAVEL_PER_ELEMENT[0] * element / speed
-
-
 def contact_period_limit(model: Model) -> float:
-    """Largest step [s] with ``MIN_STEPS_PER_PERIOD`` steps per period of the wheel-on-contact resonance
-    (inf for a rigid contact or LSODA, which picks its own steps)."""
+    """The step guard's contact limit for ``model`` (inf for LSODA, which picks its own steps)."""
     if model.solver.method == "modal" and model.solver.integrator == "lsoda":
         return math.inf
-    f = wheel_contact_resonance(model, contact_stiffness(model.wheel))
-    return 1.0 / (MIN_STEPS_PER_PERIOD * f) if f > 0 else math.inf
+    return contact_step_limit(wheel_contact_resonance(model, contact_stiffness(model.wheel)))
 
 
 def check_solver_check(config: dict, models: dict) -> None:
@@ -58,7 +55,7 @@ def check_solver_check(config: dict, models: dict) -> None:
             model = parse_model(direct_model(m, step))
         except ModelError:
             continue  # a model the direct solver refuses whatever the step (its job says why); not this key's fault
-        limit = travel_limit(model, model.wheel.speed)
+        limit = travel_step_limit(model, model.wheel.speed)
         if step > limit:
             raise ModelError(
                 f"{where}: the direct run {run} would move the wheel more than {MAX_TRAVEL_PER_ELEMENT[0]:g} rail "
@@ -85,7 +82,7 @@ def check_speed_sweep(config: dict, models: dict) -> None:
     for m in models.values():
         model = parse_model(set_value(m, "wheel.speed", slowest / 3.6))
         limits.append((contact_period_limit(model), "the wheel-on-contact resonance"))
-        limits.append((travel_limit(model, slowest / 3.6), f"the rail elements at {slowest:g} km/h"))
+        limits.append((travel_step_limit(model, slowest / 3.6), f"the rail elements at {slowest:g} km/h"))
     limit, what = min(limits)
     if cap > limit:
         raise ModelError(

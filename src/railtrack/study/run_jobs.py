@@ -8,6 +8,12 @@ from __future__ import annotations
 
 import sys
 
+from railtrack.dynamics.run import simulate
+from railtrack.dynamics.stresses import maxima
+from railtrack.errors import ModelError
+from railtrack.io.modelfile import dump_model
+from railtrack.io.netcdf import write_run
+
 __all__ = ["simulate_to_files"]
 
 
@@ -17,11 +23,6 @@ def simulate_to_files(run: str, model: dict, nc, model_file) -> None:
     A run that fails a numerical guard or a model check ends the process with status 1, its run id and
     the reason printed to the log (stdout) and to the console (the process's stderr).
     """
-    from railtrack.dynamics.run import simulate
-    from railtrack.dynamics.stresses import maxima
-    from railtrack.errors import ModelError
-    from railtrack.io.modelfile import dump_model
-    from railtrack.io.netcdf import write_run
 
     try:
         result = simulate(model)
