@@ -7,7 +7,13 @@ from pathlib import Path
 
 from snakemake.utils import validate
 
-import railtrack
+try:  # the main snakemake process builds the runs' models with the package: say how to install it
+    import railtrack
+except ModuleNotFoundError:
+    sys.exit(
+        f"railtrack: the package is not installed in the Python that runs snakemake ({sys.executable}). "
+        f'Install it with its test extras: python -m pip install -e "{workflow.basedir}[test]" (README, quick start)'
+    )
 
 # The sub-studies (paper, bogie) are this workflow again as Snakemake modules (substudies.smk): the
 # lock handling and the warnings below belong to the main workflow only.
