@@ -191,14 +191,16 @@ def test_moving_load_on_uniform_foundation_closed_form(ratio):
 
 @pytest.mark.verifies(
     section="periodic",
-    claim="a sinusoidal irregularity, a wheel flat and distributed pads are refused naming the key",
+    claim="a random irregularity, a corrugation whose wavelength does not divide L or that does not cover the path, a wheel flat and distributed pads are refused naming the key",
     reference="identity",
     tolerance="error",
 )
 @pytest.mark.parametrize(
     "values, key",
     [
-        ({"irregularity": {"kind": "sinusoidal"}}, "irregularity.kind"),
+        ({"irregularity": {"kind": "random"}}, "irregularity.kind"),
+        ({"irregularity": {"kind": "sinusoidal", "wavelength": 0.3}}, "irregularity.wavelength"),
+        ({"irregularity": {"kind": "sinusoidal", "wavelength": 0.25, "n_wavelengths": 40}}, "irregularity.start"),
         ({"wheel": {"flat_length": 0.05}}, "wheel.flat_length"),
         ({"track": {"pad": {"model": "distributed"}}}, "track.pad.model"),
     ],

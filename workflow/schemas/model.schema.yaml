@@ -429,7 +429,8 @@ properties:
         - sinusoidal
         - random
         - profile
-        description: 'vertical rail-top irregularity: none, a (1 - cos) dip, a random profile from a spectrum, or a measured
+        description: 'vertical rail-top irregularity: none, a (1 - cos) dip or corrugation (solver.method periodic: its wavelength
+          must divide the sleeper spacing and it must cover the wheel''s path), a random profile from a spectrum, or a measured
           profile file'
         default: none
       amplitude:

@@ -46,7 +46,10 @@ MAX_SPECTRAL_TAIL = 2e-3
 #: the wheel.contact laws the harmonic balance solves (:func:`_solve_contact`)
 CONTACT_LAWS = frozenset({"rigid", "linear", "hertz"})
 #: the excitations it handles (irregularity.kind; "flat" would be a wheel flat): only those periodic in L
-EXCITATIONS = frozenset({"none"})
+#: ("sinusoidal" only as a corrugation whose wavelength divides L and which covers the wheel's path)
+EXCITATIONS = frozenset({"none", "sinusoidal"})
+#: the Bloch phases are doubled until the ring residue is within MAX_RING_RESIDUE, up to this many doublings
+MAX_RING_DOUBLINGS = 3
 
 
 @dataclass
@@ -87,9 +90,11 @@ def refuse_unsupported(model: Model):
         )
     if irr.kind not in EXCITATIONS:
         raise ModelError(
-            f"solver.method = periodic cannot run irregularity.kind = {irr.kind!r}: a sinusoidal, random or measured "
-            f"profile is in general not periodic in the sleeper spacing, so there is no steady state periodic in T = L / v; {alt}"
+            f"solver.method = periodic cannot run irregularity.kind = {irr.kind!r}: a random or measured "
+            f"profile is not periodic in the sleeper spacing, so there is no steady state periodic in T = L / v; {alt}"
         )
+    if irr.kind == "sinusoidal":
+        _check_corrugation(model, alt)
     if w.flat_length > 0 and "flat" not in EXCITATIONS:
         raise ModelError(
             f"solver.method = periodic cannot run wheel.flat_length = {w.flat_length:g} m: a wheel flat repeats with "
@@ -103,6 +108,37 @@ def refuse_unsupported(model: Model):
         )
     if not w.speed > 0:
         raise ModelError(f"solver.method = periodic needs wheel.speed > 0, got {w.speed!r}")
+
+
+def _check_corrugation(model: Model, alt: str):
+    """A sinusoidal irregularity is a steady excitation only as a corrugation periodic in L over the whole path."""
+    irr, L, w = model.irregularity, model.track.sleeper_spacing, model.wheel
+    per_bay = L / irr.wavelength
+    if abs(per_bay - round(per_bay)) > 1e-9 * per_bay or round(per_bay) < 1:
+        raise ModelError(
+            f"solver.method = periodic cannot run irregularity.wavelength = {irr.wavelength:g} m: the steady state is "
+            f"periodic in the sleeper spacing {L:g} m, so the corrugation's wavelength must divide it (L / wavelength = "
+            f"{per_bay:.6g}, allowed: a whole number, e.g. {L:g}, {L / 2:g} or {L / 3:.6g} m); {alt}"
+        )
+    first, last = irr.start, irr.start + irr.n_wavelengths * irr.wavelength
+    x0, x1 = w.entry_bay * L, w.exit_bay * L
+    if first > x0 or last < x1:
+        raise ModelError(
+            f"solver.method = periodic cannot run a corrugation over x = {first:g} .. {last:g} m "
+            f"(irregularity.start, n_wavelengths = {irr.n_wavelengths}): the steady state is the response inside an "
+            f"endless corrugation, so it must cover the wheel's whole path x = {x0:g} .. {x1:g} m "
+            f"(wheel.entry_bay .. exit_bay); allowed: irregularity.start <= {x0:g} m and start + n_wavelengths "
+            f"wavelength >= {x1:g} m; a corrugation patch with its ends needs the time domain: {alt}"
+        )
+
+
+def rail_dip(model: Model, n_samples: int):
+    """The rail-top dip [m] at the samples x_k = k L / n_samples of a bay inside the corrugation (zero if smooth)."""
+    from railtrack.dynamics.irregularity import rail_profile
+
+    L = model.track.sleeper_spacing
+    x = np.ceil(model.irregularity.start / L) * L + np.arange(n_samples) * (L / n_samples)
+    return rail_profile(model, x)  # periodic in L: any bay inside the patch
 
 
 def _circulant(eig):
@@ -174,30 +210,34 @@ def moving_frame(track, speed: float, n_samples: int, n_bays: int, recovery: str
     return MovingFrame(T, rail, N, r, omega, sup, ker, K_s0, H, c)
 
 
-def _solve_contact(model: Model, H, P):
-    """Newton's method on the samples: delta = W0 + (P - H) f(delta), mean f(delta) = F0 (harmonic balance)."""
+def _solve_contact(model: Model, H, P, r=None):
+    """Newton's method on the samples: delta = W0 + (P - H) f(delta) - r, mean f(delta) = F0 (harmonic balance).
+
+    ``r`` is the rail dip at the samples (zero on a smooth rail): the approach is wheel - rail - dip.
+    """
     w = model.wheel
     F0 = w.static_load
     n = len(H)
     D = P - H
+    r = np.zeros(n) if r is None else np.asarray(r, float)
     if w.contact in ("rigid", "linear"):
         comp = 0.0 if w.contact == "rigid" else 1.0 / w.contact_stiffness
-        # W0 + D F = comp F, mean F = F0 (bilateral contact: the force may be tensile, as in the time domain)
+        # W0 + D F - r = comp F, mean F = F0 (bilateral contact: the force may be tensile, as in the time domain)
         A = np.zeros((n + 1, n + 1))
         A[:n, :n] = D - comp * np.eye(n)
         A[:n, n] = 1.0
         A[n, :n] = 1.0 / n
-        x = np.linalg.solve(A, np.r_[np.zeros(n), F0])
+        x = np.linalg.solve(A, np.r_[r, F0])
         return x[:n], x[n], 1
     CH = w.hertz_constant
     d = np.full(n, (F0 / CH) ** (2.0 / 3.0))
-    W0 = d[0] - (D @ (CH * d**1.5))[0]
+    W0 = d[0] - (D @ (CH * d**1.5))[0] + r.mean()
     scale = d[0]
     for it in range(1, 101):
         dp = np.maximum(d, 0.0)
         f = CH * dp**1.5
         fp = 1.5 * CH * np.sqrt(dp)
-        res = np.r_[d - W0 - D @ f, (f.mean() - F0) / CH ** (2.0 / 3.0) / F0 ** (1.0 / 3.0)]
+        res = np.r_[d - W0 - D @ f + r, (f.mean() - F0) / CH ** (2.0 / 3.0) / F0 ** (1.0 / 3.0)]
         J = np.zeros((n + 1, n + 1))
         J[:n, :n] = np.eye(n) - D * fp[None, :]
         J[:n, n] = -1.0
@@ -233,8 +273,9 @@ def steady_state(model: Model | dict, n_samples: int | None = None, n_bays: int 
     n_samples : int, optional
         Samples per period (exact rail members per bay), even; default ``solver.periodic_samples``.
     n_bays : int, optional
-        Bloch phases over the Brillouin zone (the length of the equivalent ring of bays); default
-        ``solver.periodic_bays``.
+        Bloch phases over the Brillouin zone (the length of the equivalent ring of bays), used as given;
+        default ``solver.periodic_bays``, doubled (at most ``MAX_RING_DOUBLINGS`` times) until the ring
+        residue is within ``MAX_RING_RESIDUE``.
     recovery : {"exact", "static"}
         Sleeper moments from the exact members' dynamic end forces (default) or from their static
         stiffness, without the members' inertia loads (as the FE stress operators; a diagnosis only).
@@ -247,9 +288,24 @@ def steady_state(model: Model | dict, n_samples: int | None = None, n_bays: int 
     model = parse_model(model)
     refuse_unsupported(model)
     n_samples = model.solver.periodic_samples if n_samples is None else int(n_samples)
-    n_bays = model.solver.periodic_bays if n_bays is None else int(n_bays)
     if n_samples < 8 or n_samples % 2:
         raise ModelError(f"solver.periodic_samples must be an even number >= 8, got {n_samples}")
+    adapt = n_bays is None
+    n_bays = model.solver.periodic_bays if adapt else int(n_bays)
+    requested = n_bays
+    for doubling in range(MAX_RING_DOUBLINGS + 1):
+        steady = _steady_state(model, n_samples, n_bays, recovery, t0)
+        if not adapt or steady.info["periodic_ring_residue"] <= MAX_RING_RESIDUE or doubling == MAX_RING_DOUBLINGS:
+            break
+        n_bays *= 2  # the waves along the track reach the ring's far end: a longer ring (finer Brillouin sampling)
+    steady.info["periodic_bays_requested"] = requested
+    _warn(steady.info, len(steady.time))
+    steady.info["solver_time"] = _time.perf_counter() - t0
+    return steady
+
+
+def _steady_state(model: Model, n_samples: int, n_bays: int, recovery: str, t0: float) -> PeriodicSteadyState:
+    """:func:`steady_state` with ``n_bays`` Bloch phases; the guards' figures in ``info``, not yet warned."""
     track, w = model.track, model.wheel
     L, v = track.sleeper_spacing, w.speed
     mf = moving_frame(track, v, n_samples, n_bays, recovery)
@@ -262,7 +318,7 @@ def steady_state(model: Model | dict, n_samples: int | None = None, n_bays: int 
     with np.errstate(divide="ignore"):
         wheel_eig = np.where(m != 0, 1.0 / (w.mass * (m * Om) ** 2), 0.0)
     P = _circulant(wheel_eig)
-    F, W0, iterations = _solve_contact(model, H, P)
+    F, W0, iterations = _solve_contact(model, H, P, rail_dip(model, n_samples))
     t2 = _time.perf_counter()
     x_wheel = W0 + P @ F
     w_rail = H @ F
@@ -308,7 +364,6 @@ def steady_state(model: Model | dict, n_samples: int | None = None, n_bays: int 
         "static_time": _time.perf_counter() - t3,
     }
     info.update(_guards(F, w.static_load, [sigma_rail, pad_force, sA, sB], ker, H))
-    info["solver_time"] = _time.perf_counter() - t0
     return PeriodicSteadyState(
         speed=v,
         spacing=L,
@@ -419,7 +474,7 @@ def static_references(model: Model, rail, n_samples: int, n_bays: int) -> dict:
 
 
 def _guards(F, F0, histories, ker, H):
-    """Figures of the discretisation and the warnings when they exceed their limits."""
+    """Figures of the discretisation (:func:`_warn` warns when they exceed their limits)."""
     out = {}
     spec = np.abs(np.fft.rfft(F)) / len(F)
     q = max(1, len(spec) * 3 // 4)
@@ -432,27 +487,32 @@ def _guards(F, F0, histories, ker, H):
         ends.append(edge / abs(h).max())
     out["periodic_ring_residue"] = float(max(ends))
     out["periodic_cancellation"] = float(np.finfo(float).eps * ker.largest.max() / np.abs(np.diag(H)).min())
-    if out["periodic_spectral_tail"] > MAX_SPECTRAL_TAIL:
+    return out
+
+
+def _warn(info: dict, n_samples: int):
+    """The warnings of the guards' figures over their limits (after the Bloch phases were adapted)."""
+    if info["periodic_spectral_tail"] > MAX_SPECTRAL_TAIL:
         warnings.warn(
             f"periodic steady state: the upper quarter of the contact force's harmonics reaches "
-            f"{out['periodic_spectral_tail']:.2g} F0 (more than {MAX_SPECTRAL_TAIL:g}): the {len(F)} samples per period "
-            "do not resolve the force; raise the samples per period",
+            f"{info['periodic_spectral_tail']:.2g} F0 (more than {MAX_SPECTRAL_TAIL:g}): the {n_samples} samples per "
+            "period do not resolve the force; raise solver.periodic_samples",
             RailtrackAccuracyWarning,
             stacklevel=3,
         )
-    if out["periodic_ring_residue"] > MAX_RING_RESIDUE:
+    if info["periodic_ring_residue"] > MAX_RING_RESIDUE:
         warnings.warn(
-            f"periodic steady state: the passage histories keep {out['periodic_ring_residue']:.2g} of their maximum "
-            f"{len(histories[0]) // len(F) // 2} bays away (more than {MAX_RING_RESIDUE:g}): the waves along the track "
-            "decay too slowly for the Brillouin-zone sampling; raise the number of Bloch phases",
+            f"periodic steady state: the passage histories keep {info['periodic_ring_residue']:.2g} of their maximum "
+            f"{info['periodic_bays'] // 2} bays away (more than {MAX_RING_RESIDUE:g}) with {info['periodic_bays']} "
+            "Bloch phases: the waves along the track decay too slowly for the Brillouin-zone sampling; raise "
+            "solver.periodic_bays",
             RailtrackAccuracyWarning,
             stacklevel=3,
         )
-    if out["periodic_cancellation"] > MAX_CANCELLATION:
+    if info["periodic_cancellation"] > MAX_CANCELLATION:
         warnings.warn(
-            f"periodic steady state: a frequency lies within {out['periodic_cancellation']:.2g} (relative) of a free-rail "
-            "wave, the support correction cancels that many digits",
+            f"periodic steady state: a frequency lies within {info['periodic_cancellation']:.2g} (relative) of a "
+            "free-rail wave, the support correction cancels that many digits",
             RailtrackAccuracyWarning,
             stacklevel=3,
         )
-    return out

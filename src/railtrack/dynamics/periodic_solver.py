@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from railtrack.dynamics import periodic
+from railtrack.dynamics.irregularity import rail_profile
 from railtrack.dynamics.methods import Solver, register_solver
 from railtrack.dynamics.periodic import PeriodicSteadyState, steady_state
 from railtrack.dynamics.result import InteractionResult
@@ -41,7 +42,7 @@ class PeriodicTrack:
 
 @register_solver
 class PeriodicSolver(Solver):
-    """The steady state on the infinite periodic track: one wheel, smooth (no irregularity, no flat).
+    """The steady state on the infinite periodic track: one wheel, a smooth rail or a corrugation periodic in L.
 
     It builds no finite track, wheel path or modes (``finite_track = False``): the driver hands it the
     parsed model (:meth:`run_model`) and checks the result as any other. ``railtrack check`` runs it
@@ -112,7 +113,7 @@ def to_interaction_result(model: Model, steady: PeriodicSteadyState):
         histories=sig,
         static=out_static,
         info=info,
-        irregularity=np.zeros(len(steps)),
+        irregularity=rail_profile(model, x),
         sections={"sleeper": sleepers, "bay": bays},
     )
     info["contact_loss_intervals"] = res.contact_loss_intervals()

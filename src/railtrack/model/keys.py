@@ -177,7 +177,9 @@ class Irregularity:
         "choice",
         "none",
         "",
-        "vertical rail-top irregularity: none, a (1 - cos) dip, a random profile from a spectrum, or a measured profile file",
+        "vertical rail-top irregularity: none, a (1 - cos) dip or corrugation (solver.method periodic: its wavelength must "
+        "divide the sleeper spacing and it must cover the wheel's path), a random profile from a spectrum, or a measured "
+        "profile file",
         choices=("none", "sinusoidal", "random", "profile"),
     )
     amplitude: float = key("number", 0.0, "m", "depth of the (1 - cos) dip (kind: sinusoidal)", minimum=0)
