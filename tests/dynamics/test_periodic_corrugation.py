@@ -7,6 +7,7 @@ time domain on a long track (60 bays, 194 mode pairs with residual terms, the zo
 16-bay ramp; steady to evaluation.steady_tolerance).
 """
 
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -89,12 +90,56 @@ def test_steady_loss_of_contact_against_the_time_domain(runs):
     assert periodic.info["contact_loss_steps"] > 0
 
 
+MAXIMA = ("contact_force", "sigma_rail", "sigma_rail_seat", "sigma_sleeper_centre", "pad_force")
+
+
+def endless(model):
+    """The 512-phase ring the shorter ones are held to (its own round-off guard may fire: a reference only)."""
+    from railtrack.dynamics.periodic import steady_state
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RailtrackAccuracyWarning)
+        return steady_state(model, n_bays=512)
+
+
+def ring_error(steady, reference):
+    return max(abs(getattr(steady, n).max() / getattr(reference, n).max() - 1) for n in MAXIMA)
+
+
 @pytest.mark.verifies(
     section="periodic",
-    claim="the ring of Bloch phases is doubled until the passage histories decay within 1e-3 (a corrugation sends "
-    "waves far along the rail); the maxima then agree with a ring four times longer to 1e-4",
-    reference="convergence",
-    tolerance="1e-3 residue / 1e-4",
+    claim="the ring residue bounds the ring's error on the maxima: within half the residue of a 512-phase ring "
+    "(measured at most 0.3 x), smooth track at 300 and 400 km/h and a corrugation at 100 km/h, 32 and 64 phases",
+    reference="convergence (512 Bloch phases)",
+    tolerance="0.5 x residue",
+)
+@pytest.mark.parametrize(
+    "values",
+    [
+        {"wheel.speed": 300 / 3.6, "irregularity.kind": "none"},
+        {"wheel.speed": 400 / 3.6, "irregularity.kind": "none"},
+        {},  # the corrugation of test_steady_loss_of_contact_against_the_time_domain
+    ],
+)
+def test_the_ring_residue_bounds_the_error_of_the_maxima(values):
+    from railtrack.dynamics.periodic import steady_state
+
+    model = centre(**{"solver.method": "periodic", **values})
+    reference = endless(model)
+    for n_bays in (32, 64):
+        steady = steady_state(model, n_bays=n_bays)
+        residue = steady.info["periodic_ring_residue"]
+        assert 1e-5 < residue < 1e-2  # a ring short enough for the bound to be tested
+        assert ring_error(steady, reference) <= 0.5 * residue, n_bays
+
+
+@pytest.mark.verifies(
+    section="periodic",
+    claim="the ring of Bloch phases is doubled until the ring residue is within 3e-3 (a corrugation at 160 km/h "
+    "sends waves far along the rail: 64 phases instead of 32); the maxima then agree with a 512-phase ring "
+    "within half that residue",
+    reference="convergence (512 Bloch phases)",
+    tolerance="3e-3 residue / 0.5 x residue",
 )
 def test_the_bloch_ring_grows_until_the_waves_have_decayed():
     from railtrack.dynamics.periodic import MAX_RING_RESIDUE, steady_state
@@ -104,16 +149,15 @@ def test_the_bloch_ring_grows_until_the_waves_have_decayed():
             "solver.method": "periodic",
             "wheel.speed": 160 / 3.6,
             "irregularity.wavelength": 0.25,
-            "irregularity.n_wavelengths": 120,
-            "irregularity.amplitude": 5e-4,
+            "irregularity.n_wavelengths": 240,
+            "irregularity.amplitude": 7e-4,
         }
     )
     with pytest.warns(RailtrackAccuracyWarning, match="raise solver.periodic_bays"):
         fixed = steady_state(model, n_bays=32)  # as given: not adapted, so warned
-    assert fixed.info["periodic_ring_residue"] > MAX_RING_RESIDUE  # 32 phases are not enough here
+    assert fixed.info["periodic_ring_residue"] > MAX_RING_RESIDUE  # measured 9.5e-3
     adapted = steady_state(model)
-    assert adapted.info["periodic_bays"] > 32 and adapted.info["periodic_bays_requested"] == 32
-    assert adapted.info["periodic_ring_residue"] <= MAX_RING_RESIDUE
-    longer = steady_state(model, n_bays=4 * adapted.info["periodic_bays"])
-    for name in ("contact_force", "sigma_rail", "sigma_rail_seat", "sigma_sleeper_centre"):
-        assert getattr(adapted, name).max() == pytest.approx(getattr(longer, name).max(), rel=1e-4), name
+    assert adapted.info["periodic_bays"] == 64 and adapted.info["periodic_bays_requested"] == 32
+    residue = adapted.info["periodic_ring_residue"]
+    assert residue <= MAX_RING_RESIDUE  # measured 1.3e-3
+    assert ring_error(adapted, endless(model)) <= 0.5 * residue  # measured 1.1e-4

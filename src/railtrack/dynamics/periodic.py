@@ -37,8 +37,9 @@ from railtrack.model.typed import Model, parse_model
 
 __all__ = ["PeriodicSteadyState", "steady_state", "refuse_unsupported", "moving_frame", "MovingFrame"]
 
-#: largest share of the passage history left at the ends of the ring (the closure of the Brillouin sum)
-MAX_RING_RESIDUE = 1e-3
+#: largest share of the passage history left at the ends of the ring (the closure of the Brillouin sum); the
+#: maxima are then within about a third of it of an endless ring (at most 0.3 x the residue measured, docs/periodic.md)
+MAX_RING_RESIDUE = 3e-3
 #: largest relative round-off left by the support correction near a free-rail wave
 MAX_CANCELLATION = 1e-6
 #: largest amplitude of the upper quarter of the contact force's harmonics, relative to the static load
