@@ -37,6 +37,7 @@ frequency v/S; the static start must match the full stiffness matrix.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import warnings
 
@@ -89,6 +90,24 @@ MAX_RESONANCE_DAMPING = 0.7
 def warn_accuracy(message: str, stacklevel: int = 3):
     """A RailtrackAccuracyWarning pointing at the caller of the check (``stacklevel`` frames up)."""
     warnings.warn(message, RailtrackAccuracyWarning, stacklevel=stacklevel)
+
+
+@contextlib.contextmanager
+def recorded_accuracy_warnings(messages: list):
+    """Append the text of every RailtrackAccuracyWarning raised inside to ``messages``, and still issue it.
+
+    So a run's result carries the accuracy warnings it was given (``info["accuracy_warnings"]``, in its NetCDF
+    file and the study's tables), not only the terminal or the job log that showed them.
+    """
+    caught = []
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            yield messages
+    finally:  # issued again under the caller's filters (shown, or errors as before), also when the run failed
+        for w in caught:
+            if issubclass(w.category, RailtrackAccuracyWarning):
+                messages.append(str(w.message))
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno, source=w.source)
 
 
 def _probe_steps(path, spacing, n_probe=3):

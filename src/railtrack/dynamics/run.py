@@ -46,6 +46,21 @@ def static_references(track: TrackModel, path: WheelPath, contact: ContactLaw, F
 
 @with_limited_blas
 def simulate(model: Model | dict, steps: int | None = None) -> InteractionResult:
+    """Run one wheel (or the wheels of ``vehicle.wheels``) over one track model (:func:`_simulate`).
+
+    The accuracy warnings the run raised are issued as usual and also kept in the result:
+    ``info["accuracy_warnings"]`` (their texts, one per line; empty if none) and
+    ``info["n_accuracy_warnings"]``, written to the run's NetCDF file as ``info_*`` attributes.
+    """
+    messages = []
+    with guards.recorded_accuracy_warnings(messages):
+        res = _simulate(model, steps)
+    res.info["n_accuracy_warnings"] = len(messages)
+    res.info["accuracy_warnings"] = "\n".join(messages)
+    return res
+
+
+def _simulate(model: Model | dict, steps: int | None = None) -> InteractionResult:
     """Run one wheel (or the wheels of ``vehicle.wheels``) over one track model.
 
     Parameters

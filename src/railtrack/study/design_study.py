@@ -83,10 +83,16 @@ def read_responses(paths) -> pd.DataFrame:
             # the run's steadiness check (railtrack.dynamics.stresses.steadiness): start-up transient / end effect
             row["steady"] = bool(glob.get("info_steady", True))
             row["steady_flags"] = str(glob.get("info_steady_flags", ""))
+            # the accuracy warnings the run raised (railtrack.dynamics.run.simulate; older files: none kept)
+            row["accuracy_warnings"] = int(glob.get("info_n_accuracy_warnings", 0))
+            row["accuracy_warning_texts"] = " | ".join(str(glob.get("info_accuracy_warnings", "")).splitlines())
             rows.append(row)
     df = pd.DataFrame(rows).set_index("run").sort_index()
+    log = logging.getLogger(__name__)
     for run, flags in df.loc[~df["steady"], "steady_flags"].items():
-        logging.getLogger(__name__).warning("run %s: zone maxima not steady (%s)", run, flags)
+        log.warning("run %s: zone maxima not steady (%s)", run, flags)
+    for run, texts in df.loc[df["accuracy_warnings"] > 0, "accuracy_warning_texts"].items():
+        log.warning("run %s: accuracy warning: %s", run, texts)
     return df
 
 

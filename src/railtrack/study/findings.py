@@ -128,6 +128,7 @@ def study_findings(
     else:
         lines.append("The runs carry no steadiness check.")
     lines.append("")
+    lines += accuracy_section(resp)
 
     if paper_directory is not None and (Path(paper_directory) / "responses.csv").exists():
         lines += paper_comparison(st, read_study(paper_directory), letters)
@@ -262,3 +263,19 @@ def main(argv=None) -> int:
 
 if __name__ == "__main__":
     raise SystemExit(main())
+
+
+def accuracy_section(resp) -> list[str]:
+    """The runs whose a-posteriori checks (step, mode band, periodic discretisation) warned, with the warnings."""
+    lines = ["## Accuracy checks of the runs (time step, mode band, discretisation)", ""]
+    if "accuracy_warnings" not in resp:
+        return lines + ["The run files carry no record of their accuracy warnings (written by an older railtrack).", ""]
+    bad = resp[resp["accuracy_warnings"] > 0]
+    lines.append(
+        f"{len(bad)} of {len(resp)} runs warned (each check's limit: docs/guards.md); their maxima are in the tables "
+        "above as simulated, with these warnings:"
+        if len(bad)
+        else f"None of the {len(resp)} runs warned."
+    )
+    lines += [f"- {run}: {texts}" for run, texts in bad["accuracy_warning_texts"].items()]
+    return lines + [""]
