@@ -7,6 +7,13 @@
 base_model:
   solver: {method: periodic}   # the modal keys (n_modes) and the track's ends and ramp do not enter
 
+discretisation:
+  # the periodic runs' discretisation is the band of their samples (solver.periodic_samples: sigma_B converges
+  # slowly, docs/periodic.md) and the Bloch phases; their largest sigma_B changes are at r17 and r23, not where
+  # the time domain's mode band and mesh matter most (r06, r28). 64 -> 256 samples and 32 -> 64 phases there.
+  runs: [r17, r23]
+  mode_factor: 4
+
 speed_sweep:
   # every 5 km/h from 10 to 400 km/h; the time-step rule of the time-domain sweep does not apply
   speeds_kmh: [10, 15, 20, 25, 30, 35, 40, 45, 50, 55, 60, 65, 70, 75, 80, 85, 90, 95, 100, 105, 110, 115, 120,

@@ -59,3 +59,15 @@ def test_a_term_whose_significance_flips_within_the_uncertainty_is_undecided():
     # without an uncertainty the decision is Lenth's
     plain = decide(effects, responses, runs, {}, "me").set_index("term")
     assert list(plain.decision[1:]) == ["significant", "significant", "not significant", "not significant"]
+
+
+def test_refined_periodic_models_refine_the_samples_and_the_bloch_phases():
+    # the periodic solver reads neither n_modes nor the mesh: refining those would report a zero uncertainty
+    m = model_at(CONFIG, {"A": 1})
+    m["solver"]["method"] = "periodic"
+    modes, mesh = refined_model(m, "modes", 1.5, 2), refined_model(m, "mesh", 1.5, 2)
+    samples, bays = m["solver"].get("periodic_samples", 64), m["solver"].get("periodic_bays", 32)
+    assert modes["solver"]["periodic_samples"] == 96 == 1.5 * samples and modes["track"] == m["track"]
+    assert mesh["solver"]["periodic_bays"] == 2 * bays and mesh["track"] == m["track"]
+    assert modes["solver"]["periodic_bays"] == bays and mesh["solver"]["periodic_samples"] == samples
+    assert refined_model(m, "modes", 1.7, 2)["solver"]["periodic_samples"] == 110  # 108.8 rounded up to even

@@ -143,13 +143,15 @@ properties:
         type: number
         minimum: 1.1
         maximum: 4
-        description: 'the wider mode band: solver.n_modes (or solver.max_frequency) times this [1]'
+        description: 'the wider mode band: solver.n_modes (or solver.max_frequency) times this; periodic runs: solver.periodic_samples
+          [1]'
         default: 1.5
       mesh_factor:
         type: integer
         minimum: 2
         maximum: 4
-        description: 'the finer mesh: track.rail.elements_per_bay and track.sleeper.elements_per_segment times this [1]'
+        description: 'the finer mesh: track.rail.elements_per_bay and track.sleeper.elements_per_segment times this; periodic
+          runs (exact members, no mesh): solver.periodic_bays [1]'
         default: 2
   speed_sweep:
     type: object

@@ -139,7 +139,7 @@ class Discretisation:
         "number",
         1.5,
         "1",
-        "the wider mode band: solver.n_modes (or solver.max_frequency) times this",
+        "the wider mode band: solver.n_modes (or solver.max_frequency) times this; periodic runs: solver.periodic_samples",
         minimum=1.1,
         maximum=4,
     )
@@ -147,7 +147,8 @@ class Discretisation:
         "integer",
         2,
         "1",
-        "the finer mesh: track.rail.elements_per_bay and track.sleeper.elements_per_segment times this",
+        "the finer mesh: track.rail.elements_per_bay and track.sleeper.elements_per_segment times this; periodic runs "
+        "(exact members, no mesh): solver.periodic_bays",
         minimum=2,
         maximum=4,
     )

@@ -33,10 +33,25 @@ def check_runs(runs, design_runs) -> None:
 
 
 def refined_model(model: dict, kind: str, mode_factor: float, mesh_factor: int) -> dict:
-    """``model`` with a wider mode band (``kind="modes"``) or a finer mesh (``kind="mesh"``), validated."""
+    """``model`` with a wider mode band (``kind="modes"``) or a finer mesh (``kind="mesh"``), validated.
+
+    The periodic steady state has neither modes nor a mesh (its members are exact): there ``modes`` widens
+    the band its samples resolve (``solver.periodic_samples`` x ``mode_factor``, rounded up to even) and
+    ``mesh`` refines the Brillouin-zone sampling (``solver.periodic_bays`` x ``mesh_factor``), its two
+    discretisation parameters. Refining keys it does not read would report an uncertainty of zero.
+    """
     from railtrack.model.typed import parse_model
 
     m = copy.deepcopy(model)
+    if kind not in KINDS:
+        raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
+    if m.get("solver", {}).get("method") == "periodic":
+        s = parse_model(m).solver
+        if kind == "modes":
+            m["solver"]["periodic_samples"] = 2 * math.ceil(s.periodic_samples * mode_factor / 2)
+        else:
+            m["solver"]["periodic_bays"] = s.periodic_bays * int(mesh_factor)
+        return plain(parse_model(m).to_dict())
     if kind == "modes":
         s = m["solver"]
         if s.get("max_frequency"):
