@@ -99,3 +99,33 @@ def test_the_modes_beyond_the_band_are_estimated_right():
     plain, corrected = sigma[in_zone].max(), (sigma + extra)[in_zone].max()
     assert abs(plain / direct - 1) > 3e-3  # the 30 pairs' error
     assert abs(corrected / direct - 1) < 1e-3
+
+
+@pytest.mark.verifies(
+    section="guards",
+    claim="a reduced band whose coupled wheel-track model is unstable is not run: the top-of-band check reports "
+    "'not checked' with the step guard's reason, and no warning (r28 of the default design: the band to 515 Hz is "
+    "unstable with the 135 Hz wheel-on-contact resonance; unguarded its run gave sigma_B 47 times the run's)",
+    reference="the run's own step guard",
+    tolerance="exact",
+)
+def test_an_unstable_reduced_band_is_not_reported_as_a_band_change():
+    import math
+    import warnings
+    from pathlib import Path
+
+    import yaml
+
+    from railtrack.dynamics.run import simulate
+    from railtrack.study.models import run_models
+
+    config = yaml.safe_load((Path(__file__).parents[2] / "config" / "config.yaml").read_text())
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = simulate(run_models(config)["r28"])
+    info = result.info
+    assert math.isnan(info["accuracy_band_top_change"])
+    assert info["accuracy_band_top_change_response"].startswith("not checked: the band to")
+    assert "unstable" in info["accuracy_band_top_change_response"]
+    assert not [w for w in caught if "dropping its top" in str(w.message)]
+    assert info["accuracy_beyond_band_change"] > MAX_BAND_CHANGE  # the other check still speaks (2.3 %)

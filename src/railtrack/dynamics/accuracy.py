@@ -119,7 +119,8 @@ def _strided(obj, n_full: int, stride: int):
 def _second_solution(solver, stride: int, basis=None):
     """The same solver over every ``stride``-th step of its path; LSODA's second solution is the exponential
     integrator on the same grid. The flexibilities and modes are the run's own (no new set-up), or ``basis``
-    (a reduced band of the run's modes: :func:`check_mode_band`)."""
+    (a reduced band of the run's modes: :func:`check_mode_band`), whose coupled wheel-track model is first put
+    through the run's own step guard (NumericalGuardError if it is unstable: its run would be garbage)."""
     path = solver.path
     n_full = len(path.time)
     comp = _strided(solver, n_full, stride)
@@ -142,6 +143,9 @@ def _second_solution(solver, stride: int, basis=None):
         comp.model = dataclasses.replace(solver.model, solver=dataclasses.replace(s, integrator="exponential"))
     if basis is not None:
         comp.use_basis(basis)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RailtrackAccuracyWarning)
+            comp.guard()  # the solver's own step guard, for the reduced band
     with warnings.catch_warnings():  # the regime warnings at twice the step are the check's to judge, not the run's
         warnings.simplefilter("ignore", RailtrackAccuracyWarning)
         return comp.run()
@@ -291,12 +295,20 @@ def _check_band_top(solver, result, reduced, first, key) -> dict:
     stride, second = getattr(solver, "second_stress_maxima", (1, None))
     if second is not None:
         first = second
-    other = _second_solution(solver, stride, basis=reduced)
+    f_check = float(reduced.frequencies.max())
+    try:
+        other = _second_solution(solver, stride, basis=reduced)
+    except NumericalGuardError as exc:  # the reduced band is unstable with this wheel: no comparison to make
+        return {
+            "accuracy_band_top_change": math.nan,
+            "accuracy_band_top_change_response": f"not checked: the band to {f_check:.4g} Hz is refused ({exc})",
+            "accuracy_band_check_frequency": f_check,
+        }
     other.sections = result.sections
     other = _stress_zone_maxima(other)
     diff = {k: abs(first[k] - other[k]) / max(abs(first[k]), 1e-300) for k in first}
     worst = max(diff, key=diff.get)
-    f_check, f_top = float(reduced.frequencies.max()), float(solver.basis.frequencies.max())
+    f_top = float(solver.basis.frequencies.max())
     if diff[worst] > MAX_BAND_CHANGE or not math.isfinite(diff[worst]):
         _warn(
             f"the mode band may truncate the response: dropping its top ({f_check:.4g} to {f_top:.4g} Hz) changes "
