@@ -45,9 +45,14 @@ def test_a_run_keeps_its_accuracy_warnings(tmp_path):
     assert "1 of 2 runs warned" in page and f"- r01: {texts[0]}" in page and "r02" not in page
 
 
-def test_an_error_filter_still_stops_the_run():
-    # the record does not swallow warnings: under an "error" filter the run fails as before
+def test_an_error_filter_still_fails_the_run_and_an_ignore_filter_still_records():
+    # the record does not swallow warnings: under an "error" filter simulate raises as before
     with warnings.catch_warnings():
         warnings.simplefilter("error", RailtrackAccuracyWarning)
-        with pytest.raises(RailtrackAccuracyWarning):
+        with pytest.raises(RailtrackAccuracyWarning, match="samples per period"):
             simulate(COARSE)
+    # and a caller who hides them does not lose them from the result
+    with warnings.catch_warnings(record=True) as shown:
+        warnings.simplefilter("ignore")
+        quiet = simulate(COARSE)
+    assert not shown and quiet.info["n_accuracy_warnings"] == 1

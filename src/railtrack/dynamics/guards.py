@@ -96,14 +96,18 @@ def warn_accuracy(message: str, stacklevel: int = 3):
 def recorded_accuracy_warnings(messages: list):
     """Append the text of every RailtrackAccuracyWarning raised inside to ``messages``, and still issue it.
 
+    Kept whatever the caller's filters; issued again when the block ends under those filters (so an "error"
+    filter turns it into an exception then, after the run, not at the check).
+
     So a run's result carries the accuracy warnings it was given (``info["accuracy_warnings"]``, in its NetCDF
     file and the study's tables), not only the terminal or the job log that showed them.
     """
     caught = []
     try:
         with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", RailtrackAccuracyWarning)  # kept even where the caller ignores them
             yield messages
-    finally:  # issued again under the caller's filters (shown, or errors as before), also when the run failed
+    finally:  # issued again under the caller's filters (shown, ignored, or errors), also when the run failed
         for w in caught:
             if issubclass(w.category, RailtrackAccuracyWarning):
                 messages.append(str(w.message))
