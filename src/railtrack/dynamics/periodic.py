@@ -76,8 +76,10 @@ class PeriodicSteadyState:
     info: dict = field(default_factory=dict)
 
 
-def refuse_unsupported(model: Model):
-    """ModelError for what the periodic steady state cannot represent, naming the key and the alternative."""
+def refuse_unsupported(model: Model, several_wheels: bool = False):
+    """ModelError for what the periodic steady state cannot represent, naming the key and the alternative.
+
+    ``several_wheels``: the caller runs ``vehicle.wheels`` (:mod:`railtrack.dynamics.periodic_vehicle`)."""
     w, irr = model.wheel, model.irregularity
     alt = "use solver.method = modal (or direct), the time-domain solvers"
     if w.contact not in CONTACT_LAWS:
@@ -95,11 +97,10 @@ def refuse_unsupported(model: Model):
             f"solver.method = periodic cannot run wheel.flat_length = {w.flat_length:g} m: a wheel flat repeats with "
             f"the wheel's circumference, not the sleeper spacing, so the response is not periodic in T = L / v; {alt}"
         )
-    if model.vehicle.wheels is not None:
+    if model.vehicle.wheels is not None and not several_wheels:
         raise ModelError(
-            "solver.method = periodic runs one wheel: vehicle.wheels is not supported yet (several wheels at a fixed "
-            "spacing are T-periodic too, but the solver does not build the cross-receptances between the wheels' "
-            f"sample points, docs/periodic.md); {alt}"
+            "steady_state runs the wheel section's one wheel: a model with vehicle.wheels is the steady state of "
+            "railtrack.dynamics.periodic_vehicle.vehicle_steady_state (simulate picks it)"
         )
     if not w.speed > 0:
         raise ModelError(f"solver.method = periodic needs wheel.speed > 0, got {w.speed!r}")
@@ -123,7 +124,7 @@ def moving_receptance(rail, spacing, sup0, sup, ker, n_samples, N, weight=1.0):
     Gw = ker.Gw  # (R, n)
     g00 = Gw.mean(axis=1)
     c = sup / (1.0 + sup * g00)
-    weight = np.broadcast_to(np.asarray(weight, float), c.shape)
+    weight = np.broadcast_to(np.asarray(weight), c.shape)  # complex: times e^{i omega_r tau}, a time shift tau
     A = (weight[:, None] * Gw).sum(axis=0) / N
     H = _circulant(A).astype(complex)
     U = np.fft.ifft(Gw, axis=1)  # (R, n): U[r, k]

@@ -123,31 +123,11 @@ class RunningGear:
     def __init__(self, model, vp, h):
         n = len(vp.mass)
         self.n, self.h, self.load = n, h, vp.load
-        b = model.vehicle.bogie
-        self.bogie = b.enabled
-        nq = n + 2 if self.bogie else n
-        M, C, K = np.zeros((nq, nq)), np.zeros((nq, nq)), np.zeros((nq, nq))
-        M[:n, :n] = np.diag(vp.mass)
-        self.info = {}
+        self.bogie = model.vehicle.bogie.enabled
+        M, C, K, self.arm, self.info = running_gear_matrices(model, vp.mass, vp.static_load)
+        nq = len(M)
         if self.bogie:
-            offsets = np.array([wh.offset for wh in model.wheels])
-            centre = offsets.mean() if b.centre is None else b.centre
-            a = self.arm = offsets - centre
-            M[n, n], M[n + 1, n + 1] = b.frame_mass, b.frame_pitch_inertia
-            T = np.zeros((n, nq))  # spring elongation y_i - x_i = T q
-            T[:, :n] = -np.eye(n)
-            T[:, n], T[:, n + 1] = 1.0, a
-            K += b.primary_stiffness * T.T @ T
-            C += b.primary_damping * T.T @ T
-            self.info.update(frame_frequencies(M, K, C, n))
             self.info.update(check_running_gear(model, self.info, h, vp.mass))  # the step against the springs
-            carried = vp.static_load.sum() - GRAVITY * (vp.mass.sum() + b.frame_mass)
-            if carried <= 0.0:
-                raise ModelError(
-                    f"vehicle.bogie: the static wheel loads ({vp.static_load.sum():g} N) do not carry the wheels' and "
-                    f"the frame's weight ({GRAVITY * (vp.mass.sum() + b.frame_mass):g} N): raise static_load"
-                )
-            self.info["bogie_body_share"] = float(carried)  # N on this rail: the body's static share
         self.M, self.C, self.K = M, C, K
         Khat = K + 2.0 / h * C + 4.0 / h**2 * M
         self.Khat_inv = np.linalg.inv(Khat)
@@ -188,6 +168,38 @@ class RunningGear:
         self.v = self.v + 0.5 * h * (self.a + a)
         self.q, self.a = q, a
         return q[: self.n].copy()
+
+
+def running_gear_matrices(model, mass, static_load):
+    """M, C, K of the running gear (DOFs as :class:`RunningGear`), the wheels' arms about the frame centre
+    (None without the bogie) and the frame's figures for ``info``; refuses static loads that cannot carry
+    the wheels and the frame. Shared by the time domain and the periodic steady state
+    (:mod:`railtrack.dynamics.periodic_vehicle`)."""
+    n = len(mass)
+    b = model.vehicle.bogie
+    nq = n + 2 if b.enabled else n
+    M, C, K = np.zeros((nq, nq)), np.zeros((nq, nq)), np.zeros((nq, nq))
+    M[:n, :n] = np.diag(mass)
+    info, a = {}, None
+    if b.enabled:
+        offsets = np.array([wh.offset for wh in model.wheels])
+        centre = offsets.mean() if b.centre is None else b.centre
+        a = offsets - centre
+        M[n, n], M[n + 1, n + 1] = b.frame_mass, b.frame_pitch_inertia
+        T = np.zeros((n, nq))  # spring elongation y_i - x_i = T q
+        T[:, :n] = -np.eye(n)
+        T[:, n], T[:, n + 1] = 1.0, a
+        K += b.primary_stiffness * T.T @ T
+        C += b.primary_damping * T.T @ T
+        info.update(frame_frequencies(M, K, C, n))
+        carried = np.sum(static_load) - GRAVITY * (np.sum(mass) + b.frame_mass)
+        if carried <= 0.0:
+            raise ModelError(
+                f"vehicle.bogie: the static wheel loads ({np.sum(static_load):g} N) do not carry the wheels' and "
+                f"the frame's weight ({GRAVITY * (np.sum(mass) + b.frame_mass):g} N): raise static_load"
+            )
+        info["bogie_body_share"] = float(carried)  # N on this rail: the body's static share
+    return M, C, K, a, info
 
 
 def frame_frequencies(M, K, C, n):
