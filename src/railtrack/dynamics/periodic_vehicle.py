@@ -53,11 +53,12 @@ class PeriodicVehicleSteadyState:
     """The periodic steady state of several wheels (SI units).
 
     Wheel j (as listed in ``vehicle.wheels``) is given at its own ``n_samples`` instants over one period,
-    ``time + delay[j]``: at ``time[k]`` + ``delay[j]`` it stands over the rail node at x_k = k L / n of a bay
-    (``delay[j]`` = (offset_j - offset_1) / v). ``contact_force``, ``wheel_displacement``,
-    ``rail_displacement`` are (n_wheels, n_samples) there. The fixed sections' histories (the sleeper at
-    x = 0, the rail at x = L/2) are over one ring revolution at ``passage_time`` since the first wheel
-    passed the section. ``static`` holds the same for the static wheel loads standing at each position.
+    ``time + delay[j]``: there it stands over the rail node at x_k = k L / n of a bay (``delay[j]`` =
+    (offset_j - offset_1) / v). ``contact_force``, ``wheel_displacement``, ``rail_displacement`` are
+    (n_wheels, n_samples) there. The fixed sections' histories (the sleeper at x = 0, the rail at x = L/2)
+    are given per wheel, (n_wheels, N): the share of wheel j over one ring revolution, index N/2 + d with
+    wheel j d nodes past the section (``passage_time``, its own instants); a section's history is their
+    sum (:meth:`section_history`). ``static`` holds the same for the static wheel loads standing there.
     """
 
     speed: float
@@ -79,13 +80,29 @@ class PeriodicVehicleSteadyState:
     static: dict
     info: dict = field(default_factory=dict)
 
-    def on_first_wheel_instants(self, values):
-        """(n_wheels, n_samples) given at each wheel's own instants -> at the first wheel's instants ``time``.
+    def section_history(self, shares, position):
+        """A section's history from the wheels' ``shares`` (n_wheels, N) at ``position`` (n_t, n_wheels): each
+        wheel's distance past the section in nodes. At a whole number of nodes the share is the wheel's own
+        sample; between, it is interpolated linearly (the shares have a cusp where the wheel is over the
+        section, which a trigonometric interpolant would overshoot). Beyond half the ring the share is held at
+        the ring's end (at most ``info["periodic_ring_residue"]`` of its maximum, guarded)."""
+        N = shares.shape[1]
+        u = np.clip(np.asarray(position, float) + N // 2, 0.0, N - 1.0)
+        k = np.minimum(np.floor(u).astype(int), N - 2)
+        f = u - k
+        cols = np.arange(shares.shape[0])[None, :]
+        return ((1.0 - f) * shares[cols, k] + f * shares[cols, k + 1]).sum(axis=1)
 
-        The band-limited (trigonometric) interpolation the harmonic balance represents every history by:
-        wheel j at ``time[k]`` is at the fractional sample k - delay[j] / dt of its own samples."""
-        dt = self.period / len(self.time)
-        return np.stack([fourier_shift(v, -d / dt) for v, d in zip(values, self.delay)])
+    def at_positions(self, values, position):
+        """Per-wheel samples ``values`` (n_wheels, n) at the wheels' ``position`` (n_t, n_wheels) in nodes from a
+        sleeper: its own sample at a whole number of nodes, linear between (the histories have a kink where the
+        wheel passes a sleeper)."""
+        n = values.shape[1]
+        u = np.asarray(position, float)
+        k = np.floor(u).astype(int)
+        f = u - k
+        cols = np.arange(values.shape[0])[None, :]
+        return (1.0 - f) * values[cols, k % n] + f * values[cols, (k + 1) % n]
 
 
 def fourier_shift(x, shift, axis=-1):
@@ -273,13 +290,12 @@ def vehicle_steady_state(model: Model | dict, n_samples: int | None = None, n_ba
     x_wheel = (np.repeat(P @ Q, n) + Pdyn @ F).reshape(nw, n)
     w_rail = (Hb @ F).reshape(nw, n)
     F = F.reshape(nw, n)
-    sections = _fixed_sections(mf, F, tau, n)
-    shift = int(np.rint((0.5 * (offset.min() + offset.max()) - offset[0]) / v / (T / n)))
-    histories = {k: _centred(h, c, shift) for k, (h, c) in sections.items()}
+    shares = [_fixed_sections(mf, F[j], n) for j in range(nw)]  # each wheel's share, on its own instants
+    histories = {k: None if shares[0][k] is None else np.stack([sh[k] for sh in shares]) for k in shares[0]}
     dt = T / n
-    passage_time = (np.arange(N) - N // 2 + shift) * dt
+    passage_time = (np.arange(N) - N // 2) * dt
     t3 = _time.perf_counter()
-    static = vehicle_static_references(model, rail, n, n_bays, offset, F0, shift)
+    static = vehicle_static_references(model, rail, n, n_bays, offset, F0)
     info = {
         "solver": "periodic steady state (Floquet-Bloch, exact members, harmonic balance), several wheels",
         "periodic_steady_state": True,
@@ -301,7 +317,8 @@ def vehicle_steady_state(model: Model | dict, n_samples: int | None = None, n_ba
     # the guards of the single wheel: the worst wheel's force spectrum, every section history
     tails = [np.abs(np.fft.rfft(f))[max(1, (n // 2 + 1) * 3 // 4) :].max() / F0[j] for j, f in enumerate(F)]
     worst = int(np.argmax(tails))
-    info.update(_guards(F[worst], F0[worst], [h for h in histories.values() if h is not None], mf.kernel, mf.H))
+    rings = [h[worst] for h in histories.values() if h is not None]
+    info.update(_guards(F[worst], F0[worst], rings, mf.kernel, mf.H))
     info["solver_time"] = _time.perf_counter() - t0
     return PeriodicVehicleSteadyState(
         speed=v,
@@ -325,47 +342,41 @@ def vehicle_steady_state(model: Model | dict, n_samples: int | None = None, n_ba
     )
 
 
-def _centred(history, centre, shift):
-    """A ring history (index i: time t_i since the first wheel passed x = 0) as seen from its section
-    (node ``centre``), index N/2 at the first wheel ``shift`` samples past it (the vehicle's middle over it)."""
-    if history is None:
-        return None
-    return np.roll(history, len(history) // 2 - centre - shift)
-
-
-def _fixed_sections(mf, F, tau, n):
-    """The sleeper at x = 0 (pad force, sigma_A, sigma_B) and the rail at x = L/2 (sigma_C) under all wheels:
-    ``{name: (ring history at t_i = i T / n, node of the section)}``."""
+def _fixed_sections(mf, F, n):
+    """The sleeper at x = 0 (pad force, sigma_A, sigma_B) and the rail at x = L/2 (sigma_C) under one wheel
+    with the force samples ``F`` (n,), over one ring revolution: ``{name: history}``, index N/2 + d with the
+    wheel d nodes past the section (the single wheel's sums, :func:`railtrack.dynamics.periodic.steady_state`)."""
     N, sup, ker = mf.N, mf.support, mf.kernel
     s = n // 2
-    # sub-Bloch load of wheel j at omega_r: its samples' DFT times e^{-i omega_r tau_j}
-    load = np.einsum("rj,jp->rp", np.exp(-1j * np.outer(mf.omega[1:], tau)), np.fft.fft(F, axis=1))
     L = ker.h * n
     H0 = direct_cell(mf.rail, L, n, 0.0, mf.K_s0)
-    u, pad, u0, pad0 = _section_response(ker, load, mf.c, mf.K_s0, H0, F.sum(axis=0), N, (s, s + 1))
+    u, pad, u0, pad0 = _section_response(ker, np.fft.fft(F), mf.c, mf.K_s0, H0, F, N, (s, s + 1))
     K0 = direct_cell_member(mf.rail, L, n)
     sag = np.empty(len(mf.r), complex)
     sag[1:] = np.einsum("rj,rj->r", ker.K[:, 1, :], np.concatenate([u[s], u[s + 1]], axis=1))
     sag[0] = K0[1] @ np.r_[u0[s], u0[s + 1]]
     pads = np.r_[pad0, pad]
 
-    def ring(spectrum):
-        return np.fft.irfft(spectrum, n=N) * N  # the -r half is the conjugate of the +r one
+    def history(spectrum, centre):
+        return np.roll(np.fft.irfft(spectrum, n=N) * N, N // 2 - centre)  # the -r half: conjugate of +r
 
-    out = {"sigma_rail": (ring(sag / mf.rail.foot_modulus), s), "pad_force": (ring(pads), 0)}
     has = sup.sigma_rail_seat is not None
-    out["sigma_rail_seat"] = (ring(sup.sigma_rail_seat * pads) if has else None, 0)
-    out["sigma_sleeper_centre"] = (ring(sup.sigma_sleeper_centre * pads) if has else None, 0)
-    return out
+    return {
+        "sigma_rail": history(sag / mf.rail.foot_modulus, s),
+        "pad_force": history(pads, 0),
+        "sigma_rail_seat": history(sup.sigma_rail_seat * pads, 0) if has else None,
+        "sigma_sleeper_centre": history(sup.sigma_sleeper_centre * pads, 0) if has else None,
+    }
 
 
-def vehicle_static_references(model, rail, n, n_bays, offset, F0, shift):
+def vehicle_static_references(model, rail, n, n_bays, offset, F0):
     """Static references of the vehicle standing at every position: superposed single-wheel influence lines.
 
     ``wheel_displacement`` (n_wheels, n): wheel i over node k of a bay (its own samples), the rail deflection
-    under it from every wheel's static load plus its contact deformation; ``sigma_*``, ``pad_force`` (N,): the
-    fixed sections' static lines laid out as the passage histories (:func:`_centred`). Positions between the
-    nodes by the band-limited interpolation of the node values (the v -> 0 limit of the dynamic sums).
+    under it from every wheel's static load plus its contact deformation, the other wheels between the nodes
+    by the band-limited interpolation of the node values (the v -> 0 limit of the dynamic sums, away from
+    the cusp under the load); ``sigma_*``, ``pad_force`` (n_wheels, N): each wheel's static share, laid out
+    as the passage histories' shares.
     """
     h = model.track.sleeper_spacing / n
     w = model.wheel
@@ -374,15 +385,12 @@ def vehicle_static_references(model, rail, n, n_bays, offset, F0, shift):
     wd = np.zeros((nw, n))
     for i in range(nw):
         for j in range(nw):  # wheel j stands (a_j - a_i) behind wheel i
-            wd[i] += F0[j] * fourier_shift(S, -(offset[j] - offset[i]) / h)[:, S.shape[1] // 2]
-        wd[i] += contact_law(w).deformation(F0[i])
+            if j != i:
+                wd[i] += F0[j] * fourier_shift(S, -(offset[j] - offset[i]) / h)[:, S.shape[1] // 2]
+        wd[i] += F0[i] * S[:, S.shape[1] // 2] + contact_law(w).deformation(F0[i])
     out = {"wheel_displacement": wd}
     single = periodic._cached_static(model, rail, n, n_bays)  # lines of F0 = wheel.static_load, centred
     for name, line in single.items():
-        if name == "wheel_displacement":
-            continue
-        # index N/2 + d of the vehicle's line: the first wheel (d + shift) h past the section, wheel j behind it
-        out[name] = sum(
-            F0[j] / w.static_load * fourier_shift(line, shift - (offset[j] - offset[0]) / h) for j in range(nw)
-        )
+        if name != "wheel_displacement":
+            out[name] = np.outer(F0 / w.static_load, line)
     return out
