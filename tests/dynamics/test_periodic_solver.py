@@ -95,17 +95,14 @@ def test_periodic_against_the_time_domain_euler_rail_linear_contact():
 
 @pytest.mark.verifies(
     section="periodic",
-    claim="several wheels and a random profile are refused through `simulate` naming the key",
+    claim="a wheel flat and a random profile are refused through `simulate` naming the key",
     reference="identity",
     tolerance="error",
 )
 @pytest.mark.parametrize(
     "values, key",
     [
-        (
-            {"wheel.entry_bay": 5.0, "wheel.exit_bay": 33.0, "vehicle.wheels": [{"offset": 0.0}, {"offset": 2.4}]},
-            "vehicle.wheels",
-        ),
+        ({"wheel.flat_length": 0.05}, "flat"),  # several wheels run: tests/dynamics/test_periodic_vehicle.py
         ({"irregularity.kind": "random"}, "irregularity.kind"),
     ],
 )

@@ -60,7 +60,7 @@ def periodic(m, **solver):
     "force, wheel and rail displacement at every sample, and the zone maxima of the run are the larger single wheel's",
     reference="superposition limit (the single-wheel periodic steady state)",
     tolerance="forces 1e-4 F0, displacements 1e-5 of the static deflection (measured 4.0e-5, 3.4e-6: the other wheel's "
-    "wake on the ring of Bloch phases, 3.6e-4 at 10 bays, 2e-5 at 60); maxima 1e-4",
+    "wake on the ring of Bloch phases, 3.6e-4 at 10 bays, 2e-5 at 60); maxima 1e-4 (measured ≤ 1.2e-5)",
 )
 def test_two_wheels_far_apart_are_each_the_single_wheel():
     offset = 30.25 * 0.5 + 0.0123  # between the nodes of the bay
@@ -127,7 +127,7 @@ def finite_static(model, loads):
     "the bay), σA, σB of the sleeper under the leading wheel and σC of the rail section under it, and the static "
     "references, equal the static solution of a 60-bay exact track under both loads",
     reference="second solver (exact dynamic stiffness, finite track)",
-    tolerance="2e-5 (measured ≤ 4e-6)",
+    tolerance="2e-5 (measured ≤ 7.7e-6; the single wheel on the same finite track 2.1e-6)",
 )
 def test_slow_vehicle_is_the_static_solution_of_a_long_track():
     offset = 2.123
@@ -178,8 +178,8 @@ def two_wheel_runs():
     "116 mode pairs, 12-bay ramp, steady), both wheels' contact-force maxima in the zone, σA, σC, the wheel "
     "displacement; σB",
     reference="second solver (modal time domain)",
-    tolerance="0.3 % (measured: forces −0.038 / −0.010 %, σA +0.22 %, σC −0.034 %); σB 1 % (−0.30 %); pad force 0.6 % "
-    "(+0.47 %)",
+    tolerance="0.3 % (measured: forces −0.044 / −0.006 %, σA +0.22 %, σC −0.033 %, wheel displacement −0.010 %); σB 1 % "
+    "(−0.30 %); pad force 0.6 % (+0.47 %)",
 )
 def test_two_wheels_against_the_time_domain(two_wheel_runs):
     """The tolerances are the single wheel's (test_periodic_solver.py): the time domain's own mode band moves
@@ -208,7 +208,8 @@ def test_two_wheels_against_the_time_domain(two_wheel_runs):
     "2.1 m apart (40 bays, 129 mode pairs, 16-bay ramp, steady), both wheels' zone maxima of the contact force, σA, σC, "
     "the wheel displacement; σB",
     reference="second solver (modal time domain)",
-    tolerance="0.3 % (measured: forces −0.011 / −0.045 %, σA +0.19 %, σC +0.012 %); σB 1 % (−0.27 %)",
+    tolerance="0.3 % (measured: forces −0.039 / −0.046 %, σA +0.19 %, σC −0.022 %, wheel displacement −0.014 %); σB 1 % "
+    "(−0.27 %)",
 )
 def test_bogie_against_the_time_domain():
     """The frame (bounce 5.8 Hz, pitch 5.7 Hz, 30 % damped) needs a longer run-in than the wheels alone: with a
