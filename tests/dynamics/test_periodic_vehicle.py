@@ -282,3 +282,82 @@ def test_vehicle_refusals_name_the_key(values, key):
         m = set_value(m, k, v)
     with pytest.raises(ModelError, match=key):
         vehicle_steady_state(m)
+
+
+@pytest.mark.verifies(
+    section="periodic",
+    claim="several wheels on a bogie frame, loss of contact: the coupled harmonic balance (running-gear receptance with "
+    "the wheels' time shifts, static equilibrium of the frame, Hertz separation per wheel) against a time integration "
+    "of the same two wheels and frame, each wheel on a parametric support that makes it leave the rail",
+    reference="independent time integration (scipy DOP853, rtol 1e-10, 12 periods from the harmonic balance's state)",
+    tolerance="largest force per wheel 5e-4, every force sample 5e-3 of its static load (measured 2.9e-5 / 1.2e-6, "
+    "6.9e-4 / 4.1e-5; without separation, stiffer frame: 1e-9)",
+)
+def test_bogie_loss_of_contact_against_time_integration():
+    """Two wheels 2.1 m apart (not a whole number of samples), 50 and 40 kN, on a stiff, damped frame (k_p 1e7 N/m,
+    c_p 5e4 N s/m: the frame moves at the wheel-on-support frequency), each on a massless Kelvin support
+    c w' + k0 (1 + 0.6 cos(Omega (t - tau_i))) w = F_i at 65 Hz (the single wheel's case of test_periodic.py). Its
+    moving-frame receptance on the wheel's own samples is (c D + diag k)^-1; no track couples the wheels, the frame
+    does."""
+    from scipy.integrate import solve_ivp
+
+    from railtrack.dynamics.periodic_vehicle import fourier_shift, gear_block, solve_vehicle_contact
+
+    n, eps, k0, c = 256, 0.6, 1e8, 5e4
+    mass, F0 = np.array([500.0, 400.0]), np.array([5e4, 4e4])
+    m = two_wheels(2.1, bogie=True)
+    m["vehicle"]["bogie"].update(primary_stiffness=1e7, primary_damping=5e4)
+    model = parse_model(m)
+    CH = model.wheel.hertz_constant
+    Mg, Cg, Kg, _, _ = running_gear_matrices(model, mass, F0)
+    T = 1 / 65.0
+    Om = 2 * np.pi / T
+    tau = np.array([0.0, 2.1 / (0.5 / T)])  # 4.2 periods: 51.2 samples past whole periods
+    t = np.arange(n) * T / n
+    h = np.fft.fftfreq(n, 1.0 / n)
+    eig = 1j * h * Om
+    eig[n // 2] = 0.0
+    Dt = np.real(np.fft.ifft(eig[:, None] * np.fft.fft(np.eye(n), axis=0), axis=0))
+    H = np.linalg.inv(c * Dt + np.diag(k0 * (1 + eps * np.cos(Om * t))))  # on each wheel's own samples
+    Pdyn = gear_block(Mg, Cg, Kg, 2, n, Om, tau)
+    Hb = np.kron(np.eye(2), H)
+    P = np.eye(2, 4)
+    F, Q, _ = solve_vehicle_contact(model.wheel, Pdyn - Hb, P, Kg, np.r_[F0, 0.0, 0.0])
+    x_hb = np.repeat(P @ Q, n) + Pdyn @ F
+    F, w_hb = F.reshape(2, n), (Hb @ F).reshape(2, n)
+    x_hb = x_hb.reshape(2, n)
+
+    Minv, L = np.linalg.inv(Mg), np.r_[F0, 0.0, 0.0]
+
+    def rhs(tt, y):
+        q, qd, w = y[:4], y[4:8], y[8:]
+        f = CH * np.maximum(q[:2] - w, 0.0) ** 1.5
+        force = L - Cg @ qd - Kg @ q
+        force[:2] -= f
+        return np.concatenate([qd, Minv @ force, (f - k0 * (1 + eps * np.cos(Om * (tt - tau))) * w) / c])
+
+    # start on the harmonic balance's state at t = 0: wheels and frame from the forces' harmonics through the running
+    # gear (each wheel's samples shifted by its tau), the supports' deflections from each wheel's own samples
+    S = np.fft.fft(F, axis=1) / n * np.exp(-1j * h[None, :] * Om * tau[:, None])  # F_j(t) = sum_m S_jm e^{i m Om t}
+    Z = Kg[None] - (h * Om)[:, None, None] ** 2 * Mg[None] + 1j * (h * Om)[:, None, None] * Cg[None]
+    G = np.zeros((n, 4, 2), complex)
+    G[h != 0] = -np.linalg.inv(Z[h != 0])[:, :, :2]
+    q_m = np.einsum("mij,jm->mi", G, S)
+    q0 = Q + q_m.sum(axis=0).real
+    qd0 = (1j * h[:, None] * Om * q_m).sum(axis=0).real
+    qd0[:2] = [fourier_shift(Dt @ v, -tau[j] / (T / n))[0] for j, v in enumerate(x_hb)]  # the Nyquist as the samples
+    w0 = [fourier_shift(v, -tau[j] / (T / n))[0] for j, v in enumerate(w_hb)]
+    assert np.allclose(q0[:2], [fourier_shift(v, -tau[j] / (T / n))[0] for j, v in enumerate(x_hb)], rtol=1e-9)
+    periods = 12
+    sol = solve_ivp(
+        rhs, [0, periods * T], np.r_[q0, qd0, w0], method="DOP853", rtol=1e-10, atol=1e-14, dense_output=True
+    )
+    for j in range(2):
+        y = sol.sol((periods - 2) * T + t + tau[j] % T)  # wheel j's own instants in the last whole period
+        F_td = CH * np.maximum(y[j] - y[8 + j], 0.0) ** 1.5
+        y1 = sol.sol((periods - 3) * T + t + tau[j] % T)
+        assert np.abs(CH * np.maximum(y1[j] - y1[8 + j], 0.0) ** 1.5 - F_td).max() < 1e-4 * F0[j]  # periodic
+        assert np.count_nonzero(F_td == 0) > (n // 8 if j == 0 else 8)  # off the rail (measured 55 and 14 of 256)
+        assert abs(np.count_nonzero(F[j] <= 0) - np.count_nonzero(F_td == 0)) <= 1
+        assert abs(F[j].max() / F_td.max() - 1) < 5e-4
+        assert np.abs(F[j] - F_td).max() < 5e-3 * F0[j]

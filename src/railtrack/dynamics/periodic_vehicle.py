@@ -144,6 +144,17 @@ def gear_receptance(M, C, K, n_wheels, omega):
     return -np.linalg.inv(Z)[:, :n_wheels, :n_wheels]
 
 
+def gear_block(M, C, K, n_wheels, n, Omega, tau):
+    """The running gear between the samples of every pair of wheels, (n_wheels n, n_wheels n) [m/N]: block (i, j)
+    the wheel displacements of wheel i at its instants t_k + tau_i per contact-force sample of wheel j at
+    t_l + tau_j, on the harmonics m Omega, m != 0 (the mean is the static equilibrium, solved apart): the
+    circulant with eigenvalues R_m[i, j] e^{i m Omega (tau_i - tau_j)} (:func:`gear_receptance`)."""
+    m = np.fft.fftfreq(n, 1.0 / n)
+    R = np.zeros((n, n_wheels, n_wheels), complex)
+    R[m != 0] = gear_receptance(M, C, K, n_wheels, m[m != 0] * Omega)
+    return _blocks(lambda i, j: _circulant(R[:, i, j] * np.exp(1j * m * Omega * (tau[i] - tau[j]))), n_wheels, n)
+
+
 def _blocks(fun, n_wheels, n):
     """Block matrix (n_wheels n, n_wheels n) with block (i, j) = fun(i, j)."""
     out = np.empty((n_wheels * n, n_wheels * n))
@@ -263,7 +274,6 @@ def vehicle_steady_state(model: Model | dict, n_samples: int | None = None, n_ba
     P = np.eye(nw, nq)
     mf = moving_frame(track, v, n, n_bays)
     T, rail, N = mf.period, mf.rail, mf.N
-    Om = 2 * np.pi / T
     weight = np.where(mf.r[1:] < N // 2, 2.0, 1.0)
     H = {}
     for i in range(nw):
@@ -275,15 +285,8 @@ def vehicle_steady_state(model: Model | dict, n_samples: int | None = None, n_ba
                 H[i, j] = periodic.moving_receptance(
                     rail, L, mf.K_s0, mf.support.stiffness[1:], mf.kernel, n, N, weight * shift
                 )[0]
-    m = np.fft.fftfreq(n, 1.0 / n)
-    R = np.zeros((n, nw, nw), complex)
-    R[m != 0] = gear_receptance(M, C, K, nw, m[m != 0] * Om)
     t1 = _time.perf_counter()
-
-    def gear(i, j):  # the running gear between the samples of wheels i and j, on the harmonics m != 0
-        return _circulant(R[:, i, j] * np.exp(1j * m * Om * (tau[i] - tau[j])))
-
-    Pdyn = _blocks(gear, nw, n)
+    Pdyn = gear_block(M, C, K, nw, n, 2 * np.pi / T, tau)
     Hb = _blocks(lambda i, j: H[i, j], nw, n)
     F, Q, iterations = solve_vehicle_contact(w, Pdyn - Hb, P, K, np.r_[F0, np.zeros(nq - nw)])
     t2 = _time.perf_counter()
