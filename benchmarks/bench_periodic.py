@@ -1,7 +1,7 @@
 """Speed and accuracy of the periodic steady state (solver.method: periodic); prints its figures.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py            # everything
-    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py --only solver,sweep,sweep_workflow,peer,study,compare,contact_scan,convergence,design [--runs r06,r22,r28]
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py --only solver,sweep,sweep_workflow,peer,study,compare,contact_scan,convergence,design,vehicle [--runs r06,r22,r28]
 
 - solver: time inside the solver per run (best of 5) on the model default track and the centre
   point, with the share of each stage (kernel = Bloch kernel and supports at every frequency,
@@ -15,7 +15,10 @@
 - compare: the centre point against the modal time domain (maxima and differences);
 - convergence: the maxima against the samples per period and the Bloch phases;
 - contact_scan: the largest contact-force swing on stiff, lightly damped smooth tracks up to 720 km/h;
-- design: every run of the default design (config/config.yaml), modal time domain against periodic.
+- design: every run of the default design (config/config.yaml), modal time domain against periodic;
+- vehicle: config/models/m62_bogie.yaml (three wheels 2.1 m apart on the bogie frame) with solver.method
+  periodic against its modal time domain (time per run, the zone maxima and their differences), with and
+  without the frame, and the periodic maxima against the samples per period.
 
 The machine may be shared: the timings are inflated by its load; the figures say how much CPU the
 process got (process time / wall time).
@@ -43,6 +46,7 @@ from railtrack.model.typed import parse_model
 
 ROOT = Path(__file__).resolve().parents[1]
 CENTRE = ROOT / "config" / "models" / "centre_point.yaml"
+M62_BOGIE = ROOT / "config" / "models" / "m62_bogie.yaml"
 PEER = ROOT / "benchmarks" / "models" / "peer_uic60.yaml"
 
 
@@ -301,6 +305,54 @@ def bench_design(runs=None, workers=2):
     print("largest |difference|: " + "  ".join(f"{k} {v:.3f} %" for k, v in worst.items()))
 
 
+def _vehicle_maxima(res):
+    from railtrack.dynamics.stresses import maxima as zone_maxima
+
+    mx = zone_maxima(res)
+    ev, S = res.model.evaluation, res.model.track.sleeper_spacing
+    x = res.vehicle["wheel_position"]
+    inside = (x >= (ev.first_sleeper - 1) * S) & (x <= ev.last_sleeper * S)
+    out = {f"F{j + 1}": f for j, f in enumerate(np.where(inside, res.vehicle["contact_force"], -np.inf).max(axis=0))}
+    out.update({k: mx[k]["value"] for k in ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "pad_force")})
+    return out
+
+
+def bench_vehicle():
+    """m62_bogie (three wheels on the frame) periodic against the modal time domain."""
+    from railtrack.dynamics.periodic_vehicle import vehicle_steady_state
+    from railtrack.dynamics.run import simulate
+
+    base = yaml.safe_load(M62_BOGIE.read_text())
+    print("== vehicle: config/models/m62_bogie.yaml (3 wheels 2.1 m apart, 100 km/h), periodic against modal")
+    for bogie in (True, False):
+        m = yaml.safe_load(yaml.safe_dump(base))
+        m["vehicle"]["bogie"]["enabled"] = bogie
+        per_model = {**m, "solver": {"method": "periodic"}}
+        runs = {}
+        for label, model in (("modal", m), ("periodic", per_model)):
+            w, c = time.perf_counter(), time.process_time()
+            res = simulate(model)
+            runs[label] = (time.perf_counter() - w, time.process_time() - c, _vehicle_maxima(res), res.info)
+        best = None
+        for _ in range(5):  # the steady state alone (no layout, checks)
+            c = time.process_time()
+            vehicle_steady_state(per_model)
+            best = min(best or np.inf, time.process_time() - c)
+        (tw, tc, td, _), (pw, pc, per, info) = runs["modal"], runs["periodic"]
+        print(
+            f"bogie {'on ' if bogie else 'off'}: modal {tw:.2f} s wall ({tc:.2f} s CPU, {td and runs['modal'][3]['n_steps']} "
+            f"steps); periodic simulate {pw:.3f} s wall ({pc:.3f} s CPU), steady state alone {1e3 * best:.0f} ms CPU "
+            f"({info['periodic_samples']} samples x {info['periodic_bays']} phases)"
+        )
+        print("  periodic - modal: " + "  ".join(f"{k} {100 * (per[k] / td[k] - 1):+.3f} %" for k in td))
+    print("  periodic maxima against the samples per period (bogie on; relative to 256):")
+    rows = {}
+    for n in (64, 128, 256):
+        rows[n] = _vehicle_maxima(simulate({**base, "solver": {"method": "periodic", "periodic_samples": n}}))
+    for n in (64, 128):
+        print(f"  {n:4d}: " + "  ".join(f"{k} {100 * (rows[n][k] / rows[256][k] - 1):+.3f} %" for k in rows[n]))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--only", default="solver,sweep,peer,compare,convergence,design")
@@ -317,6 +369,7 @@ def main(argv=None):
         "contact_scan": bench_contact_scan,
         "convergence": bench_convergence,
         "design": lambda: bench_design(args.runs.split(",") if args.runs else None),
+        "vehicle": bench_vehicle,
     }
     for name in args.only.split(","):
         jobs[name.strip()]()
