@@ -197,13 +197,6 @@ def test_two_wheels_against_the_time_domain(two_wheel_runs):
 
 @pytest.mark.verifies(
     section="periodic",
-    claim="several wheels: the periodic run's NetCDF file has every variable and dimension of the modal vehicle run's, "
-    "info says it is a periodic steady state; each wheel's zone maximum is one of its own samples",
-    reference="identity",
-    tolerance="exact",
-)
-@pytest.mark.verifies(
-    section="periodic",
     claim="several wheels on the bogie frame (vehicle.bogie, M62 defaults) against the modal time domain: two wheels "
     "2.1 m apart (40 bays, 129 mode pairs, 16-bay ramp, steady), both wheels' zone maxima of the contact force, σA, σC, "
     "the wheel displacement; σB",
@@ -225,6 +218,13 @@ def test_bogie_against_the_time_domain():
     assert b["sigma_sleeper_centre"]["value"] == pytest.approx(a["sigma_sleeper_centre"]["value"], rel=1e-2)
 
 
+@pytest.mark.verifies(
+    section="periodic",
+    claim="several wheels: the periodic run's NetCDF file has every variable and dimension of the modal vehicle run's, "
+    "info says it is a periodic steady state; each wheel's zone maximum is one of its own samples",
+    reference="identity",
+    tolerance="exact",
+)
 def test_periodic_vehicle_run_file_is_a_vehicle_run_file(two_wheel_runs, tmp_path):
     import netCDF4
 
