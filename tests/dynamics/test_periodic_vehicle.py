@@ -7,11 +7,9 @@
 - the running gear's receptance against the hand formula, refusals naming the key.
 """
 
-from pathlib import Path
-
 import numpy as np
 import pytest
-import yaml
+from test_periodic_solver import COMPARED, centre_point  # the centre-point model, the compared maxima
 
 from railtrack.dynamics.periodic import steady_state
 from railtrack.dynamics.periodic_vehicle import gear_receptance, vehicle_steady_state
@@ -23,16 +21,6 @@ from railtrack.model.parameters import set_value
 from railtrack.model.typed import parse_model
 from railtrack.track.exact import ExactTrack
 from railtrack.track.exact_members import member_stiffness
-
-CENTRE = Path(__file__).parents[2] / "config" / "models" / "centre_point.yaml"
-COMPARED = ("sigma_rail_seat", "sigma_rail", "contact_force", "wheel_displacement")
-
-
-def centre_point(**values):
-    m = yaml.safe_load(CENTRE.read_text())
-    for key, value in values.items():
-        m = set_value(m, key.replace("__", "."), value)
-    return m
 
 
 def two_wheels(offset, n_bays=36, ramp=12.0, bogie=False, **values):

@@ -223,6 +223,35 @@ def _section_response(ker, Fhat, c, sup0_stiffness, H0, F, N, nodes):
     return out, pad, u0, sup0_stiffness * u0[0, 0]
 
 
+def fixed_sections(mf: MovingFrame, F) -> dict:
+    """The sleeper at x = 0 (``pad_force``, ``sigma_rail_seat``, ``sigma_sleeper_centre``: None for rigid
+    sleepers) and the rail at x = L/2 (``sigma_rail``) under the load samples ``F`` (n_samples,) moving on
+    ``mf``, over one ring revolution: index N/2 + d with the load d nodes past the section."""
+    n, N, rail, ker = len(F), mf.N, mf.rail, mf.kernel
+    L = ker.h * n
+    s = n // 2
+    H0 = direct_cell(rail, L, n, 0.0, mf.K_s0)
+    u, pad, u0, pad0 = _section_response(ker, np.fft.fft(F), mf.c, mf.K_s0, H0, F, N, (s, s + 1))
+    K0 = direct_cell_member(rail, L, n)
+    sag = np.empty(len(mf.r), complex)
+    sag[1:] = np.einsum("rj,rj->r", ker.K[:, 1, :], np.concatenate([u[s], u[s + 1]], axis=1))
+    sag[0] = K0[1] @ np.r_[u0[s], u0[s + 1]]
+    pads = np.r_[pad0, pad]  # the pad force the sleeper stresses are recovered from
+
+    def history(spectrum, centre):
+        hist = np.fft.irfft(spectrum, n=N) * N  # the -r half is the conjugate of the +r one
+        return np.roll(hist, N // 2 - centre)
+
+    sup = mf.support
+    has = sup.sigma_rail_seat is not None
+    return {
+        "sigma_rail": history(sag / rail.foot_modulus, s),
+        "pad_force": history(pads, 0),
+        "sigma_rail_seat": history(sup.sigma_rail_seat * pads, 0) if has else None,
+        "sigma_sleeper_centre": history(sup.sigma_sleeper_centre * pads, 0) if has else None,
+    }
+
+
 def steady_state(model: Model | dict, n_samples: int | None = None, n_bays: int | None = None, recovery: str = "exact"):
     """The periodic steady state of the model's wheel on the infinite periodic version of its track.
 
@@ -254,10 +283,9 @@ def steady_state(model: Model | dict, n_samples: int | None = None, n_bays: int 
     track, w = model.track, model.wheel
     L, v = track.sleeper_spacing, w.speed
     mf = moving_frame(track, v, n_samples, n_bays, recovery)
-    T, rail, N, r = mf.period, mf.rail, mf.N, mf.r
-    sup, ker, K_s0, H, c = mf.support, mf.kernel, mf.K_s0, mf.H, mf.c
+    T, rail, N = mf.period, mf.rail, mf.N
+    sup, ker, H = mf.support, mf.kernel, mf.H
     Om = 2 * np.pi / T
-    nz = slice(1, None)
     t1 = _time.perf_counter()
     m = np.fft.fftfreq(n_samples, 1.0 / n_samples)
     with np.errstate(divide="ignore"):
@@ -267,27 +295,9 @@ def steady_state(model: Model | dict, n_samples: int | None = None, n_bays: int 
     t2 = _time.perf_counter()
     x_wheel = W0 + P @ F
     w_rail = H @ F
-    # fixed sections: the sleeper at x = 0 and the rail at x = L/2 (node s), over one ring revolution
-    s = n_samples // 2
-    H0 = direct_cell(rail, L, n_samples, 0.0, K_s0)
-    Fhat = np.fft.fft(F)
-    u, pad, u0, pad0 = _section_response(ker, Fhat, c, K_s0, H0, F, N, (s, s + 1))
-    K0 = direct_cell_member(rail, L, n_samples)
-    sag = np.empty(len(r), complex)
-    sag[nz] = np.einsum("rj,rj->r", ker.K[:, 1, :], np.concatenate([u[s], u[s + 1]], axis=1))
-    sag[0] = K0[1] @ np.r_[u0[s], u0[s + 1]]
-    pads = np.r_[pad0, pad]
-
-    def history(spectrum, centre):
-        hist = np.fft.irfft(spectrum, n=N) * N  # the -r half is the conjugate of the +r one
-        return np.roll(hist, N // 2 - centre)
-
-    sigma_rail = history(sag / rail.foot_modulus, s)
-    pad_force = history(pads, 0)  # the pad force the sleeper stresses are recovered from
-    sA = sB = None
-    if sup.sigma_rail_seat is not None:
-        sA = history(sup.sigma_rail_seat * pads, 0)
-        sB = history(sup.sigma_sleeper_centre * pads, 0)
+    sections = fixed_sections(mf, F)  # the sleeper at x = 0 and the rail at x = L/2, over one ring revolution
+    sigma_rail, pad_force = sections["sigma_rail"], sections["pad_force"]
+    sA, sB = sections["sigma_rail_seat"], sections["sigma_sleeper_centre"]
     dt = T / n_samples
     passage_time = (np.arange(N) - N // 2) * dt
     t3 = _time.perf_counter()

@@ -59,9 +59,14 @@ class PeriodicSolver(Solver):
     @classmethod
     def run_model(cls, model: Model):
         t0 = _time.perf_counter()
-        res = to_interaction_result(model, steady_state(model))
+        res = cls.solve(model)
         res.info["total_time"] = _time.perf_counter() - t0
         return res
+
+    @staticmethod
+    def solve(model: Model):
+        """The steady state laid out as a run."""
+        return to_interaction_result(model, steady_state(model))
 
 
 def to_interaction_result(model: Model, steady: PeriodicSteadyState):
@@ -128,12 +133,9 @@ class PeriodicVehicleSolver(PeriodicSolver):
 
     vehicle = True
 
-    @classmethod
-    def run_model(cls, model: Model):
-        t0 = _time.perf_counter()
-        res = to_vehicle_result(model, vehicle_steady_state(model))
-        res.info["total_time"] = _time.perf_counter() - t0
-        return res
+    @staticmethod
+    def solve(model: Model):
+        return to_vehicle_result(model, vehicle_steady_state(model))
 
 
 def to_vehicle_result(model: Model, steady: PeriodicVehicleSteadyState):

@@ -39,7 +39,7 @@ import numpy as np
 
 from railtrack.dynamics import periodic
 from railtrack.dynamics.contact import contact_law
-from railtrack.dynamics.periodic import _circulant, _guards, _section_response, direct_cell_member, moving_frame
+from railtrack.dynamics.periodic import _circulant, _guards, fixed_sections, moving_frame
 from railtrack.dynamics.periodic_track import BlochKernel, direct_cell, support
 from railtrack.dynamics.vehicle import running_gear_matrices
 from railtrack.errors import ModelError
@@ -293,7 +293,7 @@ def vehicle_steady_state(model: Model | dict, n_samples: int | None = None, n_ba
     x_wheel = (np.repeat(P @ Q, n) + Pdyn @ F).reshape(nw, n)
     w_rail = (Hb @ F).reshape(nw, n)
     F = F.reshape(nw, n)
-    shares = [_fixed_sections(mf, F[j], n) for j in range(nw)]  # each wheel's share, on its own instants
+    shares = [fixed_sections(mf, F[j]) for j in range(nw)]  # each wheel's share, on its own instants
     histories = {k: None if shares[0][k] is None else np.stack([sh[k] for sh in shares]) for k in shares[0]}
     dt = T / n
     passage_time = (np.arange(N) - N // 2) * dt
@@ -317,10 +317,10 @@ def vehicle_steady_state(model: Model | dict, n_samples: int | None = None, n_ba
         "static_time": _time.perf_counter() - t3,
         **gear_info,
     }
-    # the guards of the single wheel: the worst wheel's force spectrum, every section history
+    # the guards of the single wheel: the worst wheel's force spectrum, every wheel's share of every section
     tails = [np.abs(np.fft.rfft(f))[max(1, (n // 2 + 1) * 3 // 4) :].max() / F0[j] for j, f in enumerate(F)]
     worst = int(np.argmax(tails))
-    rings = [h[worst] for h in histories.values() if h is not None]
+    rings = [share for h in histories.values() if h is not None for share in h]
     info.update(_guards(F[worst], F0[worst], rings, mf.kernel, mf.H))
     info["solver_time"] = _time.perf_counter() - t0
     return PeriodicVehicleSteadyState(
@@ -343,33 +343,6 @@ def vehicle_steady_state(model: Model | dict, n_samples: int | None = None, n_ba
         static=static,
         info=info,
     )
-
-
-def _fixed_sections(mf, F, n):
-    """The sleeper at x = 0 (pad force, sigma_A, sigma_B) and the rail at x = L/2 (sigma_C) under one wheel
-    with the force samples ``F`` (n,), over one ring revolution: ``{name: history}``, index N/2 + d with the
-    wheel d nodes past the section (the single wheel's sums, :func:`railtrack.dynamics.periodic.steady_state`)."""
-    N, sup, ker = mf.N, mf.support, mf.kernel
-    s = n // 2
-    L = ker.h * n
-    H0 = direct_cell(mf.rail, L, n, 0.0, mf.K_s0)
-    u, pad, u0, pad0 = _section_response(ker, np.fft.fft(F), mf.c, mf.K_s0, H0, F, N, (s, s + 1))
-    K0 = direct_cell_member(mf.rail, L, n)
-    sag = np.empty(len(mf.r), complex)
-    sag[1:] = np.einsum("rj,rj->r", ker.K[:, 1, :], np.concatenate([u[s], u[s + 1]], axis=1))
-    sag[0] = K0[1] @ np.r_[u0[s], u0[s + 1]]
-    pads = np.r_[pad0, pad]
-
-    def history(spectrum, centre):
-        return np.roll(np.fft.irfft(spectrum, n=N) * N, N // 2 - centre)  # the -r half: conjugate of +r
-
-    has = sup.sigma_rail_seat is not None
-    return {
-        "sigma_rail": history(sag / mf.rail.foot_modulus, s),
-        "pad_force": history(pads, 0),
-        "sigma_rail_seat": history(sup.sigma_rail_seat * pads, 0) if has else None,
-        "sigma_sleeper_centre": history(sup.sigma_sleeper_centre * pads, 0) if has else None,
-    }
 
 
 def vehicle_static_references(model, rail, n, n_bays, offset, F0):
