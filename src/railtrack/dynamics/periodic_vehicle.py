@@ -345,6 +345,9 @@ def vehicle_steady_state(model: Model | dict, n_samples: int | None = None, n_ba
     )
 
 
+_STATIC_FLEXIBILITY: dict = {}
+
+
 def vehicle_static_references(model, rail, n, n_bays, offset, F0):
     """Static references of the vehicle standing at every position: superposed single-wheel influence lines.
 
@@ -356,7 +359,12 @@ def vehicle_static_references(model, rail, n, n_bays, offset, F0):
     """
     h = model.track.sleeper_spacing / n
     w = model.wheel
-    S = static_flexibility(model.track, rail, n, n_bays)
+    key = repr((model.to_dict()["track"], n, n_bays))  # a speed sweep changes neither
+    if key not in _STATIC_FLEXIBILITY:
+        if len(_STATIC_FLEXIBILITY) >= 8:
+            _STATIC_FLEXIBILITY.pop(next(iter(_STATIC_FLEXIBILITY)))
+        _STATIC_FLEXIBILITY[key] = static_flexibility(model.track, rail, n, n_bays)
+    S = _STATIC_FLEXIBILITY[key]
     nw = len(offset)
     wd = np.zeros((nw, n))
     for i in range(nw):
