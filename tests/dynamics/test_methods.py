@@ -14,21 +14,20 @@ from railtrack.model.typed import parse_model
 
 @pytest.mark.verifies(
     section="contact",
-    claim="every `wheel.contact` and `solver.method` choice has its registered class for one wheel; a vehicle "
-    "runs with the time-domain methods, the others are refused naming vehicle.wheels",
+    claim="every `wheel.contact` and `solver.method` choice has its registered class for one wheel and for a "
+    "vehicle; a method without a vehicle class would be refused naming vehicle.wheels",
     reference="identity",
     tolerance="exact",
 )
-def test_every_method_and_contact_key_has_a_registered_class():
+def test_every_method_and_contact_key_has_a_registered_class(monkeypatch):
     """solver.method and wheel.contact choices of the model keys are exactly the registered classes."""
     methods_in_spec = set(MODEL_SPEC["solver"]["method"].choices)
     assert {m for m, v in methods.SOLVERS if not v} == methods_in_spec
-    with_vehicle = {m for m, v in methods.SOLVERS if v}
-    assert with_vehicle == {"modal", "direct"}
+    assert {m for m, v in methods.SOLVERS if v} == methods_in_spec  # periodic too: railtrack.dynamics.periodic_vehicle
     two = {"wheel": {"entry_bay": 5.0, "exit_bay": 33.0}, "vehicle": {"wheels": [{"offset": 0.0}, {"offset": 2.4}]}}
-    for method in methods_in_spec - with_vehicle:  # periodic: one wheel only
-        with pytest.raises(ModelError, match=r"does not run several wheels \(vehicle.wheels\)"):
-            methods.solver_for(parse_model({**two, "solver": {"method": method}}))
+    monkeypatch.delitem(methods.SOLVERS, ("periodic", True))  # a method without its vehicle class
+    with pytest.raises(ModelError, match=r"does not run several wheels \(vehicle.wheels\)"):
+        methods.solver_for(parse_model({**two, "solver": {"method": "periodic"}}))
     assert set(CONTACT_LAWS) == set(MODEL_SPEC["wheel"]["contact"].choices)
     for name, cls in CONTACT_LAWS.items():
         assert cls.name == name and issubclass(cls, ContactLaw)

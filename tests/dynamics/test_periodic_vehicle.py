@@ -349,3 +349,27 @@ def test_bogie_loss_of_contact_against_time_integration():
         assert abs(np.count_nonzero(F[j] <= 0) - np.count_nonzero(F_td == 0)) <= 1
         assert abs(F[j].max() / F_td.max() - 1) < 5e-4
         assert np.abs(F[j] - F_td).max() < 5e-3 * F0[j]
+
+
+def test_the_order_of_the_wheels_does_not_matter():
+    """The first listed wheel is the reference of the instants: listing the rear wheel first gives the same maxima
+    (to round-off) and the same wheels' maxima, swapped."""
+    a = two_wheels(2.1)
+    a["vehicle"]["wheels"][1]["static_load"] = 80e3
+    b = periodic({**a, "vehicle": {"wheels": [{"offset": 2.1, "static_load": 80e3}, {"offset": 0.0}]}})
+    ra, rb = simulate(periodic(a)), simulate(b)
+    ma, mb = maxima(ra), maxima(rb)
+    for name in ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "pad_force"):
+        assert mb[name]["value"] == pytest.approx(ma[name]["value"], rel=1e-12), name
+    assert zone_wheel_maxima(rb) == pytest.approx(zone_wheel_maxima(ra)[::-1], rel=1e-12)
+
+
+def test_railtrack_check_runs_the_periodic_vehicle(tmp_path, capsys):
+    import yaml
+
+    from railtrack.cli import main
+
+    model = tmp_path / "bogie.yaml"
+    model.write_text(yaml.safe_dump(periodic(two_wheels(2.1, bogie=True))))
+    assert main(["check", str(model)]) == 0
+    assert "several wheels, run whole" in capsys.readouterr().out
