@@ -26,8 +26,10 @@ itself. Derivation in docs/periodic.md ("Several wheels"); in short:
   loss of contact, linear, rigid): one coupled harmonic balance, Newton's method on all samples.
   ``r`` (an irregularity per wheel and sample) is zero: excitations are refused as for one wheel.
 
-The fixed sections (the sleeper at x = 0, the rail at x = L/2) respond to the sum of the wheels: the
-sub-Bloch load of wheel j carries e^{-i omega_r tau_j}.
+The fixed sections (the sleeper at x = 0, the rail at x = L/2) respond to the sum of the wheels: each
+wheel's share is the single wheel's passage history of its own force samples, on its own instants
+(:func:`railtrack.dynamics.periodic.fixed_sections`), and a section's history is the sum of the shares at
+the wheels' positions (:meth:`PeriodicVehicleSteadyState.section_history`).
 """
 
 from __future__ import annotations
