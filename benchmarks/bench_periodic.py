@@ -345,6 +345,19 @@ def bench_vehicle():
             f"({info['periodic_samples']} samples x {info['periodic_bays']} phases)"
         )
         print("  periodic - modal: " + "  ".join(f"{k} {100 * (per[k] / td[k] - 1):+.3f} %" for k in td))
+    # the time domain's own mode band: the same run (without the frame) with 240 instead of 158 mode pairs
+    m = yaml.safe_load(yaml.safe_dump(base))
+    m["vehicle"]["bogie"]["enabled"] = False
+    band = {k: _vehicle_maxima(simulate(set_value(m, "solver.n_modes", k))) for k in (158, 240)}
+    print(
+        "  modal, 240 against 158 mode pairs (frame off): "
+        + "  ".join(f"{k} {100 * (band[240][k] / band[158][k] - 1):+.3f} %" for k in band[158])
+    )
+    m["solver"] = {"method": "periodic"}
+    per = _vehicle_maxima(simulate(m))
+    print(
+        "  periodic - modal (240 pairs): " + "  ".join(f"{k} {100 * (per[k] / band[240][k] - 1):+.3f} %" for k in per)
+    )
     print("  periodic maxima against the samples per period (bogie on; relative to 256):")
     rows = {}
     for n in (64, 128, 256):
