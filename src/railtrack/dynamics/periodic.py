@@ -80,8 +80,10 @@ class PeriodicSteadyState:
     info: dict = field(default_factory=dict)
 
 
-def refuse_unsupported(model: Model):
-    """ModelError for what the periodic steady state cannot represent, naming the key and the alternative."""
+def refuse_unsupported(model: Model, several_wheels: bool = False):
+    """ModelError for what the periodic steady state cannot represent, naming the key and the alternative.
+
+    ``several_wheels``: the caller runs ``vehicle.wheels`` (:mod:`railtrack.dynamics.periodic_vehicle`)."""
     w, irr = model.wheel, model.irregularity
     alt = "use solver.method = modal (or direct), the time-domain solvers"
     if w.contact not in CONTACT_LAWS:
@@ -101,11 +103,10 @@ def refuse_unsupported(model: Model):
             f"solver.method = periodic cannot run wheel.flat_length = {w.flat_length:g} m: a wheel flat repeats with "
             f"the wheel's circumference, not the sleeper spacing, so the response is not periodic in T = L / v; {alt}"
         )
-    if model.vehicle.wheels is not None:
+    if model.vehicle.wheels is not None and not several_wheels:
         raise ModelError(
-            "solver.method = periodic runs one wheel: vehicle.wheels is not supported yet (several wheels at a fixed "
-            "spacing are T-periodic too, but the solver does not build the cross-receptances between the wheels' "
-            f"sample points, docs/periodic.md); {alt}"
+            "steady_state runs the wheel section's one wheel: a model with vehicle.wheels is the steady state of "
+            "railtrack.dynamics.periodic_vehicle.vehicle_steady_state (simulate picks it)"
         )
     if not w.speed > 0:
         raise ModelError(f"solver.method = periodic needs wheel.speed > 0, got {w.speed!r}")
@@ -160,7 +161,7 @@ def moving_receptance(rail, spacing, sup0, sup, ker, n_samples, N, weight=1.0):
     Gw = ker.Gw  # (R, n)
     g00 = Gw.mean(axis=1)
     c = sup / (1.0 + sup * g00)
-    weight = np.broadcast_to(np.asarray(weight, float), c.shape)
+    weight = np.broadcast_to(np.asarray(weight), c.shape)  # complex: times e^{i omega_r tau}, a time shift tau
     A = (weight[:, None] * Gw).sum(axis=0) / N
     H = _circulant(A).astype(complex)
     U = np.fft.ifft(Gw, axis=1)  # (R, n): U[r, k]
@@ -263,6 +264,35 @@ def _section_response(ker, Fhat, c, sup0_stiffness, H0, F, N, nodes):
     return out, pad, u0, sup0_stiffness * u0[0, 0]
 
 
+def fixed_sections(mf: MovingFrame, F) -> dict:
+    """The sleeper at x = 0 (``pad_force``, ``sigma_rail_seat``, ``sigma_sleeper_centre``: None for rigid
+    sleepers) and the rail at x = L/2 (``sigma_rail``) under the load samples ``F`` (n_samples,) moving on
+    ``mf``, over one ring revolution: index N/2 + d with the load d nodes past the section."""
+    n, N, rail, ker = len(F), mf.N, mf.rail, mf.kernel
+    L = ker.h * n
+    s = n // 2
+    H0 = direct_cell(rail, L, n, 0.0, mf.K_s0)
+    u, pad, u0, pad0 = _section_response(ker, np.fft.fft(F), mf.c, mf.K_s0, H0, F, N, (s, s + 1))
+    K0 = direct_cell_member(rail, L, n)
+    sag = np.empty(len(mf.r), complex)
+    sag[1:] = np.einsum("rj,rj->r", ker.K[:, 1, :], np.concatenate([u[s], u[s + 1]], axis=1))
+    sag[0] = K0[1] @ np.r_[u0[s], u0[s + 1]]
+    pads = np.r_[pad0, pad]  # the pad force the sleeper stresses are recovered from
+
+    def history(spectrum, centre):
+        hist = np.fft.irfft(spectrum, n=N) * N  # the -r half is the conjugate of the +r one
+        return np.roll(hist, N // 2 - centre)
+
+    sup = mf.support
+    has = sup.sigma_rail_seat is not None
+    return {
+        "sigma_rail": history(sag / rail.foot_modulus, s),
+        "pad_force": history(pads, 0),
+        "sigma_rail_seat": history(sup.sigma_rail_seat * pads, 0) if has else None,
+        "sigma_sleeper_centre": history(sup.sigma_sleeper_centre * pads, 0) if has else None,
+    }
+
+
 def steady_state(model: Model | dict, n_samples: int | None = None, n_bays: int | None = None, recovery: str = "exact"):
     """The periodic steady state of the model's wheel on the infinite periodic version of its track.
 
@@ -310,10 +340,9 @@ def _steady_state(model: Model, n_samples: int, n_bays: int, recovery: str, t0: 
     track, w = model.track, model.wheel
     L, v = track.sleeper_spacing, w.speed
     mf = moving_frame(track, v, n_samples, n_bays, recovery)
-    T, rail, N, r = mf.period, mf.rail, mf.N, mf.r
-    sup, ker, K_s0, H, c = mf.support, mf.kernel, mf.K_s0, mf.H, mf.c
+    T, rail, N = mf.period, mf.rail, mf.N
+    sup, ker, H = mf.support, mf.kernel, mf.H
     Om = 2 * np.pi / T
-    nz = slice(1, None)
     t1 = _time.perf_counter()
     m = np.fft.fftfreq(n_samples, 1.0 / n_samples)
     with np.errstate(divide="ignore"):
@@ -323,27 +352,9 @@ def _steady_state(model: Model, n_samples: int, n_bays: int, recovery: str, t0: 
     t2 = _time.perf_counter()
     x_wheel = W0 + P @ F
     w_rail = H @ F
-    # fixed sections: the sleeper at x = 0 and the rail at x = L/2 (node s), over one ring revolution
-    s = n_samples // 2
-    H0 = direct_cell(rail, L, n_samples, 0.0, K_s0)
-    Fhat = np.fft.fft(F)
-    u, pad, u0, pad0 = _section_response(ker, Fhat, c, K_s0, H0, F, N, (s, s + 1))
-    K0 = direct_cell_member(rail, L, n_samples)
-    sag = np.empty(len(r), complex)
-    sag[nz] = np.einsum("rj,rj->r", ker.K[:, 1, :], np.concatenate([u[s], u[s + 1]], axis=1))
-    sag[0] = K0[1] @ np.r_[u0[s], u0[s + 1]]
-    pads = np.r_[pad0, pad]
-
-    def history(spectrum, centre):
-        hist = np.fft.irfft(spectrum, n=N) * N  # the -r half is the conjugate of the +r one
-        return np.roll(hist, N // 2 - centre)
-
-    sigma_rail = history(sag / rail.foot_modulus, s)
-    pad_force = history(pads, 0)  # the pad force the sleeper stresses are recovered from
-    sA = sB = None
-    if sup.sigma_rail_seat is not None:
-        sA = history(sup.sigma_rail_seat * pads, 0)
-        sB = history(sup.sigma_sleeper_centre * pads, 0)
+    sections = fixed_sections(mf, F)  # the sleeper at x = 0 and the rail at x = L/2, over one ring revolution
+    sigma_rail, pad_force = sections["sigma_rail"], sections["pad_force"]
+    sA, sB = sections["sigma_rail_seat"], sections["sigma_sleeper_centre"]
     dt = T / n_samples
     passage_time = (np.arange(N) - N // 2) * dt
     t3 = _time.perf_counter()
