@@ -585,7 +585,9 @@ properties:
         type: integer
         minimum: 8
         maximum: 1024
-        description: 'Bloch phases over the Brillouin zone (periodic method): the bays of the equivalent ring of track [1]'
+        description: 'Bloch phases over the Brillouin zone (periodic method): the bays of the equivalent ring of track, at
+          least; doubled (up to 3 times) until the ring residue is within 3e-3, and lengthened by the vehicle''s length in
+          bays with vehicle.wheels (docs/periodic.md) [1]'
         default: 32
   evaluation:
     type: object

@@ -307,7 +307,9 @@ class Solver:
         "integer",
         32,
         "1",
-        "Bloch phases over the Brillouin zone (periodic method): the bays of the equivalent ring of track",
+        "Bloch phases over the Brillouin zone (periodic method): the bays of the equivalent ring of track, at least; "
+        "doubled (up to 3 times) until the ring residue is within 3e-3, and lengthened by the vehicle's length in "
+        "bays with vehicle.wheels (docs/periodic.md)",
         minimum=8,
         maximum=1024,
     )
