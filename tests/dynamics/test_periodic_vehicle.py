@@ -382,3 +382,28 @@ def test_railtrack_check_runs_the_periodic_vehicle(tmp_path, capsys):
     model.write_text(yaml.safe_dump(periodic(two_wheels(2.1, bogie=True))))
     assert main(["check", str(model)]) == 0
     assert "several wheels, run whole" in capsys.readouterr().out
+
+
+@pytest.mark.verifies(
+    section="periodic",
+    claim="several wheels: the ring guard as for one wheel: a ring given too short (8 phases + the vehicle) warns "
+    "naming solver.periodic_bays; from solver.periodic_bays = 8 the phases are doubled until the residue is within "
+    "3e-3, quietly",
+    reference="the single wheel's ring guard",
+    tolerance="3e-3 residue",
+)
+def test_vehicle_ring_is_guarded_and_grown():
+    import warnings
+
+    from railtrack.dynamics.guards import RailtrackAccuracyWarning
+    from railtrack.dynamics.periodic import MAX_RING_RESIDUE
+
+    m = periodic(two_wheels(2.1), periodic_bays=8)
+    with pytest.warns(RailtrackAccuracyWarning, match="raise solver.periodic_bays"):
+        short = vehicle_steady_state(m, n_bays=8)
+    assert short.info["periodic_ring_residue"] > MAX_RING_RESIDUE  # measured 3.7e-2
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RailtrackAccuracyWarning)
+        grown = vehicle_steady_state(m)
+    assert grown.info["periodic_bays"] > short.info["periodic_bays"] == grown.info["periodic_bays_requested"]
+    assert grown.info["periodic_ring_residue"] <= MAX_RING_RESIDUE

@@ -260,7 +260,9 @@ def vehicle_steady_state(model: Model | dict, n_samples: int | None = None, n_ba
 
     ``n_samples`` per period (default ``solver.periodic_samples``); ``n_bays`` the single wheel's Bloch
     phases (default ``solver.periodic_bays``), to which the vehicle's length in bays is added
-    (:func:`ring_bays`). Returns :class:`PeriodicVehicleSteadyState`.
+    (:func:`ring_bays`); with ``n_bays`` not given, the single wheel's phases are doubled until the ring
+    residue is within ``periodic.MAX_RING_RESIDUE``, as :func:`railtrack.dynamics.periodic.steady_state` does.
+    Returns :class:`PeriodicVehicleSteadyState`.
     """
     t0 = _time.perf_counter()
     model = parse_model(model)
@@ -268,7 +270,22 @@ def vehicle_steady_state(model: Model | dict, n_samples: int | None = None, n_ba
     n = model.solver.periodic_samples if n_samples is None else int(n_samples)
     if n < 8 or n % 2:
         raise ModelError(f"solver.periodic_samples must be an even number >= 8, got {n}")
-    n_bays = ring_bays(model, model.solver.periodic_bays if n_bays is None else int(n_bays))
+    adapt = n_bays is None
+    single = model.solver.periodic_bays if adapt else int(n_bays)
+    for doubling in range(periodic.MAX_RING_DOUBLINGS + 1):  # as for one wheel (periodic.steady_state)
+        steady = _vehicle_steady_state(model, n, ring_bays(model, single), t0)
+        residue = steady.info["periodic_ring_residue"]
+        if not adapt or residue <= periodic.MAX_RING_RESIDUE or doubling == periodic.MAX_RING_DOUBLINGS:
+            break
+        single *= 2
+    steady.info["periodic_bays_requested"] = ring_bays(model, model.solver.periodic_bays if adapt else int(n_bays))
+    periodic._warn(steady.info, n)
+    steady.info["solver_time"] = _time.perf_counter() - t0
+    return steady
+
+
+def _vehicle_steady_state(model: Model, n: int, n_bays: int, t0: float) -> PeriodicVehicleSteadyState:
+    """:func:`vehicle_steady_state` on a ring of ``n_bays`` Bloch phases; the guards' figures in info, not warned."""
     track, w = model.track, model.wheel
     L, v = track.sleeper_spacing, w.speed
     wheels = model.wheels
@@ -330,7 +347,6 @@ def vehicle_steady_state(model: Model | dict, n_samples: int | None = None, n_ba
     worst = int(np.argmax(tails))
     rings = [share for h in histories.values() if h is not None for share in h]
     info.update(_guards(F[worst], F0[worst], rings, mf.kernel, mf.H))
-    info["solver_time"] = _time.perf_counter() - t0
     return PeriodicVehicleSteadyState(
         speed=v,
         spacing=L,
