@@ -191,7 +191,7 @@ def test_moving_load_on_uniform_foundation_closed_form(ratio):
 
 @pytest.mark.verifies(
     section="periodic",
-    claim="a random irregularity, a corrugation whose wavelength does not divide L or that does not cover the path, a wheel flat and distributed pads are refused naming the key",
+    claim="a random irregularity, a corrugation whose wavelength does not divide L or that does not cover the path, and a wheel flat are refused naming the key",
     reference="identity",
     tolerance="error",
 )
@@ -202,7 +202,6 @@ def test_moving_load_on_uniform_foundation_closed_form(ratio):
         ({"irregularity": {"kind": "sinusoidal", "wavelength": 0.3}}, "irregularity.wavelength"),
         ({"irregularity": {"kind": "sinusoidal", "wavelength": 0.25, "n_wavelengths": 40}}, "irregularity.start"),
         ({"wheel": {"flat_length": 0.05}}, "wheel.flat_length"),
-        ({"track": {"pad": {"model": "distributed"}}}, "track.pad.model"),
     ],
 )
 def test_refuses_what_is_not_periodic(values, key):

@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from railtrack.dynamics.guards import RailtrackAccuracyWarning
+from railtrack.dynamics.periodic_pads import PadBay, dense_cell, pad_zone
 from railtrack.dynamics.periodic_track import BlochKernel, direct_cell, rail_beam, support, support_on_grid
 from railtrack.errors import ModelError
 from railtrack.model.typed import Model, parse_model
@@ -192,6 +193,12 @@ class MovingFrame:
     K_s0: complex
     H: np.ndarray
     c: np.ndarray
+    #: distributed pads (track.pad.model: distributed): the bay's pad at r > 0 (:class:`periodic_pads.PadBay`),
+    #: the zone displacements per force sample ``pad_columns`` (r > 0, (R, q, n)) and the phase-0 cell at r = 0
+    #: (:func:`periodic_pads.dense_cell`); then ``K_s0`` is nan and ``c`` None (no point support)
+    pads: object = None
+    pad_columns: np.ndarray | None = None
+    cell0: tuple | None = None
 
 
 def moving_frame(track, speed: float, n_samples: int, n_bays: int, recovery: str = "exact") -> MovingFrame:
@@ -204,11 +211,37 @@ def moving_frame(track, speed: float, n_samples: int, n_bays: int, recovery: str
     weight = np.where(r[1:] < N // 2, 2.0, 1.0)
     omega = r * (2 * np.pi / T) / n_bays
     phi = -2 * np.pi * r / n_bays
-    sup = support_on_grid(track, omega[1], len(r), recovery)
     ker = BlochKernel(rail, L, n_samples, omega[1:], phi[1:])
+    if track.pad.model == "distributed":
+        sup = support_on_grid(track, omega[1], len(r), recovery, pad=False)
+        zone = pad_zone(L, n_samples, track.pad.width, track.pad.stiffness, track.pad.damping)
+        bay = PadBay(ker, zone, rail, omega[1:], sup.seat_receptance[1:])
+        time_phase = np.exp(1j * omega[1:, None] * (np.arange(n_samples) * T / n_samples)[None, :])
+        cell0 = dense_cell(rail, zone, 0.0, complex(sup.seat_receptance[0]))
+        H, X = moving_receptance_pads(ker, bay, time_phase, cell0, N, weight)
+        return MovingFrame(T, rail, N, r, omega, sup, ker, complex(np.nan), H, None, bay, X, cell0)
+    sup = support_on_grid(track, omega[1], len(r), recovery)
     K_s0 = complex(sup.stiffness[0])
     H, c = moving_receptance(rail, L, K_s0, sup.stiffness[1:], ker, n_samples, N, weight)
     return MovingFrame(T, rail, N, r, omega, sup, ker, K_s0, H, c)
+
+
+def moving_receptance_pads(ker, bay, time_phase, cell0, N, weight):
+    """:func:`moving_receptance` with distributed pads: the free chain's circulant, minus the pad zone's Woodbury
+    correction U dK (I + G_JJ dK)^-1 V summed over r > 0, plus the phase-0 cell at r = 0.
+
+    Returns H (n, n) [m/N] and the zone displacements per force sample X = (I + G_JJ dK)^-1 V (R, q, n).
+    """
+    n = ker.n
+    H = _circulant((weight[:, None] * ker.Gw).sum(axis=0) / N).astype(complex)
+    U, V = bay.columns(time_phase)
+    X = np.linalg.solve(bay.M, V)
+    Y = bay.dK @ X  # (R, q, n)
+    R, q = Y.shape[:2]
+    Uw = (U * (weight / N)[:, None, None]).transpose(1, 0, 2).reshape(n, R * q)
+    H -= Uw @ Y.reshape(R * q, n)
+    H += cell0[0][:, 0, :] / N
+    return H.real, X
 
 
 def _solve_contact(model: Model, H, P, r=None):
@@ -261,6 +294,24 @@ def _section_response(ker, Fhat, c, sup0_stiffness, H0, F, N, nodes):
     out = {k: free[:, i] - green[:, i] * pad[:, None] for i, k in enumerate(at) if k in nodes}
     u0 = np.einsum("kil,l->ki", H0, F) / N  # r = 0 (every bay alike, static)
     return out, pad, u0, sup0_stiffness * u0[0, 0]
+
+
+def _section_response_pads(mf: MovingFrame, Fhat, F, s):
+    """Distributed pads: the pad force at the sleeper x = 0 and the rail's sagging moment at x = L/2 (start of
+    member s = n/2) at every frequency r > 0 and at r = 0: (pads (r = 0 first), sag (r > 0), sag at r = 0)."""
+    bay, ker, N = mf.pads, mf.kernel, mf.N
+    uJ = mf.pad_columns @ F / N  # (R, q): the zone's displacements
+    pad = np.einsum("rq,rq->r", bay.seat, uJ)
+    j = bay.midspan_moment_member()
+    if j is not None:  # member n/2 lies on the next sleeper's pad: its moment through that pad (phase e^{i phi})
+        sag = np.exp(1j * bay.phi) * bay.member_moment(j, uJ, pad, mf.support.seat_receptance[1:])
+    else:
+        dKu = np.einsum("rij,rj->ri", bay.dK, uJ)
+        free = ker.free_nodes((s, s + 1), Fhat / N)
+        u = np.concatenate([free[:, 0] + bay.rail_at(s, dKu), free[:, 1] + bay.rail_at(s + 1, dKu)], axis=1)
+        sag = np.einsum("rj,rj->r", ker.K[:, 1, :], u)
+    _u, pad0, moment0 = mf.cell0
+    return np.r_[pad0 @ F / N, pad], sag, moment0 @ F / N
 
 
 def steady_state(model: Model | dict, n_samples: int | None = None, n_bays: int | None = None, recovery: str = "exact"):
@@ -325,14 +376,17 @@ def _steady_state(model: Model, n_samples: int, n_bays: int, recovery: str, t0: 
     w_rail = H @ F
     # fixed sections: the sleeper at x = 0 and the rail at x = L/2 (node s), over one ring revolution
     s = n_samples // 2
-    H0 = direct_cell(rail, L, n_samples, 0.0, K_s0)
     Fhat = np.fft.fft(F)
-    u, pad, u0, pad0 = _section_response(ker, Fhat, c, K_s0, H0, F, N, (s, s + 1))
-    K0 = direct_cell_member(rail, L, n_samples)
     sag = np.empty(len(r), complex)
-    sag[nz] = np.einsum("rj,rj->r", ker.K[:, 1, :], np.concatenate([u[s], u[s + 1]], axis=1))
-    sag[0] = K0[1] @ np.r_[u0[s], u0[s + 1]]
-    pads = np.r_[pad0, pad]
+    if mf.pads is not None:
+        pads, sag[nz], sag[0] = _section_response_pads(mf, Fhat, F, s)
+    else:
+        H0 = direct_cell(rail, L, n_samples, 0.0, K_s0)
+        u, pad, u0, pad0 = _section_response(ker, Fhat, c, K_s0, H0, F, N, (s, s + 1))
+        K0 = direct_cell_member(rail, L, n_samples)
+        sag[nz] = np.einsum("rj,rj->r", ker.K[:, 1, :], np.concatenate([u[s], u[s + 1]], axis=1))
+        sag[0] = K0[1] @ np.r_[u0[s], u0[s + 1]]
+        pads = np.r_[pad0, pad]
 
     def history(spectrum, centre):
         hist = np.fft.irfft(spectrum, n=N) * N  # the -r half is the conjugate of the +r one
@@ -419,43 +473,25 @@ def static_references(model: Model, rail, n_samples: int, n_bays: int) -> dict:
     track, w = model.track, model.wheel
     L, F0 = track.sleeper_spacing, w.static_load
     n = n_samples
-    sup0 = support(track, np.zeros(1))
-    K_s0 = complex(sup0.stiffness[0])
     phi = 2 * np.pi * np.arange(1, n_bays) / n_bays
     ker = BlochKernel(rail, L, n, np.zeros(len(phi)), phi)
-    H0 = direct_cell(rail, L, n, 0.0, K_s0)
-    g00 = ker.Gw.mean(axis=1)
-    cJ = K_s0 / (1.0 + K_s0 * g00)
-    # the free rail depends on k - l only: g(d), d = 0..n-1, and g(d - n) = e^{-i phi} g(d)
-    g = ker.green()  # (J, d, 2)
-    d = np.arange(n)[:, None] - np.arange(n)[None, :]  # k - l
-    wrap = np.where(d < 0, np.exp(-1j * phi)[:, None, None], 1.0)  # (J, k, l)
-    Gf = g[:, d % n, :] * wrap[..., None]  # (J, k, l, 2): (w, psi) at node k per unit force at node l
-    pad = cJ[:, None] * Gf[:, 0, :, 0]  # pad force at x = 0 per unit force at node l
-
-    def total(k):  # (w, psi) at node k per unit force at node l: (J, l, 2)
-        return Gf[:, k] - g[:, k][:, None, :] * pad[:, :, None]
-
-    # wheel: the deflection under the load, averaged over the phases (phase 0 from the dense cell)
-    diag = np.empty((n_bays, n), complex)
-    diag[0] = H0[np.arange(n), 0, np.arange(n)]
-    diag[1:] = Gf[:, np.arange(n), np.arange(n), 0] - g[:, :, 0] * pad
+    if track.pad.model == "distributed":
+        sup0 = support(track, np.zeros(1), pad=False)
+        diag, sag, padJ = _static_phases_pads(track, rail, ker, complex(sup0.seat_receptance[0]))
+    else:
+        sup0 = support(track, np.zeros(1))
+        diag, sag, padJ = _static_phases_point(rail, L, n, ker, complex(sup0.stiffness[0]))
     contact = (F0 / w.hertz_constant) ** (2.0 / 3.0) if w.contact == "hertz" else 0.0
     if w.contact == "linear":
         contact = F0 / w.contact_stiffness
+    # wheel: the deflection under the load, averaged over the phases (phase 0 from the dense cell)
     out = {"wheel_displacement": diag.mean(axis=0).real * F0 + contact}
     # influence lines: the section in bay 0, the load at node l of bay -b: (1/J) sum_j e^{i phi_j b} H_j
     bays = np.arange(n_bays)
     phase = np.exp(1j * np.r_[0.0, phi][:, None] * bays[None, :])  # (J+1, b)
     s = n // 2
-    K0 = direct_cell_member(rail, L, n)
-    us, us1 = total(s), total(s + 1)
-    sag = np.einsum("i,jli->jl", K0[1, :2], us) + np.einsum("i,jli->jl", K0[1, 2:], us1)
-    sag0 = K0[1] @ np.concatenate([H0[s], H0[s + 1]], axis=0)
-    pad0 = K_s0 * H0[0, 0, :]
 
-    def line(per_phase, zero, centre):
-        full = np.vstack([zero[None, :], per_phase])  # (J+1, l)
+    def line(full, centre):  # full (J+1, l): phase 0 first
         vals = np.einsum("jb,jl->bl", phase, full).real / n_bays  # load at node l of bay -b
         pos = (-bays[:, None] * n + np.arange(n)[None, :]).ravel()  # load position in samples
         order = (pos - centre) % (n_bays * n)
@@ -463,15 +499,68 @@ def static_references(model: Model, rail, n_samples: int, n_bays: int) -> dict:
         lin[order] = vals.ravel()
         return np.roll(lin, n_bays * n // 2) * F0
 
-    out["sigma_rail"] = line(sag / rail.foot_modulus, sag0 / rail.foot_modulus, s)
-    padJ = np.vstack([pad0[None, :], pad])
-    out["pad_force"] = line(padJ[1:], padJ[0], 0)
+    out["sigma_rail"] = line(sag / rail.foot_modulus, s)
+    out["pad_force"] = line(padJ, 0)
     if sup0.sigma_rail_seat is not None:
-        out["sigma_rail_seat"] = line(padJ[1:] * sup0.sigma_rail_seat[0], padJ[0] * sup0.sigma_rail_seat[0], 0)
-        out["sigma_sleeper_centre"] = line(
-            padJ[1:] * sup0.sigma_sleeper_centre[0], padJ[0] * sup0.sigma_sleeper_centre[0], 0
-        )
+        out["sigma_rail_seat"] = line(padJ * sup0.sigma_rail_seat[0], 0)
+        out["sigma_sleeper_centre"] = line(padJ * sup0.sigma_sleeper_centre[0], 0)
     return out
+
+
+def _static_phases_point(rail, L, n, ker, K_s0):
+    """Point pads at omega = 0, phase 0 (dense cell) and the phases of ``ker``: the deflection under the load
+    (J+1, k), the sagging moment at x = L/2 and the pad force per unit force at node l (J+1, l)."""
+    H0 = direct_cell(rail, L, n, 0.0, K_s0)
+    g00 = ker.Gw.mean(axis=1)
+    cJ = K_s0 / (1.0 + K_s0 * g00)
+    # the free rail depends on k - l only: g(d), d = 0..n-1, and g(d - n) = e^{-i phi} g(d)
+    g = ker.green()  # (J, d, 2)
+    d = np.arange(n)[:, None] - np.arange(n)[None, :]  # k - l
+    wrap = np.where(d < 0, np.exp(-1j * ker.phi)[:, None, None], 1.0)  # (J, k, l)
+    Gf = g[:, d % n, :] * wrap[..., None]  # (J, k, l, 2): (w, psi) at node k per unit force at node l
+    pad = cJ[:, None] * Gf[:, 0, :, 0]  # pad force at x = 0 per unit force at node l
+
+    def total(k):  # (w, psi) at node k per unit force at node l: (J, l, 2)
+        return Gf[:, k] - g[:, k][:, None, :] * pad[:, :, None]
+
+    diag = np.empty((len(ker.phi) + 1, n), complex)
+    diag[0] = H0[np.arange(n), 0, np.arange(n)]
+    diag[1:] = Gf[:, np.arange(n), np.arange(n), 0] - g[:, :, 0] * pad
+    s = n // 2
+    K0 = direct_cell_member(rail, L, n)
+    us, us1 = total(s), total(s + 1)
+    sag = np.einsum("i,jli->jl", K0[1, :2], us) + np.einsum("i,jli->jl", K0[1, 2:], us1)
+    sag0 = K0[1] @ np.concatenate([H0[s], H0[s + 1]], axis=0)
+    pad0 = K_s0 * H0[0, 0, :]
+    return diag, np.vstack([sag0[None, :], sag]), np.vstack([pad0[None, :], pad])
+
+
+def _static_phases_pads(track, rail, ker, alpha0):
+    """:func:`_static_phases_point` with distributed pads (Woodbury on the pad zone, phase 0 by the dense cell)."""
+    L, n = track.sleeper_spacing, ker.n
+    zone = pad_zone(L, n, track.pad.width, track.pad.stiffness, track.pad.damping)
+    J = len(ker.phi)
+    alpha = np.full(J, alpha0)
+    bay = PadBay(ker, zone, rail, np.zeros(J), alpha)
+    U, V = bay.columns()
+    X = np.linalg.solve(bay.M, V)  # (J, q, l): zone displacements per unit force at node l
+    Y = bay.dK @ X
+    k = np.arange(n)
+    H = bay.green(k, k, 0, 0) - U @ Y  # (J, k, l): w at k per unit force at l
+    pad = np.einsum("jq,jql->jl", bay.seat, X)
+    s = n // 2
+    j = bay.midspan_moment_member()
+    if j is not None:
+        sag = np.exp(1j * bay.phi)[:, None] * bay.member_moment(j, X, pad, alpha)
+    else:
+
+        def at(node):  # (w, psi) at node per unit force at l: (J, 2, l)
+            return bay.green([node], k, slice(None), 0)[:, 0].transpose(0, 2, 1) + bay.rail_at(node, Y)
+
+        sag = np.einsum("ji,jil->jl", ker.K[:, 1, :2], at(s)) + np.einsum("ji,jil->jl", ker.K[:, 1, 2:], at(s + 1))
+    u0, pad0, moment0 = dense_cell(rail, zone, 0.0, alpha0)
+    diag = np.vstack([u0[k, 0, k][None, :], H[:, k, k]])
+    return diag, np.vstack([moment0[None, :], sag]), np.vstack([pad0[None, :], pad])
 
 
 def _guards(F, F0, histories, ker, H):

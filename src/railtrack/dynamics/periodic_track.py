@@ -79,6 +79,8 @@ class Support:
     sigma_sleeper_centre: np.ndarray | None
     #: largest relative error of the interpolated sleeper response at its check frequencies (0: exact everywhere)
     interpolation_error: float = 0.0
+    #: the half sleeper's rail-seat receptance alpha_s [m/N] (without the pad)
+    seat_receptance: np.ndarray | None = None
 
 
 class SleeperModel:
@@ -151,17 +153,36 @@ class SleeperModel:
         return u[..., self.seat_dof], sigma_A, sigma_B
 
 
-def support(track: Track, omega, recovery: str = "exact") -> Support:
-    """Dynamic stiffness of the pad on the half sleeper, and the sleeper stresses per pad force."""
+def _refuse_series_pad(track: Track):
+    """A distributed pad has no point-pad series stiffness K_s: the callers that need one refuse it."""
     if track.pad.model != "point":
         raise ModelError(
-            f"solver.method = periodic supports track.pad.model = point only, got {track.pad.model!r}: a distributed "
-            "pad spreads the support over the rail seat width, which the periodic cell's exact members (point "
-            "supports at x = j L) do not model; use solver.method = modal or direct for distributed pads"
+            f"this periodic code path needs track.pad.model = point, got {track.pad.model!r}: a distributed pad "
+            "spreads the support over track.pad.width of rail, so there is no series stiffness K_s of a point "
+            "support; the single-wheel periodic steady state runs distributed pads through "
+            "railtrack.dynamics.periodic_pads, other paths (several wheels) need solver.method = modal or direct"
         )
-    alpha, sA, sB = SleeperModel(track).response(omega, recovery)
+
+
+def _with_pad(track: Track, omega, alpha, sA, sB, error=0.0) -> Support:
+    """The point pad in series with the half sleeper of receptance ``alpha``."""
     pad = track.pad.stiffness + 1j * np.asarray(omega, float) * track.pad.damping
-    return Support(1.0 / (1.0 / pad + alpha), sA, sB)
+    return Support(1.0 / (1.0 / pad + alpha), sA, sB, interpolation_error=error, seat_receptance=alpha)
+
+
+def support(track: Track, omega, recovery: str = "exact", pad: bool = True) -> Support:
+    """Dynamic stiffness of the pad on the half sleeper, and the sleeper stresses per pad force.
+
+    ``pad=False``: the half sleeper alone (``seat_receptance`` alpha_s, ``stiffness`` None), for any
+    ``track.pad.model`` (the distributed pad enters through :mod:`railtrack.dynamics.periodic_pads`);
+    ``pad=True`` needs point pads.
+    """
+    if pad:
+        _refuse_series_pad(track)
+    alpha, sA, sB = SleeperModel(track).response(omega, recovery)
+    if not pad:
+        return Support(None, sA, sB, seat_receptance=alpha)
+    return _with_pad(track, omega, alpha, sA, sB)
 
 
 #: largest spacing of the frequencies [Hz] at which the sleeper is evaluated exactly when it is interpolated
@@ -209,7 +230,7 @@ def _interpolated_sleeper(sleeper, d_omega, n, step, recovery):
     return out, error
 
 
-def support_on_grid(track: Track, d_omega: float, n: int, recovery: str = "exact") -> Support:
+def support_on_grid(track: Track, d_omega: float, n: int, recovery: str = "exact", pad: bool = True) -> Support:
     """:func:`support` at omega_r = r d_omega, r = 0..n-1, with the sleeper interpolated where that is safe.
 
     The half sleeper's response (rail-seat receptance and stresses per unit force) is smooth in frequency
@@ -219,22 +240,25 @@ def support_on_grid(track: Track, d_omega: float, n: int, recovery: str = "exact
     response at -omega is the conjugate). The interpolation is checked against the exact response at the
     midpoints of every fourth coarse interval; if any quantity is off there by more than
     ``SLEEPER_INTERPOLATION_TOLERANCE`` of its largest magnitude, the step is halved (down to the exact
-    sleeper at every frequency). The pad enters exactly.
+    sleeper at every frequency). The pad enters exactly; ``pad=False``: the sleeper alone (:func:`support`).
     """
+    if pad:
+        _refuse_series_pad(track)
     step = 1
     while 2 * step * d_omega <= 2 * np.pi * SLEEPER_GRID_HZ and 2 * step < n // SLEEPER_STENCIL:
         step *= 2
     omega = np.arange(n) * d_omega
-    sleeper = SleeperModel(track) if track.pad.model == "point" else None
-    if sleeper is None or not sleeper.beam:  # a rigid sleeper costs nothing to evaluate exactly
-        return support(track, omega, recovery)
+    sleeper = SleeperModel(track)
+    if not sleeper.beam:  # a rigid sleeper costs nothing to evaluate exactly
+        return support(track, omega, recovery, pad)
     while step >= 2:
         (alpha, sA, sB), error = _interpolated_sleeper(sleeper, d_omega, n, step, recovery)
         if error <= SLEEPER_INTERPOLATION_TOLERANCE:
-            pad = track.pad.stiffness + 1j * omega * track.pad.damping
-            return Support(1.0 / (1.0 / pad + alpha), sA, sB, interpolation_error=error)
+            if not pad:
+                return Support(None, sA, sB, interpolation_error=error, seat_receptance=alpha)
+            return _with_pad(track, omega, alpha, sA, sB, error)
         step //= 2
-    return support(track, omega, recovery)
+    return support(track, omega, recovery, pad)
 
 
 class BlochKernel:
@@ -276,11 +300,17 @@ class BlochKernel:
 
         a, b, c, d = entry(0, 0), entry(0, 1), entry(1, 0), entry(1, 1)
         det = a * d - b * c
-        # only the response to a force is needed: the first column of K_p^-1 and its (psi, force) entry
+        # the point pad needs only the response to a force: the first column of K_p^-1
         self.Gw = d / det
         self.Gpsi = -c / det
+        self._entries = (a, b, c, d, det)
         # size of the free rail's response against its Bloch sum: the digits the support correction may cancel
         self.largest = np.abs(self.Gw).max(axis=-1)
+
+    def inverse(self):
+        """The whole K_p^-1, shape (n_freq, n_samples, 2, 2): (w, psi) per unit (force, moment)."""
+        a, b, c, d, det = self._entries
+        return np.stack([np.stack([d, -b], axis=-1), np.stack([-c, a], axis=-1)], axis=-2) / det[..., None, None]
 
     @property
     def G(self):
