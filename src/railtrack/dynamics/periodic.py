@@ -234,12 +234,12 @@ def moving_receptance_pads(ker, bay, time_phase, cell0, N, weight):
     """
     n = ker.n
     H = _circulant((weight[:, None] * ker.Gw).sum(axis=0) / N).astype(complex)
-    U, V = bay.columns(time_phase)
+    Ut, V = bay.columns(time_phase)
     X = np.linalg.solve(bay.M, V)
     Y = bay.dK @ X  # (R, q, n)
     R, q = Y.shape[:2]
-    Uw = (U * (weight / N)[:, None, None]).transpose(1, 0, 2).reshape(n, R * q)
-    H -= Uw @ Y.reshape(R * q, n)
+    Ut *= (weight / N)[:, None, None]
+    H -= Ut.reshape(R * q, n).T @ Y.reshape(R * q, n)
     H += cell0[0][:, 0, :] / N
     return H.real, X
 
@@ -542,11 +542,11 @@ def _static_phases_pads(track, rail, ker, alpha0):
     J = len(ker.phi)
     alpha = np.full(J, alpha0)
     bay = PadBay(ker, zone, rail, np.zeros(J), alpha)
-    U, V = bay.columns()
+    Ut, V = bay.columns()
     X = np.linalg.solve(bay.M, V)  # (J, q, l): zone displacements per unit force at node l
     Y = bay.dK @ X
     k = np.arange(n)
-    H = bay.green(k, k, 0, 0) - U @ Y  # (J, k, l): w at k per unit force at l
+    H = bay.green(k, k, 0, 0) - np.swapaxes(Ut, 1, 2) @ Y  # (J, k, l): w at k per unit force at l
     pad = np.einsum("jq,jql->jl", bay.seat, X)
     s = n // 2
     j = bay.midspan_moment_member()

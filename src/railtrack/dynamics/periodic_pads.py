@@ -160,10 +160,12 @@ def zone_perturbation(zone: PadZone, rail, s, alpha, K_free):
     for j, pieces in zone.members:
         if pieces not in cache:
             cache[pieces] = pad_member(s, pieces, rail, zone.k_f, zone.c_f)
-        D[j] = cache[pieces]
-        loc = np.r_[2 * (j + m) + np.arange(4), q]
-        Dz[..., loc[:, None], loc[None, :]] += D[j]
-        Dz[..., loc[:4, None], loc[None, :4]] -= K_free
+        D[j] = d = cache[pieces]
+        rail_dofs = slice(2 * (j + m), 2 * (j + m) + 4)  # the member's end DOFs are consecutive: views, no gather
+        Dz[..., rail_dofs, rail_dofs] += d[..., :4, :4] - K_free
+        Dz[..., rail_dofs, q] += d[..., :4, 4]
+        Dz[..., q, rail_dofs] += d[..., 4, :4]
+        Dz[..., q, q] += d[..., 4, 4]
     alpha = np.asarray(alpha, complex)
     den = 1.0 + alpha * Dz[..., q, q]
     dK = Dz[..., :q, :q] - (alpha / den)[..., None, None] * Dz[..., :q, q, None] * Dz[..., None, q, :q]
@@ -210,17 +212,32 @@ class PadBay:
         return G
 
     def columns(self, time_phase=None):
-        """U (R, n, q): w at node k per unit load on zone DOF a; V (R, q, n): zone DOF b per unit force at node l.
+        """U^T (R, q, n): w at node k per unit load on zone DOF a, stored [a, k]; V (R, q, n): zone DOF b per unit
+        force at node l.
 
         ``time_phase`` (R, n) = e^{i omega_r t_k}: in the moving frame U is multiplied by it at k and V divided by
-        it at l (the load at x_l = v t_l); None: the fixed bay."""
-        k, nodes = np.arange(self.n), self.zone.nodes
+        it at l (the load at x_l = v t_l); None: the fixed bay. Both are shifted copies of one column of the free
+        chain's receptance per zone node (it depends on k - l only): windows of it, not a gather.
+        """
+        n, nodes = self.n, self.zone.nodes
+        m = -int(nodes[0])
+        k = np.arange(n)
         tk, tj = self._twist(k), self._twist(nodes)
         out = tk if time_phase is None else tk * time_phase
-        U = self.green(k, nodes, 0, slice(None), left=out, right=1.0 / tj)  # (R, n, J, 2)
-        V = self.green(nodes, k, slice(None), 0, left=tj, right=1.0 / out)  # (R, J, n, 2)
-        R = U.shape[0]
-        return U.reshape(R, self.n, -1), V.transpose(0, 1, 3, 2).reshape(R, -1, self.n)
+        win = np.lib.stride_tricks.sliding_window_view
+
+        def shifted(col):  # col (R, n, 2) over d = k - l mod n -> [r, node j, comp, k] = col[r, (k - j) mod n, comp]
+            ext = np.moveaxis(col[:, np.arange(-m, n + m) % n], 1, -1)  # (R, 2, n + 2m): d = -m .. n + m - 1
+            w = win(ext, n, axis=-1)  # (R, 2, 2m + 1, n): [..., s, k] is d = s + k - m, i.e. node j = m - s
+            return np.moveaxis(w[:, :, ::-1], 1, 2)  # nodes -m .. m: s = 2m .. 0
+
+        # U^T[a, k] = X[(k - j_a) mod n, 0, c_a] tw, V[b, l] = X[(j_b - l) mod n, c_b, 0] tw: the second is the
+        # first for the reversed column X'(d) = X(-d)
+        Ut = shifted(self.X[..., 0, :]) * (out[:, None, None, :] / tj[:, :, None, None])
+        rev = self.X[..., :, 0][:, (-k) % n]
+        V = shifted(rev) * (tj[:, :, None, None] / out[:, None, None, :])
+        R = Ut.shape[0]
+        return Ut.reshape(R, -1, n), V.reshape(R, -1, n)
 
     def rail_at(self, node, dK_uJ):
         """The correction of the rail's (w, psi) at ``node`` for the zone forces ``dK_uJ`` (R, q) or (R, q, l):
