@@ -165,8 +165,8 @@ def _timoshenko_winkler_static(EI, kGA, k_f):
 @pytest.mark.verifies(
     section="periodic",
     claim="distributed pads as wide as the spacing on (nearly) fixed rigid sleepers, Timoshenko rail: the static "
-    "references (deflection under the load over a sleeper and at midspan, σC under the load) against the static "
-    "Timoshenko beam on a continuous Winkler bed k_pad / S (Fourier integral)",
+    "references (deflection under the load over a sleeper and at midspan, σC under the load) and a slow wheel's "
+    "steady state against the static Timoshenko beam on a continuous Winkler bed k_pad / S (Fourier integral)",
     reference="analytical (Fourier integral, scipy quad)",
     tolerance="1e-5 (≤ 1.3e-6 measured: the sleepers' bed of 1e14 N/m adds 2e-6 of the pad's compliance)",
 )
@@ -178,6 +178,7 @@ def test_tiled_pads_static_timoshenko():
             track__pad__width=0.5,
             track__sleeper__model="rigid",
             track__ballast__rigid_stiffness=1e14,
+            wheel__speed=0.05,
         )
     )
     t, F0 = m.track, m.wheel.static_load
@@ -192,6 +193,9 @@ def test_tiled_pads_static_timoshenko():
     assert wd[0] / F0 == pytest.approx(w_ref, rel=1e-5)
     c = len(p.passage_time) // 2
     assert p.static["sigma_rail"][c] * rail.foot_modulus / F0 == pytest.approx(M_ref, rel=1e-5)
+    # the slow wheel's steady state (member n/2 on the next sleeper's pad at every frequency) is the static one
+    assert p.sigma_rail[c] == pytest.approx(p.static["sigma_rail"][c], rel=1e-6)
+    assert p.wheel_displacement[0] == pytest.approx(p.static["wheel_displacement"][0], rel=1e-6)
 
 
 def _fe_static(theory, width, elements_per_bay, elements_per_segment, n_bays=60):
@@ -317,6 +321,16 @@ def test_distributed_pad_force_carries_the_wheel_load(sleeper):
     F0, n = model.wheel.static_load, len(st.time)
     assert st.pad_force.sum() / n == pytest.approx(F0, rel=1e-9)
     assert np.allclose(st.static["pad_force"].reshape(-1, n).sum(axis=0), F0, rtol=1e-9, atol=0)
+
+
+def test_undamped_pad_resonance_is_refused():
+    """An undamped pad layer under the rail mass resonates at sqrt(k_f / rhoA), where w_p / w_s is unbounded."""
+    rail = RailBeam(EI=6.4e6, kGA=np.inf, rhoA=60.0, rhoI=0.0)
+    k_f = 2e8 / 0.15
+    s_res = 1j * np.sqrt(k_f / rail.rhoA)
+    assert np.isfinite(pad_member(np.array([1.001 * s_res]), [(0.01, True)], rail, k_f, 0.0)).all()
+    with pytest.raises(ModelError, match=r"track\.pad\.damping"):
+        pad_member(np.array([s_res]), [(0.01, True)], rail, k_f, 0.0)
 
 
 def test_point_pad_paths_refuse_distributed_pads():

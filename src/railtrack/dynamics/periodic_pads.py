@@ -45,6 +45,9 @@ __all__ = ["PadZone", "PadBay", "pad_piece", "pad_member", "pad_zone", "dense_ce
 #: 2 EDGE_SNAP L / n_samples, its total stiffness and damping stay k_pad and c_pad
 EDGE_SNAP = 1e-3
 
+#: |k~ + rhoA s^2| below this share of |k~| is the rail-on-pad resonance of an undamped pad (refused)
+PAD_RESONANCE_TOLERANCE = 1e-9
+
 _E = np.array([1.0, 0.0, 1.0, 0.0])  # the rigid translation of a member's end DOFs
 
 
@@ -58,6 +61,14 @@ def pad_piece(s, length, rail, k_f, c_f):
     s = np.asarray(s, complex)
     k_t = k_f + s * c_f
     k_r = rail.k_f + s * rail.c_f + rail.rhoA * s * s  # what holds the rail besides the pad: inertia, own bed
+    near = np.abs(k_t + k_r) <= PAD_RESONANCE_TOLERANCE * np.abs(k_t)
+    if np.any(near):  # an undamped pad: the rail mass on the pad layer resonates, w_p / w_s is unbounded
+        f = float(np.abs(np.asarray(s)[near].flat[0]) / (2 * np.pi))
+        raise ModelError(
+            f"track.pad.damping (here {c_f:g} N s/m per metre of pad): the rail on its undamped distributed pad "
+            f"resonates at {f:.6g} Hz, a frequency of the periodic window, where the exact pad member is singular; "
+            "allowed: track.pad.damping > 0 (or another wheel.speed)"
+        )
     K = member_stiffness(s, length, rail.EI, rail.kGA, rail.rhoA, rail.rhoI, rail.k_f + k_f, rail.c_f + c_f)
     a = k_t / (k_t + k_r)  # w_p / w_s: the particular solution under a moving seat
     Ke = K @ _E
