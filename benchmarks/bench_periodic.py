@@ -1,7 +1,7 @@
 """Speed and accuracy of the periodic steady state (solver.method: periodic); prints its figures.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py            # everything
-    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py --only solver,sweep,sweep_workflow,peer,study,compare,contact_scan,convergence,design [--runs r06,r22,r28]
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bench_periodic.py --only solver,sweep,sweep_workflow,peer,study,compare,contact_scan,convergence,design,pads [--runs r06,r22,r28]
 
 - solver: time inside the solver per run (best of 5) on the model default track and the centre
   point, with the share of each stage (kernel = Bloch kernel and supports at every frequency,
@@ -15,7 +15,9 @@
 - compare: the centre point against the modal time domain (maxima and differences);
 - convergence: the maxima against the samples per period and the Bloch phases;
 - contact_scan: the largest contact-force swing on stiff, lightly damped smooth tracks up to 720 km/h;
-- design: every run of the default design (config/config.yaml), modal time domain against periodic.
+- design: every run of the default design (config/config.yaml), modal time domain against periodic;
+- pads: time inside the solver per run with distributed pads (0.05-0.50 m) against point pads, centre point,
+  and the 0.15 m pad against the modal time domain with 8 and 16 rail elements per bay.
 
 The machine may be shared: the timings are inflated by its load; the figures say how much CPU the
 process got (process time / wall time).
@@ -301,6 +303,51 @@ def bench_design(runs=None, workers=2):
     print("largest |difference|: " + "  ".join(f"{k} {v:.3f} %" for k, v in worst.items()))
 
 
+def bench_pads():
+    """Distributed pads against point pads: time per run inside the solver, and the time domain's mesh."""
+    from railtrack.dynamics import periodic
+    from railtrack.dynamics.periodic_pads import pad_zone
+
+    print("== distributed pads: time inside the solver per run, centre point, 64 x 32 (least CPU of 5)")
+    base = None
+    for width in (None, 0.05, 0.10, 0.15, 0.20, 0.50):
+        values = {} if width is None else {"track.pad.model": "distributed", "track.pad.width": width}
+        model = centre(**values)
+        periodic._STATIC_CACHE.clear()
+        c = time.process_time()
+        steady_state(model)  # the first run of a track also builds its static references
+        first = time.process_time() - c
+        best = min(_cpu(lambda: steady_state(model)) for _ in range(5))
+        base = base or best
+        zone = "" if width is None else f", pad zone {pad_zone(0.5, 64, width, 1.0, 0.0).q} rail DOFs"
+        name = "point pads" if width is None else f"distributed {width:.2f} m"
+        print(
+            f"{name:18s} {1e3 * best:7.1f} ms CPU ({best / base:.1f} x point){zone}; first run of the track "
+            f"(static references) {1e3 * first:.0f} ms"
+        )
+    print("== distributed pads 0.15 m: periodic against the modal time domain (116 modes, 36 bays)")
+    from railtrack.dynamics.run import simulate
+    from railtrack.dynamics.stresses import maxima as zone_maxima
+
+    pads = {"track.pad.model": "distributed", "track.pad.width": 0.15}
+    per = zone_maxima(simulate(centre(**pads, **{"solver.method": "periodic"})))
+    for epb in (8, 16):
+        td = zone_maxima(simulate(centre(**pads, **{"track.rail.elements_per_bay": epb})))
+        print(
+            f"{epb:2d} rail elements per bay: "
+            + "  ".join(
+                f"{k} {100 * (per[k]['value'] / td[k]['value'] - 1):+.3f} %"
+                for k in ("contact_force", "sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "pad_force")
+            )
+        )
+
+
+def _cpu(f):
+    c = time.process_time()
+    f()
+    return time.process_time() - c
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--only", default="solver,sweep,peer,compare,convergence,design")
@@ -317,6 +364,7 @@ def main(argv=None):
         "contact_scan": bench_contact_scan,
         "convergence": bench_convergence,
         "design": lambda: bench_design(args.runs.split(",") if args.runs else None),
+        "pads": bench_pads,
     }
     for name in args.only.split(","):
         jobs[name.strip()]()

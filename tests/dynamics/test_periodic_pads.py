@@ -289,8 +289,8 @@ def test_slow_wheel_with_distributed_pads_is_the_static_fe_track():
     claim="distributed pads (0.15 m) against the modal time domain (36 bays, 116 modes, 8 rail elements per bay) at "
     "the centre point: the steady zone maxima of the contact force, σA, σC, the wheel displacement; σB; the pad force",
     reference="second solver",
-    tolerance="0.3 % (measured −0.011, −0.008, −0.010, +0.043 %: the time domain's mesh and band); σB 1 % "
-    "(−0.30 %); pad force 0.5 % (+0.13 %)",
+    tolerance="0.3 % (measured −0.011, −0.008, −0.010, +0.043 %; the time domain moves by up to 0.2 % with 16 "
+    "elements per bay: its mesh and mode band); σB 1 % (−0.30 %); pad force 0.5 % (+0.13 %)",
 )
 def test_distributed_pads_against_the_time_domain():
     from railtrack.dynamics.run import simulate
