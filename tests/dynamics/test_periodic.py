@@ -248,13 +248,16 @@ def test_interpolated_sleeper_is_the_exact_sleeper(d_hz, tolerance, monkeypatch)
 @pytest.mark.verifies(
     section="periodic",
     claim="the pad force carries the wheel load: its mean over a passage (dynamic) and its sum over the sleepers "
-    "(static influence line) are the static wheel load, beam and rigid sleeper",
+    "(static influence line) are the static wheel load, beam and rigid sleeper, point and distributed pads",
     reference="identity (vertical equilibrium over a period)",
-    tolerance="1e-9 (≤ 7e-13 measured)",
+    tolerance="1e-9 (≤ 7e-13 measured; distributed ≤ 3.1e-12)",
 )
+@pytest.mark.parametrize("pad", ["point", "distributed"])
 @pytest.mark.parametrize("sleeper", ["beam", "rigid"])
-def test_pad_force_carries_the_wheel_load(sleeper):
-    model = parse_model({"track": {"sleeper": {"model": sleeper}}, "solver": {"method": "periodic"}})
+def test_pad_force_carries_the_wheel_load(sleeper, pad):
+    model = parse_model(
+        {"track": {"sleeper": {"model": sleeper}, "pad": {"model": pad}}, "solver": {"method": "periodic"}}
+    )
     st = steady_state(model)
     F0, n = model.wheel.static_load, len(st.time)
     # the rail's and the wheel's inertia average out over a period: the pads pass F0 on per bay passed

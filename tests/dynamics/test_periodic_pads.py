@@ -305,24 +305,6 @@ def test_distributed_pads_against_the_time_domain():
     assert per["pad_force"]["value"] == pytest.approx(td["pad_force"]["value"], rel=5e-3)
 
 
-@pytest.mark.verifies(
-    section="periodic",
-    claim="distributed pads: the pad forces carry the wheel load (mean over a passage, and the static influence "
-    "line summed over the sleepers), beam and rigid sleeper",
-    reference="identity (vertical equilibrium over a period)",
-    tolerance="1e-9",
-)
-@pytest.mark.parametrize("sleeper", ["beam", "rigid"])
-def test_distributed_pad_force_carries_the_wheel_load(sleeper):
-    model = parse_model(
-        {"track": {"sleeper": {"model": sleeper}, "pad": {"model": "distributed"}}, "solver": {"method": "periodic"}}
-    )
-    st = steady_state(model, n_samples=32, n_bays=32)
-    F0, n = model.wheel.static_load, len(st.time)
-    assert st.pad_force.sum() / n == pytest.approx(F0, rel=1e-9)
-    assert np.allclose(st.static["pad_force"].reshape(-1, n).sum(axis=0), F0, rtol=1e-9, atol=0)
-
-
 def test_undamped_pad_resonance_is_refused():
     """An undamped pad layer under the rail mass resonates at sqrt(k_f / rhoA), where w_p / w_s is unbounded."""
     rail = RailBeam(EI=6.4e6, kGA=np.inf, rhoA=60.0, rhoI=0.0)
