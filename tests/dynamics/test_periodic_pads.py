@@ -18,7 +18,7 @@ import pytest
 import yaml
 from test_periodic import beam_on_foundation
 
-from railtrack.dynamics.periodic import moving_receptance_pads, steady_state
+from railtrack.dynamics.periodic import moving_frame, moving_receptance_pads, steady_state
 from railtrack.dynamics.periodic_pads import PadBay, dense_cell, pad_member, pad_zone
 from railtrack.dynamics.periodic_track import BlochKernel, RailBeam, support_on_grid
 from railtrack.errors import ModelError
@@ -321,4 +321,7 @@ def test_point_pad_paths_refuse_distributed_pads():
     t = parse_model({"track": {"pad": {"model": "distributed"}}}).track
     with pytest.raises(ModelError, match=r"track\.pad\.model = point"):
         support_on_grid(t, 1.0, 64)
+    with pytest.raises(ModelError, match=r"track\.pad\.model = point"):
+        moving_frame(t, 20.0, 16, 8)  # a caller that does not read the pad zone
+    assert moving_frame(t, 20.0, 16, 8, distributed=True).pads is not None
     assert support_on_grid(t, 1.0, 64, pad=False).seat_receptance.shape == (64,)

@@ -201,8 +201,15 @@ class MovingFrame:
     cell0: tuple | None = None
 
 
-def moving_frame(track, speed: float, n_samples: int, n_bays: int, recovery: str = "exact") -> MovingFrame:
-    """The moving-frame receptance of a load at ``speed`` [m/s] on the infinite periodic ``track``."""
+def moving_frame(
+    track, speed: float, n_samples: int, n_bays: int, recovery: str = "exact", distributed: bool = False
+) -> MovingFrame:
+    """The moving-frame receptance of a load at ``speed`` [m/s] on the infinite periodic ``track``.
+
+    ``distributed=True``: the caller reads a distributed pad's ``pads``, ``pad_columns`` and ``cell0`` (the single
+    wheel's steady state does); otherwise a track with ``track.pad.model: distributed`` is refused, since its
+    ``K_s0`` and ``c`` (the point support) do not exist.
+    """
     L = track.sleeper_spacing
     T = L / speed
     rail = rail_beam(track)
@@ -212,7 +219,7 @@ def moving_frame(track, speed: float, n_samples: int, n_bays: int, recovery: str
     omega = r * (2 * np.pi / T) / n_bays
     phi = -2 * np.pi * r / n_bays
     ker = BlochKernel(rail, L, n_samples, omega[1:], phi[1:])
-    if track.pad.model == "distributed":
+    if track.pad.model == "distributed" and distributed:
         sup = support_on_grid(track, omega[1], len(r), recovery, pad=False)
         zone = pad_zone(L, n_samples, track.pad.width, track.pad.stiffness, track.pad.damping)
         bay = PadBay(ker, zone, rail, omega[1:], sup.seat_receptance[1:])
@@ -360,7 +367,7 @@ def _steady_state(model: Model, n_samples: int, n_bays: int, recovery: str, t0: 
     """:func:`steady_state` with ``n_bays`` Bloch phases; the guards' figures in ``info``, not yet warned."""
     track, w = model.track, model.wheel
     L, v = track.sleeper_spacing, w.speed
-    mf = moving_frame(track, v, n_samples, n_bays, recovery)
+    mf = moving_frame(track, v, n_samples, n_bays, recovery, distributed=True)
     T, rail, N, r = mf.period, mf.rail, mf.N, mf.r
     sup, ker, K_s0, H, c = mf.support, mf.kernel, mf.K_s0, mf.H, mf.c
     Om = 2 * np.pi / T

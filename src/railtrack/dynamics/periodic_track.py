@@ -15,6 +15,11 @@ nodes is a discrete Fourier sum, and the one support per bay is a rank-one (Sher
 correction with its exact dynamic stiffness K_s(omega) = 1 / (1 / (k_pad + i omega c_pad) + alpha_s),
 alpha_s the rail-seat receptance of the exact half sleeper (:func:`support`).
 
+A distributed pad (``track.pad.model: distributed``) has no series stiffness K_s: its rail members and the
+Woodbury correction over the pad zone are :mod:`railtrack.dynamics.periodic_pads`, which takes the half
+sleeper from here (``support(..., pad=False)``: its rail-seat receptance alpha_s) and the whole 2 x 2 K_p^-1
+(:meth:`BlochKernel.inverse`).
+
 Nothing here is meshed: the members are exact at every frequency, the sleeper too (its own exact
 members, one per interval between the segment edges, the centre-portion edge and the rail seat).
 The sleeper's bending moments at the rail seat (sigma_A) and at the centre (sigma_B) come from
