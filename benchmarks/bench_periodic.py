@@ -322,8 +322,8 @@ def bench_pads():
         zone = "" if width is None else f", pad zone {pad_zone(0.5, 64, width, 1.0, 0.0).q} rail DOFs"
         name = "point pads" if width is None else f"distributed {width:.2f} m"
         print(
-            f"{name:18s} {1e3 * best:7.1f} ms CPU ({best / base:.1f} x point){zone}; first run of the track "
-            f"(static references) {1e3 * first:.0f} ms"
+            f"{name:18s} {1e3 * best:7.1f} ms CPU ({best / base:.1f} x point){zone}; the track's first run "
+            f"(with its static references) {1e3 * first:.0f} ms"
         )
     print("== distributed pads 0.15 m: periodic against the modal time domain (116 modes, 36 bays)")
     from railtrack.dynamics.run import simulate
