@@ -297,7 +297,9 @@ def test_distributed_pads_against_the_time_domain():
     from railtrack.dynamics.stresses import maxima
 
     pads = {"track__pad__model": "distributed", "track__pad__width": 0.15, "track__rail__elements_per_bay": 8}
-    td = maxima(simulate(centre_point(**pads)))
+    run = simulate(centre_point(**pads))
+    assert run.info["steady"]  # the zone after the 16-bay ramp is steady (half-zone differences <= 3e-5)
+    td = maxima(run)
     per = maxima(simulate(centre_point(solver__method="periodic", **pads)))
     for name in ("contact_force", "sigma_rail_seat", "sigma_rail", "wheel_displacement"):
         assert per[name]["value"] == pytest.approx(td[name]["value"], rel=3e-3), name
