@@ -162,9 +162,9 @@ def _refuse_series_pad(track: Track):
     """A distributed pad has no point-pad series stiffness K_s: the callers that need one refuse it."""
     if track.pad.model != "point":
         raise ModelError(
-            f"this periodic code path needs track.pad.model = point, got {track.pad.model!r}: a distributed pad "
-            "spreads the support over track.pad.width of rail, so there is no series stiffness K_s of a point "
-            "support; the single-wheel periodic steady state runs distributed pads through "
+            f"solver.method = periodic: this code path needs track.pad.model = point, got {track.pad.model!r}: a "
+            "distributed pad spreads the support over track.pad.width of rail, so there is no series stiffness K_s "
+            "of a point support; the single-wheel periodic steady state runs distributed pads through "
             "railtrack.dynamics.periodic_pads, other paths (several wheels) need solver.method = modal or direct"
         )
 
