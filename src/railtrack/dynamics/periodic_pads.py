@@ -145,7 +145,7 @@ def pad_zone(spacing: float, n_samples: int, width: float, stiffness: float, dam
     half = min(0.5 * width, 0.5 * spacing) / h  # in members
     if abs(half - round(half)) < EDGE_SNAP:
         half = float(round(half))
-    half = max(half, EDGE_SNAP)  # a pad narrower than a thousandth of a member is a point pad on its node
+    half = max(half, EDGE_SNAP)  # a pad narrower than 2e-3 of a member is that narrow pad on its node
     m = int(np.ceil(half - 1e-12))
     members = []
     for j in range(-m, m):
@@ -196,8 +196,6 @@ class PadBay:
         self.phi = ker.phi
         self.dK, self.seat, self.D = zone_perturbation(zone, rail, 1j * np.asarray(omega, float), alpha, ker.K)
         self.X = np.fft.ifft(ker.inverse(), axis=1)  # (R, n, 2, 2): (1/n) sum_p e^{2 pi i p d / n} K_p^-1
-        self.jn = np.repeat(zone.nodes, 2)  # node and component of each zone DOF
-        self.jc = np.tile([0, 1], len(zone.nodes))
         nodes = zone.nodes
         GJJ = self.green(nodes, nodes)  # (R, J, J, 2, 2)
         R, J = GJJ.shape[0], len(nodes)
