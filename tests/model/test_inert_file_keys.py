@@ -30,6 +30,11 @@ def _read(tmp_path, data, name="model.yaml"):
         ({"solver": {"integrator": "exponential", "rtol": 1e-4}}, "solver.rtol", "only LSODA"),
         ({"solver": {"method": "direct", "n_modes": 200}}, "solver.n_modes", "only the modal method"),
         ({"solver": {"periodic_samples": 128}}, "solver.periodic_samples", "only the periodic method"),
+        (
+            {"solver": {"method": "periodic"}, "track": {"rail": {"elements_per_bay": 8}}},
+            "track.rail.elements_per_bay",
+            "exact: no mesh",
+        ),
     ],
 )
 def test_an_inert_key_in_the_file_is_warned_about_by_name(tmp_path, data, key, why):

@@ -68,6 +68,8 @@ def inert_reason(model, key: str) -> str | None:
         return "solver.method = periodic (the steady state has no time stepping, start or load ramp)"
     if key == "solver.ramp_length" and s.start != "ramp":
         return f"solver.start = {s.start} (only the load ramp reads it)"
+    if key in ("track.rail.elements_per_bay", "track.sleeper.elements_per_segment") and s.method == "periodic":
+        return "solver.method = periodic (its rail and sleeper members are exact: no mesh)"
     if key == "track.sleeper.elements_per_segment" and t.sleeper.model != "beam":
         return f"track.sleeper.model = {t.sleeper.model} (a rigid sleeper has no elements)"
     if key.startswith("irregularity.") and key != "irregularity.kind":
