@@ -405,5 +405,5 @@ def test_vehicle_ring_is_guarded_and_grown():
     with warnings.catch_warnings():
         warnings.simplefilter("error", RailtrackAccuracyWarning)
         grown = vehicle_steady_state(m)
-    assert grown.info["periodic_bays"] > short.info["periodic_bays"] == grown.info["periodic_bays_requested"]
+    assert grown.info["periodic_bays"] > short.info["periodic_bays"] and grown.info["periodic_bays_requested"] == 8
     assert grown.info["periodic_ring_residue"] <= MAX_RING_RESIDUE

@@ -62,3 +62,18 @@ def test_a_long_run_is_warned_about_with_the_estimate(sixteen_gb):
 def test_the_default_run_passes_silently(sixteen_gb, recwarn):
     budget.check_budget(parse_model(CENTRE))
     assert not [w for w in recwarn if issubclass(w.category, budget.RailtrackCostWarning)]
+
+
+def test_a_periodic_run_is_estimated_as_one_and_not_as_a_time_domain_run(sixteen_gb):
+    """The periodic steady state has no steps or modes: a slow wheel (v -> 0, its verification regime) is no
+    cost, and a window that cannot fit is refused naming its keys (tester's cases, 2026-12-20)."""
+    import warnings
+
+    slow = parse_model(_with(solver__method="periodic", wheel__speed=1e-6))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", budget.RailtrackCostWarning)
+        budget.check_budget(slow)  # the time-domain estimate asked for 2.98e5 GB here
+    assert budget.estimate(slow)["memory"] < 2e8
+    huge = _with(solver__method="periodic", solver__periodic_samples=1024, solver__periodic_bays=1024)
+    with pytest.raises(ModelError, match=r"more than the machine's 16 GB: .*solver\.periodic_bays = 1024"):
+        simulate(huge)

@@ -34,6 +34,7 @@ from railtrack.dynamics.guards import RailtrackAccuracyWarning
 from railtrack.dynamics.periodic_pads import PadBay, dense_cell, pad_zone
 from railtrack.dynamics.periodic_track import BlochKernel, direct_cell, rail_beam, support, support_on_grid
 from railtrack.errors import ModelError
+from railtrack.model.budget import periodic_ring_fits
 from railtrack.model.typed import Model, parse_model
 
 __all__ = ["PeriodicSteadyState", "steady_state", "refuse_unsupported", "moving_frame", "MovingFrame"]
@@ -388,6 +389,8 @@ def steady_state(model: Model | dict, n_samples: int | None = None, n_bays: int 
     for doubling in range(MAX_RING_DOUBLINGS + 1):
         steady = _steady_state(model, n_samples, n_bays, recovery, t0)
         if not adapt or steady.info["periodic_ring_residue"] <= MAX_RING_RESIDUE or doubling == MAX_RING_DOUBLINGS:
+            break
+        if not periodic_ring_fits(model, 2 * n_bays):  # a longer ring would not fit in memory: warn instead
             break
         n_bays *= 2  # the waves along the track reach the ring's far end: a longer ring (finer Brillouin sampling)
     steady.info["periodic_bays_requested"] = requested

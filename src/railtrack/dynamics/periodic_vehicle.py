@@ -45,6 +45,7 @@ from railtrack.dynamics.periodic import _circulant, _guards, fixed_sections, mov
 from railtrack.dynamics.periodic_track import BlochKernel, direct_cell, support
 from railtrack.dynamics.vehicle import running_gear_matrices
 from railtrack.errors import ModelError
+from railtrack.model.budget import periodic_ring_fits
 from railtrack.model.typed import Model, parse_model
 
 __all__ = ["PeriodicVehicleSteadyState", "vehicle_steady_state", "refuse_unsupported", "fourier_shift"]
@@ -277,8 +278,10 @@ def vehicle_steady_state(model: Model | dict, n_samples: int | None = None, n_ba
         residue = steady.info["periodic_ring_residue"]
         if not adapt or residue <= periodic.MAX_RING_RESIDUE or doubling == periodic.MAX_RING_DOUBLINGS:
             break
+        if not periodic_ring_fits(model, 2 * single):  # a longer ring would not fit in memory: warn instead
+            break
         single *= 2
-    steady.info["periodic_bays_requested"] = ring_bays(model, model.solver.periodic_bays if adapt else int(n_bays))
+    steady.info["periodic_bays_requested"] = model.solver.periodic_bays if adapt else int(n_bays)  # the key's
     periodic._warn(steady.info, n)
     steady.info["solver_time"] = _time.perf_counter() - t0
     return steady

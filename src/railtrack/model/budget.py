@@ -70,8 +70,41 @@ def machine_memory() -> tuple[float, float]:
     return total, avail
 
 
+#: the periodic steady state: seconds per frequency and sample of its window (kernel, supports, sections),
+#: measured on the centre point (1025 frequencies x 64 samples, 35 ms unloaded)
+SECONDS_PER_PERIODIC_UNIT = 5.0e-7
+
+
+def estimate_periodic(model, n_bays: int | None = None) -> dict:
+    """Sizes, peak memory [bytes] and time [s] of a periodic steady state (``solver.method: periodic``).
+
+    It has no track mesh, modes or time steps: its size is the window of frequencies, (Bloch phases x samples
+    per period) / 2, each with the free rail's sub-Bloch waves (samples), at most ``MAX_RING_DOUBLINGS``
+    doublings of the phases (railtrack.dynamics.periodic), the wheels' dense harmonic balance, and with
+    distributed pads the pad zone's Woodbury block per frequency. ``n_bays``: the single wheel's Bloch phases
+    (default ``solver.periodic_bays``; the doubling checks each longer ring with it before it runs)."""
+    t, s = model.track, model.solver
+    bays = s.periodic_bays if n_bays is None else int(n_bays)
+    n = s.periodic_samples
+    span = 0.0
+    if model.vehicle.wheels is not None:
+        offsets = [wh.offset for wh in model.vehicle.wheels]
+        span = math.ceil((max(offsets) - min(offsets)) / t.sleeper_spacing)
+    n_wheels = len(model.vehicle.wheels) if model.vehicle.wheels is not None else 1
+    frequencies = (bays + span) * n // 2 + 1  # the doubling of the ring checks each longer one (periodic.py)
+    memory = 16.0 * frequencies * n * 12 + 8.0 * 4 * (n_wheels * n) ** 2
+    zone = 0
+    if t.pad.model == "distributed":
+        zone = 2 * (2 * math.ceil(0.5 * t.pad.width / (t.sleeper_spacing / n)) + 1)
+        memory += 16.0 * frequencies * zone * zone * 4
+    seconds = SECONDS_PER_PERIODIC_UNIT * frequencies * n * (1 + zone * zone / 64.0)
+    return {"n_frequencies": frequencies, "pad_zone": zone, "memory": memory, "seconds": seconds}
+
+
 def estimate(model) -> dict:
     """Sizes, peak memory [bytes] and time [s] of a run of a parsed model (module docstring)."""
+    if model.solver.method == "periodic":
+        return estimate_periodic(model)
     t, w, s, ev = model.track, model.wheel, model.solver, model.evaluation
     n_bays = t.n_bays
     rail_dofs = 2 * (n_bays * t.rail.elements_per_bay + 1)
@@ -105,6 +138,13 @@ def estimate(model) -> dict:
 
 def _drivers(model, e) -> str:
     t, s = model.track, model.solver
+    if s.method == "periodic":
+        pads = f", a distributed pad zone of {e['pad_zone']} DOFs (track.pad.width)" if e["pad_zone"] else ""
+        return (
+            f"{e['n_frequencies']:.3g} frequencies (solver.periodic_bays = {s.periodic_bays} x "
+            f"solver.periodic_samples = {s.periodic_samples} / 2), each with {s.periodic_samples} sub-Bloch "
+            f"waves{pads}"
+        )
     return (
         f"{e['n_dof']:.3g} DOFs (track.n_bays = {t.n_bays}, track.rail.elements_per_bay = "
         f"{t.rail.elements_per_bay}), {e['n_mode_pairs']:.3g} mode pairs (solver.n_modes = {s.n_modes}), "
@@ -138,3 +178,10 @@ def check_budget(model) -> dict:
             stacklevel=3,
         )
     return {"budget_memory": e["memory"], "budget_seconds": e["seconds"]}
+
+
+def periodic_ring_fits(model, n_bays: int) -> bool:
+    """Whether a periodic steady state on ``n_bays`` Bloch phases fits in the memory free now (the ring's doubling
+    stops before one that would not, and the ring-residue warning says what was left)."""
+    avail = machine_memory()[1]
+    return not math.isfinite(avail) or estimate_periodic(model, n_bays)["memory"] <= avail
