@@ -11,8 +11,8 @@ from railtrack.io.netcdf import write_run
 from railtrack.study.design_study import read_responses
 from railtrack.study.findings import accuracy_section
 
-# the periodic steady state with 8 samples per period does not resolve the contact force (its spectral guard)
-COARSE = {"solver": {"method": "periodic", "periodic_samples": 8}, "wheel": {"speed": 30.0}}
+# the periodic steady state with 16 samples per period does not resolve the contact force (its spectral guard)
+COARSE = {"solver": {"method": "periodic", "periodic_samples": 16}, "wheel": {"speed": 30.0}}
 FINE = {"solver": {"method": "periodic"}, "wheel": {"speed": 30.0}}
 
 

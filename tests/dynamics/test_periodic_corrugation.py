@@ -161,3 +161,25 @@ def test_the_bloch_ring_grows_until_the_waves_have_decayed():
     residue = adapted.info["periodic_ring_residue"]
     assert residue <= MAX_RING_RESIDUE  # measured 1.3e-3
     assert ring_error(adapted, endless(model)) <= 0.5 * residue  # measured 1.1e-4
+
+
+@pytest.mark.verifies(
+    section="periodic",
+    claim="a corrugation the samples cannot resolve is refused naming solver.periodic_samples and the samples it "
+    "needs (10 per wavelength): L/64 at 64 samples aliased onto the smooth track's answer and L/16 came out 1.4 % "
+    "low, both silently (tester, 2026-12-20); odd or fewer than 16 samples are refused when the model is read",
+    reference="identity",
+    tolerance="error",
+)
+def test_a_corrugation_the_samples_cannot_resolve_is_refused():
+    from railtrack.dynamics.periodic import steady_state
+    from railtrack.errors import ModelError
+
+    short = {"solver.method": "periodic", "irregularity.wavelength": 0.5 / 16, "irregularity.n_wavelengths": 1000}
+    with pytest.raises(
+        ModelError, match=r"solver\.periodic_samples = 64 is too few .* allowed: solver\.periodic_samples >= 160"
+    ):
+        steady_state(centre(**short, **{"irregularity.amplitude": 2e-5}))
+    for n, why in ((63, "must be even"), (12, "12")):
+        with pytest.raises(ModelError, match=rf"solver\.periodic_samples.*{why}"):
+            centre(**{"solver.method": "periodic", "solver.periodic_samples": n})

@@ -118,11 +118,18 @@ def _check_corrugation(model: Model, alt: str):
     """A sinusoidal irregularity is a steady excitation only as a corrugation periodic in L over the whole path."""
     irr, L, w = model.irregularity, model.track.sleeper_spacing, model.wheel
     per_bay = L / irr.wavelength
-    if abs(per_bay - round(per_bay)) > 1e-9 * per_bay or round(per_bay) < 1:
+    if abs(per_bay - round(per_bay)) > 1e-6 * per_bay or round(per_bay) < 1:
         raise ModelError(
-            f"solver.method = periodic cannot run irregularity.wavelength = {irr.wavelength:g} m: the steady state is "
+            f"solver.method = periodic cannot run irregularity.wavelength = {irr.wavelength:.9g} m: the steady state is "
             f"periodic in the sleeper spacing {L:g} m, so the corrugation's wavelength must divide it (L / wavelength = "
-            f"{per_bay:.6g}, allowed: a whole number, e.g. {L:g}, {L / 2:g} or {L / 3:.6g} m); {alt}"
+            f"{per_bay:.9g}, allowed: a whole number to 1e-6, e.g. {L:g}, {L / 2:.9g} or {L / 3:.9g} m); {alt}"
+        )
+    n, need = model.solver.periodic_samples, 10 * round(per_bay)
+    if n < need:  # fewer samples than the corrugation asks: its harmonic aliases onto lower ones (silently)
+        raise ModelError(
+            f"solver.periodic_samples = {n} is too few for irregularity.wavelength = {irr.wavelength:.9g} m: the "
+            f"corrugation repeats {round(per_bay)} times per bay and needs 10 samples per wavelength, as the time "
+            f"domain's step guard asks; allowed: solver.periodic_samples >= {need + need % 2}"
         )
     first, last = irr.start, irr.start + irr.n_wavelengths * irr.wavelength
     x0, x1 = w.entry_bay * L, w.exit_bay * L

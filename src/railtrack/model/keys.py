@@ -298,9 +298,10 @@ class Solver:
         64,
         "1",
         "samples of the wheel per sleeper-passing period, even (periodic method): the band resolved is "
-        "periodic_samples v / (2 S); sigma_A, sigma_C and the force converge at 64, sigma_B needs 256 for 0.1 % "
-        "(docs/periodic.md)",
-        minimum=8,
+        "periodic_samples v / (2 S); sigma_A, sigma_C and the force are within 0.1 % of 256 at 64; sigma_B converges "
+        "slowly (up to 2 % low at 64, up to 0.9 % between 256 and 512 over the default design, docs/periodic.md); "
+        "a corrugation needs 10 per wavelength",
+        minimum=16,
         maximum=1024,
     )
     periodic_bays: int = key(

@@ -240,6 +240,11 @@ def validate_model(data: dict | None) -> dict:
         raise ModelError(
             f"track.rail.elements_per_bay must be even (a node midway between sleepers), got {t['rail']['elements_per_bay']}"
         )
+    if m["solver"]["periodic_samples"] % 2:
+        raise ModelError(
+            f"solver.periodic_samples must be even (as many harmonics of the period above as below its middle), got "
+            f"{m['solver']['periodic_samples']}; allowed: an even number from 16 to 1024"
+        )
     half = sum(s["length"] for s in t["sleeper"]["segments"])
     if not t["sleeper"]["rail_seat"] < half:
         raise ModelError(
