@@ -95,14 +95,18 @@ def test_periodic_against_the_time_domain_euler_rail_linear_contact():
 
 @pytest.mark.verifies(
     section="periodic",
-    claim="a wheel flat and a random profile are refused through `simulate` naming the key",
+    claim="a wheel flat and a random profile are refused through `simulate` naming the key, why (not periodic in "
+    "the sleeper spacing) and the time-domain alternative",
     reference="identity",
     tolerance="error",
 )
 @pytest.mark.parametrize(
     "values, key",
     [
-        ({"wheel.flat_length": 0.05}, "flat"),  # several wheels run: tests/dynamics/test_periodic_vehicle.py
+        (
+            {"wheel.flat_length": 0.05},
+            "wheel.flat_length",
+        ),  # several wheels run: tests/dynamics/test_periodic_vehicle.py
         ({"irregularity.kind": "random"}, "irregularity.kind"),
     ],
 )
@@ -110,8 +114,9 @@ def test_simulate_refuses_with_the_key(values, key):
     m = centre_point(solver__method="periodic")
     for k, v in values.items():
         m = set_value(m, k, v)
-    with pytest.raises(ModelError, match=key.replace(".", r"\.")):
+    with pytest.raises(ModelError, match=key.replace(".", r"\.")) as refused:
         simulate(m)
+    assert "not periodic in" in str(refused.value) and "solver.method = modal" in str(refused.value)
 
 
 @pytest.mark.verifies(

@@ -67,6 +67,10 @@ class Solver:
         """``finite_track = False``: the whole run from the parsed model; an InteractionResult."""
         raise NotImplementedError
 
+    @classmethod
+    def refuse(cls, model) -> None:
+        """ModelError for what this solver cannot run, with its own reasons (before the generic checks)."""
+
     def __init__(self, track, path, model, contact, info, ops, flexes):
         self.track, self.path, self.model, self.contact, self.info = track, path, model, contact, info
         self.ops, self.flexes = ops, flexes
@@ -122,6 +126,7 @@ def solver_for(model) -> type[Solver]:
         which = "several wheels (vehicle.wheels)" if vehicle else "one wheel"
         have = sorted(m for m, v in SOLVERS if v == vehicle)
         raise ModelError(f"solver.method = {method!r} does not run {which}: use one of {have}")
+    cls.refuse(model)
     if model.wheel.contact not in cls.contact_laws:
         raise ModelError(
             f"solver.method = {method!r} does not support wheel.contact = {model.wheel.contact!r}: "

@@ -22,6 +22,7 @@ from railtrack.dynamics.irregularity import rail_profile
 from railtrack.dynamics.methods import Solver, register_solver
 from railtrack.dynamics.periodic import PeriodicSteadyState, steady_state
 from railtrack.dynamics.periodic_vehicle import PeriodicVehicleSteadyState, vehicle_steady_state
+from railtrack.dynamics.periodic_vehicle import refuse_unsupported as refuse_vehicle
 from railtrack.dynamics.result import InteractionResult
 from railtrack.dynamics.stresses import zone_sections
 from railtrack.model.typed import Model
@@ -63,6 +64,10 @@ class PeriodicSolver(Solver):
         res = cls.solve(model)
         res.info["total_time"] = _time.perf_counter() - t0
         return res
+
+    @classmethod
+    def refuse(cls, model: Model) -> None:
+        periodic.refuse_unsupported(model)  # why (not periodic in L, ...) and the alternative, before the generic
 
     @staticmethod
     def solve(model: Model):
@@ -133,6 +138,10 @@ class PeriodicVehicleSolver(PeriodicSolver):
     infinite periodic track (:mod:`railtrack.dynamics.periodic_vehicle`), laid out as a vehicle run."""
 
     vehicle = True
+
+    @classmethod
+    def refuse(cls, model: Model) -> None:
+        refuse_vehicle(model)
 
     @staticmethod
     def solve(model: Model):
