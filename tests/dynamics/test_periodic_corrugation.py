@@ -83,7 +83,8 @@ def test_steady_loss_of_contact_against_the_time_domain(runs):
     assert share_p == pytest.approx(share_td, abs=0.005)
     assert (phase_p - phase_td + 0.5) % 1.0 - 0.5 == pytest.approx(0.0, abs=0.01)
     mt, mp = maxima(time_domain), maxima(periodic)
-    # measured: force +0.17 %, sigma_C 0.0 %, sigma_A -0.13 %; sigma_B +0.6 % (its slow band convergence, docs/periodic.md)
+    # measured, periodic relative to the time domain: force -0.17 %, sigma_C 0.0 %, sigma_A +0.13 %; sigma_B -0.6 %
+    # (its slow band convergence, docs/periodic.md)
     for name, tol in (("contact_force", 5e-3), ("sigma_rail", 5e-3), ("sigma_rail_seat", 5e-3)):
         assert mp[name]["value"] == pytest.approx(mt[name]["value"], rel=tol), name
     assert mp["sigma_sleeper_centre"]["value"] == pytest.approx(mt["sigma_sleeper_centre"]["value"], rel=1.5e-2)

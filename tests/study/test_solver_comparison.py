@@ -95,3 +95,18 @@ def test_the_findings_page_carries_the_section_once_written(tmp_path):
     assert "against the default solver" not in study_findings(default)
     write_solver_comparison(default, periodic, default / "solver_comparison.md")
     assert "## The periodic steady state against the default solver" in study_findings(default)
+
+
+def test_the_page_of_a_periodic_study_says_so(tmp_path):
+    from railtrack.study.findings import study_findings
+
+    effects = {(r, t): 1e5 for r in RESPONSES for t in "AB"}
+    decisions = dict.fromkeys(effects, "significant")
+    periodic = _study(tmp_path / "periodic", effects, decisions)
+    default = _study(tmp_path / "default", effects, decisions)
+    for path, method in ((periodic, "periodic"), (default, "modal")):
+        table = pd.read_csv(path / "responses.csv")
+        table["solver_method"] = method
+        table.to_csv(path / "responses.csv", index=False)
+    assert "Every run of this study is the periodic steady state" in study_findings(periodic)
+    assert "periodic steady state" not in study_findings(default)

@@ -297,7 +297,17 @@ def _solve_contact(model: Model, H, P, r=None):
         if np.max(np.abs(step[:n])) <= 1e-12 * scale:
             break
     else:
-        raise ModelError("the periodic steady state's contact iteration did not converge in 100 Newton steps")
+        irr = model.irregularity
+        cause = (
+            f" under irregularity.amplitude = {irr.amplitude:g} m"
+            if irr.kind != "none"
+            else f" at wheel.speed = {w.speed:g} m/s"
+        )
+        raise ModelError(
+            f"the periodic steady state's Hertz contact iteration did not converge in 100 Newton steps{cause}: the wheel "
+            "leaves and strikes the rail too violently for the harmonic balance; lower the excitation, raise "
+            "solver.periodic_samples, or use solver.method = modal (or direct), whose time stepping follows impacts"
+        )
     return CH * np.maximum(d, 0.0) ** 1.5, W0, it
 
 

@@ -9,6 +9,7 @@ curvature, empirical functions and the best levels). Rules: ``workflow/rules/des
 
 from __future__ import annotations
 
+import json
 import logging
 from pathlib import Path
 
@@ -58,6 +59,7 @@ def read_responses(paths) -> pd.DataFrame:
     (0.5 s of the 33 runs' table, on the study's critical path)."""
     import netCDF4
 
+    from railtrack.io.netcdf import MODEL_ATTR
     from railtrack.io.verify import verify_run
 
     rows = []
@@ -86,6 +88,7 @@ def read_responses(paths) -> pd.DataFrame:
             # the accuracy warnings the run raised (railtrack.dynamics.run.simulate; older files: none kept)
             row["accuracy_warnings"] = int(glob.get("info_n_accuracy_warnings", 0))
             row["accuracy_warning_texts"] = " | ".join(str(glob.get("info_accuracy_warnings", "")).splitlines())
+            row["solver_method"] = str(json.loads(glob.get(MODEL_ATTR, "{}")).get("solver", {}).get("method", ""))
             rows.append(row)
     df = pd.DataFrame(rows).set_index("run").sort_index()
     log = logging.getLogger(__name__)

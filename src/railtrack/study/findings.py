@@ -44,6 +44,12 @@ def study_findings(
     letters = factor_letters(st["design"])
     resp = st["responses"]
     lines = [f"# {title}", "", f"Generated from `{Path(directory).as_posix()}/` by `railtrack.study.findings`.", ""]
+    if is_periodic(resp):
+        lines += [
+            "Every run of this study is the periodic steady state (`solver.method: periodic`, docs/periodic.md): "
+            "the infinite periodic version of the track, no mode band, mesh or run-in.",
+            "",
+        ]
 
     lines += ["## Centre run", ""]
     cm = centre_maxima(st)
@@ -162,7 +168,14 @@ def discretisation_section(st: dict) -> list[str]:
     """Markdown lines: each response's discretisation uncertainty and the terms it leaves undecided."""
     u = st["uncertainty"]
     e = st["effects"]
-    lines = ["## Discretisation uncertainty (wider mode band, finer mesh)", ""]
+    periodic = is_periodic(st["responses"])
+    band_label, mesh_label = ("samples", "Bloch phases") if periodic else ("mode band", "mesh")
+    lines = [
+        "## Discretisation uncertainty ("
+        + ("more samples per period, more Bloch phases" if periodic else "wider mode band, finer mesh")
+        + ")",
+        "",
+    ]
     rows = []
     for t in u.itertuples(index=False):
         if t.response not in RESPONSES:
@@ -187,8 +200,8 @@ def discretisation_section(st: dict) -> list[str]:
             [
                 "response",
                 "each run",
-                "mode band",
-                "mesh",
+                band_label,
+                mesh_label,
                 "each effect",
                 "undecided terms (significance flips within it)",
             ],
@@ -196,7 +209,7 @@ def discretisation_section(st: dict) -> list[str]:
         ),
         "",
         "*each run*: the largest change of a run's maximum (the two refinements in quadrature) over the refined "
-        f"design runs (largest at {runs}); *mode band* and *mesh*: the largest change from each refinement alone; "
+        f"design runs (largest at {runs}); *{band_label}* and *{mesh_label}*: the largest change from each refinement alone; "
         "*each effect*: the uncertainty of an effect (a contrast of the factorial runs, the runs' uncertainties "
         "taken as independent). `effects.csv` columns `discretisation_uncertainty` and `decision`.",
         "",
@@ -279,3 +292,8 @@ def accuracy_section(resp) -> list[str]:
     )
     lines += [f"- {run}: {texts}" for run, texts in bad["accuracy_warning_texts"].items()]
     return lines + [""]
+
+
+def is_periodic(resp) -> bool:
+    """Whether every run of the table is a periodic steady state (the page says so, and names its refinements)."""
+    return "solver_method" in resp and len(resp) > 0 and set(resp["solver_method"]) == {"periodic"}
