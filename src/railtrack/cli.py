@@ -25,6 +25,16 @@ def _parse_set(items):
     return out
 
 
+def _wheel_maxima(result) -> list[str]:
+    """Each wheel's largest contact force while it crosses the evaluated zone (sleepers first..last)."""
+    import numpy as np
+
+    ev, S = result.model.evaluation, result.model.track.sleeper_spacing
+    x, F = result.vehicle["wheel_position"], result.vehicle["contact_force"]
+    inside = (x >= (ev.first_sleeper - 1) * S) & (x <= ev.last_sleeper * S)
+    return [f"wheel {j + 1} {f:.6g} N" for j, f in enumerate(np.where(inside, F, -np.inf).max(axis=0))]
+
+
 def _show_warning(message, category, filename, lineno, file=None, line=None):
     print(f"railtrack: warning ({category.__name__}): {message}", file=sys.stderr)
 
@@ -220,6 +230,8 @@ def main(argv=None) -> int:
         if not args.quiet:
             for name, m in maxima(result).items():
                 print(_maximum_line(name, m))
+            if result.vehicle is not None:  # the line above is the first listed wheel's; every wheel's over the zone
+                print("contact_force per wheel (each over the evaluated zone): " + ", ".join(_wheel_maxima(result)))
             lost = result.info["contact_loss_intervals"]
             if lost:
                 print(

@@ -127,3 +127,31 @@ def test_cli_set_without_equals(tmp_path, capsys):
     model = write_yaml(tmp_path / "small.yaml", SMALL)
     assert cli.main(["simulate", str(model), "-o", str(tmp_path / "o.nc"), "--set", "wheel.speed"]) == 2
     assert "KEY=VALUE" in capsys.readouterr().err
+
+
+def test_cli_prints_every_wheels_contact_force(tmp_path, capsys):
+    # the contact_force line is the first listed wheel's; a vehicle run also prints each wheel's maximum over the
+    # zone (a heavier rear wheel is not hidden behind the first)
+    from pathlib import Path
+
+    import numpy as np
+
+    example = Path(cli.__file__).parent / "examples" / "m62_bogie.yaml"
+    out = tmp_path / "bogie.nc"
+    model = yaml.safe_load(example.read_text())
+    model["solver"] = {"method": "periodic"}
+    model["vehicle"]["wheels"][2]["static_load"] = 1.3e5
+    write_yaml(tmp_path / "bogie.yaml", model)
+    assert cli.main(["simulate", str(tmp_path / "bogie.yaml"), "-o", str(out)]) == 0
+    line = [x for x in capsys.readouterr().out.splitlines() if x.startswith("contact_force per wheel")][0]
+    printed = [float(v) for v in re.findall(r"wheel \d+ ([0-9.e+]+) N", line)]
+    with xr.open_dataset(out) as ds:
+        x, F = ds["vehicle_wheel_position"].values, ds["vehicle_contact_force"].values
+        ev = model["evaluation"]
+        S = model["track"]["sleeper_spacing"]
+    inside = (x >= (ev["first_sleeper"] - 1) * S) & (x <= ev["last_sleeper"] * S)
+    expected = np.where(inside, F, -np.inf).max(axis=0)
+    assert len(printed) == 3 and printed[2] > 1.3e5 > printed[0]
+    # the file keeps the histories at evaluation.output_time_step: its maxima are at most the printed ones
+    assert np.all(np.asarray(printed) >= expected * (1 - 1e-6))
+    np.testing.assert_allclose(printed, expected, rtol=2e-3)
