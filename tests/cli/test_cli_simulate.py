@@ -153,5 +153,5 @@ def test_cli_prints_every_wheels_contact_force(tmp_path, capsys):
     expected = np.where(inside, F, -np.inf).max(axis=0)
     assert len(printed) == 3 and printed[2] > 1.3e5 > printed[0]
     # the file keeps the histories at evaluation.output_time_step: its maxima are at most the printed ones
-    assert np.all(np.asarray(printed) >= expected * (1 - 1e-6))
+    assert np.all(np.asarray(printed) >= expected * (1 - 1e-5))  # printed to 6 digits
     np.testing.assert_allclose(printed, expected, rtol=2e-3)
