@@ -37,9 +37,7 @@ use rule simulate as simulate_refined with:
     wildcard_constraints:
         kind="|".join(discretisation_study.KINDS),
     params:
-        model=lambda w: discretisation_study.refined_model(
-            MODELS[w.run], w.kind, DISC["mode_factor"], DISC["mesh_factor"]
-        ),
+        model=lambda w: refined_run_model(w.run, w.kind),
 
 
 rule discretisation:

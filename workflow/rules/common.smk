@@ -4,6 +4,7 @@
 import copy
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 from snakemake.utils import validate
 
@@ -301,3 +302,29 @@ def corner_last_round(wildcards):
             if json.load(fh)["done"]:
                 return path
         n += 1
+
+
+# ---- solver.method: periodic (periodic_batch.smk): several runs per job
+#: jobs per set of periodic runs (the study's, the speed sweep's, the alias check's): one per core of two
+PERIODIC_BATCHES = 2
+
+
+def periodic_batches(runs):
+    """The run ids split into PERIODIC_BATCHES consecutive chunks (their order in the design or the sweep)."""
+    runs = list(runs)
+    n = min(PERIODIC_BATCHES, len(runs))
+    return [runs[i * len(runs) // n : (i + 1) * len(runs) // n] for i in range(n)]
+
+
+def batch_models(batch):
+    """params of a batch: run id -> model, evaluated when the job is planned (after speed_points for a sweep)."""
+
+    def models(wildcards):
+        return {run: model_of(SimpleNamespace(run=run)) for run, _, model_of in batch}
+
+    return models
+
+
+def refined_run_model(run, kind):
+    """The model of design run ``run`` refined by ``kind`` for the discretisation uncertainty (analyse.smk)."""
+    return discretisation_study.refined_model(MODELS[run], kind, DISC["mode_factor"], DISC["mesh_factor"])
