@@ -17,6 +17,7 @@ and what is wrong. Files of earlier railtrack versions (no checksums) get the va
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 from pathlib import Path
@@ -78,6 +79,46 @@ def expected_model_beside(path) -> Path | None:
         return None
 
 
+def _read_model_file(path):
+    """A YAML model file as :func:`railtrack.io.modelfile.read_yaml` reads it, parsed by libyaml where PyYAML
+    has it: the same loader (YAML 1.2 numbers, repeated keys and alias bombs refused) on the C parser, a tenth
+    of the pure-Python parser's time (24 ms of the 90 ms that checking one run file took). A file that is
+    not plain UTF-8 YAML of at most MAX_BYTES, or that libyaml refuses, is read by ``read_yaml`` itself, whose
+    message names the problem."""
+    from railtrack.io.modelfile import MAX_BYTES, read_yaml
+
+    loader = _c_strict_loader()
+    if loader is not None:
+        try:
+            raw = Path(path).read_bytes()
+            if len(raw) <= MAX_BYTES and b"\x00" not in raw:
+                import yaml
+
+                return yaml.load(raw.decode("utf-8"), Loader=loader)
+        except Exception:  # noqa: BLE001 - any problem: read_yaml reads it again and names it
+            pass
+    return read_yaml(path, "model file")
+
+
+@functools.cache
+def _c_strict_loader():
+    """railtrack.io.modelfile.StrictLoader on libyaml's parser (None without libyaml)."""
+    import yaml
+
+    from railtrack.io.modelfile import StrictLoader
+
+    if not getattr(yaml, "__with_libyaml__", False):
+        return None
+
+    class CStrictLoader(yaml.cyaml.CParser, StrictLoader):
+        def __init__(self, stream):
+            yaml.cyaml.CParser.__init__(self, stream)
+            yaml.constructor.SafeConstructor.__init__(self)
+            yaml.resolver.Resolver.__init__(self)
+
+    return CStrictLoader
+
+
 def _canonical(model) -> dict:
     from railtrack.model.parameters import flatten
     from railtrack.model.typed import parse_model
@@ -94,9 +135,22 @@ def _same(a, b) -> bool:
     return a == b
 
 
+def _identical(a, b) -> bool:
+    """``a`` and ``b`` are the same value, type for type (1 and 1.0 differ, key order does not)."""
+    if type(a) is not type(b):
+        return False
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(_identical(v, b[k]) for k, v in a.items())
+    if isinstance(a, list):
+        return len(a) == len(b) and all(_identical(x, y) for x, y in zip(a, b))
+    return a == b
+
+
 def compare_models(carried: dict, expected: dict) -> list[str]:
     """Keys whose values differ between two models (defaults filled in), each as ``key: file X, expected Y``."""
-    a, b = _canonical(carried), _canonical(expected)
+    a = _canonical(carried)
+    # the same mapping (a workflow run beside its model file): the same canonical model, without parsing it again
+    b = a if _identical(carried, expected) else _canonical(expected)
     return [
         f"{k}: file {a.get(k, '(absent)')!r}, expected {b.get(k, '(absent)')!r}"
         for k in sorted(set(a) | set(b))
@@ -164,6 +218,13 @@ def verify_run(path, expected=None) -> dict:
     ``expected``: the run's intended model (a mapping or a YAML model file); by default the
     ``.yaml`` beside the file if there is one. Raises :class:`CorruptRunError`.
     """
+    return read_verified(path, expected).model
+
+
+def read_verified(path, expected=None) -> SimpleNamespace:
+    """:func:`verify_run`, keeping what it read: ``model`` (the model the file carries), ``values`` (every
+    variable's values, masked where missing), ``var_attrs`` (name -> attributes) and ``attrs`` (the global
+    attributes). A reader of the file's numbers takes them from here instead of opening it again."""
     from railtrack.io.netcdf import MODEL_ATTR, model_of
 
     label = f"run file {path}"
@@ -197,9 +258,7 @@ def verify_run(path, expected=None) -> dict:
     if expected is not None:
         where = expected if isinstance(expected, (str, Path)) else "the run's model"
         if isinstance(expected, (str, Path)):
-            from railtrack.io.modelfile import read_yaml
-
-            expected = read_yaml(expected, "model file")
+            expected = _read_model_file(expected)
         try:
             diff = compare_models(model, expected)
         except ModelError as exc:
@@ -210,4 +269,4 @@ def verify_run(path, expected=None) -> dict:
                 + "; ".join(diff[:4])
                 + "): it is another run's file or from an older configuration; delete it and rerun the run"
             )
-    return model
+    return SimpleNamespace(model=model, values=values, var_attrs=var_attrs, attrs=attrs)

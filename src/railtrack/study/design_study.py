@@ -54,36 +54,30 @@ def alias_table(design: FactorialDesign) -> pd.DataFrame:
 def read_responses(paths) -> pd.DataFrame:
     """Maxima and the sections that carried them from the runs' NetCDF files.
 
-    Read with netCDF4, scalars and attributes only: xarray would cost its import and an index per file
-    (0.5 s of the 33 runs' table, on the study's critical path)."""
-    import netCDF4
-
-    from railtrack.io.verify import verify_run
+    Scalars and attributes as the file's check read them through netCDF4 (one open per file): xarray would
+    cost its import and an index per file (0.5 s of the 33 runs' table, on the study's critical path)."""
+    from railtrack.io.verify import read_verified
 
     rows = []
     for p in paths:
-        verify_run(p)  # checksums, possible values, and the model of the rNN.yaml beside it
-        with netCDF4.Dataset(p) as ds:
-            row = {"run": Path(p).stem}
-            glob = {k: ds.getncattr(k) for k in ds.ncattrs()}
-            for name, r in RESPONSES.items():
-                if r.maximum not in ds.variables:
-                    continue
-                var = ds[r.maximum]
-                row[name] = float(np.ma.filled(var[...], np.nan))
-                attrs = {k: var.getncattr(k) for k in var.ncattrs()}
-                for sec in ("sleeper", "bay"):  # railtrack.io.netcdf._where_attrs (files before 0.1: sleeper, bay)
-                    if (key := f"{sec}_of_maximum" if f"{sec}_of_maximum" in attrs else sec) in attrs:
-                        row[f"{name}_{sec}"] = int(attrs[key])
-                row[f"{name}_position"] = float(
-                    attrs.get("wheel_position_at_maximum", attrs.get("wheel_position", np.nan))
-                )
-            row["solve_time"] = float(glob.get("info_solve_time", np.nan))
-            row["total_time"] = float(glob.get("info_total_time", np.nan))
-            # the run's steadiness check (railtrack.dynamics.stresses.steadiness): start-up transient / end effect
-            row["steady"] = bool(glob.get("info_steady", True))
-            row["steady_flags"] = str(glob.get("info_steady_flags", ""))
-            rows.append(row)
+        run = read_verified(p)  # checksums, possible values, and the model of the rNN.yaml beside it
+        row = {"run": Path(p).stem}
+        glob = run.attrs
+        for name, r in RESPONSES.items():
+            if r.maximum not in run.values:
+                continue
+            row[name] = float(np.ma.filled(run.values[r.maximum], np.nan))
+            attrs = run.var_attrs[r.maximum]
+            for sec in ("sleeper", "bay"):  # railtrack.io.netcdf._where_attrs (files before 0.1: sleeper, bay)
+                if (key := f"{sec}_of_maximum" if f"{sec}_of_maximum" in attrs else sec) in attrs:
+                    row[f"{name}_{sec}"] = int(attrs[key])
+            row[f"{name}_position"] = float(attrs.get("wheel_position_at_maximum", attrs.get("wheel_position", np.nan)))
+        row["solve_time"] = float(glob.get("info_solve_time", np.nan))
+        row["total_time"] = float(glob.get("info_total_time", np.nan))
+        # the run's steadiness check (railtrack.dynamics.stresses.steadiness): start-up transient / end effect
+        row["steady"] = bool(glob.get("info_steady", True))
+        row["steady_flags"] = str(glob.get("info_steady_flags", ""))
+        rows.append(row)
     df = pd.DataFrame(rows).set_index("run").sort_index()
     for run, flags in df.loc[~df["steady"], "steady_flags"].items():
         logging.getLogger(__name__).warning("run %s: zone maxima not steady (%s)", run, flags)
