@@ -51,7 +51,7 @@ def _imported_modules(path: Path, package: Path) -> frozenset[str]:
     here = path.relative_to(package.parent).with_suffix("").parts
     here = here[:-1] if here[-1] == "__init__" else here
     names: set[str] = set()
-    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+    for node in import_statements(ast.parse(path.read_text(), str(path))):
         if isinstance(node, ast.Import):
             names.update(alias.name for alias in node.names)
         elif isinstance(node, ast.ImportFrom):
@@ -62,6 +62,26 @@ def _imported_modules(path: Path, package: Path) -> frozenset[str]:
             names.add(base)
             names.update(f"{base}.{alias.name}" for alias in node.names)
     return frozenset(n for n in names if n == package.name or n.startswith(package.name + "."))
+
+
+#: the fields of a statement that hold statements (an ``except`` clause's and a ``case``'s through their ``body``)
+_STATEMENT_FIELDS = ("body", "orelse", "finalbody", "handlers", "cases")
+
+
+def import_statements(tree: ast.Module):
+    """Every ``import`` and ``from ... import`` statement of a module, function-level ones included.
+
+    An import is a statement, and statements sit only in the statement lists of other statements, so only
+    those are walked: the expressions, nine nodes in ten, are not (``ast.walk`` visits them all; it made
+    this scan 0.3 of the 0.6 s of CPU that the package's fingerprints cost a Snakemake start-up)."""
+    todo = list(tree.body)
+    while todo:
+        node = todo.pop()
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            yield node
+            continue
+        for field in _STATEMENT_FIELDS:
+            todo.extend(getattr(node, field, ()))
 
 
 @functools.cache

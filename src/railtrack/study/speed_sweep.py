@@ -131,31 +131,26 @@ def speed_point_model(config: dict, coded: dict, kmh: float) -> dict:
 def read_sweep_maxima(path) -> dict:
     """Maxima, their normalised values (max / static) and the minimum contact force of one run.
 
-    Read through netCDF4 (the scalar variables and two attributes only; xarray's open costs more than the
-    whole periodic run).
+    Read through netCDF4 by the file's check (the scalar variables and two attributes only; xarray's open
+    costs more than the whole periodic run), the file opened once.
     """
-    import netCDF4
+    from railtrack.io.verify import read_verified
 
-    from railtrack.io.verify import verify_run
+    run = read_verified(path)  # checksums, possible values, and the model of the run's .yaml beside it
+    values, attrs = run.values, run.attrs
 
-    verify_run(path)  # checksums, possible values, and the model of the run's .yaml beside it
+    def value(name):  # as stored (the check reads with netCDF4's masking: the data under the mask)
+        return float(np.ma.getdata(values[name]))
+
     row = {}
-    with netCDF4.Dataset(path) as ds:
-        ds.set_auto_mask(False)
-        variables = ds.variables
-        for name, r in RESPONSES.items():
-            if r.maximum in variables:
-                var = variables[r.maximum]
-                row[name] = float(var[...])
-                row[f"{name}_normalised"] = (
-                    float(var.getncattr("normalised")) if "normalised" in var.ncattrs() else np.nan
-                )
-        row["min_contact_force"] = (
-            float(variables["min_contact_force"][...]) if "min_contact_force" in variables else np.nan
-        )
-        attrs = ds.ncattrs()
-        row["time_step"] = float(ds.getncattr("info_time_step")) if "info_time_step" in attrs else np.nan
-        row["solve_time"] = float(ds.getncattr("info_solve_time")) if "info_solve_time" in attrs else np.nan
+    for name, r in RESPONSES.items():
+        if r.maximum in values:
+            row[name] = value(r.maximum)
+            var_attrs = run.var_attrs[r.maximum]
+            row[f"{name}_normalised"] = float(var_attrs["normalised"]) if "normalised" in var_attrs else np.nan
+    row["min_contact_force"] = value("min_contact_force") if "min_contact_force" in values else np.nan
+    row["time_step"] = float(attrs["info_time_step"]) if "info_time_step" in attrs else np.nan
+    row["solve_time"] = float(attrs["info_solve_time"]) if "info_solve_time" in attrs else np.nan
     return row
 
 
