@@ -68,3 +68,12 @@ def test_every_package_module_scans_as_by_ast_walk():
     for path in files:
         tree = ast.parse(path.read_text(), str(path))
         assert sorted(ast.dump(n) for n in import_statements(tree)) == _by_walk(tree), path
+
+
+def test_the_solver_stage_does_not_depend_on_the_analysis_code():
+    """An edit to the design analysis (doe/, study/models.py) must not rerun every solver run (common.smk SOLVER_CODE)."""
+    from railtrack.runtime.code_fingerprint import package_files
+
+    names = {str(f.relative_to(PACKAGE)) for f in package_files("study/run_jobs.py", "model", "track", "dynamics")}
+    assert "study/run_jobs.py" in names and "dynamics/periodic.py" in names
+    assert not {n for n in names if n.startswith("doe/") or n in ("study/models.py", "study/design_study.py")}

@@ -5,7 +5,7 @@ from railtrack.io.atomic import log_to
 from railtrack.io.modelfile import dump_model
 from railtrack.io.netcdf import write_run
 from railtrack.study.confirmation import COMBINED
-from railtrack.study.run_jobs import confirmation_model
+from railtrack.study.models import confirmation_model
 
 log_to(snakemake.log[0])
 config = {"factors": snakemake.params.factors, "base_model": snakemake.params.base_model}

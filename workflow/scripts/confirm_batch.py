@@ -5,7 +5,8 @@ Each run is the model rule confirm (or confirm_box) would run, written as rule s
 """
 
 from railtrack.io.atomic import log_to
-from railtrack.study.run_jobs import confirmation_model, simulate_to_files
+from railtrack.study.models import confirmation_model
+from railtrack.study.run_jobs import simulate_to_files
 
 log_to(snakemake.log[0])
 config = {"factors": snakemake.params.factors, "base_model": snakemake.params.base_model}

@@ -179,3 +179,11 @@ def optimum_point(optimum: pd.DataFrame, criterion: str, letters) -> dict:
     """Coded levels of one row (``criterion``) of an optimum table (``optimum.csv``)."""
     row = optimum.set_index("criterion").loc[criterion]
     return {k: float(row[k]) for k in letters}
+
+
+def confirmation_model(config: dict, optimum_table, criterion: str) -> tuple[dict, dict]:
+    """The model of ``criterion``'s best combination of levels in ``optimum_table`` (an optimum CSV such as
+    ``results/analysis/optimum_predicted.csv``) and its coded point; ``config`` holds ``factors`` and
+    ``base_model``. The rules ``confirm``, ``confirm_box`` and ``confirm_periodic`` run it."""
+    point = optimum_point(pd.read_csv(optimum_table), criterion, factor_letters(config))
+    return model_at(config, point), point

@@ -1,8 +1,7 @@
 """A workflow run job: one model through the solver into its NetCDF file and its model file.
 
 The rules ``simulate`` (one run per job) and the periodic batches (``workflow/rules/periodic_batch.smk``,
-several runs per job) write each run the same way; the rules ``confirm`` and ``confirm_periodic`` take a
-confirmation run's model from an optimum table the same way (:func:`confirmation_model`).
+several runs per job) write each run the same way.
 """
 
 from __future__ import annotations
@@ -15,19 +14,7 @@ from railtrack.errors import ModelError
 from railtrack.io.modelfile import dump_model
 from railtrack.io.netcdf import write_run
 
-__all__ = ["confirmation_model", "simulate_to_files"]
-
-
-def confirmation_model(config: dict, optimum_table, criterion: str) -> tuple[dict, dict]:
-    """The model of ``criterion``'s best combination of levels in ``optimum_table`` (an optimum CSV such as
-    ``results/analysis/optimum_predicted.csv``) and its coded point; ``config`` holds ``factors`` and
-    ``base_model``."""
-    import pandas as pd
-
-    from railtrack.study.models import factor_letters, model_at, optimum_point
-
-    point = optimum_point(pd.read_csv(optimum_table), criterion, factor_letters(config))
-    return model_at(config, point), point
+__all__ = ["simulate_to_files"]
 
 
 def simulate_to_files(run: str, model: dict, nc, model_file) -> None:
