@@ -41,6 +41,9 @@ from railtrack.dynamics.periodic import steady_state
 from railtrack.model.parameters import set_value
 from railtrack.model.typed import parse_model
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_workflow import job_timeline  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[1]
 CENTRE = ROOT / "config" / "models" / "centre_point.yaml"
 PEER = ROOT / "benchmarks" / "models" / "peer_uic60.yaml"
@@ -160,10 +163,13 @@ def bench_sweep_workflow(n=200):
         cmd += ["--directory", str(work), "--configfile", str(ROOT / "config" / "periodic.yaml"), str(extra)]
         w, cpu = _timed_snakemake(cmd)
         runs = len(list((work / "results" / "speed" / "runs").glob("*.nc")))
-        dry = time.perf_counter()
-        subprocess.run(cmd + ["-n"], check=True, capture_output=True)
-        dry = time.perf_counter() - dry
-    print(f"wall {w:.1f} s, CPU {cpu:.1f} s ({runs} runs); Snakemake's start-up and DAG alone (a dry run): {dry:.1f} s")
+        timeline = job_timeline(work)
+        dry, dry_cpu = _timed_snakemake(cmd + ["-n"])  # nothing to do: Snakemake's start-up, parsing and DAG
+    print(
+        f"wall {w:.1f} s, CPU {cpu:.1f} s ({runs} runs); a dry run after it (Snakemake's start-up and DAG alone): "
+        f"{dry:.1f} s wall, {dry_cpu:.1f} s CPU"
+    )
+    print("jobs (start, end, wall after the first job's start):\n  " + "\n  ".join(timeline))
 
 
 def _run(model_file, sets, out):
@@ -201,7 +207,12 @@ def bench_study():
         cmd += ["--configfile", str(ROOT / "config" / "periodic.yaml")]
         w, cpu = _timed_snakemake(cmd)
         jobs = len(list(Path(tmp, "results", "runs").glob("*.nc")))
-    print(f"wall {w:.1f} s, CPU {cpu:.1f} s ({jobs} runs)")
+        timeline = job_timeline(tmp)
+        dry, dry_cpu = _timed_snakemake(cmd + ["-n"])  # nothing to do: Snakemake's start-up, parsing and DAG
+    print(
+        f"wall {w:.1f} s, CPU {cpu:.1f} s ({jobs} runs, {len(timeline)} jobs); a dry run after it: {dry:.1f} s wall, {dry_cpu:.1f} s CPU"
+    )
+    print("jobs (start, end, wall after the first job's start):\n  " + "\n  ".join(timeline))
 
 
 def bench_compare():

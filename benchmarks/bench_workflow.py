@@ -97,18 +97,39 @@ def main():
         shutil.rmtree(work, ignore_errors=True)
 
 
-def job_wall_times(work, prefix):
-    """Output path -> job wall time [s] from Snakemake's metadata records (start and end time of the job)."""
+def job_records(work):
+    """Output path -> Snakemake's metadata record of the job that wrote it (rule, start and end time, ...)."""
     out = {}
-    for f in (work / ".snakemake" / "metadata").glob("*"):
+    for f in (Path(work) / ".snakemake" / "metadata").glob("*"):
         try:
             name = base64.urlsafe_b64decode(f.name + "=" * (-len(f.name) % 4)).decode()
-            rec = json.loads(f.read_text())
-            if name.startswith(prefix) and rec.get("starttime") and rec.get("endtime"):
-                out[name] = float(rec["endtime"]) - float(rec["starttime"])
+            out[name] = json.loads(f.read_text())
         except (ValueError, UnicodeDecodeError, OSError):
             continue
     return out
+
+
+def job_wall_times(work, prefix):
+    """Output path -> job wall time [s] from Snakemake's metadata records (start and end time of the job)."""
+    return {
+        name: float(rec["endtime"]) - float(rec["starttime"])
+        for name, rec in job_records(work).items()
+        if name.startswith(prefix) and rec.get("starttime") and rec.get("endtime")
+    }
+
+
+def job_timeline(work):
+    """One line per job, in the order they started: start and end [s after the first start], wall, rule."""
+    jobs = {}  # job_hash -> (start, end, rule): a job with several outputs has a record per output
+    for rec in job_records(work).values():
+        if rec.get("starttime") and rec.get("endtime"):
+            start, end = float(rec["starttime"]), float(rec["endtime"])
+            key = rec.get("job_hash", (rec.get("rule"), start))
+            jobs[key] = min(jobs.get(key, (start, end, rec.get("rule", "?"))), (start, end, rec.get("rule", "?")))
+    if not jobs:
+        return []
+    t0 = min(s for s, _, _ in jobs.values())
+    return [f"{s - t0:6.1f} {e - t0:6.1f} {e - s:5.1f} s  {rule}" for s, e, rule in sorted(jobs.values())]
 
 
 if __name__ == "__main__":
