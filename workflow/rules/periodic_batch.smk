@@ -82,6 +82,9 @@ if _PERIODIC and CONFIRM:
             "logs/confirm/periodic.log",
         benchmark:
             "logs/benchmarks/confirm/periodic.tsv"
+        # before figures and study_dataset, which become ready with it: the optimum tables and the findings wait
+        # for it, nothing waits for those two
+        priority: 1
         conda:
             RAILTRACK_ENV
         resources:
