@@ -52,6 +52,11 @@ def test_study_speed_sweep_and_alias_check_are_planned(tmp_path):
     ):
         assert jobs[f"{name}_1"] == jobs[f"{name}_2"] == 1
     assert not {"simulate", "simulate_speed", "simulate_full", "periodic_simulate"} & set(jobs)
+    # the confirmation runs in one job, the discretisation's refined runs in the study's batches
+    assert jobs["confirm_periodic"] == jobs["periodic_confirm_periodic"] == 1
+    assert not {"confirm", "confirm_box", "simulate_refined", "periodic_confirm", "periodic_simulate_refined"} & set(
+        jobs
+    )
     assert jobs["solver_comparison"] == 1
     assert "results/periodic/runs/r01.nc" in res.stdout + res.stderr
 

@@ -16,6 +16,8 @@ rule analyse:
         box_optimum="results/analysis/box_optimum_predicted.csv",
     log:
         "logs/analyse.log",
+    # the chain to the findings (analyse.smk, report.smk) before the leaves (figures, study_dataset, verification)
+    priority: 1
     conda:
         RAILTRACK_ENV
     params:
@@ -53,6 +55,7 @@ rule discretisation:
         ),
     log:
         "logs/discretisation/uncertainty.log",
+    priority: 1
     conda:
         RAILTRACK_ENV
     params:
@@ -99,6 +102,7 @@ rule optimum:
         report("results/optimum.csv", category="Analysis", caption="../report/optimum.rst"),
     log:
         "logs/optimum.log",
+    priority: 1
     conda:
         RAILTRACK_ENV
     script:
@@ -135,6 +139,7 @@ rule box_optimum:
         report("results/box_optimum.csv", category="Analysis", caption="../report/box_optimum.rst"),
     log:
         "logs/box_optimum.log",
+    priority: 1
     conda:
         RAILTRACK_ENV
     script:
@@ -177,6 +182,7 @@ rule findings:
         report("results/findings.md", category="Analysis", caption="../report/findings.rst"),
     log:
         "logs/findings.log",
+    priority: 1
     conda:
         RAILTRACK_ENV
     params:

@@ -104,17 +104,14 @@ SPEED_SWEEP_CODE = package_files(
 ALIAS_CHECK_CODE = package_files("study/alias_check.py", "plotting/style.py", "plotting/alias_check.py")
 FOLLOWUP_CODE = package_files("study/followup.py", "plotting/style.py", "plotting/followup.py")
 
-FIGURE_NAMES = [
-    "stress_histories",
-    "wheel_histories",
-    "main_effects",
-    "half_normal",
-    "interaction",
-    "predicted_vs_simulated",
-]
-if CENTRE_RUN is None:
-    FIGURE_NAMES = FIGURE_NAMES[2:]
-FIGURES = expand("results/figures/{name}.png", name=FIGURE_NAMES)
+# the centre run's passage (history_figures, drawn from that run alone) and the design's effects (figures)
+HISTORY_FIGURES = (
+    expand("results/figures/{name}.png", name=["stress_histories", "wheel_histories"]) if CENTRE_RUN else []
+)
+EFFECT_FIGURES = expand(
+    "results/figures/{name}.png", name=["main_effects", "half_normal", "interaction", "predicted_vs_simulated"]
+)
+FIGURES = HISTORY_FIGURES + EFFECT_FIGURES
 
 
 def run_model(wildcards):
@@ -131,6 +128,7 @@ LOCAL_RULES = [
     "design",
     "analyse",
     "figures",
+    "history_figures",
     "optimum",
     "box_optimum",
     "findings",

@@ -32,6 +32,7 @@ rule findings_page:
         report("results/report/findings.html", category="Findings", caption="../report/findings.rst"),
     log:
         "logs/findings_page.log",
+    priority: 1
     conda:
         RAILTRACK_ENV
     params:

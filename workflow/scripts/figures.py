@@ -1,15 +1,12 @@
-"""The study's figures."""
+"""The design's figures (the centre run's passage: history_figures.py)."""
 
 from pathlib import Path
 
 import pandas as pd
-import xarray as xr
 
 from railtrack.io.atomic import log_to
-from railtrack.io.verify import verify_run
 from railtrack.model.responses import STRESSES
 from railtrack.plotting.effects import half_normal, interaction, main_effects, predicted_vs_simulated
-from railtrack.plotting.histories import stress_histories, wheel_histories
 from railtrack.study.models import build_design
 
 log_to(snakemake.log[0])
@@ -20,12 +17,6 @@ effects = pd.read_csv(snakemake.input.effects)
 names = [r for r in STRESSES if r in responses]
 out = {Path(p).stem: p for p in snakemake.output}
 coded = design.coded.loc[design.factorial_runs]
-if snakemake.input.centre:
-    verify_run(snakemake.input.centre)
-    with xr.open_dataset(snakemake.input.centre) as ds:
-        ds.load()
-    stress_histories(ds, out["stress_histories"])
-    wheel_histories(ds, out["wheel_histories"])
 factor_names = {k: v["name"] for k, v in config["factors"].items()}
 main_effects(coded, responses, names + ["contact_force"], out["main_effects"], factor_names)
 half_normal(effects, names, out["half_normal"])
