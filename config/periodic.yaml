@@ -11,6 +11,7 @@ discretisation:
   # the periodic runs' discretisation is the band of their samples (solver.periodic_samples: sigma_B converges
   # slowly, docs/periodic.md) and the Bloch phases; their largest sigma_B changes are at r17 and r23, not where
   # the time domain's mode band and mesh matter most (r06, r28). 64 -> 256 samples and 32 -> 64 phases there.
+  # (as the sub-study `snakemake -c2 periodic` of a study with another design: that study's own runs)
   runs: [r17, r23]
   mode_factor: 4
 

@@ -190,12 +190,25 @@ SUBSTUDIES = {
 
 
 def substudy_config(name):
-    """This study's config with the sub-study's configfiles merged on top (checked like any configfile)."""
+    """This study's config with the sub-study's configfiles merged on top (checked like any configfile).
+
+    A sub-study file's ``discretisation.runs`` are chosen for the default design (config/periodic.yaml:
+    where the periodic solver's sigma_B converges slowest); with another design whose factorial runs do not
+    include them, this study's own refined runs are kept, and the job log says so."""
     merged = copy.deepcopy(config)
     try:
         for path in SUBSTUDIES[name]:
             studyconfig.deep_update(merged, studyconfig.read_config_file(Path(workflow.basedir) / path))
-    except ModelError as error:
+        runs = merged["discretisation"]["runs"]
+        factorial = study_models.build_design(merged).factorial_runs
+        if any(r not in factorial for r in runs):
+            print(
+                f"railtrack: sub-study {name}: discretisation.runs {runs} of {', '.join(SUBSTUDIES[name])} are not "
+                f"factorial runs of this design; its refined runs are this study's, {config['discretisation']['runs']}",
+                file=sys.stderr,
+            )
+            merged["discretisation"]["runs"] = config["discretisation"]["runs"]
+    except (ModelError, DesignError) as error:
         sys.exit(f"railtrack: config error: {error}")
     return merged
 
