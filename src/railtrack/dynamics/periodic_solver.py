@@ -21,8 +21,6 @@ from railtrack.dynamics import periodic
 from railtrack.dynamics.irregularity import rail_profile
 from railtrack.dynamics.methods import Solver, register_solver
 from railtrack.dynamics.periodic import PeriodicSteadyState, steady_state
-from railtrack.dynamics.periodic_vehicle import PeriodicVehicleSteadyState, vehicle_steady_state
-from railtrack.dynamics.periodic_vehicle import refuse_unsupported as refuse_vehicle
 from railtrack.dynamics.result import InteractionResult
 from railtrack.dynamics.stresses import zone_sections
 from railtrack.model.typed import Model
@@ -141,14 +139,18 @@ class PeriodicVehicleSolver(PeriodicSolver):
 
     @classmethod
     def refuse(cls, model: Model) -> None:
-        refuse_vehicle(model)
+        from railtrack.dynamics.periodic_vehicle import refuse_unsupported  # only a vehicle run imports it
+
+        refuse_unsupported(model)
 
     @staticmethod
     def solve(model: Model):
+        from railtrack.dynamics.periodic_vehicle import vehicle_steady_state
+
         return to_vehicle_result(model, vehicle_steady_state(model))
 
 
-def to_vehicle_result(model: Model, steady: PeriodicVehicleSteadyState):
+def to_vehicle_result(model: Model, steady):
     """Lay the steady state of several wheels out as a time-domain vehicle run over the evaluated zone.
 
     The path is the first listed wheel's, long enough for every wheel to cross the zone with
