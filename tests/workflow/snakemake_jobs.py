@@ -11,6 +11,7 @@ re-evaluated) and writes it as JSON; :func:`run_snakemake` returns it as ``resul
 from __future__ import annotations
 
 import json
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -63,3 +64,10 @@ def run_snakemake(args, cwd=None, timeout=600, env=None) -> subprocess.Completed
         )
         res.jobs = json.loads(stats.read_text()) if stats.is_file() else {}
     return res
+
+
+def copy_study(source, target) -> Path:
+    """Copy a finished study's working directory to ``target``: outputs, logs and Snakemake's metadata with
+    their modification times (copy2), so that Snakemake finds the copy as up to date as ``source``."""
+    shutil.copytree(source, target, symlinks=True, copy_function=shutil.copy2)
+    return Path(target)

@@ -1,5 +1,8 @@
 """The study's optimum stage on the small (smoke) design: every printed criterion is simulated, no
-negative maximum is printed as a prediction; the best point inside the box too."""
+negative maximum is printed as a prediction; the best point inside the box too.
+
+Reads the session's smoke study (conftest.py): its default target includes the optimum tables, their
+confirmation runs and the findings page (study_targets() in workflow/rules/common.smk)."""
 
 from __future__ import annotations
 
@@ -9,7 +12,6 @@ import re
 import numpy as np
 import pandas as pd
 import pytest
-from snakemake_jobs import SMOKE, study
 
 from railtrack.model.responses import STRESSES
 from railtrack.study.confirmation import COMBINED
@@ -17,11 +19,10 @@ from railtrack.study.confirmation import COMBINED
 pytestmark = pytest.mark.skipif(importlib.util.find_spec("snakemake") is None, reason="snakemake not installed")
 
 
-@pytest.fixture(scope="module")
-def optimum_stage(tmp_path_factory):
-    work = tmp_path_factory.mktemp("optimum")
-    res = study(work, SMOKE, targets=["results/optimum.csv", "results/box_optimum.csv", "results/findings.md"])
-    assert res.returncode == 0, res.stderr[-3000:]
+@pytest.fixture
+def optimum_stage(smoke_run):
+    """The smoke study's directory (read only) and the job counts Snakemake planned for it."""
+    work, res = smoke_run
     return work, res.jobs
 
 

@@ -17,7 +17,7 @@ import pandas as pd
 import pytest
 import xarray as xr
 import yaml
-from snakemake_jobs import REPO, SMOKE, study
+from snakemake_jobs import REPO, SMOKE, copy_study, study
 
 pytestmark = pytest.mark.skipif(importlib.util.find_spec("snakemake") is None, reason="snakemake not installed")
 
@@ -27,12 +27,10 @@ def snakemake(workdir, *args, configfile=SMOKE):
     return study(workdir, configfile, options=args)
 
 
-@pytest.fixture(scope="module")
-def smoke_study(tmp_path_factory):
-    work = tmp_path_factory.mktemp("smoke")
-    res = snakemake(work)
-    assert res.returncode == 0, res.stderr[-3000:]
-    return work
+@pytest.fixture
+def smoke_study(smoke_run):
+    """The session's smoke study (conftest.py), read only."""
+    return smoke_run[0]
 
 
 def test_every_solver_job_writes_a_benchmark(smoke_study):
@@ -101,8 +99,8 @@ def test_smoke_outputs_exist_and_make_sense(smoke_study):
 @pytest.mark.verifies(
     section="output", claim="a second run does nothing", reference="Snakemake's plan", tolerance="exact"
 )
-def test_second_run_does_nothing(smoke_study):
-    res = snakemake(smoke_study, "-n")
+def test_second_run_does_nothing(smoke_copy):
+    res = snakemake(smoke_copy, "-n")
     assert res.returncode == 0
     assert "Nothing to be done" in res.stdout + res.stderr
 
@@ -113,16 +111,16 @@ def test_second_run_does_nothing(smoke_study):
     reference="Snakemake's plan",
     tolerance="exact",
 )
-def test_an_edit_to_the_solver_code_reruns_the_runs(smoke_study, tmp_path):
+def test_an_edit_to_the_solver_code_reruns_the_runs(smoke_copy, tmp_path):
     # an edited copy of the package, imported first: the solver's fingerprint changes, the others do not
     package = tmp_path / "edited" / "railtrack"
     shutil.copytree(REPO / "src" / "railtrack", package, ignore=shutil.ignore_patterns("__pycache__"))
     with open(package / "dynamics" / "solvers.py", "a") as fh:
         fh.write("# an edit\n")
     env = {**os.environ, "PYTHONPATH": str(package.parent)}
-    res = study(smoke_study, options=["-n", "-p"], env=env)
+    res = study(smoke_copy, options=["-n", "-p"], env=env)
     assert res.returncode == 0, res.stderr[-2000:]
-    runs = len(pd.read_csv(smoke_study / "results" / "design" / "design.csv"))
+    runs = len(pd.read_csv(smoke_copy / "results" / "design" / "design.csv"))
     assert res.jobs.get("simulate") == runs, res.jobs
     assert "design" not in res.jobs, res.jobs  # its code (doe, the study models) is unchanged
     inputs = [line for line in res.stdout.splitlines() if line.strip().startswith("input:")]
@@ -135,23 +133,24 @@ def test_an_edit_to_the_solver_code_reruns_the_runs(smoke_study, tmp_path):
     reference="job counts",
     tolerance="exact",
 )
-def test_one_factor_level_reruns_only_its_runs(smoke_study, tmp_path):
+def test_one_factor_level_reruns_only_its_runs(smoke_copy, tmp_path):
     cfg = yaml.safe_load(SMOKE.read_text())
     default = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
     cfg["factors"] = default["factors"]
     cfg["factors"]["D"]["high"] = 2.5e8  # k_pad high level: 8 of the 16 runs and the centre run change
     changed = tmp_path / "changed.yaml"
     changed.write_text(yaml.safe_dump(cfg))
-    res = snakemake(smoke_study, "-n", configfile=changed)
+    res = snakemake(smoke_copy, "-n", configfile=changed)
     assert res.returncode == 0, res.stderr[-2000:]
     counts = res.jobs
     assert counts.get("simulate") == 9, counts
     assert counts.get("analyse") == 1 and "responses" not in counts  # the analysis collects the maxima itself
 
 
-def test_a_railtrack_from_elsewhere_is_named_with_the_fix(tmp_path):
+def test_a_railtrack_from_elsewhere_is_named_with_the_fix(tmp_path, smoke_run):
     """The rules run the installed railtrack (no PYTHONPATH injection, so `--sdm conda` can run its own):
-    when that is not this checkout's src/, the workflow says which one runs and how to install this one."""
+    when that is not this checkout's src/, the workflow says which one runs and how to install this one;
+    with this checkout's (the session's smoke study, same config) it says nothing."""
     shadow = tmp_path / "shadow"
     shutil.copytree(REPO / "src" / "railtrack", shadow / "railtrack")
     env = {**os.environ, "PYTHONPATH": str(shadow)}
@@ -159,16 +158,16 @@ def test_a_railtrack_from_elsewhere_is_named_with_the_fix(tmp_path):
     assert res.returncode == 0, res.stderr[-2000:]
     said = res.stdout + res.stderr
     assert f"from {shadow / 'railtrack'}, not this checkout's" in said and "pip install -e" in said
-    plain = study(tmp_path / "work", options=["-n"])
+    plain = smoke_run[1]
     assert "not this checkout's" not in plain.stdout + plain.stderr
 
 
-def test_a_configfile_overriding_one_factor_reruns_only_its_runs(smoke_study, tmp_path):
+def test_a_configfile_overriding_one_factor_reruns_only_its_runs(smoke_copy, tmp_path):
     """Only the changed level in the extra --configfile: Snakemake's merge moves factor D to the front of
     the factors, which must not reorder the design (the runs would get other factors' levels)."""
     partial = tmp_path / "partial.yaml"
     partial.write_text(yaml.safe_dump({"factors": {"D": {"high": 2.5e8}}}))
-    res = study(smoke_study, SMOKE, partial, options=["-n"])
+    res = study(smoke_copy, SMOKE, partial, options=["-n"])
     assert res.returncode == 0, res.stderr[-2000:]
     assert res.jobs.get("simulate") == 9, res.jobs  # 8 of the 16 runs at D high, and the centre run
 
@@ -215,10 +214,18 @@ def test_bad_config_stops_with_the_key(tmp_path, patch, message):
     assert not (tmp_path / "work" / "results").exists()
 
 
-def test_report_shows_the_figures_with_captions(smoke_study):
-    res = snakemake(smoke_study, "--report", "results/report.html")
+@pytest.fixture(scope="module")
+def reported_study(smoke_run, tmp_path_factory):
+    """A copy of the smoke study with its Snakemake report, results/report.html (made once for both report
+    tests)."""
+    work = copy_study(smoke_run[0], tmp_path_factory.mktemp("report") / "smoke")
+    res = snakemake(work, "--report", "results/report.html")
     assert res.returncode == 0, res.stderr[-2000:]
-    html = (smoke_study / "results" / "report.html").read_text(errors="replace")
+    return work
+
+
+def test_report_shows_the_figures_with_captions(reported_study):
+    html = (reported_study / "results" / "report.html").read_text(errors="replace")
     assert "stress_histories.png" in html and "Half-normal plots" in html
 
 
@@ -249,11 +256,8 @@ FIGURE_PROBE = """<script>
 
 
 @pytest.mark.skipif(BROWSER is None, reason="no chromium/chrome browser installed")
-def test_report_opens_in_a_headless_browser_with_every_figure(smoke_study, tmp_path):
-    report = smoke_study / "results" / "report.html"
-    if not report.is_file():
-        assert snakemake(smoke_study, "--report", str(report)).returncode == 0
-    html = report.read_text(errors="replace")
+def test_report_opens_in_a_headless_browser_with_every_figure(reported_study, tmp_path):
+    html = (reported_study / "results" / "report.html").read_text(errors="replace")
     cut = html.rindex("</body>")
     probe = tmp_path / "report.html"
     probe.write_text(html[:cut] + FIGURE_PROBE + html[cut:])
@@ -278,7 +282,7 @@ def test_report_opens_in_a_headless_browser_with_every_figure(smoke_study, tmp_p
     m = re.search(r'<pre id="figure-probe">(.*?)</pre>', dom, re.S)
     assert m, f"the report did not load in {BROWSER}: {res.stderr[-2000:]}"
     shown = dict(line.rsplit(" ", 1) for line in m.group(1).splitlines())
-    figures = sorted(str(p.relative_to(smoke_study)) for p in (smoke_study / "results" / "figures").glob("*.png"))
+    figures = sorted(str(p.relative_to(reported_study)) for p in (reported_study / "results" / "figures").glob("*.png"))
     assert sorted(shown) == figures and len(figures) == 6
     for path, size in shown.items():
         w, h = (int(v) for v in size.split("x"))  # "unreadable" fails here
