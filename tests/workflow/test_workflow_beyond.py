@@ -1,7 +1,8 @@
 """The opt-in targets beyond the paper on the smoke config: speed sweep, follow-up and solver check end to end,
 the 256-run alias check and the fold-over option as dry runs (job counts), the default untouched.
 
-Runs ``snakemake -s <repo>/Snakefile --configfile config/test/smoke.yaml <extra.yaml> --directory <tmp>``.
+Runs ``snakemake -s <repo>/Snakefile --configfile config/test/smoke.yaml <extra.yaml> --directory <tmp>``; the
+end-to-end targets in a copy of the session's smoke study (conftest.py), whose 17 runs the solver check reuses.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from snakemake_jobs import SMOKE, study
+from snakemake_jobs import SMOKE, copy_study, study
 
 from railtrack.study.design_study import read_responses
 
@@ -35,9 +36,9 @@ def run(workdir, extra, *targets, options=()):
 
 
 @pytest.fixture(scope="module")
-def beyond(tmp_path_factory):
-    work = tmp_path_factory.mktemp("beyond") / "work"
-    work.mkdir()
+def beyond(smoke_run, tmp_path_factory):
+    """The speed sweep, the follow-up and the solver check run in a copy of the finished smoke study."""
+    work = copy_study(smoke_run[0], tmp_path_factory.mktemp("beyond") / "work")
     res = run(work, BEYOND, "speed_sweep", "followup", "solver_check")
     assert res.returncode == 0, res.stderr[-3000:]
     return work
@@ -123,21 +124,31 @@ def test_solver_check_compares_every_design_run_with_the_direct_solver(beyond):
     assert set(levels.solver) == {"modal", "direct"} and len(levels) == 2 * levels.criterion.nunique()
 
 
-def test_opt_in_targets_rerun_nothing_and_leave_the_default_study_alone(beyond):
-    res = run(beyond, BEYOND, "speed_sweep", "followup", "solver_check", options=["-n"])
+def test_opt_in_targets_rerun_nothing_and_leave_the_default_study_alone(beyond, tmp_path):
+    work = copy_study(beyond, tmp_path / "work")  # a dry run writes into the study (fingerprints, logs)
+    res = run(work, BEYOND, "speed_sweep", "followup", "solver_check", options=["-n"])
     assert res.returncode == 0 and "Nothing to be done" in res.stdout + res.stderr
-    # the default target is still the paper's study: nothing of the opt-in targets in it
-    res = run(beyond, BEYOND, options=["-n"])
+    opt_in = {"simulate_speed", "simulate_full", "followup_fit", "simulate_direct", "solver_check_tables"}
+    # the default study (run before the opt-in targets, with the smoke config only): the opt-in targets and
+    # their config keys changed none of its runs (the findings page, which reports their tables, is redone)
+    counts = run(work, BEYOND, options=["-n"]).jobs
+    assert "simulate" not in counts and "analyse" not in counts and not set(counts) & opt_in, counts
+    # the default target with the opt-in keys is still the paper's study: nothing of the opt-in targets in it
+    (tmp_path / "empty").mkdir()
+    counts = run(tmp_path / "empty", BEYOND, options=["-n"]).jobs
+    assert counts.get("simulate") == 17 and counts.get("analyse") == 1, counts
+    assert not set(counts) & opt_in, counts
+
+
+def test_the_solver_check_runs_the_study_runs_it_compares_with(tmp_path):
+    """From an empty directory the solver check plans the study's own 17 runs (results/runs, the jobs of the
+    default target) beside its 17 direct ones: the modal column is the study's, not a copy."""
+    (tmp_path / "work").mkdir()
+    res = run(tmp_path / "work", BEYOND, "solver_check", options=["-n"])
+    assert res.returncode == 0, res.stderr[-2000:]
     counts = res.jobs
-    # the solver check ran the study's 17 runs: the default target only analyses them
-    assert "simulate" not in counts and counts.get("analyse") == 1
-    assert not set(counts) & {
-        "simulate_speed",
-        "simulate_full",
-        "followup_fit",
-        "simulate_direct",
-        "solver_check_tables",
-    }
+    assert counts.get("simulate") == 17 and counts.get("simulate_direct") == 17, counts
+    assert "analyse" not in counts, counts  # the check compares the runs' maxima itself
 
 
 def test_alias_check_dry_run_runs_the_full_factorial_reusing_the_design(tmp_path):
