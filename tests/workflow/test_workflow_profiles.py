@@ -161,19 +161,25 @@ def slurm_jobs(*configfiles):
     ]
     res = run_snakemake(args)
     assert res.returncode == 0, res.stderr[-2000:]
-    jobs = {rule: n for rule, n in res.jobs.items() if rule != "total"}
+    return slurm_split(res.jobs)
+
+
+def slurm_split(plan):
+    """(SLURM jobs, local jobs) of Snakemake's plan ``plan`` (rule -> job count, and ``total``)."""
+    jobs = {rule: n for rule, n in plan.items() if rule != "total"}
     local = _local_rules() | {"all"}
     remote = sum(n for rule, n in jobs.items() if rule not in local)
-    return remote, res.jobs["total"] - remote
+    return remote, plan["total"] - remote
 
 
-def test_cluster_docs_give_the_job_counts_of_a_dry_run():
-    """docs/cluster.md's figures are what Snakemake plans: the smoke and the default study's SLURM jobs."""
+def test_cluster_docs_give_the_job_counts_of_a_dry_run(smoke_run):
+    """docs/cluster.md's figures are what Snakemake plans: the smoke study's SLURM and local jobs (the plan of
+    the session's smoke study, conftest.py, made in an empty directory) and the default study's SLURM jobs."""
     text = " ".join((REPO / "docs" / "cluster.md").read_text().split())
     smoke = re.search(r"The smoke study is (\d+) SLURM jobs \(.*?\) and (\d+) local ones", text)
     default = re.search(r"the default study (\d+) SLURM jobs", text)
     assert smoke and default, "docs/cluster.md no longer states the job counts"
-    assert tuple(map(int, smoke.groups())) == slurm_jobs(SMOKE)
+    assert tuple(map(int, smoke.groups())) == slurm_split(smoke_run[1].jobs)
     assert int(default.group(1)) == slurm_jobs(REPO / "config" / "config.yaml")[0]
 
 
