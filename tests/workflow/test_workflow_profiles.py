@@ -80,21 +80,6 @@ if gate and sys.argv and sys.argv[0].endswith("simulate.py"):
 """
 
 
-def _signal_until_it_ends(proc, sig, again_after=60.0, give_up_after=600.0):
-    """Send ``sig`` to the process group of ``proc`` until it ends, as a user presses Ctrl-C again when the
-    first one did not stop the study: snakemake swallows a KeyboardInterrupt that arrives while it writes a
-    log line (snakemake/logging.py ignores KeyboardInterrupt in emit) and goes on scheduling, and on a loaded
-    machine that moment is likely. The held jobs (GATE) die with each signal, so no further run finishes."""
-    deadline = time.monotonic() + give_up_after  # a bound for a broken study, not a race
-    while True:
-        os.killpg(proc.pid, sig)
-        try:
-            proc.wait(timeout=again_after)
-            return
-        except subprocess.TimeoutExpired:
-            assert time.monotonic() < deadline, f"snakemake did not stop on {sig.name}"
-
-
 def _interrupt_midway(workdir, sig):
     """Run RUN_TARGETS, send `sig` to the whole process group once two more runs have finished and the
     next two are held by the gate (GATE)."""
@@ -119,7 +104,8 @@ def _interrupt_midway(workdir, sig):
             assert time.monotonic() < deadline
             time.sleep(0.05)
     finally:
-        _signal_until_it_ends(proc, sig)
+        os.killpg(proc.pid, sig)
+        proc.wait(timeout=120)
     done = len(_finished(workdir))
     assert done == before + 2, f"{done} runs finished, {before + 2} expected: the gate did not hold the others"
     return done
