@@ -80,6 +80,13 @@ if gate and sys.argv and sys.argv[0].endswith("simulate.py"):
 """
 
 
+def _default_sigint():
+    """In the study's process, before snakemake starts: SIGINT back to its default. A process started in the
+    background by a non-interactive shell (`cmd &` in a script, some CI runners) inherits SIGINT ignored, and
+    Python then installs no KeyboardInterrupt handler: snakemake and its jobs would ignore the Ctrl-C."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _interrupt_midway(workdir, sig):
     """Run RUN_TARGETS, send `sig` to the whole process group once two more runs have finished and the
     next two are held by the gate (GATE)."""
@@ -96,6 +103,7 @@ def _interrupt_midway(workdir, sig):
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
         start_new_session=True,
+        preexec_fn=_default_sigint,
     )
     try:
         deadline = time.monotonic() + 600  # a bound for a broken study, not a race: the gate holds the runs
