@@ -187,7 +187,7 @@ def main(argv=None) -> int:
         if args.command == "describe":
             from railtrack.model import spec
 
-            sys.stdout.write(spec.schema_yaml() if args.format == "schema" else spec.describe(args.format))
+            sys.stdout.write(spec.schema_text() if args.format == "schema" else spec.describe(args.format))
             sys.stdout.flush()
             return 0
         if args.command == "example":
