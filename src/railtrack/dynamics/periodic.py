@@ -397,21 +397,27 @@ def steady_state(model: Model | dict, n_samples: int | None = None, n_bays: int 
     t0 = _time.perf_counter()
     model = parse_model(model)
     refuse_unsupported(model)
+    return on_grown_ring(model, n_samples, n_bays, lambda n, bays: _steady_state(model, n, bays, recovery, t0), t0)
+
+
+def on_grown_ring(model: Model, n_samples, n_bays, solve, t0: float):
+    """``solve(n_samples, n_bays)`` on the key's ring (``solver.periodic_bays``), doubled up to
+    ``MAX_RING_DOUBLINGS`` times while the ring residue exceeds ``MAX_RING_RESIDUE`` and a longer ring fits in
+    memory; a given ``n_bays`` is used as given. Then the guards' warnings, and the total ``solver_time``."""
     n_samples = model.solver.periodic_samples if n_samples is None else int(n_samples)
     if n_samples < 8 or n_samples % 2:
         raise ModelError(f"solver.periodic_samples must be an even number >= 8, got {n_samples}")
     adapt = n_bays is None
-    n_bays = model.solver.periodic_bays if adapt else int(n_bays)
-    requested = n_bays
+    n_bays = requested = model.solver.periodic_bays if adapt else int(n_bays)
     for doubling in range(MAX_RING_DOUBLINGS + 1):
-        steady = _steady_state(model, n_samples, n_bays, recovery, t0)
+        steady = solve(n_samples, n_bays)
         if not adapt or steady.info["periodic_ring_residue"] <= MAX_RING_RESIDUE or doubling == MAX_RING_DOUBLINGS:
             break
         if not periodic_ring_fits(model, 2 * n_bays):  # a longer ring would not fit in memory: warn instead
             break
         n_bays *= 2  # the waves along the track reach the ring's far end: a longer ring (finer Brillouin sampling)
     steady.info["periodic_bays_requested"] = requested
-    _warn(steady.info, len(steady.time))
+    _warn(steady.info, n_samples)
     steady.info["solver_time"] = _time.perf_counter() - t0
     return steady
 

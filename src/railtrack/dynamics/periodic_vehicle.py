@@ -35,25 +35,24 @@ the wheels' positions (:meth:`PeriodicVehicleSteadyState.section_history`).
 from __future__ import annotations
 
 import time as _time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from railtrack.dynamics import periodic
 from railtrack.dynamics.contact import contact_law
-from railtrack.dynamics.periodic import _circulant, _guards, fixed_sections, moving_frame
+from railtrack.dynamics.periodic import PeriodicSteadyState, _circulant, _guards, fixed_sections, moving_frame
 from railtrack.dynamics.periodic_track import BlochKernel, direct_cell, support
 from railtrack.dynamics.vehicle import running_gear_matrices
 from railtrack.errors import ModelError
-from railtrack.model.budget import periodic_ring_fits
 from railtrack.model.typed import Model, parse_model
 
 __all__ = ["PeriodicVehicleSteadyState", "vehicle_steady_state", "refuse_unsupported", "fourier_shift"]
 
 
-@dataclass
-class PeriodicVehicleSteadyState:
-    """The periodic steady state of several wheels (SI units).
+@dataclass(kw_only=True)
+class PeriodicVehicleSteadyState(PeriodicSteadyState):
+    """The periodic steady state of several wheels (SI units): the single wheel's fields, per wheel.
 
     Wheel j (as listed in ``vehicle.wheels``) is given at its own ``n_samples`` instants over one period,
     ``time + delay[j]``: there it stands over the rail node at x_k = k L / n of a bay (``delay[j]`` =
@@ -64,24 +63,10 @@ class PeriodicVehicleSteadyState:
     sum (:meth:`section_history`). ``static`` holds the same for the static wheel loads standing there.
     """
 
-    speed: float
-    spacing: float
-    period: float
-    time: np.ndarray
     offset: np.ndarray
     delay: np.ndarray
     mass: np.ndarray
     static_load: np.ndarray
-    contact_force: np.ndarray
-    wheel_displacement: np.ndarray
-    rail_displacement: np.ndarray
-    passage_time: np.ndarray
-    sigma_rail_seat: np.ndarray | None
-    sigma_sleeper_centre: np.ndarray | None
-    sigma_rail: np.ndarray
-    pad_force: np.ndarray
-    static: dict
-    info: dict = field(default_factory=dict)
 
     def section_history(self, shares, position):
         """A section's history from the wheels' ``shares`` (n_wheels, N) at ``position`` (n_t, n_wheels): each
@@ -268,23 +253,10 @@ def vehicle_steady_state(model: Model | dict, n_samples: int | None = None, n_ba
     t0 = _time.perf_counter()
     model = parse_model(model)
     refuse_unsupported(model)
-    n = model.solver.periodic_samples if n_samples is None else int(n_samples)
-    if n < 8 or n % 2:
-        raise ModelError(f"solver.periodic_samples must be an even number >= 8, got {n}")
-    adapt = n_bays is None
-    single = model.solver.periodic_bays if adapt else int(n_bays)
-    for doubling in range(periodic.MAX_RING_DOUBLINGS + 1):  # as for one wheel (periodic.steady_state)
-        steady = _vehicle_steady_state(model, n, ring_bays(model, single), t0)
-        residue = steady.info["periodic_ring_residue"]
-        if not adapt or residue <= periodic.MAX_RING_RESIDUE or doubling == periodic.MAX_RING_DOUBLINGS:
-            break
-        if not periodic_ring_fits(model, 2 * single):  # a longer ring would not fit in memory: warn instead
-            break
-        single *= 2
-    steady.info["periodic_bays_requested"] = model.solver.periodic_bays if adapt else int(n_bays)  # the key's
-    periodic._warn(steady.info, n)
-    steady.info["solver_time"] = _time.perf_counter() - t0
-    return steady
+    # the single wheel's phases, grown as for one wheel; the ring adds the vehicle's length (ring_bays)
+    return periodic.on_grown_ring(
+        model, n_samples, n_bays, lambda n, bays: _vehicle_steady_state(model, n, ring_bays(model, bays), t0), t0
+    )
 
 
 def _vehicle_steady_state(model: Model, n: int, n_bays: int, t0: float) -> PeriodicVehicleSteadyState:
