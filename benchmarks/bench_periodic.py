@@ -320,12 +320,10 @@ def bench_design(runs=None, workers=2):
 
 def _vehicle_maxima(res):
     from railtrack.dynamics.stresses import maxima as zone_maxima
+    from railtrack.dynamics.stresses import wheel_zone_maxima
 
     mx = zone_maxima(res)
-    ev, S = res.model.evaluation, res.model.track.sleeper_spacing
-    x = res.vehicle["wheel_position"]
-    inside = (x >= (ev.first_sleeper - 1) * S) & (x <= ev.last_sleeper * S)
-    out = {f"F{j + 1}": f for j, f in enumerate(np.where(inside, res.vehicle["contact_force"], -np.inf).max(axis=0))}
+    out = {f"F{j + 1}": f for j, f in enumerate(wheel_zone_maxima(res))}
     out.update({k: mx[k]["value"] for k in ("sigma_rail_seat", "sigma_sleeper_centre", "sigma_rail", "pad_force")})
     return out
 

@@ -25,16 +25,6 @@ def _parse_set(items):
     return out
 
 
-def _wheel_maxima(result) -> list[str]:
-    """Each wheel's largest contact force while it crosses the evaluated zone (sleepers first..last)."""
-    import numpy as np
-
-    ev, S = result.model.evaluation, result.model.track.sleeper_spacing
-    x, F = result.vehicle["wheel_position"], result.vehicle["contact_force"]
-    inside = (x >= (ev.first_sleeper - 1) * S) & (x <= ev.last_sleeper * S)
-    return [f"wheel {j + 1} {f:.6g} N" for j, f in enumerate(np.where(inside, F, -np.inf).max(axis=0))]
-
-
 def _show_warning(message, category, filename, lineno, file=None, line=None):
     print(f"railtrack: warning ({category.__name__}): {message}", file=sys.stderr)
 
@@ -216,7 +206,7 @@ def main(argv=None) -> int:
             return 0
         inputs = [args.model, model.irregularity.file if model.irregularity.kind == "profile" else None]
         check_output_path(args.output, inputs)  # before the solve, not after it
-        from railtrack.dynamics.stresses import maxima
+        from railtrack.dynamics.stresses import maxima, wheel_zone_maxima
         from railtrack.io.netcdf import write_run
 
         result = simulate(model)
@@ -231,7 +221,14 @@ def main(argv=None) -> int:
             for name, m in maxima(result).items():
                 print(_maximum_line(name, m))
             if result.vehicle is not None:  # the line above is the first listed wheel's; every wheel's over the zone
-                print("contact_force per wheel (each over the evaluated zone): " + ", ".join(_wheel_maxima(result)))
+                per_wheel = wheel_zone_maxima(result)
+                print(
+                    "contact_force per wheel (each over the evaluated zone): "
+                    + ", ".join(
+                        f"wheel {j + 1} " + (f"{f:.6g} N" if f == f else "never in the zone")
+                        for j, f in enumerate(per_wheel)
+                    )
+                )
             lost = result.info["contact_loss_intervals"]
             if lost:
                 print(

@@ -52,6 +52,16 @@ def zone(result):
     return sleepers, bays, in_zone
 
 
+def wheel_zone_maxima(result):
+    """Each wheel's largest contact force while it crosses the evaluated zone (a vehicle run), NaN for a wheel
+    that never does: (n_wheels,) [N]."""
+    ev, S = result.model.evaluation, result.model.track.sleeper_spacing
+    x = result.vehicle["wheel_position"]
+    inside = (x >= (ev.first_sleeper - 1) * S) & (x <= ev.last_sleeper * S)
+    F = np.where(inside, result.vehicle["contact_force"], -np.inf).max(axis=0)
+    return np.where(np.isfinite(F), F, np.nan)
+
+
 def zone_histories(result):
     """Section histories of the zone: ``{name: (section numbers, array (n_t, n_sections))}``."""
     sleepers, bays, _ = zone(result)

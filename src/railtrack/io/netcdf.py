@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from railtrack import __version__
-from railtrack.dynamics.stresses import maxima, section_columns, zone, zone_histories
+from railtrack.dynamics.stresses import maxima, section_columns, wheel_zone_maxima, zone, zone_histories
 from railtrack.errors import ModelError
 from railtrack.io.atomic import atomic_path
 from railtrack.io.verify import CHECKSUM_ATTR, value_checksums
@@ -307,13 +307,9 @@ def _vehicle_variables(result, sl, coords, data):
     )
     data["wheel_static_load"] = (("wheel",), veh["static_load"], {"units": "N", "long_name": "static wheel load"})
     data["wheel_mass"] = (("wheel",), veh["mass"], {"units": "kg", "long_name": "unsprung wheel mass"})
-    ev, S = result.model.evaluation, result.model.track.sleeper_spacing
-    x = veh["wheel_position"]
-    inside = (x >= (ev.first_sleeper - 1) * S) & (x <= ev.last_sleeper * S)
-    F = np.where(inside, veh["contact_force"], -np.inf).max(axis=0)
     data["max_vehicle_contact_force"] = (
         ("wheel",),
-        np.where(np.isfinite(F), F, np.nan),
+        wheel_zone_maxima(result),
         {"units": "N", "long_name": "maximum contact force of each wheel while it is in the evaluated zone"},
     )
 
