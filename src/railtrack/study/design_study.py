@@ -9,7 +9,6 @@ curvature, empirical functions and the best levels). Rules: ``workflow/rules/des
 
 from __future__ import annotations
 
-import json
 import logging
 from pathlib import Path
 
@@ -57,7 +56,6 @@ def read_responses(paths) -> pd.DataFrame:
 
     Scalars and attributes as the file's check read them through netCDF4 (one open per file): xarray would
     cost its import and an index per file (0.5 s of the 33 runs' table, on the study's critical path)."""
-    from railtrack.io.netcdf import MODEL_ATTR
     from railtrack.io.verify import read_verified
 
     rows = []
@@ -82,7 +80,7 @@ def read_responses(paths) -> pd.DataFrame:
         # the accuracy warnings the run raised (railtrack.dynamics.run.simulate; older files: none kept)
         row["accuracy_warnings"] = int(glob.get("info_n_accuracy_warnings", 0))
         row["accuracy_warning_texts"] = " | ".join(str(glob.get("info_accuracy_warnings", "")).splitlines())
-        row["solver_method"] = str(json.loads(glob.get(MODEL_ATTR, "{}")).get("solver", {}).get("method", ""))
+        row["solver_method"] = str(run.model.get("solver", {}).get("method", ""))  # the model the check read
         rows.append(row)
     df = pd.DataFrame(rows).set_index("run").sort_index()
     log = logging.getLogger(__name__)
