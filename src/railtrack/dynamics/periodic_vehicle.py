@@ -45,6 +45,7 @@ from railtrack.dynamics.periodic import PeriodicSteadyState, _circulant, _guards
 from railtrack.dynamics.periodic_track import BlochKernel, direct_cell, support
 from railtrack.dynamics.vehicle import running_gear_matrices
 from railtrack.errors import ModelError
+from railtrack.model.budget import vehicle_span_bays
 from railtrack.model.typed import Model, parse_model
 
 __all__ = ["PeriodicVehicleSteadyState", "vehicle_steady_state", "refuse_unsupported", "fourier_shift"]
@@ -126,9 +127,7 @@ def refuse_unsupported(model: Model):
 def ring_bays(model: Model, n_bays: int) -> int:
     """Bloch phases for the vehicle: the single wheel's ring plus the vehicle's length, so that the ring's
     far side is at least n_bays / 2 bays from every wheel (the closure the ring-residue guard measures)."""
-    offsets = np.array([wh.offset for wh in model.wheels])
-    span = offsets.max() - offsets.min()
-    return int(n_bays + np.ceil(span / model.track.sleeper_spacing - 1e-9))
+    return int(n_bays) + vehicle_span_bays(model)
 
 
 def gear_receptance(M, C, K, n_wheels, omega):

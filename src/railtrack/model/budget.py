@@ -75,6 +75,14 @@ def machine_memory() -> tuple[float, float]:
 SECONDS_PER_PERIODIC_UNIT = 5.0e-7
 
 
+def vehicle_span_bays(model) -> int:
+    """The vehicle's length in whole bays (first to last wheel; 0 for one wheel): what its periodic ring adds."""
+    if model.vehicle.wheels is None:
+        return 0
+    offsets = [wh.offset for wh in model.vehicle.wheels]
+    return math.ceil((max(offsets) - min(offsets)) / model.track.sleeper_spacing - 1e-9)
+
+
 def estimate_periodic(model, n_bays: int | None = None) -> dict:
     """Sizes, peak memory [bytes] and time [s] of a periodic steady state (``solver.method: periodic``).
 
@@ -86,10 +94,7 @@ def estimate_periodic(model, n_bays: int | None = None) -> dict:
     t, s = model.track, model.solver
     bays = s.periodic_bays if n_bays is None else int(n_bays)
     n = s.periodic_samples
-    span = 0.0
-    if model.vehicle.wheels is not None:
-        offsets = [wh.offset for wh in model.vehicle.wheels]
-        span = math.ceil((max(offsets) - min(offsets)) / t.sleeper_spacing)
+    span = vehicle_span_bays(model)
     n_wheels = len(model.vehicle.wheels) if model.vehicle.wheels is not None else 1
     frequencies = (bays + span) * n // 2 + 1  # the doubling of the ring checks each longer one (periodic.py)
     memory = 16.0 * frequencies * n * 12 + 8.0 * 4 * (n_wheels * n) ** 2
